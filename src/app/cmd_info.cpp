@@ -1,0 +1,71 @@
+// simplicia info PROJECT: validate (decoding every image in full) and summarise.
+#include "app/commands.h"
+
+#include "core/forward_grid.h"
+#include "core/frame.h"
+#include "core/project_io.h"
+
+#include <cstdio>
+#include <memory>
+
+namespace simplicia::app {
+
+Runner addInfoCommand(CLI::App& app)
+{
+    auto* cmd = app.add_subcommand("info", "Validate a project (decoding every image) and summarise it");
+    auto path = std::make_shared<std::string>();
+    cmd->add_option("project", *path, "Project file (*.simplicia.json)")->required();
+    return [path]() -> int {
+        auto loaded = loadProject(*path);
+        if (!loaded) {
+            return badInput(loaded.error().message);
+        }
+        for (const std::string& w : loaded->warnings) {
+            std::fprintf(stderr, "simplicia: warning: %s\n", w.c_str());
+        }
+        const Project& p = loaded->project;
+        auto images = loadProjectImages(p);
+        if (!images) {
+            return badInput(*path + ": " + images.error().message);
+        }
+        int counts[4] = {0, 0, 0, 0};
+        int anchors = 0;
+        for (const Feature& f : p.features) {
+            ++counts[static_cast<int>(f.kind)];
+            anchors += f.target.empty() ? 1 : 0;
+        }
+        std::printf("project   %s\n", path->c_str());
+        std::printf("canvas    %dx%d%s\n", images->canvas.width, images->canvas.height, p.canvas ? "" : " (from the first image)");
+        std::printf("images    %zu\n", p.images.size());
+        for (std::size_t i = 0; i < p.images.size(); ++i) {
+            const ProjectImage& img = p.images[i];
+            const Image& px = images->images[i];
+            std::printf("  %-8s %dx%d  %s%s\n", img.id.c_str(), px.width, px.height, img.path.c_str(),
+                        img.placement ? "  (placed)" : "");
+        }
+        std::printf("features  %zu: %d point, %d line, %d triangle (%d anchors)\n", p.features.size(), counts[1], counts[2],
+                    counts[3], anchors);
+        std::printf("warp      %s, %s border, grid %g px, kernel %s\n", std::string(mappingName(p.defaults.mapping)).c_str(),
+                    std::string(borderName(p.defaults.border)).c_str(), p.defaults.gridSpacing,
+                    std::string(kernelName(p.defaults.weight.kind)).c_str());
+        std::printf("time      %g s at %g fps: %lld frames\n", p.duration, p.fps, static_cast<long long>(p.frameCount()));
+        if (p.defaults.mapping == Mapping::Forward) {
+            std::int64_t folded = 0;
+            std::int64_t triangles = 0;
+            for (const ImageLayer& layer : frameLayers(p, 0.0)) {
+                const Image& tex = images->images[static_cast<std::size_t>(layer.imageIndex)];
+                const ForwardGrid grid =
+                    buildForwardGrid(tex.width, tex.height, images->canvas.width, images->canvas.height,
+                                     p.images[static_cast<std::size_t>(layer.imageIndex)].placement.value_or(Placement{}),
+                                     TranslationField(layer.pairs), GridOptions{p.defaults.gridSpacing, p.defaults.border});
+                folded += countFoldedTriangles(grid);
+                triangles += static_cast<std::int64_t>(grid.triangleCount());
+            }
+            std::printf("folds     %lld of %lld grid triangles at t=0\n", static_cast<long long>(folded),
+                        static_cast<long long>(triangles));
+        }
+        return kExitOk;
+    };
+}
+
+} // namespace simplicia::app

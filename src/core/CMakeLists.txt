@@ -1,0 +1,19 @@
+# simplicia_core: the math, the model and image I/O. No GL, no windowing.
+add_library(simplicia_core STATIC
+    weight_kernel.cpp
+    simplex.cpp
+    translation_field.cpp
+    forward_grid.cpp
+    raster.cpp
+    image.cpp
+    image_io.cpp
+    project.cpp
+    project_io.cpp
+    track.cpp
+    frame.cpp
+    parallel.cpp
+)
+target_include_directories(simplicia_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(simplicia_core
+    PUBLIC glm::glm Threads::Threads
+    PRIVATE simplicia_warnings OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)

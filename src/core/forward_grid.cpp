@@ -1,0 +1,151 @@
+#include "core/forward_grid.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace simplicia {
+
+namespace {
+
+// Offsets of margin lattice lines beyond an image edge, reaching at least `extent`: `spacing` apart for the first
+// cells, then growing by 1.5x, so a large margin costs few vertices. The lattice is a tensor product of its
+// lines, so non-uniform spacing leaves no T-junctions.
+std::vector<double> marginOffsets(double extent, double spacing)
+{
+    std::vector<double> out;
+    double pos = 0.0;
+    double step = spacing;
+    while (pos < extent) {
+        pos += step;
+        out.push_back(pos);
+        if (out.size() >= 4) {
+            step *= 1.5;
+        }
+    }
+    return out;
+}
+
+// Lattice lines along one axis: the image edges 0 and `size` lie on lines (so no cell straddles the clamp
+// boundary), `spacing` apart inside, and margin lines beyond each edge out to the given extents.
+std::vector<double> latticeLines(int size, double spacing, double marginBefore, double marginAfter)
+{
+    std::vector<double> lines;
+    const std::vector<double> before = marginOffsets(marginBefore, spacing);
+    for (auto it = before.rbegin(); it != before.rend(); ++it) {
+        lines.push_back(-*it);
+    }
+    const int inner = std::max(1, static_cast<int>(std::ceil(size / spacing - 1e-9)));
+    for (int i = 0; i < inner; ++i) {
+        lines.push_back(spacing * i);
+    }
+    lines.push_back(size);
+    for (double offset : marginOffsets(marginAfter, spacing)) {
+        lines.push_back(size + offset);
+    }
+    return lines;
+}
+
+ForwardGrid makeLattice(const std::vector<double>& xs, const std::vector<double>& ys, int imageW, int imageH)
+{
+    ForwardGrid g;
+    g.cols = static_cast<int>(xs.size()) - 1;
+    g.rows = static_cast<int>(ys.size()) - 1;
+    const std::size_t nv = xs.size() * ys.size();
+    g.rest.reserve(nv);
+    g.uv.reserve(nv);
+    for (double y : ys) {
+        for (double x : xs) {
+            g.rest.emplace_back(x, y);
+            g.uv.emplace_back(std::clamp(x, 0.0, static_cast<double>(imageW)), std::clamp(y, 0.0, static_cast<double>(imageH)));
+        }
+    }
+    const std::uint32_t stride = static_cast<std::uint32_t>(g.cols + 1);
+    g.indices.reserve(static_cast<std::size_t>(g.cols) * g.rows * 6);
+    for (std::uint32_t j = 0; j < static_cast<std::uint32_t>(g.rows); ++j) {
+        for (std::uint32_t i = 0; i < static_cast<std::uint32_t>(g.cols); ++i) {
+            const std::uint32_t a = j * stride + i;
+            const std::uint32_t b = a + 1;
+            const std::uint32_t c = a + stride + 1;
+            const std::uint32_t d = a + stride;
+            g.indices.insert(g.indices.end(), {a, b, c, a, c, d});
+        }
+    }
+    return g;
+}
+
+bool boundaryOutsideCanvas(const ForwardGrid& g, int canvasW, int canvasH)
+{
+    auto inside = [&](Vec2 p) { return p.x > 0.0 && p.x < canvasW && p.y > 0.0 && p.y < canvasH; };
+    const int stride = g.cols + 1;
+    for (int i = 0; i <= g.cols; ++i) {
+        if (inside(g.moved[i]) || inside(g.moved[static_cast<std::size_t>(g.rows) * stride + i])) {
+            return false;
+        }
+    }
+    for (int j = 0; j <= g.rows; ++j) {
+        if (inside(g.moved[static_cast<std::size_t>(j) * stride]) ||
+            inside(g.moved[static_cast<std::size_t>(j) * stride + g.cols])) {
+            return false;
+        }
+    }
+    return true;
+}
+
+} // namespace
+
+void moveGrid(ForwardGrid& grid, const Placement& placement, const TranslationField& field)
+{
+    grid.moved.resize(grid.rest.size());
+    for (std::size_t i = 0; i < grid.rest.size(); ++i) {
+        grid.moved[i] = placement.apply(grid.rest[i]);
+    }
+    field.evaluate(grid.moved, grid.moved);
+}
+
+ForwardGrid buildForwardGrid(int imageW, int imageH, int canvasW, int canvasH, const Placement& placement,
+                             const TranslationField& field, const GridOptions& options)
+{
+    const double s = std::max(options.spacing, 0.25);
+    if (options.border == Border::Transparent) {
+        ForwardGrid g = makeLattice(latticeLines(imageW, s, 0, 0), latticeLines(imageH, s, 0, 0), imageW, imageH);
+        moveGrid(g, placement, field);
+        return g;
+    }
+    // The canvas seen from the image: the rest grid must at least cover the canvas's preimage.
+    double minX = 0.0, minY = 0.0, maxX = imageW, maxY = imageH;
+    for (Vec2 c : {Vec2(0, 0), Vec2(canvasW, 0), Vec2(0, canvasH), Vec2(canvasW, canvasH)}) {
+        const Vec2 p = placement.applyInverse(c);
+        minX = std::min(minX, p.x);
+        minY = std::min(minY, p.y);
+        maxX = std::max(maxX, p.x);
+        maxY = std::max(maxY, p.y);
+    }
+    double margin = std::max(16.0 * s, 0.25 * std::max(imageW, imageH));
+    ForwardGrid g;
+    for (int attempt = 0; attempt < 5; ++attempt) {
+        g = makeLattice(latticeLines(imageW, s, margin - minX, margin + maxX - imageW),
+                        latticeLines(imageH, s, margin - minY, margin + maxY - imageH), imageW, imageH);
+        moveGrid(g, placement, field);
+        if (boundaryOutsideCanvas(g, canvasW, canvasH)) {
+            break;
+        }
+        margin *= 2.0;
+    }
+    return g;
+}
+
+std::int64_t countFoldedTriangles(const ForwardGrid& grid)
+{
+    std::int64_t folded = 0;
+    for (std::size_t t = 0; t + 2 < grid.indices.size(); t += 3) {
+        const auto a = grid.indices[t], b = grid.indices[t + 1], c = grid.indices[t + 2];
+        const double restArea = signedArea2(grid.rest[a], grid.rest[b], grid.rest[c]);
+        const double movedArea = signedArea2(grid.moved[a], grid.moved[b], grid.moved[c]);
+        if (restArea * movedArea <= 0.0) {
+            ++folded;
+        }
+    }
+    return folded;
+}
+
+} // namespace simplicia

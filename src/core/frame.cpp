@@ -1,0 +1,165 @@
+#include "core/frame.h"
+
+#include "core/image_io.h"
+#include "core/raster.h"
+#include "core/track.h"
+
+#include <algorithm>
+
+namespace simplicia {
+
+Expected<Canvas> resolveCanvas(const Project& project)
+{
+    if (project.canvas) {
+        return *project.canvas;
+    }
+    if (project.images.empty()) {
+        return fail("project has no images");
+    }
+    auto info = readImageInfo(project.resolvedImagePath(project.images.front()));
+    if (!info) {
+        return std::unexpected(info.error());
+    }
+    Canvas c;
+    c.width = info->width;
+    c.height = info->height;
+    return c;
+}
+
+Expected<ProjectImages> loadProjectImages(const Project& project)
+{
+    ProjectImages out;
+    auto canvas = resolveCanvas(project);
+    if (!canvas) {
+        return std::unexpected(canvas.error());
+    }
+    out.canvas = *canvas;
+    for (const ProjectImage& img : project.images) {
+        auto decoded = readImage(project.resolvedImagePath(img));
+        if (!decoded) {
+            return fail("image \"" + img.id + "\": " + decoded.error().message);
+        }
+        out.images.push_back(std::move(*decoded));
+    }
+    return out;
+}
+
+std::vector<double> blendWeights(const Project& project, double t)
+{
+    const std::size_t n = project.images.size();
+    std::vector<double> w(n, 0.0);
+    if (n == 0) {
+        return w;
+    }
+    if (project.blend.empty()) {
+        w[0] = 1.0;
+        return w;
+    }
+    std::vector<double> times;
+    std::vector<std::vector<double>> values;
+    std::vector<Interp> interps;
+    for (const BlendKey& key : project.blend) {
+        times.push_back(key.t);
+        interps.push_back(key.interp);
+        std::vector<double> v(n, 0.0);
+        for (const auto& [id, weight] : key.weights) {
+            const int i = project.imageIndex(id);
+            if (i >= 0) {
+                v[static_cast<std::size_t>(i)] = weight;
+            }
+        }
+        values.push_back(std::move(v));
+    }
+    w = interpolateValues(times, values, interps, t);
+    double sum = 0.0;
+    for (double& x : w) {
+        x = std::max(0.0, x);
+        sum += x;
+    }
+    if (!(sum > 0.0)) {
+        std::fill(w.begin(), w.end(), 0.0);
+        w[0] = 1.0;
+        return w;
+    }
+    for (double& x : w) {
+        x /= sum;
+    }
+    return w;
+}
+
+std::vector<ImageLayer> frameLayers(const Project& project, double t)
+{
+    const std::vector<double> weights = blendWeights(project, t);
+    std::vector<ImageLayer> layers;
+    for (std::size_t i = 0; i < project.images.size(); ++i) {
+        if (!(weights[i] > 0.0)) {
+            continue;
+        }
+        ImageLayer layer;
+        layer.imageIndex = static_cast<int>(i);
+        layer.weight = weights[i];
+        const std::string& id = project.images[i].id;
+        for (const Feature& f : project.features) {
+            if (!f.sourceOn(id)) {
+                continue;
+            }
+            const std::vector<Vec2> src = sourceOnCanvas(project, f, id);
+            const std::vector<Vec2> dst = evaluateTarget(project, f, t);
+            SimplexPair pair;
+            pair.source.kind = f.kind;
+            pair.target.kind = f.kind;
+            for (int v = 0; v < vertexCount(f.kind) && v < static_cast<int>(src.size()) && v < static_cast<int>(dst.size()); ++v) {
+                pair.source.v[v] = src[v];
+                pair.target.v[v] = dst[v];
+            }
+            pair.weight = f.weight.value_or(project.defaults.weight);
+            layer.pairs.push_back(pair);
+        }
+        layers.push_back(std::move(layer));
+    }
+    return layers;
+}
+
+Image renderFrameCpu(const Project& project, const ProjectImages& images, double t, FrameStats* stats)
+{
+    const Canvas& canvas = images.canvas;
+    Image accum(canvas.width, canvas.height, glm::vec4(0.0f));
+    Image layerImage(canvas.width, canvas.height, glm::vec4(0.0f));
+    FrameStats total;
+    for (const ImageLayer& layer : frameLayers(project, t)) {
+        const Image& texture = images.images[static_cast<std::size_t>(layer.imageIndex)];
+        const Placement placement = project.images[static_cast<std::size_t>(layer.imageIndex)].placement.value_or(Placement{});
+        std::fill(layerImage.rgba.begin(), layerImage.rgba.end(), 0.0f);
+        if (project.defaults.mapping == Mapping::Inverse) {
+            inverseWarp(TranslationField::inverseOf(layer.pairs), texture, placement, project.defaults.border, layerImage);
+        } else {
+            const TranslationField field(layer.pairs);
+            const ForwardGrid grid = buildForwardGrid(texture.width, texture.height, canvas.width, canvas.height, placement,
+                                                      field, GridOptions{project.defaults.gridSpacing, project.defaults.border});
+            total.triangles += static_cast<std::int64_t>(grid.triangleCount());
+            total.folded += countFoldedTriangles(grid);
+            rasterizeGrid(grid, texture, layerImage);
+        }
+        const float w = static_cast<float>(layer.weight);
+        for (std::size_t i = 0; i < accum.rgba.size(); ++i) {
+            accum.rgba[i] += w * layerImage.rgba[i];
+        }
+    }
+    // Over the background (premultiplied): out = layer + (1 - layer.a) * background.
+    const glm::vec4 bg(static_cast<float>(canvas.background.r * canvas.background.a),
+                       static_cast<float>(canvas.background.g * canvas.background.a),
+                       static_cast<float>(canvas.background.b * canvas.background.a),
+                       static_cast<float>(canvas.background.a));
+    for (std::size_t i = 0; i < accum.rgba.size(); i += 4) {
+        const float k = 1.0f - accum.rgba[i + 3];
+        for (int c = 0; c < 4; ++c) {
+            accum.rgba[i + c] += k * bg[c];
+        }
+    }
+    if (stats) {
+        *stats = total;
+    }
+    return accum;
+}
+
+} // namespace simplicia

@@ -1,0 +1,104 @@
+#include "core/project.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace simplicia {
+
+Vec2 Placement::apply(Vec2 p) const
+{
+    const double r = rotate * std::numbers::pi / 180.0;
+    const double c = std::cos(r);
+    const double s = std::sin(r);
+    return Vec2(c * p.x - s * p.y, s * p.x + c * p.y) * scale + translate;
+}
+
+Vec2 Placement::applyInverse(Vec2 p) const
+{
+    const double r = rotate * std::numbers::pi / 180.0;
+    const double c = std::cos(r);
+    const double s = std::sin(r);
+    const Vec2 q = (p - translate) / scale;
+    return Vec2(c * q.x + s * q.y, -s * q.x + c * q.y);
+}
+
+const std::vector<Vec2>* Feature::sourceOn(const std::string& imageId) const
+{
+    for (const auto& [name, verts] : source) {
+        if (name == imageId) {
+            return &verts;
+        }
+    }
+    return nullptr;
+}
+
+const ProjectImage* Project::image(const std::string& id) const
+{
+    for (const auto& img : images) {
+        if (img.id == id) {
+            return &img;
+        }
+    }
+    return nullptr;
+}
+
+int Project::imageIndex(const std::string& id) const
+{
+    for (std::size_t i = 0; i < images.size(); ++i) {
+        if (images[i].id == id) {
+            return static_cast<int>(i);
+        }
+    }
+    return -1;
+}
+
+std::filesystem::path Project::resolvedImagePath(const ProjectImage& img) const
+{
+    std::filesystem::path p(img.path);
+    if (p.is_absolute() || baseDir.empty()) {
+        return p;
+    }
+    return baseDir / p;
+}
+
+std::int64_t Project::frameCount() const
+{
+    return static_cast<std::int64_t>(std::llround(duration * fps)) + 1;
+}
+
+double Project::frameTime(std::int64_t k) const
+{
+    return std::min(static_cast<double>(k) / fps, duration);
+}
+
+std::string_view interpName(Interp i)
+{
+    switch (i) {
+    case Interp::Linear:
+        return "linear";
+    case Interp::Smooth:
+        return "smooth";
+    case Interp::Ease:
+        return "ease";
+    case Interp::Hold:
+        return "hold";
+    }
+    return "?";
+}
+
+std::string_view motionName(Motion m)
+{
+    return m == Motion::Rigid ? "rigid" : "vertex";
+}
+
+std::string_view mappingName(Mapping m)
+{
+    return m == Mapping::Inverse ? "inverse" : "forward";
+}
+
+std::string_view borderName(Border b)
+{
+    return b == Border::Transparent ? "transparent" : "clamp";
+}
+
+} // namespace simplicia

@@ -1,0 +1,128 @@
+#pragma once
+// The model of ARCHITECTURE.md §2; its file form is project-format.md (version 1) and docs/project-format.md.
+#include "core/simplex.h"
+#include "core/weight_kernel.h"
+
+#include <glm/vec4.hpp>
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace simplicia {
+
+/// Longest clip a project may describe, in frames (2 hours at 30 fps).
+inline constexpr std::int64_t kMaxFrames = 216000;
+
+/// canvas point = R(rotate) * scale * image point + translate; rotate in degrees, clockwise on screen (y down).
+struct Placement {
+    double scale = 1.0;
+    double rotate = 0.0;
+    Vec2 translate{0.0};
+
+    Vec2 apply(Vec2 p) const;
+    Vec2 applyInverse(Vec2 p) const;
+    bool isIdentity() const { return scale == 1.0 && rotate == 0.0 && translate == Vec2(0.0); }
+    bool operator==(const Placement&) const = default;
+};
+
+struct ProjectImage {
+    std::string id;
+    std::string path; ///< as written in the file (relative to the project's folder, or absolute)
+    std::optional<Placement> placement;
+    std::vector<Vec2> landmarks; ///< image pixels, iBUG 68 order; empty when none
+
+    bool operator==(const ProjectImage&) const = default;
+};
+
+enum class Interp { Linear, Smooth, Ease, Hold };
+enum class Motion { Vertex, Rigid };
+
+/// One key of a feature's target track: canvas `points`, or `from` an image's source geometry.
+struct GeometryKey {
+    double t = 0.0;
+    std::vector<Vec2> points;
+    std::string from; ///< image id; empty when `points` is used
+    Interp interp = Interp::Linear;
+    Motion motion = Motion::Vertex;
+    int spin = 0;
+
+    bool operator==(const GeometryKey&) const = default;
+};
+
+struct Feature {
+    std::string id;
+    SimplexKind kind = SimplexKind::Point;
+    std::string group;
+    std::vector<int> landmarkIds;
+    std::vector<std::pair<std::string, std::vector<Vec2>>> source; ///< image id -> vertices, in file order
+    std::vector<GeometryKey> target;                               ///< empty: an anchor
+    std::optional<WeightKernel> weight;
+
+    const std::vector<Vec2>* sourceOn(const std::string& imageId) const;
+    bool operator==(const Feature&) const = default;
+};
+
+struct BlendKey {
+    double t = 0.0;
+    std::vector<std::pair<std::string, double>> weights;
+    Interp interp = Interp::Linear;
+
+    bool operator==(const BlendKey&) const = default;
+};
+
+enum class Mapping { Forward, Inverse };
+enum class Border { Clamp, Transparent };
+
+struct Defaults {
+    WeightKernel weight = defaultProjectKernel();
+    Mapping mapping = Mapping::Forward;
+    double gridSpacing = 4.0;
+    Border border = Border::Clamp;
+
+    bool operator==(const Defaults&) const = default;
+};
+
+struct Canvas {
+    int width = 0;
+    int height = 0;
+    glm::dvec4 background{0.0, 0.0, 0.0, 1.0};
+
+    bool operator==(const Canvas&) const = default;
+};
+
+struct Project {
+    std::optional<Canvas> canvas; ///< absent: the first image's size, opaque black
+    double fps = 30.0;
+    double duration = 0.0;
+    std::vector<ProjectImage> images;
+    Defaults defaults;
+    std::vector<Feature> features;
+    std::vector<BlendKey> blend; ///< empty: only the first image is drawn
+
+    /// Folder that relative image paths are resolved against (the project file's folder). Not saved.
+    std::filesystem::path baseDir;
+
+    const ProjectImage* image(const std::string& id) const;
+    int imageIndex(const std::string& id) const;
+    std::filesystem::path resolvedImagePath(const ProjectImage& img) const;
+
+    /// N = round(duration * fps) + 1 and t_k = min(k / fps, duration) (project-format.md, "Frames").
+    std::int64_t frameCount() const;
+    double frameTime(std::int64_t k) const;
+
+    bool operator==(const Project& o) const
+    {
+        return canvas == o.canvas && fps == o.fps && duration == o.duration && images == o.images &&
+               defaults == o.defaults && features == o.features && blend == o.blend;
+    }
+};
+
+std::string_view interpName(Interp i);
+std::string_view motionName(Motion m);
+std::string_view mappingName(Mapping m);
+std::string_view borderName(Border b);
+
+} // namespace simplicia

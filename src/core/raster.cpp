@@ -1,0 +1,117 @@
+#include "core/raster.h"
+
+#include "core/parallel.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace simplicia {
+
+namespace {
+
+void storePixel(Image& layer, int x, int y, glm::vec4 c)
+{
+    float* p = &layer.rgba[layer.index(x, y)];
+    p[0] = c.r;
+    p[1] = c.g;
+    p[2] = c.b;
+    p[3] = c.a;
+}
+
+// Edge function of the directed edge u -> v at p, evaluated with the edge's endpoints in a canonical order, so
+// that the two triangles sharing an edge get exactly opposite values: no pixel centre falls through the crack.
+inline double edgeFunction(Vec2 u, Vec2 v, Vec2 p)
+{
+    if (u.x < v.x || (u.x == v.x && u.y < v.y)) {
+        return cross(v - u, p - u);
+    }
+    return -cross(u - v, p - v);
+}
+
+void rasterizeBand(const ForwardGrid& grid, const Image& texture, Image& layer, int bandY0, int bandY1)
+{
+    const std::size_t triangles = grid.triangleCount();
+    for (std::size_t t = 0; t < triangles; ++t) {
+        const std::uint32_t ia = grid.indices[3 * t], ib = grid.indices[3 * t + 1], ic = grid.indices[3 * t + 2];
+        Vec2 a = grid.moved[ia], b = grid.moved[ib], c = grid.moved[ic];
+        Vec2 ua = grid.uv[ia], ub = grid.uv[ib], uc = grid.uv[ic];
+        const double area = signedArea2(a, b, c);
+        if (area == 0.0 || !std::isfinite(area)) {
+            continue;
+        }
+        if (area < 0.0) { // a folded triangle is drawn too, like GL without culling
+            std::swap(b, c);
+            std::swap(ub, uc);
+        }
+        const double minY = std::min({a.y, b.y, c.y});
+        const double maxY = std::max({a.y, b.y, c.y});
+        // Pixel rows whose centre y + 0.5 lies in [minY, maxY].
+        const int y0 = std::max(bandY0, static_cast<int>(std::ceil(std::max(minY - 0.5, -1.0))));
+        const int y1 = std::min(bandY1 - 1, static_cast<int>(std::floor(std::min(maxY - 0.5, static_cast<double>(bandY1)))));
+        if (y0 > y1) {
+            continue;
+        }
+        const double minX = std::min({a.x, b.x, c.x});
+        const double maxX = std::max({a.x, b.x, c.x});
+        const int x0 = std::max(0, static_cast<int>(std::ceil(std::max(minX - 0.5, -1.0))));
+        const int x1 =
+            std::min(layer.width - 1, static_cast<int>(std::floor(std::min(maxX - 0.5, static_cast<double>(layer.width)))));
+        if (x0 > x1) {
+            continue;
+        }
+        for (int y = y0; y <= y1; ++y) {
+            for (int x = x0; x <= x1; ++x) {
+                const Vec2 p(x + 0.5, y + 0.5);
+                const double e0 = edgeFunction(b, c, p); // weight of a
+                const double e1 = edgeFunction(c, a, p); // weight of b
+                const double e2 = edgeFunction(a, b, p); // weight of c
+                if (e0 < 0.0 || e1 < 0.0 || e2 < 0.0) {
+                    continue;
+                }
+                const double sum = e0 + e1 + e2;
+                const Vec2 uv = (e0 * ua + e1 * ub + e2 * uc) / sum;
+                storePixel(layer, x, y, texture.sampleBilinear(uv.x, uv.y));
+            }
+        }
+    }
+}
+
+} // namespace
+
+void rasterizeGrid(const ForwardGrid& grid, const Image& texture, Image& layer)
+{
+    const int bands = std::max(1, workerCount()) * 4;
+    const int bandHeight = std::max(1, (layer.height + bands - 1) / bands);
+    const int bandCount = (layer.height + bandHeight - 1) / bandHeight;
+    parallelFor(static_cast<std::size_t>(bandCount), [&](std::size_t begin, std::size_t end) {
+        for (std::size_t band = begin; band < end; ++band) {
+            const int y0 = static_cast<int>(band) * bandHeight;
+            rasterizeBand(grid, texture, layer, y0, std::min(layer.height, y0 + bandHeight));
+        }
+    });
+}
+
+void inverseWarp(const TranslationField& inverseField, const Image& texture, const Placement& placement, Border border,
+                 Image& layer)
+{
+    parallelFor(
+        static_cast<std::size_t>(layer.height),
+        [&](std::size_t begin, std::size_t end) {
+            for (std::size_t yy = begin; yy < end; ++yy) {
+                const int y = static_cast<int>(yy);
+                for (int x = 0; x < layer.width; ++x) {
+                    const Vec2 canvasPoint = inverseField(Vec2(x + 0.5, y + 0.5));
+                    const Vec2 p = placement.applyInverse(canvasPoint);
+                    if (border == Border::Transparent &&
+                        !(p.x >= 0.0 && p.y >= 0.0 && p.x <= texture.width && p.y <= texture.height)) {
+                        storePixel(layer, x, y, glm::vec4(0.0f));
+                        continue;
+                    }
+                    storePixel(layer, x, y, texture.sampleBilinear(p.x, p.y));
+                }
+            }
+        },
+        8);
+}
+
+} // namespace simplicia

@@ -1,0 +1,86 @@
+#pragma once
+// The OpenGL twin of renderFrameCpu (core/frame.h): the forward-mapped texture grid of ARCHITECTURE.md §1 drawn by
+// the GPU, the images' layers blended with their weights (premultiplied alpha) and composited over the canvas
+// background. OpenGL 3.3 core. This header does not include GL.
+//
+// Passes per frame, each setting all the state it relies on:
+//   1. warp, per image layer: buildForwardGrid (core) -> positions (canvas px) and uv (image px / image size) in
+//      vertex buffers, the rest-order index buffer; triangles drawn in index order with depth test and blending
+//      off, so in a fold the later triangle in rest order wins, as on the CPU. Into the layer framebuffer
+//      (multisampled and resolved when msaaSamples > 1), cleared to transparent.
+//   2. accumulate: canvas += weight * layer (additive blending).
+//   3. background: canvas = canvas + (1 - canvas.a) * background (premultiplied "over").
+//   4. readback (render() only): glReadPixels, flipped once to rows top-down.
+// Formats: image textures GL_RGBA32F (core's premultiplied floats as they are), GL_LINEAR (+ trilinear mipmaps
+// when on), GL_CLAMP_TO_EDGE; layer and canvas targets GL_RGBA32F. Projection: canvas y down maps to NDC y up,
+// so the framebuffer holds the picture the GL way up (row 0 at the bottom; flip v to show it with ImGui::Image).
+// Mapping::Inverse layers are warped on the CPU (core's inverseWarp) and only blended here.
+#include "core/expected.h"
+#include "core/frame.h"
+#include "core/image.h"
+#include "core/project.h"
+
+#include <memory>
+#include <string>
+
+namespace simplicia {
+
+struct GlOptions {
+    bool mipmaps = true; ///< trilinear minification (extreme exaggeration squeezes regions, which would alias)
+    int msaaSamples = 4; ///< multisampling of the warp pass; 0 or 1 is off. Clamped to what the driver has.
+};
+
+/// Wall-clock milliseconds of the last render() or draw(), on the calling thread.
+struct GlTimings {
+    double grid = 0.0;     ///< CPU: buildForwardGrid (field at every vertex) and countFoldedTriangles
+    double upload = 0.0;   ///< vertex/index buffers, and image textures on first use (cached afterwards)
+    double draw = 0.0;     ///< warp, accumulate and background passes, waited for (glFinish)
+    double readback = 0.0; ///< glReadPixels and the row flip (render() only)
+};
+
+class GlRenderer {
+public:
+    /// A renderer with its own headless EGL context (HeadlessContext). Fails with the context's message.
+    static Expected<std::unique_ptr<GlRenderer>> createHeadless(const GlOptions& options = {});
+    /// A renderer in the context current on this thread (e.g. a WindowContext); it must stay alive, and be
+    /// current whenever the renderer is used or destroyed.
+    static Expected<std::unique_ptr<GlRenderer>> createInCurrentContext(const GlOptions& options = {});
+
+    GlRenderer(const GlRenderer&) = delete;
+    GlRenderer& operator=(const GlRenderer&) = delete;
+    ~GlRenderer();
+
+    /// One frame at time t: premultiplied RGBA, canvas size (images.canvas), rows top-down, composited over the
+    /// background -- the same picture as renderFrameCpu (PSNR >= 40 dB with mipmaps and MSAA off). Fails only
+    /// when the GL cannot hold the canvas or an image (larger than GL_MAX_TEXTURE_SIZE) or an FBO is incomplete.
+    Expected<Image> render(const Project& project, const ProjectImages& images, double t, FrameStats* stats = nullptr);
+
+    /// Passes 1-3 only: the frame stays in canvasTexture() (for the editor).
+    Expected<void> draw(const Project& project, const ProjectImages& images, double t, FrameStats* stats = nullptr);
+    /// Pass 4 for the last draw(): premultiplied RGBA, rows top-down.
+    Image readback();
+
+    /// GL name of the canvas texture (GL_TEXTURE_2D, GL_RGBA32F, premultiplied, row 0 at the bottom); 0 before
+    /// the first draw.
+    unsigned canvasTexture() const;
+
+    const GlOptions& options() const;
+    void setOptions(const GlOptions& options);
+    const GlTimings& lastTimings() const;
+    /// Multisampling actually used (after clamping to the driver's limit); 0 when off.
+    int effectiveSamples() const;
+
+    /// Image textures are cached across frames, keyed by the image's storage, size and a content fingerprint.
+    /// Call this after changing an image's pixels in place.
+    void releaseTextures();
+
+    /// GL_RENDERER and GL_VERSION (and the EGL platform, for a headless renderer).
+    const std::string& description() const;
+
+private:
+    struct Impl;
+    explicit GlRenderer(std::unique_ptr<Impl> impl);
+    std::unique_ptr<Impl> m_impl;
+};
+
+} // namespace simplicia
