@@ -1,1 +1,8 @@
+find_package(benchmark CONFIG REQUIRED)
 
+add_executable(simplicia_bench_core bench_core.cpp)
+target_link_libraries(simplicia_bench_core PRIVATE simplicia_core simplicia_warnings benchmark::benchmark)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gl/CMakeLists.txt AND TARGET simplicia_gl)
+    add_subdirectory(gl)
+endif()

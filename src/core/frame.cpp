@@ -124,21 +124,28 @@ Image renderFrameCpu(const Project& project, const ProjectImages& images, double
 {
     const Canvas& canvas = images.canvas;
     Image accum(canvas.width, canvas.height, glm::vec4(0.0f));
-    Image layerImage(canvas.width, canvas.height, glm::vec4(0.0f));
+    const std::vector<ImageLayer> layers = frameLayers(project, t);
+    // One image at full weight draws straight into the frame; a blend draws each into its own layer first.
+    const bool direct = layers.size() == 1 && layers[0].weight == 1.0;
+    Image layerImage = direct ? Image() : Image(canvas.width, canvas.height, glm::vec4(0.0f));
     FrameStats total;
-    for (const ImageLayer& layer : frameLayers(project, t)) {
+    for (const ImageLayer& layer : layers) {
         const Image& texture = images.images[static_cast<std::size_t>(layer.imageIndex)];
         const Placement placement = project.images[static_cast<std::size_t>(layer.imageIndex)].placement.value_or(Placement{});
-        std::fill(layerImage.rgba.begin(), layerImage.rgba.end(), 0.0f);
+        Image& target = direct ? accum : layerImage;
+        std::fill(target.rgba.begin(), target.rgba.end(), 0.0f);
         if (project.defaults.mapping == Mapping::Inverse) {
-            inverseWarp(TranslationField::inverseOf(layer.pairs), texture, placement, project.defaults.border, layerImage);
+            inverseWarp(TranslationField::inverseOf(layer.pairs), texture, placement, project.defaults.border, target);
         } else {
             const TranslationField field(layer.pairs);
             const ForwardGrid grid = buildForwardGrid(texture.width, texture.height, canvas.width, canvas.height, placement,
                                                       field, GridOptions{project.defaults.gridSpacing, project.defaults.border});
             total.triangles += static_cast<std::int64_t>(grid.triangleCount());
             total.folded += countFoldedTriangles(grid);
-            rasterizeGrid(grid, texture, layerImage);
+            rasterizeGrid(grid, texture, target);
+        }
+        if (direct) {
+            break;
         }
         const float w = static_cast<float>(layer.weight);
         for (std::size_t i = 0; i < accum.rgba.size(); ++i) {

@@ -6,7 +6,9 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstdio>
 #include <system_error>
+#include <fcntl.h>
 #include <unistd.h>
 
 namespace simplicia {
@@ -27,6 +29,68 @@ std::string firstLine(std::string s)
     }
     return s;
 }
+
+// libjpeg decodes a truncated JPEG without an error (it pads the missing rows with grey and warns), so check for
+// the end-of-image marker ourselves. Entropy-coded data stuffs every 0xFF with 0x00 and restart markers are
+// 0xFFD0-0xFFD7, so 0xFFD9 in the last kilobyte means the file ends where a JPEG should.
+bool jpegLooksTruncated(const std::filesystem::path& path)
+{
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) {
+        return false;
+    }
+    unsigned char head[2] = {0, 0};
+    const bool isJpeg = std::fread(head, 1, 2, f) == 2 && head[0] == 0xFF && head[1] == 0xD8;
+    bool truncated = false;
+    if (isJpeg) {
+        std::fseek(f, 0, SEEK_END);
+        const long size = std::ftell(f);
+        const long tail = std::min<long>(size, 1024);
+        std::fseek(f, size - tail, SEEK_SET);
+        std::vector<unsigned char> buf(static_cast<std::size_t>(tail));
+        const std::size_t got = std::fread(buf.data(), 1, buf.size(), f);
+        truncated = true;
+        for (std::size_t i = 0; i + 1 < got; ++i) {
+            if (buf[i] == 0xFF && buf[i + 1] == 0xD9) {
+                truncated = false;
+                break;
+            }
+        }
+    }
+    std::fclose(f);
+    return truncated;
+}
+
+// libpng (inside OpenImageIO) prints its own "libpng error: ..." line to stderr before OpenImageIO reports the
+// same error to us; we report it once, in our words. Silence fd 2 while a decoder runs.
+class ScopedStderrSilence {
+public:
+    ScopedStderrSilence()
+    {
+        std::fflush(stderr);
+        m_saved = ::dup(2);
+        const int devNull = ::open("/dev/null", O_WRONLY);
+        if (m_saved >= 0 && devNull >= 0) {
+            ::dup2(devNull, 2);
+        }
+        if (devNull >= 0) {
+            ::close(devNull);
+        }
+    }
+    ~ScopedStderrSilence()
+    {
+        std::fflush(stderr);
+        if (m_saved >= 0) {
+            ::dup2(m_saved, 2);
+            ::close(m_saved);
+        }
+    }
+    ScopedStderrSilence(const ScopedStderrSilence&) = delete;
+    ScopedStderrSilence& operator=(const ScopedStderrSilence&) = delete;
+
+private:
+    int m_saved = -1;
+};
 
 bool orientationSwapsAxes(int orientation)
 {
@@ -82,8 +146,16 @@ Expected<Image> readImage(const std::filesystem::path& path)
     if (!spec) {
         return std::unexpected(spec.error());
     }
+    if (jpegLooksTruncated(path)) {
+        return fail(quoted(path) + ": cannot decode image (the JPEG data ends early); the file is truncated");
+    }
     OIIO::ImageBuf buf(path.string());
-    if (!buf.read(0, 0, true, OIIO::TypeDesc::FLOAT) || buf.has_error()) {
+    bool decoded;
+    {
+        ScopedStderrSilence quiet;
+        decoded = buf.read(0, 0, true, OIIO::TypeDesc::FLOAT) && !buf.has_error();
+    }
+    if (!decoded) {
         std::string why = firstLine(buf.geterror());
         return fail(quoted(path) + ": cannot decode image" + (why.empty() ? "" : " (" + why + ")") +
                     "; the file may be truncated or corrupt");

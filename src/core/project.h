@@ -13,7 +13,7 @@
 
 namespace simplicia {
 
-/// Longest clip a project may describe, in frames (2 hours at 30 fps).
+/// Longest clip a project may describe, in frames (just under 2 hours at 30 fps).
 inline constexpr std::int64_t kMaxFrames = 216000;
 
 /// canvas point = R(rotate) * scale * image point + translate; rotate in degrees, clockwise on screen (y down).

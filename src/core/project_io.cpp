@@ -439,7 +439,7 @@ private:
         if (!(frames <= static_cast<double>(kMaxFrames))) {
             failAt("duration", formatNumber(project.duration) + " s at " + formatNumber(project.fps) + " fps is " +
                                    formatNumber(frames) + " frames, over the limit of " + std::to_string(kMaxFrames) +
-                                   " frames (2 hours at 30 fps)");
+                                   " frames");
         }
     }
 
@@ -809,6 +809,16 @@ public:
         return true;
     }
 
+    /// The path of the value being parsed now (nlohmann fails on an overflowing number before reporting it).
+    std::string currentPath() const
+    {
+        if (m_frames.empty()) {
+            return {};
+        }
+        const Frame& top = m_frames.back();
+        return top.array ? indexPath(top.path, top.next) : childPath(top.path, top.key);
+    }
+
 private:
     struct Frame {
         bool array = false;
@@ -1127,6 +1137,14 @@ Expected<LoadResult> parseProject(std::string_view json, const std::string& file
         const auto [line, column] = lineColumn(json, e.byte);
         return fail(fileName + ":" + std::to_string(line) + ":" + std::to_string(column) +
                     ": invalid JSON: " + parseErrorText(e.what()));
+    } catch (const Json::out_of_range& e) {
+        // 3.11 rejects a literal such as 1e999 ("number overflow parsing '1e999'") without a byte position.
+        if (duplicates.duplicate) {
+            return fail(errorMessage(fileName, *duplicates.duplicate));
+        }
+        std::string what = parseErrorText(e.what());
+        what = what.substr(std::min(what.find("] ") + 2, what.size()));
+        return fail(errorMessage(fileName, Failure{duplicates.currentPath(), "is not a finite number (" + what + ")"}));
     } catch (const Json::exception& e) {
         return fail(fileName + ": invalid JSON: " + parseErrorText(e.what()));
     }

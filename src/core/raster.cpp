@@ -18,22 +18,39 @@ void storePixel(Image& layer, int x, int y, glm::vec4 c)
     p[3] = c.a;
 }
 
-// Edge function of the directed edge u -> v at p, evaluated with the edge's endpoints in a canonical order, so
-// that the two triangles sharing an edge get exactly opposite values: no pixel centre falls through the crack.
-inline double edgeFunction(Vec2 u, Vec2 v, Vec2 p)
+// Edge function E(p) = A p.x + B p.y + C of the directed edge u -> v (cross(v - u, p - u)), with its coefficients
+// computed from the endpoints in a canonical order, so that the two triangles sharing an edge get exactly opposite
+// values at every pixel centre: none falls through the crack between them.
+struct Edge {
+    double a, b, c;
+    double at(double x, double y) const { return a * x + b * y + c; }
+};
+
+inline Edge makeEdge(Vec2 u, Vec2 v)
 {
-    if (u.x < v.x || (u.x == v.x && u.y < v.y)) {
-        return cross(v - u, p - u);
+    const bool canonical = u.x < v.x || (u.x == v.x && u.y < v.y);
+    const Vec2 p = canonical ? u : v;
+    const Vec2 q = canonical ? v : u;
+    Edge e{-(q.y - p.y), q.x - p.x, 0.0};
+    e.c = -(e.a * p.x + e.b * p.y);
+    if (!canonical) {
+        e = {-e.a, -e.b, -e.c};
     }
-    return -cross(u - v, p - v);
+    return e;
 }
 
 void rasterizeBand(const ForwardGrid& grid, const Image& texture, Image& layer, int bandY0, int bandY1)
 {
     const std::size_t triangles = grid.triangleCount();
+    const double bandTop = bandY0 + 0.5, bandBottom = bandY1 - 0.5;
     for (std::size_t t = 0; t < triangles; ++t) {
         const std::uint32_t ia = grid.indices[3 * t], ib = grid.indices[3 * t + 1], ic = grid.indices[3 * t + 2];
         Vec2 a = grid.moved[ia], b = grid.moved[ib], c = grid.moved[ic];
+        const double minY = std::min({a.y, b.y, c.y});
+        const double maxY = std::max({a.y, b.y, c.y});
+        if (maxY < bandTop || minY > bandBottom) {
+            continue;
+        }
         Vec2 ua = grid.uv[ia], ub = grid.uv[ib], uc = grid.uv[ic];
         const double area = signedArea2(a, b, c);
         if (area == 0.0 || !std::isfinite(area)) {
@@ -43,33 +60,32 @@ void rasterizeBand(const ForwardGrid& grid, const Image& texture, Image& layer, 
             std::swap(b, c);
             std::swap(ub, uc);
         }
-        const double minY = std::min({a.y, b.y, c.y});
-        const double maxY = std::max({a.y, b.y, c.y});
         // Pixel rows whose centre y + 0.5 lies in [minY, maxY].
         const int y0 = std::max(bandY0, static_cast<int>(std::ceil(std::max(minY - 0.5, -1.0))));
         const int y1 = std::min(bandY1 - 1, static_cast<int>(std::floor(std::min(maxY - 0.5, static_cast<double>(bandY1)))));
-        if (y0 > y1) {
-            continue;
-        }
         const double minX = std::min({a.x, b.x, c.x});
         const double maxX = std::max({a.x, b.x, c.x});
         const int x0 = std::max(0, static_cast<int>(std::ceil(std::max(minX - 0.5, -1.0))));
         const int x1 =
             std::min(layer.width - 1, static_cast<int>(std::floor(std::min(maxX - 0.5, static_cast<double>(layer.width)))));
-        if (x0 > x1) {
+        if (x0 > x1 || y0 > y1) {
             continue;
         }
+        const Edge e0 = makeEdge(b, c); // weight of a
+        const Edge e1 = makeEdge(c, a); // weight of b
+        const Edge e2 = makeEdge(a, b); // weight of c
         for (int y = y0; y <= y1; ++y) {
+            const double py = y + 0.5;
             for (int x = x0; x <= x1; ++x) {
-                const Vec2 p(x + 0.5, y + 0.5);
-                const double e0 = edgeFunction(b, c, p); // weight of a
-                const double e1 = edgeFunction(c, a, p); // weight of b
-                const double e2 = edgeFunction(a, b, p); // weight of c
-                if (e0 < 0.0 || e1 < 0.0 || e2 < 0.0) {
+                const double px = x + 0.5;
+                const double w0 = e0.at(px, py);
+                const double w1 = e1.at(px, py);
+                const double w2 = e2.at(px, py);
+                if (w0 < 0.0 || w1 < 0.0 || w2 < 0.0) {
                     continue;
                 }
-                const double sum = e0 + e1 + e2;
-                const Vec2 uv = (e0 * ua + e1 * ub + e2 * uc) / sum;
+                const double inv = 1.0 / (w0 + w1 + w2);
+                const Vec2 uv = (w0 * ua + w1 * ub + w2 * uc) * inv;
                 storePixel(layer, x, y, texture.sampleBilinear(uv.x, uv.y));
             }
         }

@@ -1,7 +1,11 @@
 #include "core/track.h"
 
+#include <glm/geometric.hpp>
+
 #include <algorithm>
 #include <cmath>
+#include <numbers>
+#include <optional>
 
 namespace simplicia {
 
@@ -95,6 +99,162 @@ std::vector<double> interpolateValues(const std::vector<double>& times, const st
     return out;
 }
 
+double rigidTurn(double from, double to, int spin)
+{
+    constexpr double kTwoPi = 2.0 * std::numbers::pi;
+    double d = std::remainder(to - from, kTwoPi); // [-pi, pi]
+    // Exactly half a turn (up to the rounding of atan2) goes the positive way.
+    if (d < -std::numbers::pi + 1e-12) {
+        d += kTwoPi;
+    }
+    return d + kTwoPi * static_cast<double>(spin);
+}
+
+bool polarDecompose(double m00, double m01, double m10, double m11, PolarParts& out)
+{
+    const double det = m00 * m11 - m01 * m10;
+    if (!(det > 0.0) || !std::isfinite(det)) {
+        return false;
+    }
+    // For det > 0 the rotation of M = R S is the angle of (m00 + m11, m10 - m01).
+    double angle = std::atan2(m10 - m01, m00 + m11);
+    if (angle <= -std::numbers::pi) {
+        angle = std::numbers::pi;
+    }
+    const double c = std::cos(angle);
+    const double sn = std::sin(angle);
+    out.angle = angle;
+    out.s00 = c * m00 + sn * m10;
+    out.s01 = 0.5 * ((c * m01 + sn * m11) + (-sn * m00 + c * m10));
+    out.s11 = -sn * m01 + c * m11;
+    return true;
+}
+
+namespace {
+
+Vec2 centroid(const std::vector<Vec2>& v)
+{
+    Vec2 c(0.0);
+    for (const Vec2& p : v) {
+        c += p;
+    }
+    return c / static_cast<double>(v.size());
+}
+
+// The keys a rigid segment (prev = i - 1 -> i) needs: its two ends, and for `smooth` their neighbours, so that the
+// Catmull–Rom tangents at both ends are those of the whole track (interpolateValues' scheme).
+struct LocalKeys {
+    std::vector<double> times;
+    std::vector<std::vector<double>> values;
+    std::vector<Interp> interps;
+};
+
+int spinOf(const GeometryKey& key)
+{
+    return key.motion == Motion::Rigid ? key.spin : 0;
+}
+
+// Line parameters: midpoint, log length and the unwrapped angle, chained from key i - 1's own direction.
+std::vector<Vec2> rigidLine(const std::vector<double>& times, const std::vector<std::vector<Vec2>>& geom,
+                            const std::vector<GeometryKey>& keys, std::size_t i, double t)
+{
+    const std::size_t n = times.size();
+    const bool smooth = keys[i].interp == Interp::Smooth;
+    const std::size_t lo = (smooth && i >= 2) ? i - 2 : i - 1;
+    const std::size_t hi = (smooth && i + 1 < n) ? i + 1 : i;
+    auto angleOf = [&](std::size_t k) {
+        const Vec2 d = geom[k][1] - geom[k][0];
+        return std::atan2(d.y, d.x);
+    };
+    std::vector<double> theta(n, 0.0);
+    theta[i - 1] = angleOf(i - 1);
+    theta[i] = theta[i - 1] + rigidTurn(angleOf(i - 1), angleOf(i), spinOf(keys[i]));
+    if (hi > i) {
+        theta[hi] = theta[i] + rigidTurn(angleOf(i), angleOf(hi), spinOf(keys[hi]));
+    }
+    if (lo < i - 1) {
+        theta[lo] = theta[i - 1] - rigidTurn(angleOf(lo), angleOf(i - 1), spinOf(keys[i - 1]));
+    }
+    LocalKeys local;
+    for (std::size_t k = lo; k <= hi; ++k) {
+        const Vec2 mid = 0.5 * (geom[k][0] + geom[k][1]);
+        const double len = std::max(glm::length(geom[k][1] - geom[k][0]), kMinLineLength);
+        local.times.push_back(times[k]);
+        local.values.push_back({mid.x, mid.y, std::log(len), theta[k]});
+        local.interps.push_back(keys[k].interp);
+    }
+    const std::vector<double> p = interpolateValues(local.times, local.values, local.interps, t);
+    const Vec2 mid(p[0], p[1]);
+    const Vec2 half = 0.5 * std::exp(p[2]) * Vec2(std::cos(p[3]), std::sin(p[3]));
+    return {mid - half, mid + half};
+}
+
+// Triangle parameters relative to key i - 1 (the base): the affine map from the base to key k, M = R(theta) S by
+// polar decomposition, with theta unwrapped along the keys; the centroid moves on its own. Empty when the segment
+// itself is a reflection or degenerate (the caller falls back to vertex motion); a neighbour that is one is left
+// out, which makes the tangent there one-sided.
+std::optional<std::vector<Vec2>> rigidTriangle(const std::vector<double>& times,
+                                               const std::vector<std::vector<Vec2>>& geom,
+                                               const std::vector<GeometryKey>& keys, std::size_t i, double t)
+{
+    const std::size_t n = times.size();
+    const std::vector<Vec2>& base = geom[i - 1];
+    const Vec2 e1 = base[1] - base[0];
+    const Vec2 e2 = base[2] - base[0];
+    const double det = e1.x * e2.y - e2.x * e1.y;
+    if (!(std::abs(det) > kMinTriangleArea)) {
+        return std::nullopt;
+    }
+    // inverse of the base edge matrix [e1 e2]
+    const double i00 = e2.y / det, i01 = -e2.x / det, i10 = -e1.y / det, i11 = e1.x / det;
+    auto polarOf = [&](std::size_t k, PolarParts& out) {
+        const Vec2 f1 = geom[k][1] - geom[k][0];
+        const Vec2 f2 = geom[k][2] - geom[k][0];
+        const double m00 = f1.x * i00 + f2.x * i10;
+        const double m01 = f1.x * i01 + f2.x * i11;
+        const double m10 = f1.y * i00 + f2.y * i10;
+        const double m11 = f1.y * i01 + f2.y * i11;
+        return polarDecompose(m00, m01, m10, m11, out);
+    };
+    PolarParts atEnd;
+    if (!polarOf(i, atEnd)) {
+        return std::nullopt;
+    }
+    const bool smooth = keys[i].interp == Interp::Smooth;
+    LocalKeys local;
+    auto push = [&](std::size_t k, const PolarParts& pp, double theta) {
+        const Vec2 c = centroid(geom[k]);
+        local.times.push_back(times[k]);
+        local.values.push_back({c.x, c.y, theta, pp.s00, pp.s01, pp.s11});
+        local.interps.push_back(keys[k].interp);
+    };
+    PolarParts before;
+    if (smooth && i >= 2 && polarOf(i - 2, before)) {
+        push(i - 2, before, -rigidTurn(before.angle, 0.0, spinOf(keys[i - 1])));
+    }
+    push(i - 1, PolarParts{}, 0.0);
+    const double thetaEnd = rigidTurn(0.0, atEnd.angle, spinOf(keys[i]));
+    push(i, atEnd, thetaEnd);
+    PolarParts after;
+    if (smooth && i + 1 < n && polarOf(i + 1, after)) {
+        push(i + 1, after, thetaEnd + rigidTurn(thetaEnd, after.angle, spinOf(keys[i + 1])));
+    }
+    const std::vector<double> p = interpolateValues(local.times, local.values, local.interps, t);
+    const Vec2 c(p[0], p[1]);
+    const double cs = std::cos(p[2]);
+    const double sn = std::sin(p[2]);
+    const Vec2 baseCentre = centroid(base);
+    std::vector<Vec2> out(3);
+    for (std::size_t k = 0; k < 3; ++k) {
+        const Vec2 r = base[k] - baseCentre;
+        const Vec2 st(p[3] * r.x + p[4] * r.y, p[4] * r.x + p[5] * r.y);
+        out[k] = c + Vec2(cs * st.x - sn * st.y, sn * st.x + cs * st.y);
+    }
+    return out;
+}
+
+} // namespace
+
 std::vector<Vec2> evaluateTarget(const Project& project, const Feature& feature, double t)
 {
     if (feature.target.empty()) {
@@ -107,15 +267,30 @@ std::vector<Vec2> evaluateTarget(const Project& project, const Feature& feature,
     }
     const std::size_t n = feature.target.size();
     std::vector<double> times(n);
+    std::vector<std::vector<Vec2>> geom(n);
     std::vector<std::vector<double>> values(n);
     std::vector<Interp> interps(n);
     for (std::size_t k = 0; k < n; ++k) {
         const GeometryKey& key = feature.target[k];
         times[k] = key.t;
         interps[k] = key.interp;
-        for (const Vec2& p : keyGeometry(project, feature, key)) {
+        geom[k] = keyGeometry(project, feature, key);
+        for (const Vec2& p : geom[k]) {
             values[k].push_back(p.x);
             values[k].push_back(p.y);
+        }
+    }
+    const std::size_t verts = static_cast<std::size_t>(vertexCount(feature.kind));
+    if (n >= 2 && t > times.front() && t < times.back() && feature.kind != SimplexKind::Point) {
+        const std::size_t i = static_cast<std::size_t>(std::upper_bound(times.begin(), times.end(), t) - times.begin());
+        const bool complete = std::all_of(geom.begin(), geom.end(), [&](const auto& g) { return g.size() == verts; });
+        if (feature.target[i].motion == Motion::Rigid && complete) {
+            if (feature.kind == SimplexKind::Line) {
+                return rigidLine(times, geom, feature.target, i, t);
+            }
+            if (auto tri = rigidTriangle(times, geom, feature.target, i, t)) {
+                return *tri;
+            }
         }
     }
     const std::vector<double> flat = interpolateValues(times, values, interps, t);

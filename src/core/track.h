@@ -13,7 +13,9 @@ std::vector<Vec2> sourceOnCanvas(const Project& project, const Feature& feature,
 std::vector<Vec2> keyGeometry(const Project& project, const Feature& feature, const GeometryKey& key);
 
 /// The feature's target vertices at t. An anchor (no keys) holds its source on the first listed image that has one.
-/// Before the first key and after the last the track holds.
+/// Before the first key and after the last the track holds. A segment whose key says `motion: rigid` (lines and
+/// triangles) travels as a similarity about its centroid plus the remaining shape change (see rigidLine,
+/// rigidTriangle); a rigid triangle segment between opposite orientations falls back to vertex motion.
 std::vector<Vec2> evaluateTarget(const Project& project, const Feature& feature, double t);
 
 /// The interpolation weight profile of one segment: normalised time s in [0, 1] -> eased s.
@@ -24,5 +26,19 @@ double easeProfile(Interp interp, double s);
 /// one-sided at the ends.
 std::vector<double> interpolateValues(const std::vector<double>& times, const std::vector<std::vector<double>>& values,
                                       const std::vector<Interp>& interps, double t);
+
+/// The turn of a rigid segment, in radians, from direction angle `from` to `to` (y-down coordinates, so positive is
+/// clockwise on screen): the shortest way, in (-pi, pi] (exactly half a turn goes +pi), plus 2 pi * spin.
+double rigidTurn(double from, double to, int spin);
+
+/// Polar decomposition of a 2x2 linear map with positive determinant, M = R(angle) * S: `angle` in (-pi, pi]
+/// (y-down, clockwise on screen), S symmetric positive definite (s00, s01 = s10, s11). False when det M <= 0.
+struct PolarParts {
+    double angle = 0.0;
+    double s00 = 1.0;
+    double s01 = 0.0;
+    double s11 = 1.0;
+};
+bool polarDecompose(double m00, double m01, double m10, double m11, PolarParts& out);
 
 } // namespace simplicia

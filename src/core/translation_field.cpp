@@ -130,18 +130,42 @@ Vec2 TranslationField::operator()(Vec2 x) const
     // underflow range and finite; otherwise redo it in log space.
     constexpr std::size_t kStack = 64;
     double distStack[kStack];
+    Vec2 mapStack[kStack];
     std::vector<double> distHeap;
+    std::vector<Vec2> mapHeap;
     double* dist = distStack;
+    Vec2* maps = mapStack;
     if (n > kStack) {
         distHeap.resize(n);
+        mapHeap.resize(n);
         dist = distHeap.data();
+        maps = mapHeap.data();
     }
     Vec2 sum(0.0);
     double sumW = 0.0;
     for (std::size_t k = 0; k < n; ++k) {
         const PairMap& m = m_maps[k];
-        const double d = distance(m, x);
+        double d;
+        Vec2 y;
+        if (m.kind == SimplexKind::Point) {
+            d = glm::length(x - m.s0);
+            y = x + m.t0;
+        } else {
+            // The local coordinates give the map and, for a line, the distance too: u is the parameter along
+            // the segment and |v| the distance to its supporting line.
+            const Vec2 r = x - m.s0;
+            const double u = glm::dot(r, m.du);
+            const double v = glm::dot(r, m.dv);
+            y = m.t0 + u * m.t1 + v * m.t2;
+            if (m.kind == SimplexKind::Line) {
+                d = u <= 0.0 ? glm::length(r) : (u >= 1.0 ? glm::length(x - m.s1) : std::abs(v));
+            } else {
+                // u, v are the affine coordinates in the source triangle: inside when both >= 0 and u + v <= 1.
+                d = (u >= 0.0 && v >= 0.0 && u + v <= 1.0) ? 0.0 : distanceToTriangle(m.s0, m.s1, m.s2, x);
+            }
+        }
         dist[k] = d;
+        maps[k] = y;
         double w;
         switch (m.weight.kind) {
         case KernelKind::Exp:
@@ -156,7 +180,7 @@ Vec2 TranslationField::operator()(Vec2 x) const
             w = weight(m.weight, d, m.length);
             break;
         }
-        sum += w * mapped(m, x);
+        sum += w * y;
         sumW += w;
     }
     if (sumW > 1e-200 && sumW < 1e200) {
@@ -170,7 +194,7 @@ Vec2 TranslationField::operator()(Vec2 x) const
     sumW = 0.0;
     for (std::size_t k = 0; k < n; ++k) {
         const double w = std::exp(logWeight(m_maps[k].weight, dist[k], m_maps[k].length) - maxLog);
-        sum += w * mapped(m_maps[k], x);
+        sum += w * maps[k];
         sumW += w;
     }
     return sum / sumW; // sumW >= 1: the largest term is exp(0)

@@ -1,0 +1,113 @@
+// Benchmarks of the core: the field (vertices per second) and still renders of a 1024x1024 image with 10 lines.
+// Run: ./build/bench/simplicia_bench_core   (figures and machine in bench/README.md)
+#include "core/forward_grid.h"
+#include "core/frame.h"
+#include "core/raster.h"
+#include "core/translation_field.h"
+
+#include <benchmark/benchmark.h>
+
+#include <random>
+
+using namespace simplicia;
+
+namespace {
+
+std::vector<SimplexPair> randomPairs(SimplexKind kind, int count, double size, unsigned seed)
+{
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(0.1 * size, 0.9 * size);
+    std::uniform_real_distribution<double> jitter(-8, 8);
+    std::vector<SimplexPair> pairs;
+    while (static_cast<int>(pairs.size()) < count) {
+        SimplexPair p;
+        p.source.kind = p.target.kind = kind;
+        const Vec2 c(u(rng), u(rng));
+        for (int v = 0; v < vertexCount(kind); ++v) {
+            p.source.v[v] = c + Vec2(jitter(rng) * 4, jitter(rng) * 4);
+            p.target.v[v] = p.source.v[v] + Vec2(jitter(rng), jitter(rng));
+        }
+        p.weight = defaultKernel(KernelKind::BeierNeely);
+        if (validateSource(p.source).empty()) {
+            pairs.push_back(p);
+        }
+    }
+    return pairs;
+}
+
+Image gradientImage(int w, int h)
+{
+    Image img(w, h);
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+            img.set(x, y, glm::vec4(static_cast<float>(x) / static_cast<float>(w), static_cast<float>(y) / static_cast<float>(h),
+                                    ((x / 16 + y / 16) % 2) ? 1.0f : 0.2f, 1.0f));
+        }
+    }
+    return img;
+}
+
+void BM_Field(benchmark::State& state)
+{
+    const auto kind = static_cast<SimplexKind>(state.range(0));
+    const int features = static_cast<int>(state.range(1));
+    const TranslationField field(randomPairs(kind, features, 1024, 1));
+    std::vector<Vec2> pts;
+    for (int y = 0; y <= 256; ++y) {
+        for (int x = 0; x <= 256; ++x) {
+            pts.emplace_back(x * 4.0, y * 4.0);
+        }
+    }
+    std::vector<Vec2> out(pts.size());
+    for (auto _ : state) {
+        field.evaluate(pts, out);
+        benchmark::DoNotOptimize(out.data());
+    }
+    state.counters["vertices/s"] = benchmark::Counter(static_cast<double>(pts.size()) * static_cast<double>(state.iterations()),
+                                                      benchmark::Counter::kIsRate);
+    state.SetLabel(std::string(simplexKindName(kind)) + " x" + std::to_string(features));
+}
+BENCHMARK(BM_Field)
+    ->ArgsProduct({{1, 2, 3}, {1, 10, 100}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+Project stillProject(Mapping mapping)
+{
+    Project p;
+    p.canvas = Canvas{1024, 1024, {0, 0, 0, 1}};
+    ProjectImage img;
+    img.id = "a";
+    img.path = "unused";
+    p.images = {img};
+    p.defaults.mapping = mapping;
+    p.defaults.weight = defaultKernel(KernelKind::BeierNeely);
+    for (const SimplexPair& pr : randomPairs(SimplexKind::Line, 10, 1024, 2)) {
+        Feature f;
+        f.id = "l" + std::to_string(p.features.size());
+        f.kind = SimplexKind::Line;
+        f.source = {{"a", {pr.source.v[0], pr.source.v[1]}}};
+        GeometryKey k;
+        k.points = {pr.target.v[0], pr.target.v[1]};
+        f.target = {k};
+        p.features.push_back(f);
+    }
+    return p;
+}
+
+void BM_Still1024Lines10(benchmark::State& state)
+{
+    const Mapping mapping = state.range(0) == 0 ? Mapping::Forward : Mapping::Inverse;
+    const Project p = stillProject(mapping);
+    const ProjectImages images{{gradientImage(1024, 1024)}, *p.canvas};
+    for (auto _ : state) {
+        Image out = renderFrameCpu(p, images, 0.0);
+        benchmark::DoNotOptimize(out.rgba.data());
+    }
+    state.SetLabel(mapping == Mapping::Forward ? "forward grid 4 px (field + CPU raster)" : "inverse per-pixel (FBIM)");
+}
+BENCHMARK(BM_Still1024Lines10)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+} // namespace
+
+BENCHMARK_MAIN();

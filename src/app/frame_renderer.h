@@ -1,0 +1,23 @@
+#pragma once
+// The renderer behind `simplicia render`: the GL one when a context can be had, or the CPU twin.
+#include "core/expected.h"
+#include "core/frame.h"
+
+#include <memory>
+#include <string>
+
+namespace simplicia::app {
+
+class FrameRenderer {
+public:
+    virtual ~FrameRenderer() = default;
+    /// Premultiplied RGBA, canvas-sized, rows top-down, composited over the project's background.
+    virtual Image render(const Project& project, const ProjectImages& images, double t, FrameStats* stats) = 0;
+    virtual const char* name() const = 0;
+};
+
+/// backend: "cpu", "gl" or "auto". `auto` takes GL when a context can be had and otherwise the CPU twin, with a
+/// one-line notice on stderr (unless quiet). `gl` without a context is an error.
+Expected<std::unique_ptr<FrameRenderer>> makeFrameRenderer(const std::string& backend, bool quiet);
+
+} // namespace simplicia::app
