@@ -96,8 +96,9 @@ bool boundaryOutsideCanvas(const ForwardGrid& g, int canvasW, int canvasH)
 void moveGrid(ForwardGrid& grid, const Placement& placement, const TranslationField& field)
 {
     grid.moved.resize(grid.rest.size());
+    const Similarity toCanvas = placement.forward();
     for (std::size_t i = 0; i < grid.rest.size(); ++i) {
-        grid.moved[i] = placement.apply(grid.rest[i]);
+        grid.moved[i] = toCanvas.apply(grid.rest[i]);
     }
     field.evaluate(grid.moved, grid.moved);
 }

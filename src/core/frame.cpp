@@ -133,7 +133,9 @@ Image renderFrameCpu(const Project& project, const ProjectImages& images, double
         const Image& texture = images.images[static_cast<std::size_t>(layer.imageIndex)];
         const Placement placement = project.images[static_cast<std::size_t>(layer.imageIndex)].placement.value_or(Placement{});
         Image& target = direct ? accum : layerImage;
-        std::fill(target.rgba.begin(), target.rgba.end(), 0.0f);
+        if (!direct) {
+            std::fill(target.rgba.begin(), target.rgba.end(), 0.0f);
+        }
         if (project.defaults.mapping == Mapping::Inverse) {
             inverseWarp(TranslationField::inverseOf(layer.pairs), texture, placement, project.defaults.border, target);
         } else {

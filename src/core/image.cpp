@@ -10,6 +10,9 @@ Image::Image(int w, int h, glm::vec4 fill)
     , height(h)
     , rgba(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4)
 {
+    if (fill == glm::vec4(0.0f)) {
+        return; // the vector is zero-initialised already
+    }
     for (std::size_t i = 0; i < rgba.size(); i += 4) {
         rgba[i + 0] = fill.r;
         rgba[i + 1] = fill.g;
@@ -41,13 +44,21 @@ glm::vec4 Image::sampleBilinear(double x, double y) const
     const double y0f = std::floor(fy);
     const float tx = static_cast<float>(fx - x0f);
     const float ty = static_cast<float>(fy - y0f);
-    // Clamp in double first: coordinates far outside must not overflow an int.
-    const double maxX = width - 1;
-    const double maxY = height - 1;
-    const int x0 = static_cast<int>(std::clamp(x0f, 0.0, maxX));
-    const int x1 = static_cast<int>(std::clamp(x0f + 1.0, 0.0, maxX));
-    const int y0 = static_cast<int>(std::clamp(y0f, 0.0, maxY));
-    const int y1 = static_cast<int>(std::clamp(y0f + 1.0, 0.0, maxY));
+    int x0, x1, y0, y1;
+    if (x0f >= 0.0 && y0f >= 0.0 && x0f < width - 1 && y0f < height - 1) {
+        x0 = static_cast<int>(x0f);
+        y0 = static_cast<int>(y0f);
+        x1 = x0 + 1;
+        y1 = y0 + 1;
+    } else {
+        // Clamp in double first: coordinates far outside must not overflow an int.
+        const double maxX = width - 1;
+        const double maxY = height - 1;
+        x0 = static_cast<int>(std::clamp(x0f, 0.0, maxX));
+        x1 = static_cast<int>(std::clamp(x0f + 1.0, 0.0, maxX));
+        y0 = static_cast<int>(std::clamp(y0f, 0.0, maxY));
+        y1 = static_cast<int>(std::clamp(y0f + 1.0, 0.0, maxY));
+    }
     const float* p00 = &rgba[index(x0, y0)];
     const float* p10 = &rgba[index(x1, y0)];
     const float* p01 = &rgba[index(x0, y1)];

@@ -5,21 +5,19 @@
 
 namespace simplicia {
 
-Vec2 Placement::apply(Vec2 p) const
+Similarity Placement::forward() const
 {
     const double r = rotate * std::numbers::pi / 180.0;
-    const double c = std::cos(r);
-    const double s = std::sin(r);
-    return Vec2(c * p.x - s * p.y, s * p.x + c * p.y) * scale + translate;
+    return Similarity{scale * std::cos(r), scale * std::sin(r), translate};
 }
 
-Vec2 Placement::applyInverse(Vec2 p) const
+Similarity Placement::inverse() const
 {
+    // p = S R q + t  =>  q = R^-1 (p - t) / S
     const double r = rotate * std::numbers::pi / 180.0;
-    const double c = std::cos(r);
-    const double s = std::sin(r);
-    const Vec2 q = (p - translate) / scale;
-    return Vec2(c * q.x + s * q.y, -s * q.x + c * q.y);
+    const double c = std::cos(r) / scale;
+    const double s = -std::sin(r) / scale;
+    return Similarity{c, s, -Vec2(c * translate.x - s * translate.y, s * translate.x + c * translate.y)};
 }
 
 const std::vector<Vec2>* Feature::sourceOn(const std::string& imageId) const

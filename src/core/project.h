@@ -16,14 +16,24 @@ namespace simplicia {
 /// Longest clip a project may describe, in frames (just under 2 hours at 30 fps).
 inline constexpr std::int64_t kMaxFrames = 216000;
 
+/// A similarity with its rotation precomputed: p -> (c p.x - s p.y, s p.x + c p.y) + t, c = scale cos, s = scale sin.
+struct Similarity {
+    double c = 1.0, s = 0.0;
+    Vec2 t{0.0};
+
+    Vec2 apply(Vec2 p) const { return Vec2(c * p.x - s * p.y + t.x, s * p.x + c * p.y + t.y); }
+};
+
 /// canvas point = R(rotate) * scale * image point + translate; rotate in degrees, clockwise on screen (y down).
 struct Placement {
     double scale = 1.0;
     double rotate = 0.0;
     Vec2 translate{0.0};
 
-    Vec2 apply(Vec2 p) const;
-    Vec2 applyInverse(Vec2 p) const;
+    Vec2 apply(Vec2 p) const { return forward().apply(p); }
+    Vec2 applyInverse(Vec2 p) const { return inverse().apply(p); }
+    Similarity forward() const; ///< image -> canvas, for loops over many points
+    Similarity inverse() const; ///< canvas -> image
     bool isIdentity() const { return scale == 1.0 && rotate == 0.0 && translate == Vec2(0.0); }
     bool operator==(const Placement&) const = default;
 };

@@ -96,7 +96,7 @@ void rasterizeBand(const ForwardGrid& grid, const Image& texture, Image& layer, 
 
 void rasterizeGrid(const ForwardGrid& grid, const Image& texture, Image& layer)
 {
-    const int bands = std::max(1, workerCount()) * 4;
+    const int bands = std::max(1, workerCount());
     const int bandHeight = std::max(1, (layer.height + bands - 1) / bands);
     const int bandCount = (layer.height + bandHeight - 1) / bandHeight;
     parallelFor(static_cast<std::size_t>(bandCount), [&](std::size_t begin, std::size_t end) {
@@ -110,6 +110,7 @@ void rasterizeGrid(const ForwardGrid& grid, const Image& texture, Image& layer)
 void inverseWarp(const TranslationField& inverseField, const Image& texture, const Placement& placement, Border border,
                  Image& layer)
 {
+    const Similarity toImage = placement.inverse();
     parallelFor(
         static_cast<std::size_t>(layer.height),
         [&](std::size_t begin, std::size_t end) {
@@ -117,7 +118,7 @@ void inverseWarp(const TranslationField& inverseField, const Image& texture, con
                 const int y = static_cast<int>(yy);
                 for (int x = 0; x < layer.width; ++x) {
                     const Vec2 canvasPoint = inverseField(Vec2(x + 0.5, y + 0.5));
-                    const Vec2 p = placement.applyInverse(canvasPoint);
+                    const Vec2 p = toImage.apply(canvasPoint);
                     if (border == Border::Transparent &&
                         !(p.x >= 0.0 && p.y >= 0.0 && p.x <= texture.width && p.y <= texture.height)) {
                         storePixel(layer, x, y, glm::vec4(0.0f));
