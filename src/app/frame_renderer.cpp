@@ -10,9 +10,12 @@ class CpuFrameRenderer final : public FrameRenderer {
 public:
     Image render(const Project& project, const ProjectImages& images, double t, FrameStats* stats) override
     {
-        return renderFrameCpu(project, images, t, stats);
+        return renderFrameCpu(project, images, t, stats, &m_cache);
     }
     const char* name() const override { return "cpu"; }
+
+private:
+    WarpCache m_cache; // grids and field caches reused from frame to frame
 };
 
 } // namespace

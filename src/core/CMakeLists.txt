@@ -3,6 +3,7 @@ add_library(simplicia_core STATIC
     weight_kernel.cpp
     simplex.cpp
     translation_field.cpp
+    field_cache.cpp
     forward_grid.cpp
     raster.cpp
     image.cpp

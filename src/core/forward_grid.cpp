@@ -73,7 +73,19 @@ ForwardGrid makeLattice(const std::vector<double>& xs, const std::vector<double>
     return g;
 }
 
-bool boundaryOutsideCanvas(const ForwardGrid& g, int canvasW, int canvasH)
+} // namespace
+
+void moveGrid(ForwardGrid& grid, const Placement& placement, const TranslationField& field)
+{
+    grid.moved.resize(grid.rest.size());
+    const Similarity toCanvas = placement.forward();
+    for (std::size_t i = 0; i < grid.rest.size(); ++i) {
+        grid.moved[i] = toCanvas.apply(grid.rest[i]);
+    }
+    field.evaluate(grid.moved, grid.moved);
+}
+
+bool gridCoversCanvas(const ForwardGrid& g, int canvasW, int canvasH)
 {
     auto inside = [&](Vec2 p) { return p.x > 0.0 && p.x < canvasW && p.y > 0.0 && p.y < canvasH; };
     const int stride = g.cols + 1;
@@ -91,26 +103,12 @@ bool boundaryOutsideCanvas(const ForwardGrid& g, int canvasW, int canvasH)
     return true;
 }
 
-} // namespace
-
-void moveGrid(ForwardGrid& grid, const Placement& placement, const TranslationField& field)
-{
-    grid.moved.resize(grid.rest.size());
-    const Similarity toCanvas = placement.forward();
-    for (std::size_t i = 0; i < grid.rest.size(); ++i) {
-        grid.moved[i] = toCanvas.apply(grid.rest[i]);
-    }
-    field.evaluate(grid.moved, grid.moved);
-}
-
-ForwardGrid buildForwardGrid(int imageW, int imageH, int canvasW, int canvasH, const Placement& placement,
-                             const TranslationField& field, const GridOptions& options)
+ForwardGrid makeGridLattice(int imageW, int imageH, int canvasW, int canvasH, const Placement& placement,
+                            const GridOptions& options, int marginLevel)
 {
     const double s = std::max(options.spacing, 0.25);
     if (options.border == Border::Transparent) {
-        ForwardGrid g = makeLattice(latticeLines(imageW, s, 0, 0), latticeLines(imageH, s, 0, 0), imageW, imageH);
-        moveGrid(g, placement, field);
-        return g;
+        return makeLattice(latticeLines(imageW, s, 0, 0), latticeLines(imageH, s, 0, 0), imageW, imageH);
     }
     // The canvas seen from the image: the rest grid must at least cover the canvas's preimage.
     double minX = 0.0, minY = 0.0, maxX = imageW, maxY = imageH;
@@ -121,16 +119,21 @@ ForwardGrid buildForwardGrid(int imageW, int imageH, int canvasW, int canvasH, c
         maxX = std::max(maxX, p.x);
         maxY = std::max(maxY, p.y);
     }
-    double margin = std::max(16.0 * s, 0.25 * std::max(imageW, imageH));
+    const double margin = std::max(16.0 * s, 0.25 * std::max(imageW, imageH)) * std::ldexp(1.0, marginLevel);
+    return makeLattice(latticeLines(imageW, s, margin - minX, margin + maxX - imageW),
+                       latticeLines(imageH, s, margin - minY, margin + maxY - imageH), imageW, imageH);
+}
+
+ForwardGrid buildForwardGrid(int imageW, int imageH, int canvasW, int canvasH, const Placement& placement,
+                             const TranslationField& field, const GridOptions& options)
+{
     ForwardGrid g;
-    for (int attempt = 0; attempt < 5; ++attempt) {
-        g = makeLattice(latticeLines(imageW, s, margin - minX, margin + maxX - imageW),
-                        latticeLines(imageH, s, margin - minY, margin + maxY - imageH), imageW, imageH);
+    for (int level = 0; level <= kMaxMarginLevel; ++level) {
+        g = makeGridLattice(imageW, imageH, canvasW, canvasH, placement, options, level);
         moveGrid(g, placement, field);
-        if (boundaryOutsideCanvas(g, canvasW, canvasH)) {
+        if (options.border == Border::Transparent || gridCoversCanvas(g, canvasW, canvasH)) {
             break;
         }
-        margin *= 2.0;
     }
     return g;
 }

@@ -36,6 +36,15 @@ struct GridOptions {
 ForwardGrid buildForwardGrid(int imageW, int imageH, int canvasW, int canvasH, const Placement& placement,
                              const TranslationField& field, const GridOptions& options);
 
+/// The rest lattice alone (rest, uv, indices; `moved` empty). marginLevel k multiplies the clamp margin by 2^k.
+ForwardGrid makeGridLattice(int imageW, int imageH, int canvasW, int canvasH, const Placement& placement,
+                            const GridOptions& options, int marginLevel);
+inline constexpr int kMaxMarginLevel = 4;
+
+/// True when every boundary vertex of the moved grid lies outside the open canvas rectangle, so the moved
+/// margin covers the canvas (used with Border::Clamp).
+bool gridCoversCanvas(const ForwardGrid& grid, int canvasW, int canvasH);
+
 /// Re-evaluates `moved` for a new field over the same rest lattice.
 void moveGrid(ForwardGrid& grid, const Placement& placement, const TranslationField& field);
 

@@ -120,7 +120,68 @@ std::vector<ImageLayer> frameLayers(const Project& project, double t)
     return layers;
 }
 
-Image renderFrameCpu(const Project& project, const ProjectImages& images, double t, FrameStats* stats)
+const ForwardGrid& WarpCache::grid(const Project& project, const ProjectImages& images, const ImageLayer& layer)
+{
+    const auto index = static_cast<std::size_t>(layer.imageIndex);
+    if (m_entries.size() <= index) {
+        m_entries.resize(index + 1);
+    }
+    Entry& e = m_entries[index];
+    const Image& tex = images.images[index];
+    const Placement placement = project.images[index].placement.value_or(Placement{});
+    const GridOptions options{project.defaults.gridSpacing, project.defaults.border};
+    const bool sameLattice = e.valid && e.imageW == tex.width && e.imageH == tex.height &&
+                             e.canvasW == images.canvas.width && e.canvasH == images.canvas.height &&
+                             e.placement == placement && e.options.spacing == options.spacing &&
+                             e.options.border == options.border;
+    if (!sameLattice) {
+        e = Entry{};
+        e.imageW = tex.width;
+        e.imageH = tex.height;
+        e.canvasW = images.canvas.width;
+        e.canvasH = images.canvas.height;
+        e.placement = placement;
+        e.options = options;
+    }
+    bool fresh = !sameLattice || !e.cache.matches(layer.pairs);
+    for (;;) {
+        if (fresh) {
+            if (!sameLattice || e.grid.rest.empty()) {
+                e.grid = makeGridLattice(e.imageW, e.imageH, e.canvasW, e.canvasH, placement, options, e.marginLevel);
+                e.placed.resize(e.grid.rest.size());
+                const Similarity toCanvas = placement.forward();
+                for (std::size_t i = 0; i < e.placed.size(); ++i) {
+                    e.placed[i] = toCanvas.apply(e.grid.rest[i]);
+                }
+            }
+            e.cache = FieldCache(e.placed, layer.pairs);
+            e.valid = true;
+            ++m_builds;
+        }
+        e.grid.moved.resize(e.placed.size());
+        e.cache.evaluate(layer.pairs, e.grid.moved);
+        if (options.border == Border::Transparent || e.marginLevel >= kMaxMarginLevel ||
+            gridCoversCanvas(e.grid, e.canvasW, e.canvasH)) {
+            break;
+        }
+        // These targets pull the margin into view: widen it for this and later frames.
+        ++e.marginLevel;
+        e.grid.rest.clear();
+        fresh = true;
+    }
+    return e.grid;
+}
+
+std::size_t WarpCache::bytes() const
+{
+    std::size_t total = 0;
+    for (const Entry& e : m_entries) {
+        total += e.cache.bytes();
+    }
+    return total;
+}
+
+Image renderFrameCpu(const Project& project, const ProjectImages& images, double t, FrameStats* stats, WarpCache* cache)
 {
     const Canvas& canvas = images.canvas;
     Image accum(canvas.width, canvas.height, glm::vec4(0.0f));
@@ -139,9 +200,8 @@ Image renderFrameCpu(const Project& project, const ProjectImages& images, double
         if (project.defaults.mapping == Mapping::Inverse) {
             inverseWarp(TranslationField::inverseOf(layer.pairs), texture, placement, project.defaults.border, target);
         } else {
-            const TranslationField field(layer.pairs);
-            const ForwardGrid grid = buildForwardGrid(texture.width, texture.height, canvas.width, canvas.height, placement,
-                                                      field, GridOptions{project.defaults.gridSpacing, project.defaults.border});
+            WarpCache local;
+            const ForwardGrid& grid = (cache ? *cache : local).grid(project, images, layer);
             total.triangles += static_cast<std::int64_t>(grid.triangleCount());
             total.folded += countFoldedTriangles(grid);
             rasterizeGrid(grid, texture, target);

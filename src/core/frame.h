@@ -1,6 +1,7 @@
 #pragma once
 // One frame of a project: evaluate tracks at t, warp each image to the shared targets, blend (ARCHITECTURE.md §4).
 #include "core/expected.h"
+#include "core/field_cache.h"
 #include "core/forward_grid.h"
 #include "core/image.h"
 #include "core/project.h"
@@ -39,8 +40,39 @@ struct FrameStats {
     std::int64_t folded = 0;
 };
 
+/// Per-image grids and source-only field caches kept across frames (ARCHITECTURE.md §4). An image's lattice and
+/// cache are rebuilt only when its sources, kernels, placement, grid spacing, border, or the image or canvas size
+/// change, or when the moved margin stops covering the canvas; otherwise a frame costs one weighted sum per
+/// vertex. Not thread-safe: one cache per renderer.
+class WarpCache {
+public:
+    /// The grid of `layer`, moved to the layer's targets. Forward mapping only.
+    const ForwardGrid& grid(const Project& project, const ProjectImages& images, const ImageLayer& layer);
+
+    /// How many times a lattice and cache were built (for tests and statistics).
+    int builds() const { return m_builds; }
+    /// Memory held by the field caches, in bytes.
+    std::size_t bytes() const;
+
+private:
+    struct Entry {
+        int imageW = 0, imageH = 0, canvasW = 0, canvasH = 0;
+        Placement placement;
+        GridOptions options;
+        int marginLevel = 0;
+        bool valid = false;
+        ForwardGrid grid;
+        std::vector<Vec2> placed; ///< rest positions carried onto the canvas
+        FieldCache cache;
+    };
+    std::vector<Entry> m_entries; // by image index
+    int m_builds = 0;
+};
+
 /// The CPU renderer (the reference twin of the GL one, and the fallback). Output: premultiplied RGBA, canvas size,
 /// composited over the background.
-Image renderFrameCpu(const Project& project, const ProjectImages& images, double t, FrameStats* stats = nullptr);
+/// `cache` (optional) keeps grids and field caches across calls; without it each call builds them afresh.
+Image renderFrameCpu(const Project& project, const ProjectImages& images, double t, FrameStats* stats = nullptr,
+                     WarpCache* cache = nullptr);
 
 } // namespace simplicia

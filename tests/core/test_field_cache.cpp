@@ -1,0 +1,168 @@
+// The source-only cache against direct evaluation of the field (ARCHITECTURE.md §4).
+#include "core/field_cache.h"
+
+#include <gtest/gtest.h>
+#include <glm/geometric.hpp>
+
+#include <random>
+
+using namespace simplicia;
+
+namespace {
+
+std::vector<SimplexPair> mixedPairs(int count, unsigned seed, double size)
+{
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(0.1 * size, 0.9 * size);
+    std::uniform_real_distribution<double> j(-20, 20);
+    const WeightKernel kernels[] = {WeightKernel{KernelKind::Exp, 30.0}, defaultKernel(KernelKind::Hermite),
+                                    defaultKernel(KernelKind::BeierNeely),
+                                    WeightKernel{KernelKind::BeierNeely, 40.0, 2.0, 1.5, 0.5, 2.0}};
+    std::vector<SimplexPair> pairs;
+    while (static_cast<int>(pairs.size()) < count) {
+        SimplexPair p;
+        const auto kind = static_cast<SimplexKind>(1 + pairs.size() % 3);
+        p.source.kind = p.target.kind = kind;
+        const Vec2 c(u(rng), u(rng));
+        for (int v = 0; v < vertexCount(kind); ++v) {
+            p.source.v[v] = c + Vec2(j(rng) * 2, j(rng) * 2);
+            p.target.v[v] = p.source.v[v] + Vec2(j(rng), j(rng));
+        }
+        p.weight = kernels[pairs.size() % 4];
+        if (validateSource(p.source).empty()) {
+            pairs.push_back(p);
+        }
+    }
+    return pairs;
+}
+
+std::vector<Vec2> gridPoints(double size, double step, double margin)
+{
+    std::vector<Vec2> pts;
+    for (double y = -margin; y <= size + margin; y += step) {
+        for (double x = -margin; x <= size + margin; x += step) {
+            pts.emplace_back(x, y);
+        }
+    }
+    return pts;
+}
+
+} // namespace
+
+TEST(FieldCache, EqualsDirectEvaluationWithinAHundredthOfAPixel)
+{
+    const auto pairs = mixedPairs(60, 1, 1000);
+    const auto pts = gridPoints(1000, 7.3, 300);
+    const TranslationField field(pairs);
+    const FieldCache cache(pts, pairs);
+    std::vector<Vec2> cached(pts.size());
+    cache.evaluate(pairs, cached);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+        worst = std::max(worst, glm::length(cached[i] - field(pts[i])));
+    }
+    EXPECT_LT(worst, 0.01); // px: the cache's stated bound (float columns, dropped weights)
+}
+
+TEST(FieldCache, ReusedForNewTargetsAndOnePairUpdates)
+{
+    auto pairs = mixedPairs(30, 2, 800);
+    const auto pts = gridPoints(800, 9.0, 100);
+    const FieldCache cache(pts, pairs);
+    // New targets for every pair: same sources, so the cache still applies.
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> j(-15, 15);
+    for (auto& p : pairs) {
+        for (int v = 0; v < 3; ++v) {
+            p.target.v[v] += Vec2(j(rng), j(rng));
+        }
+    }
+    ASSERT_TRUE(cache.matches(pairs));
+    std::vector<Vec2> out(pts.size());
+    cache.evaluate(pairs, out);
+    const TranslationField field(pairs);
+    for (std::size_t i = 0; i < pts.size(); i += 13) {
+        ASSERT_LT(glm::length(out[i] - field(pts[i])), 0.01) << i;
+    }
+    // Drag one target: the one-column update equals a full re-evaluation.
+    const SimplexPair before = pairs[7];
+    pairs[7].target.v[0] += Vec2(25, -10);
+    pairs[7].target.v[1] += Vec2(-5, 12);
+    cache.updatePair(7, before, pairs[7], out);
+    std::vector<Vec2> full(pts.size());
+    cache.evaluate(pairs, full);
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+        ASSERT_LT(glm::length(out[i] - full[i]), 1e-3) << i; // px: float columns, summed in a different order
+    }
+    // A changed source or kernel no longer matches.
+    auto moved = pairs;
+    moved[3].source.v[0].x += 1.0;
+    EXPECT_FALSE(cache.matches(moved));
+    auto rekerneled = pairs;
+    rekerneled[4].weight.mu += 1.0;
+    EXPECT_FALSE(cache.matches(rekerneled));
+}
+
+TEST(FieldCache, FarFromEveryFeatureStaysFinite)
+{
+    std::vector<SimplexPair> pairs = {
+        {Simplex{SimplexKind::Point, {Vec2(0, 0)}}, Simplex{SimplexKind::Point, {Vec2(10, 0)}}, WeightKernel{KernelKind::Exp, 5.0}},
+        {Simplex{SimplexKind::Point, {Vec2(0, 3)}}, Simplex{SimplexKind::Point, {Vec2(0, 20)}}, WeightKernel{KernelKind::Exp, 5.0}}};
+    const std::vector<Vec2> pts = {Vec2(1e6, 1e6), Vec2(-3e5, 2e5)};
+    const FieldCache cache(pts, pairs);
+    std::vector<Vec2> out(pts.size());
+    cache.evaluate(pairs, out);
+    const TranslationField field(pairs);
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+        ASSERT_TRUE(std::isfinite(out[i].x) && std::isfinite(out[i].y));
+        // Float columns carry ~6e-8 relative error, i.e. ~0.06 px per term at 1e6 px from the origin.
+        EXPECT_LT(glm::length(out[i] - field(pts[i])), 0.5) << glm::length(out[i] - field(pts[i]));
+    }
+}
+
+#include "core/frame.h"
+
+TEST(WarpCache, BuildsOncePerClipAndMatchesTheDirectGrid)
+{
+    Project p;
+    p.canvas = Canvas{300, 200, {0, 0, 0, 1}};
+    ProjectImage img;
+    img.id = "a";
+    img.path = "unused";
+    p.images = {img};
+    Feature f;
+    f.id = "l";
+    f.kind = SimplexKind::Line;
+    f.source = {{"a", {Vec2(100, 80), Vec2(200, 90)}}};
+    GeometryKey k0;
+    k0.t = 0;
+    k0.from = "a";
+    GeometryKey k1;
+    k1.t = 1;
+    k1.points = {Vec2(90, 60), Vec2(215, 100)};
+    f.target = {k0, k1};
+    Feature anchor;
+    anchor.id = "anchor";
+    anchor.kind = SimplexKind::Point;
+    anchor.source = {{"a", {Vec2(10, 10)}}};
+    p.features = {f, anchor};
+    p.duration = 1;
+    const ProjectImages images{{Image(300, 200, glm::vec4(1.0f))}, *p.canvas};
+    WarpCache cache;
+    for (double t : {0.0, 0.25, 0.5, 1.0}) {
+        const auto layers = frameLayers(p, t);
+        ASSERT_EQ(layers.size(), 1u);
+        const ForwardGrid& cached = cache.grid(p, images, layers[0]);
+        const ForwardGrid direct = buildForwardGrid(300, 200, 300, 200, Placement{}, TranslationField(layers[0].pairs),
+                                                    GridOptions{p.defaults.gridSpacing, p.defaults.border});
+        ASSERT_EQ(cached.moved.size(), direct.moved.size()) << "t=" << t;
+        for (std::size_t i = 0; i < direct.moved.size(); ++i) {
+            ASSERT_LT(glm::length(cached.moved[i] - direct.moved[i]), 0.01) << "t=" << t << " vertex " << i; // px
+        }
+    }
+    EXPECT_EQ(cache.builds(), 1); // targets changed every frame; sources never did
+    // A changed source rebuilds.
+    p.features[0].source[0].second[0].x += 2.0;
+    cache.grid(p, images, frameLayers(p, 0.5)[0]);
+    EXPECT_EQ(cache.builds(), 2);
+}
