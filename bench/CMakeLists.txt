@@ -6,3 +6,6 @@ target_link_libraries(simplicia_bench_core PRIVATE simplicia_core simplicia_warn
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gl/CMakeLists.txt AND TARGET simplicia_gl)
     add_subdirectory(gl)
 endif()
+
+add_executable(simplicia_bench_perf bench_perf.cpp)
+target_link_libraries(simplicia_bench_perf PRIVATE simplicia_core simplicia_warnings benchmark::benchmark)

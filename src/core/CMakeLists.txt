@@ -18,3 +18,6 @@ target_include_directories(simplicia_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(simplicia_core
     PUBLIC glm::glm Threads::Threads
     PRIVATE simplicia_warnings OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
+# Inner loops (field cache, rasteriser) vectorise only when sqrt need not set errno and selects may be
+# if-converted; neither changes a result: no errno is read and no floating-point trap is enabled.
+target_compile_options(simplicia_core PRIVATE -fno-math-errno -fno-trapping-math)

@@ -6,6 +6,9 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <new>
+
+#include <sys/mman.h>
 
 #include <glm/geometric.hpp>
 
@@ -273,9 +276,20 @@ FieldCache::FieldCache(std::span<const Vec2> points, const std::vector<SimplexPa
     for (const SimplexPair& p : pairs) {
         m_kinds.push_back(p.source.kind);
     }
-    m_w.resize(n * k);
-    m_wu.resize(n * k);
-    m_wv.resize(n * k);
+    m_columnFloats = 3 * n * k;
+    if (m_columnFloats > 0) {
+        constexpr std::size_t kHuge = 2u << 20;
+        const std::size_t bytes = (m_columnFloats * sizeof(float) + kHuge - 1) / kHuge * kHuge;
+        void* mem = std::aligned_alloc(kHuge, bytes);
+        if (!mem) {
+            throw std::bad_alloc();
+        }
+        ::madvise(mem, bytes, MADV_HUGEPAGE);
+        m_columns.reset(static_cast<float*>(mem));
+        m_w = m_columns.get();
+        m_wu = m_w + n * k;
+        m_wv = m_wu + n * k;
+    }
     const std::size_t blocks = (n + kBlock - 1) / kBlock;
     parallelFor(blocks, [&](std::size_t b0, std::size_t b1) { buildRange(b0 * kBlock, std::min(n, b1 * kBlock), pairs); });
 }
@@ -386,7 +400,7 @@ void FieldCache::updatePair(std::size_t k, const SimplexPair& before, const Simp
 
 std::size_t FieldCache::bytes() const
 {
-    return (m_w.capacity() + m_wu.capacity() + m_wv.capacity()) * sizeof(float) + m_points.capacity() * sizeof(Vec2) +
+    return m_columnFloats * sizeof(float) + m_points.capacity() * sizeof(Vec2) +
            m_sources.capacity() * sizeof(SimplexPair);
 }
 

@@ -10,6 +10,8 @@
 #include "core/translation_field.h"
 
 #include <cstdint>
+#include <cstdlib>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -51,11 +53,21 @@ public:
 private:
     void buildRange(std::size_t begin, std::size_t end, const std::vector<SimplexPair>& pairs);
 
+    struct FreeDeleter {
+        void operator()(float* p) const { std::free(p); }
+    };
+
     std::vector<Vec2> m_points;
     std::vector<SimplexPair> m_sources; // targets cleared: what the cache depends on
     std::vector<SimplexKind> m_kinds;
-    // Feature-major columns, m_points.size() entries per pair: W, W*u, W*v (float).
-    std::vector<float> m_w, m_wu, m_wv;
+    // Feature-major columns, m_points.size() entries per pair: W, W*u, W*v (float), in one allocation that is not
+    // zero-filled and asks for transparent huge pages: at hundreds of MB, page faults otherwise cost more than
+    // the arithmetic.
+    std::unique_ptr<float[], FreeDeleter> m_columns;
+    std::size_t m_columnFloats = 0;
+    float* m_w = nullptr;
+    float* m_wu = nullptr;
+    float* m_wv = nullptr;
 };
 
 } // namespace simplicia
