@@ -263,6 +263,64 @@ TargetFrame targetFrame(const SimplexPair& pair)
     return f;
 }
 
+void evaluateFieldFast(std::span<const Vec2> points, const std::vector<SimplexPair>& pairs, std::span<Vec2> out)
+{
+    const std::size_t n = points.size();
+    const std::size_t k = pairs.size();
+    if (k == 0) {
+        std::copy(points.begin(), points.end(), out.begin());
+        return;
+    }
+    std::vector<SourceFrame> frames;
+    std::vector<TargetFrame> targets;
+    frames.reserve(k);
+    targets.reserve(k);
+    for (const SimplexPair& p : pairs) {
+        frames.push_back(sourceFrame(p));
+        targets.push_back(targetFrame(p));
+    }
+    std::vector<float> logw(k * kBlock), u(k * kBlock), v(k * kBlock);
+    double px[kBlock], py[kBlock];
+    float maxLog[kBlock], sum[kBlock], ax[kBlock], ay[kBlock], sw[kBlock];
+    for (std::size_t b = 0; b < n; b += kBlock) {
+        const std::size_t m = std::min(kBlock, n - b);
+        for (std::size_t i = 0; i < m; ++i) {
+            px[i] = points[b + i].x;
+            py[i] = points[b + i].y;
+            maxLog[i] = -3.0e38f;
+            sum[i] = 0.0f;
+            ax[i] = ay[i] = sw[i] = 0.0f;
+        }
+        for (std::size_t j = 0; j < k; ++j) {
+            pairBlock(frames[j], px, py, m, &logw[j * kBlock], &u[j * kBlock], &v[j * kBlock]);
+            maxInto(&logw[j * kBlock], m, maxLog);
+        }
+        for (std::size_t j = 0; j < k; ++j) {
+            expShifted(&logw[j * kBlock], maxLog, m, sum);
+        }
+        for (std::size_t j = 0; j < k; ++j) {
+            // In place: W*u, W*v from the unnormalised weights; normalised once at the end.
+            float* w = &logw[j * kBlock];
+            float* wu = &u[j * kBlock];
+            float* wv = &v[j * kBlock];
+            for (std::size_t i = 0; i < m; ++i) {
+                wu[i] *= w[i];
+                wv[i] *= w[i];
+            }
+            const TargetFrame& f = targets[j];
+            accumulate(w, wu, wv, m, static_cast<float>(f.t0.x), static_cast<float>(f.t0.y), static_cast<float>(f.t1.x),
+                       static_cast<float>(f.t1.y), static_cast<float>(f.t2.x), static_cast<float>(f.t2.y), ax, ay);
+            if (frames[j].kind == SimplexKind::Point) {
+                accumulateWeight(w, m, sw);
+            }
+        }
+        for (std::size_t i = 0; i < m; ++i) {
+            const double inv = 1.0 / static_cast<double>(sum[i]);
+            out[b + i] = (Vec2(ax[i], ay[i]) + static_cast<double>(sw[i]) * points[b + i]) * inv;
+        }
+    }
+}
+
 FieldCache::FieldCache(std::span<const Vec2> points, const std::vector<SimplexPair>& pairs)
     : m_points(points.begin(), points.end())
     , m_sources(pairs)

@@ -23,6 +23,10 @@ struct TargetFrame {
 };
 TargetFrame targetFrame(const SimplexPair& pair);
 
+/// Direct evaluation of the field without keeping a cache: the same vectorised float arithmetic as FieldCache
+/// (so the same 0.01 px bound against TranslationField), block by block, on the calling thread.
+void evaluateFieldFast(std::span<const Vec2> points, const std::vector<SimplexPair>& pairs, std::span<Vec2> out);
+
 class FieldCache {
 public:
     /// Weights whose normalised value is below this are dropped (stored as 0). The position error this causes

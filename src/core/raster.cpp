@@ -1,5 +1,6 @@
 #include "core/raster.h"
 
+#include "core/field_cache.h"
 #include "core/parallel.h"
 
 #include <algorithm>
@@ -114,11 +115,16 @@ void inverseWarp(const TranslationField& inverseField, const Image& texture, con
     parallelFor(
         static_cast<std::size_t>(layer.height),
         [&](std::size_t begin, std::size_t end) {
+            std::vector<Vec2> row(static_cast<std::size_t>(layer.width));
             for (std::size_t yy = begin; yy < end; ++yy) {
                 const int y = static_cast<int>(yy);
                 for (int x = 0; x < layer.width; ++x) {
-                    const Vec2 canvasPoint = inverseField(Vec2(x + 0.5, y + 0.5));
-                    const Vec2 p = toImage.apply(canvasPoint);
+                    row[static_cast<std::size_t>(x)] = Vec2(x + 0.5, y + 0.5);
+                }
+                // One row at a time through the vectorised evaluator (float, within 0.01 px of the double field).
+                evaluateFieldFast(row, inverseField.pairs(), row);
+                for (int x = 0; x < layer.width; ++x) {
+                    const Vec2 p = toImage.apply(row[static_cast<std::size_t>(x)]);
                     if (border == Border::Transparent &&
                         !(p.x >= 0.0 && p.y >= 0.0 && p.x <= texture.width && p.y <= texture.height)) {
                         storePixel(layer, x, y, glm::vec4(0.0f));

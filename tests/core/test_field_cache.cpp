@@ -64,6 +64,26 @@ TEST(FieldCache, EqualsDirectEvaluationWithinAHundredthOfAPixel)
     EXPECT_LT(worst, 0.01); // px: the cache's stated bound (float columns, dropped weights)
 }
 
+TEST(FieldCache, FastDirectEvaluationEqualsTheDoubleField)
+{
+    const auto pairs = mixedPairs(40, 4, 900);
+    const auto pts = gridPoints(900, 5.1, 200);
+    const TranslationField field(pairs);
+    std::vector<Vec2> fast(pts.size());
+    evaluateFieldFast(pts, pairs, fast);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+        worst = std::max(worst, glm::length(fast[i] - field(pts[i])));
+    }
+    EXPECT_LT(worst, 0.01); // px: float arithmetic of the vectorised path against the double reference
+    // In place (out aliases in) gives the same answer.
+    std::vector<Vec2> inPlace = pts;
+    evaluateFieldFast(inPlace, pairs, inPlace);
+    for (std::size_t i = 0; i < pts.size(); i += 7) {
+        ASSERT_EQ(inPlace[i], fast[i]);
+    }
+}
+
 TEST(FieldCache, ReusedForNewTargetsAndOnePairUpdates)
 {
     auto pairs = mixedPairs(30, 2, 800);
