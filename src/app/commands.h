@@ -20,5 +20,6 @@ using Runner = std::function<int()>;
 
 Runner addInfoCommand(CLI::App& app);
 Runner addRenderCommand(CLI::App& app);
+Runner addEditCommand(CLI::App& app);
 
 } // namespace simplicia::app

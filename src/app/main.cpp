@@ -36,6 +36,9 @@ int main(int argc, char** argv)
         };
         add(addInfoCommand, "info");
         add(addRenderCommand, "render");
+#ifdef SIMPLICIA_HAVE_EDITOR
+        add(addEditCommand, "edit");
+#endif
         try {
             app.parse(argc, argv);
         } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,12 @@
+# simplicia_video: FFmpeg (libav*) export of frames: MP4/H.264, WebM/VP9, GIF, and EXR UV maps. Links core only.
+pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libswscale libavutil libavfilter)
+add_library(simplicia_video STATIC
+    video_encoder.cpp
+    audio_track.cpp
+    frame_ops.cpp
+    stmap.cpp
+)
+target_include_directories(simplicia_video PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(simplicia_video
+    PUBLIC simplicia_core
+    PRIVATE simplicia_warnings PkgConfig::FFMPEG)
