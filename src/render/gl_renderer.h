@@ -12,7 +12,8 @@
 //   3. background: canvas = canvas + (1 - canvas.a) * background (premultiplied "over").
 //   4. readback (render() only): glReadPixels, flipped once to rows top-down.
 // Formats: image textures GL_RGBA32F (core's premultiplied floats as they are), GL_LINEAR (+ trilinear mipmaps
-// when on), GL_CLAMP_TO_EDGE; layer and canvas targets GL_RGBA32F. Projection: canvas y down maps to NDC y up,
+// when on), GL_CLAMP_TO_EDGE; layer and canvas targets GlOptions::format (RGBA8 by default, RGBA32F for float
+// output). A frame of one layer at weight 1 is drawn straight into the canvas. Projection: canvas y down maps to NDC y up,
 // so the framebuffer holds the picture the GL way up (row 0 at the bottom; flip v to show it with ImGui::Image).
 // Mapping::Inverse layers are warped on the CPU (core's inverseWarp) and only blended here.
 #include "core/expected.h"
@@ -25,9 +26,17 @@
 
 namespace simplicia {
 
+/// Format of the layer and canvas framebuffers (the image textures are always GL_RGBA32F).
+enum class FramebufferFormat {
+    Rgba8,   ///< 8 bits per channel: about twice as fast on llvmpipe; enough for 8-bit PNG/JPEG and video
+    Rgba16F, ///< half floats
+    Rgba32F, ///< floats: the CPU twin's precision; for EXR and 16-bit TIFF output
+};
+
 struct GlOptions {
     bool mipmaps = true; ///< trilinear minification (extreme exaggeration squeezes regions, which would alias)
     int msaaSamples = 4; ///< multisampling of the warp pass; 0 or 1 is off. Clamped to what the driver has.
+    FramebufferFormat format = FramebufferFormat::Rgba8;
 };
 
 /// Wall-clock milliseconds of the last render() or draw(), on the calling thread.
@@ -55,7 +64,8 @@ public:
     /// when the GL cannot hold the canvas or an image (larger than GL_MAX_TEXTURE_SIZE) or an FBO is incomplete.
     Expected<Image> render(const Project& project, const ProjectImages& images, double t, FrameStats* stats = nullptr);
 
-    /// Passes 1-3 only: the frame stays in canvasTexture() (for the editor).
+    /// Passes 1-3 only: the frame stays in canvasTexture() (for the editor). Like render() and readback(), it
+    /// puts back the GL state it changes (framebuffer bindings, viewport, program, vertex array, blending, ...).
     Expected<void> draw(const Project& project, const ProjectImages& images, double t, FrameStats* stats = nullptr);
     /// Pass 4 for the last draw(): premultiplied RGBA, rows top-down.
     Image readback();

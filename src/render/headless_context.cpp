@@ -5,6 +5,7 @@
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
 
+#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <mutex>
@@ -177,7 +178,12 @@ Expected<HeadlessContext> HeadlessContext::create()
     std::string errors;
     Attempt attempt;
     std::string platform;
-    if (hasExtension(clientExtensions, "EGL_MESA_platform_surfaceless")) {
+    // SIMPLICIA_EGL_PLATFORM=device skips the surfaceless platform (to test and debug the fallback).
+    const char* forced = std::getenv("SIMPLICIA_EGL_PLATFORM");
+    const bool deviceOnly = forced != nullptr && std::strcmp(forced, "device") == 0;
+    if (deviceOnly) {
+        errors += "surfaceless: skipped (SIMPLICIA_EGL_PLATFORM=device)";
+    } else if (hasExtension(clientExtensions, "EGL_MESA_platform_surfaceless")) {
         attempt = makeContext(getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr));
         platform = "EGL surfaceless";
         if (attempt.context == EGL_NO_CONTEXT) {

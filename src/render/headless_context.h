@@ -1,6 +1,7 @@
 #pragma once
 // An OpenGL context without a window or a display (ARCHITECTURE.md §5: `render` needs no display): EGL on Mesa's
-// surfaceless platform, else the first EGL device that gives one (EGL_EXT_platform_device). Core profile,
+// surfaceless platform, else the first EGL device that gives one (EGL_EXT_platform_device; the environment
+// variable SIMPLICIA_EGL_PLATFORM=device goes there directly). Core profile,
 // OpenGL 3.3 or newer; no surface at all (EGL_KHR_surfaceless_context), so everything is drawn into FBOs.
 // This header does not include EGL or GL.
 #include "core/expected.h"

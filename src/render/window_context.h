@@ -1,7 +1,8 @@
 #pragma once
 // A GLFW 3.3 window with an OpenGL 3.3 core context, for the editor (and anything that wants to show the
-// renderer's framebuffer). Library simplicia_gl_window; it needs a display (X11 or Xvfb). This header does not
-// include GLFW or GL: the window is handed out as an opaque GLFWwindow*.
+// renderer's framebuffer). Part of simplicia_gl when GLFW is found (SIMPLICIA_HAVE_GLFW; the editor can link the
+// alias simplicia_gl_window). Needs a display (X11 or Xvfb). This header does not include GLFW or GL: the window is
+// handed out as an opaque GLFWwindow*; include <GLFW/glfw3.h> with GLFW_INCLUDE_NONE where its API is needed.
 #include "core/expected.h"
 
 #include <string>

@@ -1,0 +1,703 @@
+#include "render/gl_renderer.h"
+
+#include "core/forward_grid.h"
+#include "core/raster.h"
+#include "core/translation_field.h"
+#include "render/gl.h"
+#include "render/gl_check.h"
+#include "render/gl_objects.h"
+#include "render/headless_context.h"
+#include "render/shader_library.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+#include <cstring>
+#include <optional>
+#include <vector>
+
+namespace simplicia {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+GLenum internalFormat(FramebufferFormat f)
+{
+    switch (f) {
+    case FramebufferFormat::Rgba16F:
+        return GL_RGBA16F;
+    case FramebufferFormat::Rgba32F:
+        return GL_RGBA32F;
+    case FramebufferFormat::Rgba8:
+        break;
+    }
+    return GL_RGBA8;
+}
+
+double msSince(Clock::time_point start)
+{
+    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// Identifies an image's pixels cheaply: its storage, its size, and a hash of at most ~256k of its floats.
+struct ImageKey {
+    const float* data = nullptr;
+    int width = 0;
+    int height = 0;
+    std::uint64_t fingerprint = 0;
+
+    bool operator==(const ImageKey&) const = default;
+};
+
+ImageKey keyOf(const Image& image)
+{
+    ImageKey key{image.rgba.data(), image.width, image.height, 1469598103934665603ull};
+    const std::size_t n = image.rgba.size();
+    const std::size_t step = std::max<std::size_t>(1, n / 262144) | 1; // odd, so it visits every channel
+    for (std::size_t i = 0; i < n; i += step) {
+        std::uint32_t bits = 0;
+        std::memcpy(&bits, &image.rgba[i], sizeof bits);
+        key.fingerprint = (key.fingerprint ^ bits) * 1099511628211ull;
+    }
+    return key;
+}
+
+// Multisampling asked for, clamped to the driver's limit; fewer than 2 samples is none.
+int samplesFor(const GlOptions& options, int maxSamples)
+{
+    const int samples = std::min(options.msaaSamples, maxSamples);
+    return samples >= 2 ? samples : 0;
+}
+
+// Saves the GL state the passes change and puts it back on destruction (imgui_impl_opengl3's habit), so that
+// draw() and readback() leave a caller's context (the editor's, with ImGui) as they found it.
+class SavedState {
+public:
+    SavedState()
+    {
+        glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &m_drawFbo);
+        glGetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &m_readFbo);
+        glGetIntegerv(GL_VIEWPORT, m_viewport);
+        glGetIntegerv(GL_CURRENT_PROGRAM, &m_program);
+        glGetIntegerv(GL_VERTEX_ARRAY_BINDING, &m_vao);
+        glGetIntegerv(GL_ARRAY_BUFFER_BINDING, &m_arrayBuffer);
+        glGetIntegerv(GL_ACTIVE_TEXTURE, &m_activeTexture);
+        glActiveTexture(GL_TEXTURE0);
+        glGetIntegerv(GL_TEXTURE_BINDING_2D, &m_texture);
+        glGetIntegerv(GL_BLEND_SRC_RGB, &m_blendSrcRgb);
+        glGetIntegerv(GL_BLEND_DST_RGB, &m_blendDstRgb);
+        glGetIntegerv(GL_BLEND_SRC_ALPHA, &m_blendSrcAlpha);
+        glGetIntegerv(GL_BLEND_DST_ALPHA, &m_blendDstAlpha);
+        glGetIntegerv(GL_BLEND_EQUATION_RGB, &m_blendEqRgb);
+        glGetIntegerv(GL_BLEND_EQUATION_ALPHA, &m_blendEqAlpha);
+        glGetFloatv(GL_COLOR_CLEAR_VALUE, m_clearColor);
+        m_blend = glIsEnabled(GL_BLEND);
+        m_cull = glIsEnabled(GL_CULL_FACE);
+        m_depth = glIsEnabled(GL_DEPTH_TEST);
+        m_stencil = glIsEnabled(GL_STENCIL_TEST);
+        m_scissor = glIsEnabled(GL_SCISSOR_TEST);
+        m_multisample = glIsEnabled(GL_MULTISAMPLE);
+        m_srgb = glIsEnabled(GL_FRAMEBUFFER_SRGB);
+    }
+    SavedState(const SavedState&) = delete;
+    SavedState& operator=(const SavedState&) = delete;
+    ~SavedState()
+    {
+        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(m_drawFbo));
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, static_cast<GLuint>(m_readFbo));
+        glViewport(m_viewport[0], m_viewport[1], m_viewport[2], m_viewport[3]);
+        glUseProgram(static_cast<GLuint>(m_program));
+        glBindVertexArray(static_cast<GLuint>(m_vao));
+        glBindBuffer(GL_ARRAY_BUFFER, static_cast<GLuint>(m_arrayBuffer));
+        glActiveTexture(GL_TEXTURE0);
+        glBindTexture(GL_TEXTURE_2D, static_cast<GLuint>(m_texture));
+        glActiveTexture(static_cast<GLenum>(m_activeTexture));
+        glBlendFuncSeparate(static_cast<GLenum>(m_blendSrcRgb), static_cast<GLenum>(m_blendDstRgb),
+                            static_cast<GLenum>(m_blendSrcAlpha), static_cast<GLenum>(m_blendDstAlpha));
+        glBlendEquationSeparate(static_cast<GLenum>(m_blendEqRgb), static_cast<GLenum>(m_blendEqAlpha));
+        glClearColor(m_clearColor[0], m_clearColor[1], m_clearColor[2], m_clearColor[3]);
+        restore(GL_BLEND, m_blend);
+        restore(GL_CULL_FACE, m_cull);
+        restore(GL_DEPTH_TEST, m_depth);
+        restore(GL_STENCIL_TEST, m_stencil);
+        restore(GL_SCISSOR_TEST, m_scissor);
+        restore(GL_MULTISAMPLE, m_multisample);
+        restore(GL_FRAMEBUFFER_SRGB, m_srgb);
+        SIMPLICIA_GL_CHECK();
+    }
+
+private:
+    static void restore(GLenum cap, GLboolean on)
+    {
+        if (on == GL_TRUE) {
+            glEnable(cap);
+        } else {
+            glDisable(cap);
+        }
+    }
+
+    GLint m_drawFbo = 0, m_readFbo = 0, m_viewport[4] = {0, 0, 0, 0}, m_program = 0, m_vao = 0, m_arrayBuffer = 0;
+    GLint m_activeTexture = GL_TEXTURE0, m_texture = 0;
+    GLint m_blendSrcRgb = GL_ONE, m_blendDstRgb = GL_ZERO, m_blendSrcAlpha = GL_ONE, m_blendDstAlpha = GL_ZERO;
+    GLint m_blendEqRgb = GL_FUNC_ADD, m_blendEqAlpha = GL_FUNC_ADD;
+    GLfloat m_clearColor[4] = {0, 0, 0, 0};
+    GLboolean m_blend = GL_FALSE, m_cull = GL_FALSE, m_depth = GL_FALSE, m_stencil = GL_FALSE, m_scissor = GL_FALSE;
+    GLboolean m_multisample = GL_TRUE, m_srgb = GL_FALSE;
+};
+
+struct CachedTexture {
+    ImageKey key;
+    gl::Texture texture{GL_TEXTURE_2D};
+    bool hasMipmaps = false;
+};
+
+// Vertex and index buffers of one layer, kept across frames: uv and indices change only with the rest lattice.
+struct LayerMesh {
+    gl::VertexArray vao;
+    gl::Buffer positions{GL_ARRAY_BUFFER};
+    gl::Buffer uvs{GL_ARRAY_BUFFER};
+    gl::Buffer indices{GL_ELEMENT_ARRAY_BUFFER};
+    std::vector<float> uvData; // what `uvs` holds
+    int cols = -1;
+    int rows = -1;
+    std::size_t indexCount = 0;
+};
+
+// A colour target of the canvas's size: a texture (or multisampled texture) and its framebuffer.
+struct Target {
+    gl::Texture texture;
+    gl::Framebuffer fbo;
+};
+
+} // namespace
+
+struct GlRenderer::Impl {
+    std::optional<HeadlessContext> context; // first: destroyed after every GL object below
+    std::string description;
+    GlOptions options;
+    GlTimings timings;
+
+    std::optional<gl::Program> gridProgram;
+    std::optional<gl::Program> accumulateProgram;
+    std::optional<gl::Program> solidProgram;
+    int gridCanvasSize = -1;
+    int gridImage = -1;
+    int accumulateLayer = -1;
+    int accumulateWeight = -1;
+    int solidColor = -1;
+    std::optional<gl::VertexArray> emptyVao; // core profile needs a bound VAO for the full-screen triangle
+
+    int maxTextureSize = 0;
+    int maxViewport[2] = {0, 0};
+    int maxSamples = 0;
+
+    int width = 0;
+    int height = 0;
+    int samples = 0; // of the multisampled layer target, 0 when there is none
+    FramebufferFormat format = FramebufferFormat::Rgba8;
+    std::optional<Target> layerMsaa;
+    std::optional<Target> layer;
+    std::optional<Target> canvas;
+    std::optional<gl::Texture> cpuLayer; // Mapping::Inverse: the CPU-warped layer, drawn through the grid pass
+
+    std::vector<std::optional<CachedTexture>> textures; // by image index
+    std::vector<LayerMesh> meshes;                       // by layer slot in the frame
+    std::vector<float> positionData;
+    std::vector<float> uvScratch;
+
+    ~Impl()
+    {
+        if (context) {
+            context->makeCurrent();
+        }
+    }
+
+    Expected<void> init();
+    Expected<void> ensureTargets(int w, int h);
+    Expected<const gl::Texture*> imageTexture(int index, const Image& image);
+    void uploadMesh(LayerMesh& mesh, const ForwardGrid& grid, int imageW, int imageH);
+    /// Draws the mesh into `output` (cleared to transparent first), through the multisampled target if asked.
+    void warpPass(const LayerMesh& mesh, const gl::Texture& texture, bool multisample, Target& output);
+    void accumulatePass(float weight);
+    void backgroundPass(const glm::dvec4& background);
+    Expected<void> drawFrame(const Project& project, const ProjectImages& images, double t, FrameStats* stats);
+    Image readCanvas();
+};
+
+Expected<void> GlRenderer::Impl::init()
+{
+    GLint major = 0;
+    GLint minor = 0;
+    glGetIntegerv(GL_MAJOR_VERSION, &major);
+    glGetIntegerv(GL_MINOR_VERSION, &minor);
+    if (major < 3 || (major == 3 && minor < 3)) {
+        return fail("OpenGL " + std::to_string(major) + "." + std::to_string(minor) +
+                    " is too old: the GL renderer needs 3.3 core");
+    }
+    if (description.empty()) {
+        const auto* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+        const auto* version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
+        description = std::string(renderer != nullptr ? renderer : "?") + ", " + (version != nullptr ? version : "?");
+    }
+    for (auto [program, name] : {std::pair{&gridProgram, "grid"}, std::pair{&accumulateProgram, "accumulate"},
+                                 std::pair{&solidProgram, "solid"}}) {
+        Expected<gl::Program> built = gl::buildProgram(name);
+        if (!built) {
+            return std::unexpected(built.error());
+        }
+        program->emplace(std::move(*built));
+    }
+    gridCanvasSize = gridProgram->uniformLocation("uCanvasSize");
+    gridImage = gridProgram->uniformLocation("uImage");
+    accumulateLayer = accumulateProgram->uniformLocation("uLayer");
+    accumulateWeight = accumulateProgram->uniformLocation("uWeight");
+    solidColor = solidProgram->uniformLocation("uColor");
+    emptyVao.emplace();
+
+    GLint colorSamples = 0;
+    SIMPLICIA_GL_CHECK(glGetIntegerv(GL_MAX_TEXTURE_SIZE, &maxTextureSize));
+    SIMPLICIA_GL_CHECK(glGetIntegerv(GL_MAX_VIEWPORT_DIMS, maxViewport));
+    SIMPLICIA_GL_CHECK(glGetIntegerv(GL_MAX_SAMPLES, &maxSamples));
+    SIMPLICIA_GL_CHECK(glGetIntegerv(GL_MAX_COLOR_TEXTURE_SAMPLES, &colorSamples));
+    maxSamples = std::min(maxSamples, colorSamples);
+    return {};
+}
+
+Expected<void> GlRenderer::Impl::ensureTargets(int w, int h)
+{
+    const int wantSamples = samplesFor(options, maxSamples);
+    if (canvas && w == width && h == height && wantSamples == samples && options.format == format) {
+        return {};
+    }
+    if (w <= 0 || h <= 0) {
+        return fail("canvas " + std::to_string(w) + "x" + std::to_string(h) + " is empty");
+    }
+    const int limitW = std::min(maxTextureSize, maxViewport[0]);
+    const int limitH = std::min(maxTextureSize, maxViewport[1]);
+    if (w > limitW || h > limitH) {
+        return fail("canvas " + std::to_string(w) + "x" + std::to_string(h) + " is larger than this OpenGL allows (" +
+                    std::to_string(limitW) + "x" + std::to_string(limitH) + "); use --backend cpu");
+    }
+    auto makeTarget = [&](int sampleCount, const char* what) -> Expected<Target> {
+        Target target{gl::Texture(sampleCount > 0 ? GL_TEXTURE_2D_MULTISAMPLE : GL_TEXTURE_2D), gl::Framebuffer()};
+        target.texture.bind(0);
+        if (sampleCount > 0) {
+            SIMPLICIA_GL_CHECK(glTexImage2DMultisample(GL_TEXTURE_2D_MULTISAMPLE, sampleCount, internalFormat(options.format),
+                                                       w, h, GL_TRUE));
+        } else {
+            SIMPLICIA_GL_CHECK(glTexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(internalFormat(options.format)), w, h, 0,
+                                            GL_RGBA, GL_FLOAT, nullptr));
+            SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST));
+            SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST));
+            SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE));
+            SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE));
+            SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 0));
+        }
+        target.fbo.attachColor(target.texture);
+        if (Expected<void> ok = target.fbo.checkComplete(what); !ok) {
+            return std::unexpected(ok.error());
+        }
+        return target;
+    };
+    layerMsaa.reset();
+    layer.reset();
+    canvas.reset();
+    cpuLayer.reset();
+    if (wantSamples > 0) {
+        Expected<Target> t = makeTarget(wantSamples, "multisampled layer");
+        if (!t) {
+            return std::unexpected(t.error());
+        }
+        layerMsaa.emplace(std::move(*t));
+    }
+    for (auto [slot, what] : {std::pair{&layer, "layer"}, std::pair{&canvas, "canvas"}}) {
+        Expected<Target> t = makeTarget(0, what);
+        if (!t) {
+            return std::unexpected(t.error());
+        }
+        slot->emplace(std::move(*t));
+    }
+    width = w;
+    height = h;
+    samples = wantSamples;
+    format = options.format;
+    return {};
+}
+
+Expected<const gl::Texture*> GlRenderer::Impl::imageTexture(int index, const Image& image)
+{
+    if (image.empty()) {
+        return fail("image " + std::to_string(index) + " is empty");
+    }
+    if (image.width > maxTextureSize || image.height > maxTextureSize) {
+        return fail("image " + std::to_string(index) + " (" + std::to_string(image.width) + "x" +
+                    std::to_string(image.height) + ") is larger than GL_MAX_TEXTURE_SIZE " +
+                    std::to_string(maxTextureSize) + "; use --backend cpu");
+    }
+    if (textures.size() <= static_cast<std::size_t>(index)) {
+        textures.resize(static_cast<std::size_t>(index) + 1);
+    }
+    std::optional<CachedTexture>& slot = textures[static_cast<std::size_t>(index)];
+    const ImageKey key = keyOf(image);
+    if (!slot || !(slot->key == key)) {
+        slot.emplace();
+        slot->key = key;
+        slot->texture.bind(0);
+        SIMPLICIA_GL_CHECK(glPixelStorei(GL_UNPACK_ALIGNMENT, 4));
+        SIMPLICIA_GL_CHECK(glPixelStorei(GL_UNPACK_ROW_LENGTH, 0));
+        // Rows go up top-down as core holds them: texel row j is image row j, so v = y / height needs no flip.
+        SIMPLICIA_GL_CHECK(glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, image.width, image.height, 0, GL_RGBA, GL_FLOAT,
+                                        image.rgba.data()));
+        SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE));
+        SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE));
+        SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR));
+    }
+    slot->texture.bind(0);
+    const bool mip = options.mipmaps;
+    // MAX_LEVEL first: glGenerateMipmap only fills the levels up to it.
+    SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, mip ? 1000 : 0));
+    if (mip && !slot->hasMipmaps) {
+        SIMPLICIA_GL_CHECK(glGenerateMipmap(GL_TEXTURE_2D));
+        slot->hasMipmaps = true;
+    }
+    SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, mip ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR));
+    return &slot->texture;
+}
+
+void GlRenderer::Impl::uploadMesh(LayerMesh& mesh, const ForwardGrid& grid, int imageW, int imageH)
+{
+    mesh.vao.bind();
+    positionData.resize(grid.moved.size() * 2);
+    for (std::size_t i = 0; i < grid.moved.size(); ++i) {
+        positionData[2 * i] = static_cast<float>(grid.moved[i].x);
+        positionData[2 * i + 1] = static_cast<float>(grid.moved[i].y);
+    }
+    mesh.positions.upload(positionData.data(), positionData.size() * sizeof(float), GL_STREAM_DRAW);
+    SIMPLICIA_GL_CHECK(glEnableVertexAttribArray(0));
+    SIMPLICIA_GL_CHECK(glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr));
+
+    // The rest lattice (hence uv) changes only when the clamp margin grows or the image changes.
+    std::vector<float>& uvData = uvScratch;
+    uvData.resize(grid.uv.size() * 2);
+    const double invW = 1.0 / imageW;
+    const double invH = 1.0 / imageH;
+    for (std::size_t i = 0; i < grid.uv.size(); ++i) {
+        uvData[2 * i] = static_cast<float>(grid.uv[i].x * invW);
+        uvData[2 * i + 1] = static_cast<float>(grid.uv[i].y * invH);
+    }
+    if (uvData != mesh.uvData) {
+        mesh.uvs.upload(uvData.data(), uvData.size() * sizeof(float), GL_STATIC_DRAW);
+        std::swap(mesh.uvData, uvData);
+    }
+    mesh.uvs.bind();
+    SIMPLICIA_GL_CHECK(glEnableVertexAttribArray(1));
+    SIMPLICIA_GL_CHECK(glVertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr));
+
+    // Indices depend only on the lattice's shape; they keep the rest order that folds are drawn in.
+    if (grid.cols != mesh.cols || grid.rows != mesh.rows || grid.indices.size() != mesh.indexCount) {
+        mesh.indices.upload(grid.indices.data(), grid.indices.size() * sizeof(std::uint32_t), GL_STATIC_DRAW);
+        mesh.cols = grid.cols;
+        mesh.rows = grid.rows;
+        mesh.indexCount = grid.indices.size();
+    }
+    mesh.indices.bind();
+}
+
+void GlRenderer::Impl::warpPass(const LayerMesh& mesh, const gl::Texture& texture, bool multisample, Target& output)
+{
+    const bool msaa = multisample && layerMsaa.has_value();
+    const Target& target = msaa ? *layerMsaa : output;
+    target.fbo.bind();
+    SIMPLICIA_GL_CHECK(glViewport(0, 0, width, height));
+    SIMPLICIA_GL_CHECK(glDisable(GL_DEPTH_TEST));
+    SIMPLICIA_GL_CHECK(glDisable(GL_STENCIL_TEST));
+    SIMPLICIA_GL_CHECK(glDisable(GL_SCISSOR_TEST));
+    SIMPLICIA_GL_CHECK(glDisable(GL_CULL_FACE)); // folded triangles face the other way and must still be drawn
+    SIMPLICIA_GL_CHECK(glDisable(GL_BLEND));     // a later triangle overwrites an earlier one, as on the CPU
+    SIMPLICIA_GL_CHECK(glDisable(GL_FRAMEBUFFER_SRGB));
+    SIMPLICIA_GL_CHECK(glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE));
+    if (msaa) {
+        SIMPLICIA_GL_CHECK(glEnable(GL_MULTISAMPLE));
+    } else {
+        SIMPLICIA_GL_CHECK(glDisable(GL_MULTISAMPLE));
+    }
+    SIMPLICIA_GL_CHECK(glClearColor(0.0f, 0.0f, 0.0f, 0.0f));
+    SIMPLICIA_GL_CHECK(glClear(GL_COLOR_BUFFER_BIT));
+
+    gridProgram->use();
+    SIMPLICIA_GL_CHECK(glUniform2f(gridCanvasSize, static_cast<float>(width), static_cast<float>(height)));
+    SIMPLICIA_GL_CHECK(glUniform1i(gridImage, 0));
+    texture.bind(0);
+    mesh.vao.bind();
+    SIMPLICIA_GL_CHECK(glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(mesh.indexCount), GL_UNSIGNED_INT, nullptr));
+
+    if (msaa) {
+        SIMPLICIA_GL_CHECK(glBindFramebuffer(GL_READ_FRAMEBUFFER, layerMsaa->fbo.id()));
+        SIMPLICIA_GL_CHECK(glBindFramebuffer(GL_DRAW_FRAMEBUFFER, output.fbo.id()));
+        SIMPLICIA_GL_CHECK(glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST));
+    }
+}
+
+void GlRenderer::Impl::accumulatePass(float weight)
+{
+    canvas->fbo.bind();
+    SIMPLICIA_GL_CHECK(glViewport(0, 0, width, height));
+    SIMPLICIA_GL_CHECK(glDisable(GL_MULTISAMPLE));
+    SIMPLICIA_GL_CHECK(glEnable(GL_BLEND));
+    SIMPLICIA_GL_CHECK(glBlendEquation(GL_FUNC_ADD));
+    SIMPLICIA_GL_CHECK(glBlendFunc(GL_ONE, GL_ONE));
+    accumulateProgram->use();
+    SIMPLICIA_GL_CHECK(glUniform1i(accumulateLayer, 0));
+    SIMPLICIA_GL_CHECK(glUniform1f(accumulateWeight, weight));
+    layer->texture.bind(0);
+    emptyVao->bind();
+    SIMPLICIA_GL_CHECK(glDrawArrays(GL_TRIANGLES, 0, 3));
+}
+
+void GlRenderer::Impl::backgroundPass(const glm::dvec4& background)
+{
+    canvas->fbo.bind();
+    SIMPLICIA_GL_CHECK(glViewport(0, 0, width, height));
+    SIMPLICIA_GL_CHECK(glEnable(GL_BLEND));
+    SIMPLICIA_GL_CHECK(glBlendEquation(GL_FUNC_ADD));
+    SIMPLICIA_GL_CHECK(glBlendFunc(GL_ONE_MINUS_DST_ALPHA, GL_ONE)); // layers over the background
+    solidProgram->use();
+    const double a = background.a;
+    SIMPLICIA_GL_CHECK(glUniform4f(solidColor, static_cast<float>(background.r * a), static_cast<float>(background.g * a),
+                                   static_cast<float>(background.b * a), static_cast<float>(a)));
+    emptyVao->bind();
+    SIMPLICIA_GL_CHECK(glDrawArrays(GL_TRIANGLES, 0, 3));
+    SIMPLICIA_GL_CHECK(glDisable(GL_BLEND));
+}
+
+Expected<void> GlRenderer::Impl::drawFrame(const Project& project, const ProjectImages& images, double t,
+                                           FrameStats* stats)
+{
+    if (context && !context->makeCurrent()) {
+        return fail("the headless OpenGL context cannot be made current");
+    }
+    timings = GlTimings{};
+    const SavedState saved;
+    const Canvas& canvasSpec = images.canvas;
+    if (Expected<void> ok = ensureTargets(canvasSpec.width, canvasSpec.height); !ok) {
+        return ok;
+    }
+    canvas->fbo.bind();
+    SIMPLICIA_GL_CHECK(glViewport(0, 0, width, height));
+    SIMPLICIA_GL_CHECK(glClearColor(0.0f, 0.0f, 0.0f, 0.0f));
+    SIMPLICIA_GL_CHECK(glClear(GL_COLOR_BUFFER_BIT));
+
+    FrameStats total;
+    const std::vector<ImageLayer> layers = frameLayers(project, t);
+    // One layer at full weight is the canvas itself: skip the layer target and the accumulate pass.
+    const bool direct = layers.size() == 1 && layers.front().weight == 1.0;
+    Target& output = direct ? *canvas : *layer;
+    if (meshes.size() < layers.size()) {
+        meshes.resize(layers.size());
+    }
+    for (std::size_t li = 0; li < layers.size(); ++li) {
+        const ImageLayer& frameLayer = layers[li];
+        const auto imageIndex = static_cast<std::size_t>(frameLayer.imageIndex);
+        if (imageIndex >= images.images.size() || imageIndex >= project.images.size()) {
+            return fail("layer " + std::to_string(li) + " names image " + std::to_string(imageIndex) +
+                        ", which was not loaded");
+        }
+        const Image& image = images.images[imageIndex];
+        const Placement placement = project.images[imageIndex].placement.value_or(Placement{});
+        LayerMesh& mesh = meshes[li];
+
+        if (project.defaults.mapping == Mapping::Inverse) {
+            // FBIM has no grid: warp on the CPU (core), then draw the layer 1:1 through the grid pass.
+            Clock::time_point start = Clock::now();
+            Image warped(width, height, glm::vec4(0.0f));
+            inverseWarp(TranslationField::inverseOf(frameLayer.pairs), image, placement, project.defaults.border,
+                        warped);
+            ForwardGrid quad;
+            quad.cols = 1;
+            quad.rows = 1;
+            quad.uv = {Vec2(0, 0), Vec2(width, 0), Vec2(0, height), Vec2(width, height)};
+            quad.rest = quad.uv;
+            quad.moved = quad.uv;
+            quad.indices = {0, 1, 3, 0, 3, 2};
+            timings.grid += msSince(start);
+            start = Clock::now();
+            if (!cpuLayer) {
+                cpuLayer.emplace(GL_TEXTURE_2D);
+            }
+            cpuLayer->bind(0);
+            SIMPLICIA_GL_CHECK(glPixelStorei(GL_UNPACK_ALIGNMENT, 4));
+            SIMPLICIA_GL_CHECK(glPixelStorei(GL_UNPACK_ROW_LENGTH, 0));
+            SIMPLICIA_GL_CHECK(
+                glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, width, height, 0, GL_RGBA, GL_FLOAT, warped.rgba.data()));
+            SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST));
+            SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST));
+            SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 0));
+            uploadMesh(mesh, quad, width, height);
+            timings.upload += msSince(start);
+            start = Clock::now();
+            warpPass(mesh, *cpuLayer, false, output);
+            if (!direct) {
+                accumulatePass(static_cast<float>(frameLayer.weight));
+            }
+            timings.draw += msSince(start);
+            continue;
+        }
+
+        Clock::time_point start = Clock::now();
+        const TranslationField field(frameLayer.pairs);
+        const ForwardGrid grid =
+            buildForwardGrid(image.width, image.height, width, height, placement, field,
+                             GridOptions{project.defaults.gridSpacing, project.defaults.border});
+        total.triangles += static_cast<std::int64_t>(grid.triangleCount());
+        total.folded += countFoldedTriangles(grid);
+        timings.grid += msSince(start);
+
+        start = Clock::now();
+        Expected<const gl::Texture*> texture = imageTexture(frameLayer.imageIndex, image);
+        if (!texture) {
+            return std::unexpected(texture.error());
+        }
+        uploadMesh(mesh, grid, image.width, image.height);
+        timings.upload += msSince(start);
+
+        start = Clock::now();
+        warpPass(mesh, **texture, true, output);
+        if (!direct) {
+            accumulatePass(static_cast<float>(frameLayer.weight));
+        }
+        timings.draw += msSince(start);
+    }
+    const Clock::time_point start = Clock::now();
+    backgroundPass(canvasSpec.background);
+    SIMPLICIA_GL_CHECK(glFinish());
+    timings.draw += msSince(start);
+    if (stats != nullptr) {
+        *stats = total;
+    }
+    return {};
+}
+
+Image GlRenderer::Impl::readCanvas()
+{
+    const Clock::time_point start = Clock::now();
+    if (!canvas) {
+        return Image();
+    }
+    if (context) {
+        context->makeCurrent();
+    }
+    const SavedState saved;
+    Image out;
+    out.width = width;
+    out.height = height;
+    out.rgba.resize(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4);
+    SIMPLICIA_GL_CHECK(glBindFramebuffer(GL_READ_FRAMEBUFFER, canvas->fbo.id()));
+    SIMPLICIA_GL_CHECK(glReadBuffer(GL_COLOR_ATTACHMENT0));
+    SIMPLICIA_GL_CHECK(glPixelStorei(GL_PACK_ALIGNMENT, 4));
+    SIMPLICIA_GL_CHECK(glPixelStorei(GL_PACK_ROW_LENGTH, 0));
+    SIMPLICIA_GL_CHECK(glReadPixels(0, 0, width, height, GL_RGBA, GL_FLOAT, out.rgba.data()));
+    // The one flip: GL's row 0 is the canvas's bottom row (the projection put canvas y = 0 at the top).
+    const std::size_t row = static_cast<std::size_t>(width) * 4;
+    for (int y = 0; y < height / 2; ++y) {
+        float* a = out.rgba.data() + static_cast<std::size_t>(y) * row;
+        float* b = out.rgba.data() + static_cast<std::size_t>(height - 1 - y) * row;
+        std::swap_ranges(a, a + row, b);
+    }
+    timings.readback = msSince(start);
+    return out;
+}
+
+GlRenderer::GlRenderer(std::unique_ptr<Impl> impl)
+    : m_impl(std::move(impl))
+{
+}
+
+GlRenderer::~GlRenderer() = default;
+
+Expected<std::unique_ptr<GlRenderer>> GlRenderer::createHeadless(const GlOptions& options)
+{
+    Expected<HeadlessContext> context = HeadlessContext::create();
+    if (!context) {
+        return std::unexpected(context.error());
+    }
+    auto impl = std::make_unique<Impl>();
+    impl->description = context->description();
+    impl->context.emplace(std::move(*context));
+    impl->options = options;
+    if (Expected<void> ok = impl->init(); !ok) {
+        return std::unexpected(ok.error());
+    }
+    return std::unique_ptr<GlRenderer>(new GlRenderer(std::move(impl)));
+}
+
+Expected<std::unique_ptr<GlRenderer>> GlRenderer::createInCurrentContext(const GlOptions& options)
+{
+    if (glGetString(GL_VERSION) == nullptr) {
+        return fail("no OpenGL context is current");
+    }
+    auto impl = std::make_unique<Impl>();
+    impl->options = options;
+    if (Expected<void> ok = impl->init(); !ok) {
+        return std::unexpected(ok.error());
+    }
+    return std::unique_ptr<GlRenderer>(new GlRenderer(std::move(impl)));
+}
+
+Expected<Image> GlRenderer::render(const Project& project, const ProjectImages& images, double t, FrameStats* stats)
+{
+    if (Expected<void> ok = m_impl->drawFrame(project, images, t, stats); !ok) {
+        return std::unexpected(ok.error());
+    }
+    return m_impl->readCanvas();
+}
+
+Expected<void> GlRenderer::draw(const Project& project, const ProjectImages& images, double t, FrameStats* stats)
+{
+    return m_impl->drawFrame(project, images, t, stats);
+}
+
+Image GlRenderer::readback()
+{
+    return m_impl->readCanvas();
+}
+
+unsigned GlRenderer::canvasTexture() const
+{
+    return m_impl->canvas ? m_impl->canvas->texture.id() : 0u;
+}
+
+const GlOptions& GlRenderer::options() const
+{
+    return m_impl->options;
+}
+
+void GlRenderer::setOptions(const GlOptions& options)
+{
+    m_impl->options = options;
+}
+
+const GlTimings& GlRenderer::lastTimings() const
+{
+    return m_impl->timings;
+}
+
+int GlRenderer::effectiveSamples() const
+{
+    return samplesFor(m_impl->options, m_impl->maxSamples);
+}
+
+void GlRenderer::releaseTextures()
+{
+    if (m_impl->context) {
+        m_impl->context->makeCurrent();
+    }
+    m_impl->textures.clear();
+}
+
+const std::string& GlRenderer::description() const
+{
+    return m_impl->description;
+}
+
+} // namespace simplicia
