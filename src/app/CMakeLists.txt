@@ -10,3 +10,8 @@ if(TARGET simplicia_ui)
     target_link_libraries(simplicia PRIVATE simplicia_ui)
     target_compile_definitions(simplicia PRIVATE SIMPLICIA_HAVE_EDITOR=1)
 endif()
+# The GL renderer, the default of `render --backend auto` when a context can be had.
+if(TARGET simplicia_gl)
+    target_link_libraries(simplicia PRIVATE simplicia_gl)
+    target_compile_definitions(simplicia PRIVATE SIMPLICIA_HAVE_GL=1)
+endif()

@@ -470,7 +470,11 @@ int runRender(const RenderArgs& args)
         plan.width = size->first;
         plan.height = size->second;
     }
-    auto renderer = makeFrameRenderer(args.backend, args.quiet);
+    // Float framebuffers for outputs that keep more than 8 bits (EXR, TIFF written at 16 bits).
+    std::string ext = fs::path(args.output).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    const bool floatOutput = plan.kind != OutputKind::Video && (ext == ".exr" || ext == ".tif" || ext == ".tiff");
+    auto renderer = makeFrameRenderer(args.backend, args.quiet, floatOutput);
     if (!renderer) {
         return badInput(renderer.error().message);
     }

@@ -1,5 +1,9 @@
 #include "app/frame_renderer.h"
 
+#ifdef SIMPLICIA_HAVE_GL
+#include "render/gl_renderer.h"
+#endif
+
 #include <cstdio>
 
 namespace simplicia::app {
@@ -18,14 +22,71 @@ private:
     WarpCache m_cache; // grids and field caches reused from frame to frame
 };
 
+#ifdef SIMPLICIA_HAVE_GL
+class GlFrameRenderer final : public FrameRenderer {
+public:
+    GlFrameRenderer(std::unique_ptr<GlRenderer> gl, bool quiet)
+        : m_gl(std::move(gl))
+        , m_quiet(quiet)
+    {
+    }
+
+    Image render(const Project& project, const ProjectImages& images, double t, FrameStats* stats) override
+    {
+        if (!m_useCpu) {
+            auto frame = m_gl->render(project, images, t, stats);
+            if (frame) {
+                return std::move(*frame);
+            }
+            // Only sizes beyond the GL's limits fail here, and they fail for every frame: stay on the CPU.
+            if (!m_quiet) {
+                std::fprintf(stderr, "simplicia: notice: GL cannot render this project (%s); using the CPU renderer\n",
+                             frame.error().message.c_str());
+            }
+            m_useCpu = true;
+        }
+        return m_cpu.render(project, images, t, stats);
+    }
+    const char* name() const override { return m_useCpu ? "cpu" : "gl"; }
+
+private:
+    std::unique_ptr<GlRenderer> m_gl;
+    CpuFrameRenderer m_cpu;
+    bool m_quiet = false;
+    bool m_useCpu = false;
+};
+#endif
+
 } // namespace
 
-Expected<std::unique_ptr<FrameRenderer>> makeFrameRenderer(const std::string& backend, bool quiet)
+Expected<std::unique_ptr<FrameRenderer>> makeFrameRenderer(const std::string& backend, bool quiet, bool floatOutput)
 {
+    if (backend == "cpu") {
+        return std::unique_ptr<FrameRenderer>(std::make_unique<CpuFrameRenderer>());
+    }
+#ifdef SIMPLICIA_HAVE_GL
+    GlOptions options;
+    if (floatOutput) {
+        options.format = FramebufferFormat::Rgba32F;
+    }
+    auto gl = GlRenderer::createHeadless(options);
+    if (gl) {
+        return std::unique_ptr<FrameRenderer>(std::make_unique<GlFrameRenderer>(std::move(*gl), quiet));
+    }
+    if (backend == "gl") {
+        return fail("--backend gl: no OpenGL context (" + gl.error().message + "); use --backend cpu");
+    }
+    if (!quiet) {
+        std::fprintf(stderr, "simplicia: notice: no OpenGL context (%s); rendering on the CPU\n", gl.error().message.c_str());
+    }
+#else
     if (backend == "gl") {
         return fail("--backend gl: this build has no GL renderer (use --backend cpu)");
     }
-    (void)quiet;
+    if (!quiet) {
+        std::fprintf(stderr, "simplicia: notice: this build has no GL renderer; rendering on the CPU\n");
+    }
+#endif
     return std::unique_ptr<FrameRenderer>(std::make_unique<CpuFrameRenderer>());
 }
 

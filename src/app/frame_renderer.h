@@ -17,7 +17,9 @@ public:
 };
 
 /// backend: "cpu", "gl" or "auto". `auto` takes GL when a context can be had and otherwise the CPU twin, with a
-/// one-line notice on stderr (unless quiet). `gl` without a context is an error.
-Expected<std::unique_ptr<FrameRenderer>> makeFrameRenderer(const std::string& backend, bool quiet);
+/// one-line notice on stderr (unless quiet). `gl` without a context is an error. floatOutput asks the GL for float
+/// framebuffers (for EXR and 16-bit TIFF output); 8-bit ones are about twice as fast on llvmpipe.
+Expected<std::unique_ptr<FrameRenderer>> makeFrameRenderer(const std::string& backend, bool quiet,
+                                                           bool floatOutput = false);
 
 } // namespace simplicia::app

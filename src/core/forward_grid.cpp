@@ -1,7 +1,11 @@
 #include "core/forward_grid.h"
 
+#include <glm/geometric.hpp>
+
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <map>
 
 namespace simplicia {
 
@@ -45,9 +49,16 @@ std::vector<double> latticeLines(int size, double spacing, double marginBefore, 
     return lines;
 }
 
+std::uint64_t nextGeneration()
+{
+    static std::atomic<std::uint64_t> counter{0};
+    return ++counter;
+}
+
 ForwardGrid makeLattice(const std::vector<double>& xs, const std::vector<double>& ys, int imageW, int imageH)
 {
     ForwardGrid g;
+    g.generation = nextGeneration();
     g.cols = static_cast<int>(xs.size()) - 1;
     g.rows = static_cast<int>(ys.size()) - 1;
     const std::size_t nv = xs.size() * ys.size();
@@ -70,6 +81,15 @@ ForwardGrid makeLattice(const std::vector<double>& xs, const std::vector<double>
             g.indices.insert(g.indices.end(), {a, b, c, a, c, d});
         }
     }
+    const std::uint32_t lastRow = static_cast<std::uint32_t>(g.rows) * stride;
+    for (std::uint32_t i = 0; i < stride; ++i) {
+        g.boundary.push_back(i);
+        g.boundary.push_back(lastRow + i);
+    }
+    for (std::uint32_t j = 1; j < static_cast<std::uint32_t>(g.rows); ++j) {
+        g.boundary.push_back(j * stride);
+        g.boundary.push_back(j * stride + stride - 1);
+    }
     return g;
 }
 
@@ -88,15 +108,8 @@ void moveGrid(ForwardGrid& grid, const Placement& placement, const TranslationFi
 bool gridCoversCanvas(const ForwardGrid& g, int canvasW, int canvasH)
 {
     auto inside = [&](Vec2 p) { return p.x > 0.0 && p.x < canvasW && p.y > 0.0 && p.y < canvasH; };
-    const int stride = g.cols + 1;
-    for (int i = 0; i <= g.cols; ++i) {
-        if (inside(g.moved[i]) || inside(g.moved[static_cast<std::size_t>(g.rows) * stride + i])) {
-            return false;
-        }
-    }
-    for (int j = 0; j <= g.rows; ++j) {
-        if (inside(g.moved[static_cast<std::size_t>(j) * stride]) ||
-            inside(g.moved[static_cast<std::size_t>(j) * stride + g.cols])) {
+    for (std::uint32_t i : g.boundary) {
+        if (inside(g.moved[i])) {
             return false;
         }
     }
@@ -150,6 +163,237 @@ std::int64_t countFoldedTriangles(const ForwardGrid& grid)
         }
     }
     return folded;
+}
+
+} // namespace simplicia
+
+namespace simplicia {
+
+namespace {
+
+struct Cell {
+    double x0, y0, x1, y1;
+};
+
+// Root lines along one axis for the adaptive lattice: the image edges, every `coarse` inside, and the uniform
+// lattice's margin lines thinned to gaps of at least `coarse`.
+std::vector<double> adaptiveRootLines(int size, double spacing, double coarse, double marginBefore, double marginAfter)
+{
+    auto thin = [&](const std::vector<double>& offsets) {
+        std::vector<double> kept;
+        double last = 0.0;
+        for (std::size_t i = 0; i < offsets.size(); ++i) {
+            if (offsets[i] - last >= coarse * 0.999 || i + 1 == offsets.size()) {
+                kept.push_back(offsets[i]);
+                last = offsets[i];
+            }
+        }
+        return kept;
+    };
+    std::vector<double> lines;
+    const std::vector<double> before = thin(marginOffsets(marginBefore, spacing));
+    for (auto it = before.rbegin(); it != before.rend(); ++it) {
+        lines.push_back(-*it);
+    }
+    const int inner = std::max(1, static_cast<int>(std::ceil(size / coarse - 1e-9)));
+    for (int i = 0; i < inner; ++i) {
+        lines.push_back(coarse * i);
+    }
+    lines.push_back(size);
+    for (double offset : thin(marginOffsets(marginAfter, spacing))) {
+        lines.push_back(size + offset);
+    }
+    return lines;
+}
+
+double distanceToRect(const Cell& c, Vec2 p)
+{
+    const double dx = std::max({c.x0 - p.x, 0.0, p.x - c.x1});
+    const double dy = std::max({c.y0 - p.y, 0.0, p.y - c.y1});
+    return std::sqrt(dx * dx + dy * dy);
+}
+
+} // namespace
+
+ForwardGrid makeAdaptiveLattice(int imageW, int imageH, int canvasW, int canvasH, const Placement& placement,
+                                const GridOptions& options, int marginLevel,
+                                const std::vector<const TranslationField*>& fields)
+{
+    const double s = std::max(options.spacing, 0.25);
+    const double coarse = 16.0 * s;
+    const double finest = s / 4.0;
+    const double nearSize = 4.0 * s; // cells touching a source simplex are split at least down to this
+    const double refineTol = 0.5 * options.tolerance;
+    std::vector<double> xs, ys;
+    if (options.border == Border::Transparent) {
+        xs = adaptiveRootLines(imageW, s, coarse, 0, 0);
+        ys = adaptiveRootLines(imageH, s, coarse, 0, 0);
+    } else {
+        double minX = 0.0, minY = 0.0, maxX = imageW, maxY = imageH;
+        for (Vec2 c : {Vec2(0, 0), Vec2(canvasW, 0), Vec2(0, canvasH), Vec2(canvasW, canvasH)}) {
+            const Vec2 p = placement.applyInverse(c);
+            minX = std::min(minX, p.x);
+            minY = std::min(minY, p.y);
+            maxX = std::max(maxX, p.x);
+            maxY = std::max(maxY, p.y);
+        }
+        const double margin = std::max(16.0 * s, 0.25 * std::max(imageW, imageH)) * std::ldexp(1.0, marginLevel);
+        xs = adaptiveRootLines(imageW, s, coarse, margin - minX, margin + maxX - imageW);
+        ys = adaptiveRootLines(imageH, s, coarse, margin - minY, margin + maxY - imageH);
+    }
+    // Source vertices in the image's pixels, to keep cells near features fine.
+    const Similarity toImage = placement.inverse();
+    std::vector<Vec2> featurePoints;
+    if (!fields.empty()) {
+        for (const SimplexPair& p : fields.front()->pairs()) {
+            for (int v = 0; v < vertexCount(p.source.kind); ++v) {
+                featurePoints.push_back(toImage.apply(p.source.v[v]));
+            }
+            if (p.source.kind != SimplexKind::Point) { // segment midpoints too, for long lines and triangles
+                for (int v = 0; v < vertexCount(p.source.kind); ++v) {
+                    const int w = (v + 1) % vertexCount(p.source.kind);
+                    featurePoints.push_back(toImage.apply(0.5 * (p.source.v[v] + p.source.v[w])));
+                }
+            }
+        }
+    }
+    const Similarity toCanvas = placement.forward();
+
+    std::vector<Cell> pending, leaves;
+    for (std::size_t j = 0; j + 1 < ys.size(); ++j) {
+        for (std::size_t i = 0; i + 1 < xs.size(); ++i) {
+            pending.push_back({xs[i], ys[j], xs[i + 1], ys[j + 1]});
+        }
+    }
+    constexpr int kS = 5; // samples per side, corners included
+    std::vector<Vec2> samples, mapped;
+    while (!pending.empty()) {
+        samples.clear();
+        for (const Cell& c : pending) {
+            for (int b = 0; b < kS; ++b) {
+                for (int a = 0; a < kS; ++a) {
+                    const double u = a / double(kS - 1), v = b / double(kS - 1);
+                    samples.push_back(toCanvas.apply(Vec2(c.x0 + u * (c.x1 - c.x0), c.y0 + v * (c.y1 - c.y0))));
+                }
+            }
+        }
+        std::vector<double> error(pending.size(), 0.0);
+        mapped.resize(samples.size());
+        for (const TranslationField* field : fields) {
+            field->evaluate(samples, mapped);
+            for (std::size_t ci = 0; ci < pending.size(); ++ci) {
+                const Vec2* f = &mapped[ci * kS * kS];
+                const Vec2 f00 = f[0], f10 = f[kS - 1], f01 = f[(kS - 1) * kS], f11 = f[kS * kS - 1];
+                double worst = 0.0;
+                for (int b = 0; b < kS; ++b) {
+                    for (int a = 0; a < kS; ++a) {
+                        const double u = a / double(kS - 1), v = b / double(kS - 1);
+                        // The cell's two triangles: (00, 10, 11) where u >= v, (00, 11, 01) where v > u.
+                        const Vec2 lin = u >= v ? f00 + u * (f10 - f00) + v * (f11 - f10) : f00 + v * (f01 - f00) + u * (f11 - f01);
+                        worst = std::max(worst, glm::length(f[b * kS + a] - lin));
+                    }
+                }
+                error[ci] = std::max(error[ci], worst);
+            }
+        }
+        std::vector<Cell> next;
+        for (std::size_t ci = 0; ci < pending.size(); ++ci) {
+            const Cell& c = pending[ci];
+            const double size = std::max(c.x1 - c.x0, c.y1 - c.y0);
+            bool split = error[ci] > refineTol && size > finest * 1.999;
+            if (!split && size > nearSize * 1.001) {
+                for (Vec2 p : featurePoints) {
+                    if (distanceToRect(c, p) < size) {
+                        split = true;
+                        break;
+                    }
+                }
+            }
+            if (split) {
+                const double mx = 0.5 * (c.x0 + c.x1), my = 0.5 * (c.y0 + c.y1);
+                next.push_back({c.x0, c.y0, mx, my});
+                next.push_back({mx, c.y0, c.x1, my});
+                next.push_back({c.x0, my, mx, c.y1});
+                next.push_back({mx, my, c.x1, c.y1});
+            } else {
+                leaves.push_back(c);
+            }
+        }
+        pending.swap(next);
+    }
+    std::sort(leaves.begin(), leaves.end(), [](const Cell& a, const Cell& b) {
+        return a.y0 != b.y0 ? a.y0 < b.y0 : a.x0 < b.x0;
+    });
+
+    ForwardGrid g;
+    g.generation = nextGeneration();
+    g.cols = static_cast<int>(leaves.size());
+    g.rows = 0;
+    std::map<std::pair<double, double>, std::uint32_t> byRow; // (y, x): points along horizontal sides
+    std::map<std::pair<double, double>, std::uint32_t> byCol; // (x, y): points along vertical sides
+    auto vertex = [&](double x, double y) -> std::uint32_t {
+        auto [it, added] = byRow.try_emplace({y, x}, static_cast<std::uint32_t>(g.rest.size()));
+        if (added) {
+            g.rest.emplace_back(x, y);
+            g.uv.emplace_back(std::clamp(x, 0.0, static_cast<double>(imageW)), std::clamp(y, 0.0, static_cast<double>(imageH)));
+            byCol.emplace(std::make_pair(x, y), it->second);
+        }
+        return it->second;
+    };
+    for (const Cell& c : leaves) {
+        vertex(c.x0, c.y0);
+        vertex(c.x1, c.y0);
+        vertex(c.x0, c.y1);
+        vertex(c.x1, c.y1);
+    }
+    std::vector<std::uint32_t> ring;
+    for (const Cell& c : leaves) {
+        ring.clear();
+        // Around the cell: top left->right, right top->bottom, bottom right->left, left bottom->top, each side
+        // with every lattice vertex on it (the corners of finer neighbours), so shared edges match exactly.
+        for (auto it = byRow.lower_bound({c.y0, c.x0}); it != byRow.end() && it->first.first == c.y0 && it->first.second < c.x1; ++it) {
+            ring.push_back(it->second);
+        }
+        for (auto it = byCol.lower_bound({c.x1, c.y0}); it != byCol.end() && it->first.first == c.x1 && it->first.second < c.y1; ++it) {
+            ring.push_back(it->second);
+        }
+        {
+            std::vector<std::uint32_t> side;
+            for (auto it = byRow.lower_bound({c.y1, c.x0}); it != byRow.end() && it->first.first == c.y1 && it->first.second <= c.x1; ++it) {
+                if (it->first.second > c.x0) {
+                    side.push_back(it->second);
+                }
+            }
+            ring.insert(ring.end(), side.rbegin(), side.rend());
+            side.clear();
+            for (auto it = byCol.lower_bound({c.x0, c.y0}); it != byCol.end() && it->first.first == c.x0 && it->first.second <= c.y1; ++it) {
+                if (it->first.second > c.y0) {
+                    side.push_back(it->second);
+                }
+            }
+            ring.insert(ring.end(), side.rbegin(), side.rend());
+        }
+        if (ring.size() == 4) {
+            const std::uint32_t a = ring[0], b = ring[1], cc = ring[2], d = ring[3];
+            g.indices.insert(g.indices.end(), {a, b, cc, a, cc, d});
+            continue;
+        }
+        const std::uint32_t m = static_cast<std::uint32_t>(g.rest.size());
+        const double mx = 0.5 * (c.x0 + c.x1), my = 0.5 * (c.y0 + c.y1);
+        g.rest.emplace_back(mx, my);
+        g.uv.emplace_back(std::clamp(mx, 0.0, static_cast<double>(imageW)), std::clamp(my, 0.0, static_cast<double>(imageH)));
+        for (std::size_t i = 0; i < ring.size(); ++i) {
+            g.indices.insert(g.indices.end(), {ring[i], ring[(i + 1) % ring.size()], m});
+        }
+    }
+    const double minX = xs.front(), maxX = xs.back(), minY = ys.front(), maxY = ys.back();
+    for (std::uint32_t i = 0; i < g.rest.size(); ++i) {
+        const Vec2 p = g.rest[i];
+        if (p.x == minX || p.x == maxX || p.y == minY || p.y == maxY) {
+            g.boundary.push_back(i);
+        }
+    }
+    return g;
 }
 
 } // namespace simplicia

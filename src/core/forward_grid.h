@@ -13,21 +13,38 @@ namespace simplicia {
 /// Each cell is two triangles; triangles are listed row by row, left to right (the rest order that
 /// fold-overs are drawn in).
 struct ForwardGrid {
-    int cols = 0;
-    int rows = 0;
+    int cols = 0; ///< uniform lattice: cells across; adaptive: number of leaf cells
+    int rows = 0; ///< uniform lattice: cells down; adaptive: 0
+    std::uint64_t generation = 0; ///< a new value for every lattice built, so renderers know when to re-upload
     std::vector<Vec2> rest;  ///< rest positions in the image's pixels (may lie outside the image in the margin)
     std::vector<Vec2> uv;    ///< texture coordinates in the image's pixels, clamped to [0, w] x [0, h]
     std::vector<Vec2> moved; ///< canvas positions after placement and field
     std::vector<std::uint32_t> indices; ///< 3 per triangle, in draw order
+    std::vector<std::uint32_t> boundary; ///< the vertices on the lattice's outer boundary
 
     std::size_t vertexCount() const { return rest.size(); }
     std::size_t triangleCount() const { return indices.size() / 3; }
 };
 
+enum class GridKind { Uniform, Adaptive };
+
 struct GridOptions {
-    double spacing = 4.0;          ///< vertex spacing in image pixels
+    double spacing = 4.0;          ///< vertex spacing in image pixels (adaptive: the finest cells' usual size)
     Border border = Border::Clamp; ///< clamp: extend past the image so the moved margin covers the canvas
+    GridKind kind = GridKind::Uniform;
+    double tolerance = 0.25; ///< adaptive: bound on |interpolated moved position - field| in canvas px
 };
+
+/// An error-bounded adaptive lattice: cells of up to 16 x spacing, split in four while the piecewise-linear
+/// interpolation of any of `fields` over the cell's two triangles misses the field by more than
+/// tolerance / 2 on a 5x5 sample pattern, down to spacing / 4; cells within their own size of a source vertex
+/// or edge midpoint are split down to 4 x spacing, so that no feature falls between samples. Cells
+/// with finer neighbours are fanned from their centre through every vertex on their sides, so there are no
+/// T-junctions. Leaves are ordered by rest position (y, then x), as folds are drawn. The fields work in canvas
+/// space; rest points are carried there by `placement`.
+ForwardGrid makeAdaptiveLattice(int imageW, int imageH, int canvasW, int canvasH, const Placement& placement,
+                                const GridOptions& options, int marginLevel,
+                                const std::vector<const TranslationField*>& fields);
 
 /// Builds the grid for one image of size (imageW, imageH) placed on a canvas of (canvasW, canvasH), and moves it
 /// through `placement` and then `field` (which works in canvas space). With Border::Clamp the rest grid covers

@@ -87,6 +87,50 @@ std::vector<double> blendWeights(const Project& project, double t)
     return w;
 }
 
+std::vector<SimplexPair> imagePairs(const Project& project, std::size_t imageIndex, double t)
+{
+    std::vector<SimplexPair> pairs;
+    const std::string& id = project.images[imageIndex].id;
+    for (const Feature& f : project.features) {
+        if (!f.sourceOn(id)) {
+            continue;
+        }
+        const std::vector<Vec2> src = sourceOnCanvas(project, f, id);
+        const std::vector<Vec2> dst = evaluateTarget(project, f, t);
+        SimplexPair pair;
+        pair.source.kind = f.kind;
+        pair.target.kind = f.kind;
+        for (int v = 0; v < vertexCount(f.kind) && v < static_cast<int>(src.size()) && v < static_cast<int>(dst.size()); ++v) {
+            pair.source.v[v] = src[v];
+            pair.target.v[v] = dst[v];
+        }
+        pair.weight = f.weight.value_or(project.defaults.weight);
+        pairs.push_back(pair);
+    }
+    return pairs;
+}
+
+std::vector<double> clipSampleTimes(const Project& project)
+{
+    std::vector<double> times;
+    for (const Feature& f : project.features) {
+        for (const GeometryKey& k : f.target) {
+            times.push_back(std::min(k.t, project.duration));
+        }
+    }
+    for (const BlendKey& k : project.blend) {
+        times.push_back(std::min(k.t, project.duration));
+    }
+    const std::int64_t frames = project.frameCount();
+    const std::int64_t samples = std::min<std::int64_t>(frames, 16);
+    for (std::int64_t i = 0; i < samples; ++i) {
+        times.push_back(project.frameTime(samples > 1 ? i * (frames - 1) / (samples - 1) : 0));
+    }
+    std::sort(times.begin(), times.end());
+    times.erase(std::unique(times.begin(), times.end()), times.end());
+    return times;
+}
+
 std::vector<ImageLayer> frameLayers(const Project& project, double t)
 {
     const std::vector<double> weights = blendWeights(project, t);
@@ -98,23 +142,7 @@ std::vector<ImageLayer> frameLayers(const Project& project, double t)
         ImageLayer layer;
         layer.imageIndex = static_cast<int>(i);
         layer.weight = weights[i];
-        const std::string& id = project.images[i].id;
-        for (const Feature& f : project.features) {
-            if (!f.sourceOn(id)) {
-                continue;
-            }
-            const std::vector<Vec2> src = sourceOnCanvas(project, f, id);
-            const std::vector<Vec2> dst = evaluateTarget(project, f, t);
-            SimplexPair pair;
-            pair.source.kind = f.kind;
-            pair.target.kind = f.kind;
-            for (int v = 0; v < vertexCount(f.kind) && v < static_cast<int>(src.size()) && v < static_cast<int>(dst.size()); ++v) {
-                pair.source.v[v] = src[v];
-                pair.target.v[v] = dst[v];
-            }
-            pair.weight = f.weight.value_or(project.defaults.weight);
-            layer.pairs.push_back(pair);
-        }
+        layer.pairs = imagePairs(project, i, t);
         layers.push_back(std::move(layer));
     }
     return layers;
@@ -129,8 +157,8 @@ const ForwardGrid& WarpCache::grid(const Project& project, const ProjectImages& 
     Entry& e = m_entries[index];
     const Image& tex = images.images[index];
     const Placement placement = project.images[index].placement.value_or(Placement{});
-    const GridOptions options{project.defaults.gridSpacing, project.defaults.border};
-    const bool sameLattice = e.valid && e.imageW == tex.width && e.imageH == tex.height &&
+    const GridOptions options{project.defaults.gridSpacing, project.defaults.border, m_kind, m_tolerance};
+    const bool sameLattice = e.valid && e.imageW == tex.width && e.imageH == tex.height && e.options.kind == options.kind &&
                              e.canvasW == images.canvas.width && e.canvasH == images.canvas.height &&
                              e.placement == placement && e.options.spacing == options.spacing &&
                              e.options.border == options.border;
@@ -146,8 +174,23 @@ const ForwardGrid& WarpCache::grid(const Project& project, const ProjectImages& 
     bool fresh = !sameLattice || !e.cache.matches(layer.pairs);
     for (;;) {
         if (fresh) {
-            if (!sameLattice || e.grid.rest.empty()) {
-                e.grid = makeGridLattice(e.imageW, e.imageH, e.canvasW, e.canvasH, placement, options, e.marginLevel);
+            if (!sameLattice || e.grid.rest.empty() || m_kind == GridKind::Adaptive) {
+                if (m_kind == GridKind::Adaptive) {
+                    // One lattice for the whole clip: refined wherever any sampled frame's field bends.
+                    std::vector<TranslationField> fields;
+                    fields.emplace_back(layer.pairs);
+                    for (double time : clipSampleTimes(project)) {
+                        fields.emplace_back(imagePairs(project, index, time));
+                    }
+                    std::vector<const TranslationField*> fieldPtrs;
+                    for (const TranslationField& f : fields) {
+                        fieldPtrs.push_back(&f);
+                    }
+                    e.grid = makeAdaptiveLattice(e.imageW, e.imageH, e.canvasW, e.canvasH, placement, options,
+                                                 e.marginLevel, fieldPtrs);
+                } else {
+                    e.grid = makeGridLattice(e.imageW, e.imageH, e.canvasW, e.canvasH, placement, options, e.marginLevel);
+                }
                 e.placed.resize(e.grid.rest.size());
                 const Similarity toCanvas = placement.forward();
                 for (std::size_t i = 0; i < e.placed.size(); ++i) {

@@ -32,6 +32,12 @@ struct ImageLayer {
 /// Tracks at t -> the layers with non-zero weight (ARCHITECTURE.md §2).
 std::vector<ImageLayer> frameLayers(const Project& project, double t);
 
+/// Image `imageIndex`'s pairs at t (sources on the canvas, targets at t), whatever its blend weight.
+std::vector<SimplexPair> imagePairs(const Project& project, std::size_t imageIndex, double t);
+
+/// Times a clip-wide grid is built from: every key time of the project and up to 16 evenly spaced frame times.
+std::vector<double> clipSampleTimes(const Project& project);
+
 /// The normalised blend weights of all images at t (project-format.md `blend`).
 std::vector<double> blendWeights(const Project& project, double t);
 
@@ -46,6 +52,14 @@ struct FrameStats {
 /// vertex. Not thread-safe: one cache per renderer.
 class WarpCache {
 public:
+    /// grid: Adaptive builds one error-bounded lattice per image for the whole clip, from the field at every
+    /// key time and at up to 16 evenly spaced frame times (makeAdaptiveLattice); Uniform uses the regular lattice.
+    explicit WarpCache(GridKind grid = GridKind::Adaptive, double tolerance = 0.25)
+        : m_kind(grid)
+        , m_tolerance(tolerance)
+    {
+    }
+
     /// The grid of `layer`, moved to the layer's targets. Forward mapping only.
     const ForwardGrid& grid(const Project& project, const ProjectImages& images, const ImageLayer& layer);
 
@@ -66,6 +80,8 @@ private:
         FieldCache cache;
     };
     std::vector<Entry> m_entries; // by image index
+    GridKind m_kind;
+    double m_tolerance;
     int m_builds = 0;
 };
 

@@ -159,8 +159,7 @@ struct LayerMesh {
     gl::Buffer uvs{GL_ARRAY_BUFFER};
     gl::Buffer indices{GL_ELEMENT_ARRAY_BUFFER};
     std::vector<float> uvData; // what `uvs` holds
-    int cols = -1;
-    int rows = -1;
+    std::uint64_t generation = 0; // of the ForwardGrid lattice whose indices are uploaded
     std::size_t indexCount = 0;
 };
 
@@ -203,6 +202,7 @@ struct GlRenderer::Impl {
 
     std::vector<std::optional<CachedTexture>> textures; // by image index
     std::vector<LayerMesh> meshes;                       // by layer slot in the frame
+    WarpCache warpCache;                                 // grids and source-only field caches across frames
     std::vector<float> positionData;
     std::vector<float> uvScratch;
 
@@ -395,10 +395,9 @@ void GlRenderer::Impl::uploadMesh(LayerMesh& mesh, const ForwardGrid& grid, int 
     SIMPLICIA_GL_CHECK(glVertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr));
 
     // Indices depend only on the lattice's shape; they keep the rest order that folds are drawn in.
-    if (grid.cols != mesh.cols || grid.rows != mesh.rows || grid.indices.size() != mesh.indexCount) {
+    if (grid.generation != mesh.generation || grid.generation == 0 || grid.indices.size() != mesh.indexCount) {
         mesh.indices.upload(grid.indices.data(), grid.indices.size() * sizeof(std::uint32_t), GL_STATIC_DRAW);
-        mesh.cols = grid.cols;
-        mesh.rows = grid.rows;
+        mesh.generation = grid.generation;
         mesh.indexCount = grid.indices.size();
     }
     mesh.indices.bind();
@@ -545,10 +544,7 @@ Expected<void> GlRenderer::Impl::drawFrame(const Project& project, const Project
         }
 
         Clock::time_point start = Clock::now();
-        const TranslationField field(frameLayer.pairs);
-        const ForwardGrid grid =
-            buildForwardGrid(image.width, image.height, width, height, placement, field,
-                             GridOptions{project.defaults.gridSpacing, project.defaults.border});
+        const ForwardGrid& grid = warpCache.grid(project, images, frameLayer);
         total.triangles += static_cast<std::int64_t>(grid.triangleCount());
         total.folded += countFoldedTriangles(grid);
         timings.grid += msSince(start);

@@ -168,7 +168,7 @@ TEST(WarpCache, BuildsOncePerClipAndMatchesTheDirectGrid)
     p.features = {f, anchor};
     p.duration = 1;
     const ProjectImages images{{Image(300, 200, glm::vec4(1.0f))}, *p.canvas};
-    WarpCache cache;
+    WarpCache cache(GridKind::Uniform);
     for (double t : {0.0, 0.25, 0.5, 1.0}) {
         const auto layers = frameLayers(p, t);
         ASSERT_EQ(layers.size(), 1u);
