@@ -24,6 +24,14 @@ if(TARGET simplicia_gl)
             SIMPLICIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
             SIMPLICIA_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
         gtest_discover_tests(simplicia_gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+        # The GLFW window test needs an X server: run it once more under Xvfb, where it cannot skip.
+        find_program(SIMPLICIA_XVFB_RUN xvfb-run)
+        if(SIMPLICIA_XVFB_RUN)
+            add_test(NAME gl.window_under_xvfb
+                COMMAND ${SIMPLICIA_XVFB_RUN} -a -s "-screen 0 1600x1000x24"
+                        $<TARGET_FILE:simplicia_gl_tests> --gtest_filter=GlWindow.*)
+            set_tests_properties(gl.window_under_xvfb PROPERTIES TIMEOUT 300 ENVIRONMENT "SIMPLICIA_REQUIRE_WINDOW=1")
+        endif()
     endif()
 endif()
 

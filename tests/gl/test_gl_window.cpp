@@ -15,7 +15,11 @@ TEST(GlWindow, HiddenWindowRendersLikeTheCpuTwin)
 {
     const char* display = std::getenv("DISPLAY");
     if (display == nullptr || display[0] == '\0') {
-        GTEST_SKIP() << "no DISPLAY: the window context needs one (run under xvfb-run)";
+        // ctest runs this test a second time under Xvfb (gl.window_under_xvfb), where it must run.
+        if (std::getenv("SIMPLICIA_REQUIRE_WINDOW")) {
+            FAIL() << "SIMPLICIA_REQUIRE_WINDOW is set but there is no DISPLAY";
+        }
+        GTEST_SKIP() << "no DISPLAY: the window context needs one (ctest's gl.window_under_xvfb runs it)";
     }
     test::enableGlChecks();
     WindowOptions options;
