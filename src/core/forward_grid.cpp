@@ -1,5 +1,8 @@
 #include "core/forward_grid.h"
 
+#include "core/field_cache.h"
+#include "core/parallel.h"
+
 #include <glm/geometric.hpp>
 
 #include <algorithm>
@@ -280,7 +283,14 @@ ForwardGrid makeAdaptiveLattice(int imageW, int imageH, int canvasW, int canvasH
         std::vector<double> error(pending.size(), 0.0);
         mapped.resize(samples.size());
         for (const TranslationField* field : fields) {
-            field->evaluate(samples, mapped);
+            // The vectorised float evaluator: within 0.01 px of the field, far below the refinement threshold.
+            parallelFor(
+                samples.size(),
+                [&](std::size_t begin, std::size_t end) {
+                    evaluateFieldFast(std::span<const Vec2>(samples).subspan(begin, end - begin), field->pairs(),
+                                      std::span<Vec2>(mapped).subspan(begin, end - begin));
+                },
+                1024);
             for (std::size_t ci = 0; ci < pending.size(); ++ci) {
                 const Vec2* f = &mapped[ci * kS * kS];
                 const Vec2 f00 = f[0], f10 = f[kS - 1], f01 = f[(kS - 1) * kS], f11 = f[kS * kS - 1];

@@ -1,6 +1,7 @@
 #include "core/frame.h"
 
 #include "core/image_io.h"
+#include "core/parallel.h"
 #include "core/raster.h"
 #include "core/track.h"
 
@@ -171,46 +172,77 @@ const ForwardGrid& WarpCache::grid(const Project& project, const ProjectImages& 
         e.placement = placement;
         e.options = options;
     }
-    bool fresh = !sameLattice || !e.cache.matches(layer.pairs);
-    for (;;) {
-        if (fresh) {
-            if (!sameLattice || e.grid.rest.empty() || m_kind == GridKind::Adaptive) {
-                if (m_kind == GridKind::Adaptive) {
-                    // One lattice for the whole clip: refined wherever any sampled frame's field bends.
-                    std::vector<TranslationField> fields;
-                    fields.emplace_back(layer.pairs);
-                    for (double time : clipSampleTimes(project)) {
-                        fields.emplace_back(imagePairs(project, index, time));
-                    }
-                    std::vector<const TranslationField*> fieldPtrs;
-                    for (const TranslationField& f : fields) {
-                        fieldPtrs.push_back(&f);
-                    }
-                    e.grid = makeAdaptiveLattice(e.imageW, e.imageH, e.canvasW, e.canvasH, placement, options,
-                                                 e.marginLevel, fieldPtrs);
-                } else {
-                    e.grid = makeGridLattice(e.imageW, e.imageH, e.canvasW, e.canvasH, placement, options, e.marginLevel);
-                }
-                e.placed.resize(e.grid.rest.size());
-                const Similarity toCanvas = placement.forward();
-                for (std::size_t i = 0; i < e.placed.size(); ++i) {
-                    e.placed[i] = toCanvas.apply(e.grid.rest[i]);
-                }
+    auto sameSources = [](const std::vector<SimplexPair>& a, const std::vector<SimplexPair>& b) {
+        if (a.size() != b.size()) {
+            return false;
+        }
+        for (std::size_t k = 0; k < a.size(); ++k) {
+            if (!(a[k].source == b[k].source) || !(a[k].weight == b[k].weight)) {
+                return false;
             }
-            e.cache = FieldCache(e.placed, layer.pairs);
+        }
+        return true;
+    };
+    const bool cached = sameLattice && e.cache.pairCount() == layer.pairs.size() && e.cache.pointCount() > 0 &&
+                        e.cache.matches(layer.pairs);
+    const bool secondFrame = sameLattice && !cached && !e.grid.rest.empty() && sameSources(e.directPairs, layer.pairs);
+    bool rebuildLattice = !sameLattice || e.grid.rest.empty() || (!cached && !secondFrame && m_kind == GridKind::Adaptive);
+    bool useCache = cached || secondFrame;
+    for (;;) {
+        if (rebuildLattice) {
+            if (m_kind == GridKind::Adaptive) {
+                // One lattice for the whole clip: refined wherever any sampled frame's field bends.
+                std::vector<TranslationField> fields;
+                fields.emplace_back(layer.pairs);
+                for (double time : clipSampleTimes(project)) {
+                    std::vector<SimplexPair> pairs = imagePairs(project, index, time);
+                    if (!(pairs == layer.pairs)) {
+                        fields.emplace_back(std::move(pairs));
+                    }
+                }
+                std::vector<const TranslationField*> fieldPtrs;
+                for (const TranslationField& f : fields) {
+                    fieldPtrs.push_back(&f);
+                }
+                e.grid = makeAdaptiveLattice(e.imageW, e.imageH, e.canvasW, e.canvasH, placement, options, e.marginLevel,
+                                             fieldPtrs);
+            } else {
+                e.grid = makeGridLattice(e.imageW, e.imageH, e.canvasW, e.canvasH, placement, options, e.marginLevel);
+            }
+            e.placed.resize(e.grid.rest.size());
+            const Similarity toCanvas = placement.forward();
+            for (std::size_t i = 0; i < e.placed.size(); ++i) {
+                e.placed[i] = toCanvas.apply(e.grid.rest[i]);
+            }
+            e.cache = FieldCache();
             e.valid = true;
             ++m_builds;
+            useCache = false;
         }
         e.grid.moved.resize(e.placed.size());
-        e.cache.evaluate(layer.pairs, e.grid.moved);
+        if (useCache) {
+            if (!e.cache.matches(layer.pairs) || e.cache.pointCount() != e.placed.size()) {
+                e.cache = FieldCache(e.placed, layer.pairs);
+                ++m_builds;
+            }
+            e.cache.evaluate(layer.pairs, e.grid.moved);
+        } else {
+            parallelFor(
+                e.placed.size(),
+                [&](std::size_t begin, std::size_t end) {
+                    evaluateFieldFast(std::span<const Vec2>(e.placed).subspan(begin, end - begin), layer.pairs,
+                                      std::span<Vec2>(e.grid.moved).subspan(begin, end - begin));
+                },
+                1024);
+            e.directPairs = layer.pairs;
+        }
         if (options.border == Border::Transparent || e.marginLevel >= kMaxMarginLevel ||
             gridCoversCanvas(e.grid, e.canvasW, e.canvasH)) {
             break;
         }
         // These targets pull the margin into view: widen it for this and later frames.
         ++e.marginLevel;
-        e.grid.rest.clear();
-        fresh = true;
+        rebuildLattice = true;
     }
     return e.grid;
 }

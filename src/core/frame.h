@@ -49,7 +49,9 @@ struct FrameStats {
 /// Per-image grids and source-only field caches kept across frames (ARCHITECTURE.md §4). An image's lattice and
 /// cache are rebuilt only when its sources, kernels, placement, grid spacing, border, or the image or canvas size
 /// change, or when the moved margin stops covering the canvas; otherwise a frame costs one weighted sum per
-/// vertex. Not thread-safe: one cache per renderer.
+/// vertex. A lattice's first frame is evaluated directly (vectorised, no cache): a still never pays for a cache;
+/// the cache is built when a second frame with the same sources asks for the lattice. Not thread-safe: one
+/// cache per renderer.
 class WarpCache {
 public:
     /// grid: Adaptive builds one error-bounded lattice per image for the whole clip, from the field at every
@@ -63,7 +65,7 @@ public:
     /// The grid of `layer`, moved to the layer's targets. Forward mapping only.
     const ForwardGrid& grid(const Project& project, const ProjectImages& images, const ImageLayer& layer);
 
-    /// How many times a lattice and cache were built (for tests and statistics).
+    /// How many lattices and field caches were built (for tests and statistics).
     int builds() const { return m_builds; }
     /// Memory held by the field caches, in bytes.
     std::size_t bytes() const;
@@ -78,6 +80,7 @@ private:
         ForwardGrid grid;
         std::vector<Vec2> placed; ///< rest positions carried onto the canvas
         FieldCache cache;
+        std::vector<SimplexPair> directPairs; ///< sources of a lattice evaluated directly, before any cache
     };
     std::vector<Entry> m_entries; // by image index
     GridKind m_kind;

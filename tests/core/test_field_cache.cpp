@@ -180,9 +180,18 @@ TEST(WarpCache, BuildsOncePerClipAndMatchesTheDirectGrid)
             ASSERT_LT(glm::length(cached.moved[i] - direct.moved[i]), 0.01) << "t=" << t << " vertex " << i; // px
         }
     }
-    EXPECT_EQ(cache.builds(), 1); // targets changed every frame; sources never did
-    // A changed source rebuilds.
-    p.features[0].source[0].second[0].x += 2.0;
-    cache.grid(p, images, frameLayers(p, 0.5)[0]);
+    // Targets changed every frame, sources never did: one lattice, and one cache built for the second frame.
     EXPECT_EQ(cache.builds(), 2);
+    // A changed source is evaluated afresh (directly first, cached again from the next frame on).
+    p.features[0].source[0].second[0].x += 2.0;
+    for (double t : {0.5, 0.75}) {
+        const auto layers = frameLayers(p, t);
+        const ForwardGrid& cached = cache.grid(p, images, layers[0]);
+        const ForwardGrid direct = buildForwardGrid(300, 200, 300, 200, Placement{}, TranslationField(layers[0].pairs),
+                                                    GridOptions{p.defaults.gridSpacing, p.defaults.border});
+        for (std::size_t i = 0; i < direct.moved.size(); ++i) {
+            ASSERT_LT(glm::length(cached.moved[i] - direct.moved[i]), 0.01) << "t=" << t << " vertex " << i; // px
+        }
+    }
+    EXPECT_EQ(cache.builds(), 3); // the new sources' cache
 }
