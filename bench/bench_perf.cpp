@@ -227,7 +227,7 @@ void BM_Sequence60(benchmark::State& state)
     const Project p = bigProject(Mapping::Forward);
     const ProjectImages images{{noiseImage(2048)}, *p.canvas};
     for (auto _ : state) {
-        WarpCache cache;
+        WarpCache cache(GridKind::Adaptive, 0.25, true);
         for (int k = 0; k < 60; ++k) {
             Image out = renderFrameCpu(p, images, k / 30.0, nullptr, cached ? &cache : nullptr);
             benchmark::DoNotOptimize(out.rgba.data());

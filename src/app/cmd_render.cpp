@@ -474,7 +474,7 @@ int runRender(const RenderArgs& args)
     std::string ext = fs::path(args.output).extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     const bool floatOutput = plan.kind != OutputKind::Video && (ext == ".exr" || ext == ".tif" || ext == ".tiff");
-    auto renderer = makeFrameRenderer(args.backend, args.quiet, floatOutput);
+    auto renderer = makeFrameRenderer(args.backend, args.quiet, floatOutput, plan.kind != OutputKind::Still);
     if (!renderer) {
         return badInput(renderer.error().message);
     }
@@ -512,6 +512,15 @@ int runRender(const RenderArgs& args)
 }
 
 } // namespace
+
+int renderProjectFile(const std::string& project, const std::string& output, bool quiet)
+{
+    RenderArgs args;
+    args.project = project;
+    args.output = output;
+    args.quiet = quiet;
+    return runRender(args);
+}
 
 Runner addRenderCommand(CLI::App& app)
 {

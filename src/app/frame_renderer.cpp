@@ -12,6 +12,10 @@ namespace {
 
 class CpuFrameRenderer final : public FrameRenderer {
 public:
+    explicit CpuFrameRenderer(bool clip)
+        : m_cache(GridKind::Adaptive, 0.25, clip)
+    {
+    }
     Image render(const Project& project, const ProjectImages& images, double t, FrameStats* stats) override
     {
         return renderFrameCpu(project, images, t, stats, &m_cache);
@@ -25,8 +29,9 @@ private:
 #ifdef SIMPLICIA_HAVE_GL
 class GlFrameRenderer final : public FrameRenderer {
 public:
-    GlFrameRenderer(std::unique_ptr<GlRenderer> gl, bool quiet)
+    GlFrameRenderer(std::unique_ptr<GlRenderer> gl, bool quiet, bool clip)
         : m_gl(std::move(gl))
+        , m_cpu(clip)
         , m_quiet(quiet)
     {
     }
@@ -59,19 +64,21 @@ private:
 
 } // namespace
 
-Expected<std::unique_ptr<FrameRenderer>> makeFrameRenderer(const std::string& backend, bool quiet, bool floatOutput)
+Expected<std::unique_ptr<FrameRenderer>> makeFrameRenderer(const std::string& backend, bool quiet, bool floatOutput,
+                                                           bool clip)
 {
     if (backend == "cpu") {
-        return std::unique_ptr<FrameRenderer>(std::make_unique<CpuFrameRenderer>());
+        return std::unique_ptr<FrameRenderer>(std::make_unique<CpuFrameRenderer>(clip));
     }
 #ifdef SIMPLICIA_HAVE_GL
     GlOptions options;
     if (floatOutput) {
         options.format = FramebufferFormat::Rgba32F;
     }
+    options.clipGrid = clip;
     auto gl = GlRenderer::createHeadless(options);
     if (gl) {
-        return std::unique_ptr<FrameRenderer>(std::make_unique<GlFrameRenderer>(std::move(*gl), quiet));
+        return std::unique_ptr<FrameRenderer>(std::make_unique<GlFrameRenderer>(std::move(*gl), quiet, clip));
     }
     if (backend == "gl") {
         return fail("--backend gl: no OpenGL context (" + gl.error().message + "); use --backend cpu");
@@ -87,7 +94,7 @@ Expected<std::unique_ptr<FrameRenderer>> makeFrameRenderer(const std::string& ba
         std::fprintf(stderr, "simplicia: notice: this build has no GL renderer; rendering on the CPU\n");
     }
 #endif
-    return std::unique_ptr<FrameRenderer>(std::make_unique<CpuFrameRenderer>());
+    return std::unique_ptr<FrameRenderer>(std::make_unique<CpuFrameRenderer>(clip));
 }
 
 } // namespace simplicia::app

@@ -18,8 +18,9 @@ public:
 
 /// backend: "cpu", "gl" or "auto". `auto` takes GL when a context can be had and otherwise the CPU twin, with a
 /// one-line notice on stderr (unless quiet). `gl` without a context is an error. floatOutput asks the GL for float
-/// framebuffers (for EXR and 16-bit TIFF output); 8-bit ones are about twice as fast on llvmpipe.
+/// framebuffers (for EXR and 16-bit TIFF output); 8-bit ones are about twice as fast on llvmpipe. clip: the
+/// renderer will draw many frames of one clip, so each image's grid is built once for the whole clip.
 Expected<std::unique_ptr<FrameRenderer>> makeFrameRenderer(const std::string& backend, bool quiet,
-                                                           bool floatOutput = false);
+                                                           bool floatOutput = false, bool clip = false);
 
 } // namespace simplicia::app

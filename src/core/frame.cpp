@@ -123,7 +123,7 @@ std::vector<double> clipSampleTimes(const Project& project)
         times.push_back(std::min(k.t, project.duration));
     }
     const std::int64_t frames = project.frameCount();
-    const std::int64_t samples = std::min<std::int64_t>(frames, 16);
+    const std::int64_t samples = std::min<std::int64_t>(frames, 4);
     for (std::int64_t i = 0; i < samples; ++i) {
         times.push_back(project.frameTime(samples > 1 ? i * (frames - 1) / (samples - 1) : 0));
     }
@@ -194,7 +194,7 @@ const ForwardGrid& WarpCache::grid(const Project& project, const ProjectImages& 
                 // One lattice for the whole clip: refined wherever any sampled frame's field bends.
                 std::vector<TranslationField> fields;
                 fields.emplace_back(layer.pairs);
-                for (double time : clipSampleTimes(project)) {
+                for (double time : m_clipWide ? clipSampleTimes(project) : std::vector<double>{}) {
                     std::vector<SimplexPair> pairs = imagePairs(project, index, time);
                     if (!(pairs == layer.pairs)) {
                         fields.emplace_back(std::move(pairs));

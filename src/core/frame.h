@@ -35,7 +35,7 @@ std::vector<ImageLayer> frameLayers(const Project& project, double t);
 /// Image `imageIndex`'s pairs at t (sources on the canvas, targets at t), whatever its blend weight.
 std::vector<SimplexPair> imagePairs(const Project& project, std::size_t imageIndex, double t);
 
-/// Times a clip-wide grid is built from: every key time of the project and up to 16 evenly spaced frame times.
+/// Times a clip-wide grid is built from: every key time of the project and up to 4 evenly spaced frame times.
 std::vector<double> clipSampleTimes(const Project& project);
 
 /// The normalised blend weights of all images at t (project-format.md `blend`).
@@ -54,13 +54,16 @@ struct FrameStats {
 /// cache per renderer.
 class WarpCache {
 public:
-    /// grid: Adaptive builds one error-bounded lattice per image for the whole clip, from the field at every
-    /// key time and at up to 16 evenly spaced frame times (makeAdaptiveLattice); Uniform uses the regular lattice.
-    explicit WarpCache(GridKind grid = GridKind::Adaptive, double tolerance = 0.25)
+    /// grid: Adaptive builds an error-bounded lattice per image (makeAdaptiveLattice) from the field of the frame
+    /// that asks for it, or, with clipWide, from the fields at every key time and 4 evenly spaced frame times, so
+    /// that one lattice serves a whole clip; Uniform uses the regular lattice.
+    explicit WarpCache(GridKind grid = GridKind::Adaptive, double tolerance = 0.25, bool clipWide = false)
         : m_kind(grid)
         , m_tolerance(tolerance)
+        , m_clipWide(clipWide)
     {
     }
+    bool clipWide() const { return m_clipWide; }
 
     /// The grid of `layer`, moved to the layer's targets. Forward mapping only.
     const ForwardGrid& grid(const Project& project, const ProjectImages& images, const ImageLayer& layer);
@@ -85,6 +88,7 @@ private:
     std::vector<Entry> m_entries; // by image index
     GridKind m_kind;
     double m_tolerance;
+    bool m_clipWide;
     int m_builds = 0;
 };
 

@@ -36,6 +36,9 @@ constexpr std::int64_t kMaxSpin = 1000000;
 constexpr std::uintmax_t kMaxProjectFileBytes = 256u << 20;
 constexpr double kMaxExactInteger = 9007199254740992.0; // 2^53
 constexpr std::size_t kLineWidth = 100;                 // serializer: containers that fit stay on one line
+// Arrays/objects nested deeper than this are refused before parsing: a version-1 project nests 5 deep, and the
+// duplicate-key pass keeps one path per open level (quadratic time and memory for a 100000-deep document).
+constexpr std::size_t kMaxNestingDepth = 256;
 
 /// A validation failure: where (JSON path, empty for the top level) and what. Thrown inside this file only and
 /// turned into an Error by parseProject, so the checks read top to bottom.
@@ -881,6 +884,33 @@ std::pair<std::size_t, std::size_t> lineColumn(std::string_view text, std::size_
     return {line, offset - lineStart + 1};
 }
 
+/// The 1-based byte offset of the bracket that opens nesting level kMaxNestingDepth + 1, or 0 if there is none.
+/// Skips strings (with their escapes); everything else about the syntax is left to the parser.
+std::size_t tooDeepAt(std::string_view text)
+{
+    std::size_t depth = 0;
+    bool inString = false;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+        const char c = text[i];
+        if (inString) {
+            if (c == '\\') {
+                ++i;
+            } else if (c == '"') {
+                inString = false;
+            }
+        } else if (c == '"') {
+            inString = true;
+        } else if (c == '[' || c == '{') {
+            if (++depth > kMaxNestingDepth) {
+                return i + 1;
+            }
+        } else if ((c == ']' || c == '}') && depth > 0) {
+            --depth;
+        }
+    }
+    return 0;
+}
+
 std::string errorMessage(const std::string& fileName, const Failure& f)
 {
     return f.path.empty() ? fileName + ": " + f.what : fileName + ": " + f.path + ": " + f.what;
@@ -1121,6 +1151,12 @@ bool writeAll(int fd, const std::string& text)
 
 Expected<LoadResult> parseProject(std::string_view json, const std::string& fileName)
 {
+    if (const std::size_t byte = tooDeepAt(json); byte != 0) {
+        const auto [line, column] = lineColumn(json, byte);
+        return fail(fileName + ":" + std::to_string(line) + ":" + std::to_string(column) +
+                    ": invalid JSON: arrays and objects nested more than " + std::to_string(kMaxNestingDepth) +
+                    " deep");
+    }
     DuplicateKeyFinder duplicates;
     Json root;
     try {

@@ -544,6 +544,9 @@ Expected<void> GlRenderer::Impl::drawFrame(const Project& project, const Project
         }
 
         Clock::time_point start = Clock::now();
+        if (warpCache.clipWide() != options.clipGrid) {
+            warpCache = WarpCache(GridKind::Adaptive, 0.25, options.clipGrid);
+        }
         const ForwardGrid& grid = warpCache.grid(project, images, frameLayer);
         total.triangles += static_cast<std::int64_t>(grid.triangleCount());
         total.folded += countFoldedTriangles(grid);

@@ -37,6 +37,7 @@ struct GlOptions {
     bool mipmaps = true; ///< trilinear minification (extreme exaggeration squeezes regions, which would alias)
     int msaaSamples = 4; ///< multisampling of the warp pass; 0 or 1 is off. Clamped to what the driver has.
     FramebufferFormat format = FramebufferFormat::Rgba8;
+    bool clipGrid = false; ///< build each image's adaptive grid for the whole clip (WarpCache clipWide), for exports
 };
 
 /// Wall-clock milliseconds of the last render() or draw(), on the calling thread.
