@@ -50,14 +50,12 @@ Runner addInfoCommand(CLI::App& app)
                     std::string(kernelName(p.defaults.weight.kind)).c_str());
         std::printf("time      %g s at %g fps: %lld frames\n", p.duration, p.fps, static_cast<long long>(p.frameCount()));
         if (p.defaults.mapping == Mapping::Forward) {
+            // The grid `render` draws for the still at t = 0 (adaptive, as rendered).
             std::int64_t folded = 0;
             std::int64_t triangles = 0;
+            WarpCache cache;
             for (const ImageLayer& layer : frameLayers(p, 0.0)) {
-                const Image& tex = images->images[static_cast<std::size_t>(layer.imageIndex)];
-                const ForwardGrid grid =
-                    buildForwardGrid(tex.width, tex.height, images->canvas.width, images->canvas.height,
-                                     p.images[static_cast<std::size_t>(layer.imageIndex)].placement.value_or(Placement{}),
-                                     TranslationField(layer.pairs), GridOptions{p.defaults.gridSpacing, p.defaults.border});
+                const ForwardGrid& grid = cache.grid(p, *images, layer);
                 folded += countFoldedTriangles(grid);
                 triangles += static_cast<std::int64_t>(grid.triangleCount());
             }

@@ -21,5 +21,11 @@ using Runner = std::function<int()>;
 Runner addInfoCommand(CLI::App& app);
 Runner addRenderCommand(CLI::App& app);
 Runner addEditCommand(CLI::App& app);
+Runner addLandmarksCommand(CLI::App& app);
+Runner addExaggerateCommand(CLI::App& app);
+Runner addMorphCommand(CLI::App& app);
+
+/// `simplicia render PROJECT -o OUTPUT [--quiet]` with every other option at its default; returns the exit status.
+int renderProjectFile(const std::string& project, const std::string& output, bool quiet);
 
 } // namespace simplicia::app

@@ -36,6 +36,11 @@ int main(int argc, char** argv)
         };
         add(addInfoCommand, "info");
         add(addRenderCommand, "render");
+#ifdef SIMPLICIA_HAVE_FACES
+        add(addLandmarksCommand, "landmarks");
+        add(addExaggerateCommand, "exaggerate");
+        add(addMorphCommand, "morph");
+#endif
 #ifdef SIMPLICIA_HAVE_EDITOR
         add(addEditCommand, "edit");
 #endif

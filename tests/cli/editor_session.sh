@@ -1,0 +1,93 @@
+# The interactive part of test_editor.sh, run inside xvfb-run. Environment: SIMPLICIA_BIN, SIMPLICIA_WORK.
+set -euo pipefail
+BIN=$SIMPLICIA_BIN
+WORK=$SIMPLICIA_WORK
+LOG=$WORK/editor.log
+
+"$BIN" edit "$WORK/hopper.simplicia.json" --width 1600 --height 1000 --test-log \
+    --test-capture-on-save "$WORK/capture.png" >"$LOG" 2>"$WORK/editor.err" &
+PID=$!
+cleanup() {
+    if kill -0 "$PID" 2>/dev/null; then
+        kill "$PID" 2>/dev/null || true
+    fi
+}
+trap cleanup EXIT
+
+# The window, and the panes' view transforms from --test-log.
+WID=$(timeout 30 xdotool search --sync --onlyvisible --name "Simplicia" | head -1)
+for _ in $(seq 100); do
+    grep -q "^view source" "$LOG" && break
+    sleep 0.2
+done
+grep -q "^view source" "$LOG" || { echo "FAIL: the editor logged no view" >&2; cat "$WORK/editor.err" >&2; exit 1; }
+sleep 1
+xdotool windowfocus --sync "$WID" 2>/dev/null || true
+
+# screen POINT: window coordinates of canvas point (x, y) in pane source|result.
+screen() {
+    local pane=$1 x=$2 y=$3
+    grep "^view $pane " "$LOG" | tail -1 | awk -v x="$x" -v y="$y" \
+        '{ printf "%d %d\n", $3 + (x - $5) * $7 + 0.5, $4 + (y - $6) * $7 + 0.5 }'
+}
+move() { # pane x y
+    read -r sx sy < <(screen "$1" "$2" "$3")
+    xdotool mousemove --window "$WID" "$sx" "$sy"
+    sleep 0.3
+}
+click() { # pane x y
+    move "$@"
+    xdotool click 1
+    sleep 0.4
+}
+key() {
+    xdotool key --clearmodifiers "$1"
+    sleep 0.5
+}
+
+# 1. The line tool (L), then two clicks on the source image.
+move source 300 560
+key l
+click source 90 140
+click source 150 130
+# 2. Drag the new line's second target vertex in the result pane by (30, 25) canvas pixels, in steps.
+move result 150 130
+xdotool mousedown 1
+sleep 0.3
+for i in 1 2 3 4 5 6; do
+    read -r sx sy < <(screen result "$((150 + 5 * i))" "$(awk -v i="$i" 'BEGIN { print 130 + 25 * i / 6 }')")
+    xdotool mousemove --window "$WID" "$sx" "$sy"
+    sleep 0.15
+done
+sleep 0.3
+xdotool mouseup 1
+sleep 0.5
+# 3. Undo the drag and save (the test checks that file), redo it and save again, take the screenshot, quit.
+key ctrl+z
+key ctrl+s
+sleep 0.5
+cp "$WORK/hopper.simplicia.json" "$WORK/undone.json"
+key ctrl+shift+z
+key ctrl+s
+sleep 1
+import -window root "$WORK/shot.png"
+# 4. Unsaved changes keep the window open: add a point, Ctrl+Q asks (the editor stays), Esc cancels the prompt;
+#    undoing the point is the saved state again, so Ctrl+Q quits.
+key p
+click source 400 520
+key ctrl+q
+sleep 1
+kill -0 "$PID" 2>/dev/null || { echo "FAIL: the editor quit with unsaved changes" >&2; exit 1; }
+key Escape
+key ctrl+z
+key ctrl+q
+for _ in $(seq 50); do
+    kill -0 "$PID" 2>/dev/null || break
+    sleep 0.2
+done
+if kill -0 "$PID" 2>/dev/null; then
+    echo "FAIL: the editor did not quit on Ctrl+Q" >&2
+    exit 1
+fi
+wait "$PID" || { echo "FAIL: the editor exited with status $?" >&2; cat "$WORK/editor.err" >&2; exit 1; }
+echo "editor session done"

@@ -1,0 +1,271 @@
+// The command layer of the editor, without a window: every command undoes to the exact previous project and redoes
+// to the exact next (Project::operator==, so exact to the bit); drags coalesce into one undo step.
+#include "ui/commands.h"
+
+#include "core/project_io.h"
+#include "core/track.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <memory>
+
+namespace simplicia::ui {
+namespace {
+
+Project exampleProject()
+{
+    auto loaded = loadProject(std::filesystem::path(SIMPLICIA_SOURCE_DIR) / "examples/hopper_caricature.simplicia.json");
+    EXPECT_TRUE(loaded.has_value()) << (loaded ? "" : loaded.error().message);
+    return loaded ? loaded->project : Project{};
+}
+
+Feature lineFeature(Vec2 p, Vec2 q)
+{
+    Feature f;
+    f.kind = SimplexKind::Line;
+    f.source = {{"hopper", {p, q}}};
+    GeometryKey key;
+    key.points = {p, q};
+    f.target = {key};
+    return f;
+}
+
+/// Executes the command, then checks undo -> before, redo -> after, undo again -> before (and leaves it applied).
+void expectExactUndoRedo(Document& doc, History& history, const Command& command)
+{
+    const Project before = doc.project();
+    auto ok = history.execute(doc, command);
+    ASSERT_TRUE(ok.has_value()) << command.name() << ": " << ok.error().message;
+    const Project after = doc.project();
+    ASSERT_NE(before, after) << command.name() << " changed nothing";
+    ASSERT_TRUE(validateProject(after).has_value());
+    ASSERT_TRUE(history.undo(doc));
+    EXPECT_EQ(doc.project(), before) << "undo of " << command.name();
+    ASSERT_TRUE(history.redo(doc));
+    EXPECT_EQ(doc.project(), after) << "redo of " << command.name();
+    ASSERT_TRUE(history.undo(doc));
+    EXPECT_EQ(doc.project(), before);
+    ASSERT_TRUE(history.redo(doc));
+    EXPECT_EQ(doc.project(), after);
+}
+
+TEST(Commands, EveryCommandUndoesAndRedoesExactly)
+{
+    Document doc(exampleProject(), "hopper.simplicia.json");
+    History history;
+    std::vector<std::unique_ptr<Command>> commands;
+    commands.push_back(std::make_unique<AddFeature>(lineFeature({100.0, 100.0}, {150.25, 120.5})));
+    commands.push_back(std::make_unique<DeleteFeatures>(std::vector<std::string>{"nose", "hat"}));
+    commands.push_back(std::make_unique<MoveVertices>(
+        std::vector<VertexMove>{{{"mouth", Role::Target, "", 1}, {320.125, 299.0}},
+                                {{"mouth", Role::Source, "hopper", 0}, {229.5, 288.0}}}));
+    commands.push_back(std::make_unique<MoveVertices>(
+        std::vector<VertexMove>{{{"anchor-top", Role::Target, "", 0}, {256.0, 10.0}}})); // an anchor gains a key
+    WeightKernel hermite = defaultKernel(KernelKind::Hermite);
+    hermite.mu = 33.0;
+    commands.push_back(std::make_unique<SetFeatureWeight>("mouth", hermite));
+    commands.push_back(std::make_unique<SetFeatureWeight>("chin", std::nullopt));
+    Defaults d = doc.project().defaults;
+    d.gridSpacing = 8.0;
+    d.mapping = Mapping::Inverse;
+    d.border = Border::Transparent;
+    d.weight = defaultKernel(KernelKind::BeierNeely);
+    commands.push_back(std::make_unique<SetDefaults>(d));
+    commands.push_back(std::make_unique<Rename>("chin", "jaw-tip"));
+    commands.push_back(std::make_unique<SetGroup>(std::vector<std::string>{"left-pupil", "right-pupil"}, "pupils"));
+    commands.push_back(std::make_unique<Duplicate>(std::vector<std::string>{"left-brow"}, Vec2(0.0, 20.0)));
+    commands.push_back(std::make_unique<Mirror>(std::vector<std::string>{"left-brow", "left-pupil"}, 262.0, true));
+    commands.push_back(std::make_unique<Mirror>(std::vector<std::string>{"mouth"}, 262.0, false));
+    ProjectImage second;
+    second.path = "faces/grace_hopper.jpg";
+    commands.push_back(std::make_unique<AddImage>(second));
+    for (const auto& command : commands) {
+        SCOPED_TRACE(command->name());
+        expectExactUndoRedo(doc, history, *command);
+    }
+    EXPECT_EQ(history.undoCount(), commands.size());
+    // Unwinding the whole history gives back the loaded project.
+    while (history.undo(doc)) {
+    }
+    EXPECT_EQ(doc.project(), exampleProject());
+    EXPECT_FALSE(doc.dirty());
+}
+
+TEST(Commands, SetSourcePlacesAFeatureOnASecondImageAndUndoes)
+{
+    Project p = exampleProject();
+    ProjectImage b;
+    b.id = "b";
+    b.path = "faces/grace_hopper.jpg";
+    p.images.push_back(b);
+    Document doc(p, "");
+    History history;
+    expectExactUndoRedo(doc, history, SetSource("nose", "b", std::vector<Vec2>{{250.0, 200.0}, {251.0, 260.0}}));
+    EXPECT_EQ(doc.project().features[0].source.size(), 2u);
+    expectExactUndoRedo(doc, history, SetSource("nose", "b", std::nullopt));
+    EXPECT_EQ(doc.project().features[0].source.size(), 1u);
+    EXPECT_FALSE(history.execute(doc, SetSource("nose", "hopper", std::nullopt))) << "the last source stays";
+    EXPECT_FALSE(history.execute(doc, SetSource("nose", "b", std::vector<Vec2>{{1.0, 2.0}})));
+    EXPECT_FALSE(history.execute(doc, SetSource("nose", "zz", std::vector<Vec2>{{1.0, 2.0}, {3.0, 4.0}})));
+}
+
+TEST(Commands, AddImageMakesIdsUnique)
+{
+    Document doc(exampleProject(), "");
+    History history;
+    ProjectImage img;
+    img.path = "faces/grace_hopper.jpg";
+    ASSERT_TRUE(history.execute(doc, AddImage(img)));
+    img.id = "hopper";
+    ASSERT_TRUE(history.execute(doc, AddImage(img)));
+    ASSERT_EQ(doc.project().images.size(), 3u);
+    EXPECT_EQ(doc.project().images[1].id, "a");
+    EXPECT_EQ(doc.project().images[2].id, "b");
+    img.path.clear();
+    EXPECT_FALSE(history.execute(doc, AddImage(img)));
+}
+
+TEST(Commands, DragCoalescesIntoOneStep)
+{
+    Document doc(exampleProject(), "");
+    History history;
+    const Project start = doc.project();
+    const std::uint64_t drag = history.newDragId();
+    for (int i = 1; i <= 20; ++i) {
+        MoveVertices move({{{"nose", Role::Target, "", 1}, {270.0 + i, 292.0 + 0.5 * i}}}, 0.0, drag);
+        ASSERT_TRUE(history.execute(doc, move).has_value());
+    }
+    history.endDrag();
+    EXPECT_EQ(history.undoCount(), 1u);
+    const Project end = doc.project();
+    EXPECT_EQ(doc.project().features[0].target[0].points[1], Vec2(290.0, 302.0));
+    ASSERT_TRUE(history.undo(doc));
+    EXPECT_EQ(doc.project(), start);
+    ASSERT_TRUE(history.redo(doc));
+    EXPECT_EQ(doc.project(), end);
+
+    // The same drag id after endDrag() is a new step; so is another drag id.
+    ASSERT_TRUE(history.execute(doc, MoveVertices({{{"nose", Role::Target, "", 1}, {1.0, 2.0}}}, 0.0, drag)));
+    ASSERT_TRUE(history.execute(doc, MoveVertices({{{"nose", Role::Target, "", 1}, {3.0, 2.0}}}, 0.0,
+                                                  history.newDragId())));
+    EXPECT_EQ(history.undoCount(), 3u);
+}
+
+TEST(Commands, DragBackToStartLeavesNoStep)
+{
+    Document doc(exampleProject(), "");
+    History history;
+    const Vec2 original = doc.project().features[0].target[0].points[0];
+    const std::uint64_t drag = history.newDragId();
+    ASSERT_TRUE(history.execute(doc, MoveVertices({{{"nose", Role::Target, "", 0}, {1.0, 1.0}}}, 0.0, drag)));
+    ASSERT_TRUE(history.execute(doc, MoveVertices({{{"nose", Role::Target, "", 0}, original}}, 0.0, drag)));
+    EXPECT_EQ(history.undoCount(), 0u);
+    EXPECT_FALSE(doc.dirty());
+}
+
+TEST(Commands, FailedCommandChangesNothing)
+{
+    Document doc(exampleProject(), "");
+    History history;
+    ASSERT_TRUE(history.execute(doc, Rename("nose", "snout")));
+    ASSERT_TRUE(history.undo(doc));
+    const Project before = doc.project();
+    // A degenerate source line, a duplicate id, an unknown feature, a bad kernel, a too fine grid.
+    EXPECT_FALSE(history.execute(doc, AddFeature(lineFeature({10.0, 10.0}, {10.0, 10.0}))));
+    EXPECT_FALSE(history.execute(doc, Rename("nose", "mouth")));
+    EXPECT_FALSE(history.execute(doc, DeleteFeatures({"no-such"})));
+    WeightKernel bad = defaultKernel(KernelKind::Exp);
+    bad.mu = -1.0;
+    EXPECT_FALSE(history.execute(doc, SetFeatureWeight("nose", bad)));
+    Defaults d = doc.project().defaults;
+    d.gridSpacing = 0.1;
+    EXPECT_FALSE(history.execute(doc, SetDefaults(d)));
+    EXPECT_FALSE(history.execute(doc, MoveVertices({{{"mouth", Role::Source, "hopper", 1}, {228.0, 287.0}}})));
+    EXPECT_FALSE(history.execute(doc, MoveVertices({{{"chin", Role::Source, "hopper", 2}, {263.0, 313.0}}})))
+        << "a collinear source triangle";
+    EXPECT_FALSE(history.execute(doc, MoveVertices({{{"nose", Role::Target, "", 0}, {std::nan(""), 1.0}}})));
+    EXPECT_EQ(doc.project(), before);
+    EXPECT_TRUE(history.canRedo()) << "a failed command keeps the redo list";
+}
+
+TEST(Commands, NewCommandClearsRedo)
+{
+    Document doc(exampleProject(), "");
+    History history;
+    ASSERT_TRUE(history.execute(doc, Rename("nose", "snout")));
+    ASSERT_TRUE(history.undo(doc));
+    EXPECT_TRUE(history.canRedo());
+    ASSERT_TRUE(history.execute(doc, Rename("mouth", "lips")));
+    EXPECT_FALSE(history.canRedo());
+    EXPECT_EQ(history.undoName(), "Rename");
+}
+
+TEST(Commands, AddFeatureMakesIdsUnique)
+{
+    Document doc(exampleProject(), "");
+    History history;
+    const std::size_t n = doc.project().features.size();
+    ASSERT_TRUE(history.execute(doc, AddFeature(lineFeature({1.0, 1.0}, {50.0, 1.0}))));
+    ASSERT_TRUE(history.execute(doc, AddFeature(lineFeature({1.0, 5.0}, {50.0, 5.0}))));
+    Feature named = lineFeature({1.0, 9.0}, {50.0, 9.0});
+    named.id = "nose";
+    ASSERT_TRUE(history.execute(doc, AddFeature(named)));
+    ASSERT_EQ(doc.project().features.size(), n + 3);
+    EXPECT_EQ(doc.project().features[n].id, "line");
+    EXPECT_EQ(doc.project().features[n + 1].id, "line-2");
+    EXPECT_EQ(doc.project().features[n + 2].id, "nose-2");
+}
+
+TEST(Commands, MirrorCopiesAcrossTheAxis)
+{
+    Document doc(exampleProject(), "");
+    History history;
+    ASSERT_TRUE(history.execute(doc, Mirror({"left-brow"}, 262.0, true)));
+    const int i = featureIndex(doc.project(), "right-brow-2"); // "right-brow" exists, so the copy gets a suffix
+    ASSERT_GE(i, 0);
+    const Feature& m = doc.project().features[static_cast<std::size_t>(i)];
+    const Feature& src = doc.project().features[static_cast<std::size_t>(featureIndex(doc.project(), "left-brow"))];
+    for (std::size_t v = 0; v < 2; ++v) {
+        EXPECT_DOUBLE_EQ(m.source[0].second[v].x, 2.0 * 262.0 - src.source[0].second[v].x);
+        EXPECT_DOUBLE_EQ(m.source[0].second[v].y, src.source[0].second[v].y);
+        EXPECT_DOUBLE_EQ(m.target[0].points[v].x, 2.0 * 262.0 - src.target[0].points[v].x);
+    }
+    EXPECT_EQ(m.group, src.group);
+}
+
+TEST(Commands, MoveTargetAtANewTimeAddsAKeyAndKeepsTheOthers)
+{
+    Project p = exampleProject();
+    p.duration = 2.0;
+    Document doc(p, "");
+    History history;
+    const Feature before = doc.project().features[0];
+    const std::vector<Vec2> atOne = evaluateTarget(doc.project(), before, 1.0);
+    ASSERT_TRUE(history.execute(doc, MoveVertices({{{"nose", Role::Target, "", 0}, {250.0, 200.0}}}, 1.0)));
+    const Feature& after = doc.project().features[0];
+    ASSERT_EQ(after.target.size(), 2u);
+    EXPECT_EQ(after.target[0], before.target[0]);
+    EXPECT_DOUBLE_EQ(after.target[1].t, 1.0);
+    EXPECT_EQ(after.target[1].points[0], Vec2(250.0, 200.0));
+    EXPECT_EQ(after.target[1].points[1], atOne[1]);
+}
+
+TEST(Commands, DirtyFollowsTheSavedState)
+{
+    Document doc(exampleProject(), "x.simplicia.json");
+    History history;
+    EXPECT_FALSE(doc.dirty());
+    ASSERT_TRUE(history.execute(doc, Rename("nose", "snout")));
+    EXPECT_TRUE(doc.dirty());
+    doc.markSaved();
+    EXPECT_FALSE(doc.dirty());
+    ASSERT_TRUE(history.undo(doc));
+    EXPECT_TRUE(doc.dirty());
+    ASSERT_TRUE(history.redo(doc));
+    EXPECT_FALSE(doc.dirty());
+}
+
+} // namespace
+} // namespace simplicia::ui

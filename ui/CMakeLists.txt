@@ -1,0 +1,54 @@
+# The editor (ARCHITECTURE.md §3: app -> ui -> render -> core).
+
+# The command layer (model changes with undo/redo) and the canvas view transform. No GL, no ImGui, so their tests
+# need no display.
+add_library(simplicia_commands STATIC commands.cpp view.cpp)
+target_include_directories(simplicia_commands PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(simplicia_commands PUBLIC simplicia_core PRIVATE simplicia_warnings)
+
+if(SIMPLICIA_BUILD_TESTS)
+    enable_testing() # the top level enables testing after this folder
+    find_package(GTest CONFIG REQUIRED)
+    include(GoogleTest)
+    add_executable(simplicia_ui_tests ${PROJECT_SOURCE_DIR}/tests/ui/test_commands.cpp
+        ${PROJECT_SOURCE_DIR}/tests/ui/test_view.cpp)
+    target_link_libraries(simplicia_ui_tests PRIVATE simplicia_commands simplicia_core simplicia_warnings GTest::gtest_main)
+    target_compile_definitions(simplicia_ui_tests PRIVATE SIMPLICIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    gtest_discover_tests(simplicia_ui_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endif()
+
+# The Dear ImGui editor: needs the GL renderer with its GLFW window context, and Debian's libimgui-dev (1.86), whose
+# GLFW and OpenGL 3 backends ship as sources.
+if(NOT TARGET simplicia_gl_window)
+    message(STATUS "simplicia_ui: the GL renderer with GLFW is not built; the editor is not built")
+    return()
+endif()
+pkg_check_modules(IMGUI IMPORTED_TARGET imgui)
+set(SIMPLICIA_IMGUI_BACKENDS /usr/share/doc/libimgui-dev/examples/backends CACHE PATH
+    "Folder holding imgui_impl_glfw.cpp and imgui_impl_opengl3.cpp (Debian's libimgui-dev)")
+find_package(glfw3 3.3 CONFIG QUIET)
+if(NOT IMGUI_FOUND OR NOT glfw3_FOUND OR NOT EXISTS ${SIMPLICIA_IMGUI_BACKENDS}/imgui_impl_glfw.cpp
+   OR NOT EXISTS ${SIMPLICIA_IMGUI_BACKENDS}/imgui_impl_opengl3.cpp)
+    message(STATUS "simplicia_ui: Dear ImGui (libimgui-dev), its backends or GLFW not found; the editor is not built")
+    return()
+endif()
+
+# The backends are third-party code: built without our warnings, their headers SYSTEM.
+add_library(simplicia_imgui_backends STATIC
+    ${SIMPLICIA_IMGUI_BACKENDS}/imgui_impl_glfw.cpp
+    ${SIMPLICIA_IMGUI_BACKENDS}/imgui_impl_opengl3.cpp)
+target_include_directories(simplicia_imgui_backends SYSTEM PUBLIC /usr/include/imgui /usr/include/imgui/backends)
+target_link_libraries(simplicia_imgui_backends PUBLIC PkgConfig::IMGUI glfw ${CMAKE_DL_LIBS})
+
+add_library(simplicia_ui STATIC
+    editor.cpp
+    file_browser.cpp
+    panel_canvas.cpp
+    panel_features.cpp
+    panel_properties.cpp
+    panel_status.cpp
+    settings.cpp)
+target_include_directories(simplicia_ui PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(simplicia_ui
+    PUBLIC simplicia_commands simplicia_gl simplicia_core
+    PRIVATE simplicia_warnings simplicia_imgui_backends nlohmann_json::nlohmann_json)

@@ -1,0 +1,997 @@
+// The editor's main loop, its actions (open, save, undo, ...), the menu bar, shortcuts and the prompts.
+#include "ui/editor.h"
+
+#include "core/forward_grid.h"
+#include "core/image_io.h"
+#include "core/project_io.h"
+#include "render/window_context.h"
+#include "ui/editor_state.h"
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
+#include <imgui_internal.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <exception>
+#include <string_view>
+
+namespace simplicia::ui {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+constexpr int kResultMsaa = 4; // samples of the shown result when no handle is dragged
+
+
+double msSince(Clock::time_point start)
+{
+    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+bool endsWith(std::string_view s, std::string_view suffix)
+{
+    return s.size() >= suffix.size() && s.substr(s.size() - suffix.size()) == suffix;
+}
+
+std::string lower(std::string s)
+{
+    for (char& c : s) {
+        if (c >= 'A' && c <= 'Z') {
+            c = static_cast<char>(c - 'A' + 'a');
+        }
+    }
+    return s;
+}
+
+bool isProjectFile(const std::filesystem::path& p)
+{
+    return endsWith(lower(p.filename().string()), ".json");
+}
+
+void resetEditing(Editor& e)
+{
+    e.history.clear();
+    e.selection.clear();
+    e.pending.clear();
+    e.placingSourceFor.clear();
+    e.hover.reset();
+    e.drag.reset();
+    e.renderedProject.reset();
+    e.renderedSourceProject.reset();
+    e.sourceImage = 0;
+    e.fitPending = true;
+}
+
+/// A new project of the given images (ids a, b, c, ...), relative to the first image's folder.
+Project projectFromImages(const std::vector<std::filesystem::path>& paths)
+{
+    Project p;
+    std::error_code ec;
+    const std::filesystem::path first = std::filesystem::absolute(paths.front(), ec);
+    p.baseDir = first.parent_path();
+    for (std::size_t i = 0; i < paths.size(); ++i) {
+        ProjectImage img;
+        img.id = std::string(1, static_cast<char>('a' + static_cast<int>(i % 26)));
+        if (i >= 26) {
+            img.id += std::to_string(i / 26);
+        }
+        const std::filesystem::path abs = std::filesystem::absolute(paths[i], ec);
+        const std::filesystem::path rel = abs.lexically_relative(p.baseDir);
+        img.path = (rel.empty() || rel.string().starts_with("..")) ? abs.string() : rel.string();
+        p.images.push_back(std::move(img));
+    }
+    return p;
+}
+
+/// Decodes the project's images when the list (or the folder it is relative to) changed.
+void refreshImages(Editor& e)
+{
+    const Project& p = e.doc.project();
+    if (e.images && p.images == e.loadedImageList && p.baseDir == e.loadedBaseDir) {
+        return;
+    }
+    if (!e.images && p.images == e.loadedImageList && p.baseDir == e.loadedBaseDir && !e.loadedImageList.empty()) {
+        return; // failed before; do not retry every frame
+    }
+    e.loadedImageList = p.images;
+    e.loadedBaseDir = p.baseDir;
+    e.images.reset();
+    e.renderedProject.reset();
+    e.renderedSourceProject.reset();
+    if (p.images.empty()) {
+        return;
+    }
+    auto loaded = loadProjectImages(p);
+    if (!loaded) {
+        showError(e, "Cannot load the images: " + loaded.error().message);
+        return;
+    }
+    e.images = std::move(*loaded);
+    if (e.resultRenderer) {
+        e.resultRenderer->releaseTextures();
+    }
+    if (e.sourceRenderer) {
+        e.sourceRenderer->releaseTextures();
+    }
+}
+
+/// The grid and fold overlays for the current project (CPU: the same grid the renderer draws).
+void computeOverlays(Editor& e)
+{
+    e.gridLines.clear();
+    e.foldTriangles.clear();
+    // Folds are outlined only when the renderer counted some: the CPU grid costs a full field evaluation.
+    if (!e.images || (!e.showGrid && !(e.showFolds && e.stats.folded > 0))) {
+        return;
+    }
+    const Project& p = e.doc.project();
+    if (p.defaults.mapping != Mapping::Forward) {
+        return;
+    }
+    for (const ImageLayer& layer : frameLayers(p, e.time)) {
+        const Image& tex = e.images->images[static_cast<std::size_t>(layer.imageIndex)];
+        const Placement placement = p.images[static_cast<std::size_t>(layer.imageIndex)].placement.value_or(Placement{});
+        const TranslationField field(layer.pairs);
+        if (e.showGrid) {
+            // A coarser lattice for looking at: every line of a 4 px grid would be a grey fog.
+            const double spacing = std::max(p.defaults.gridSpacing, 16.0);
+            const ForwardGrid grid = buildForwardGrid(tex.width, tex.height, e.images->canvas.width,
+                                                      e.images->canvas.height, placement, field,
+                                                      GridOptions{spacing, Border::Transparent});
+            const int stride = grid.cols + 1;
+            for (int j = 0; j <= grid.rows; ++j) {
+                for (int i = 0; i <= grid.cols; ++i) {
+                    const Vec2 a = grid.moved[static_cast<std::size_t>(j * stride + i)];
+                    if (i < grid.cols) {
+                        e.gridLines.push_back(a);
+                        e.gridLines.push_back(grid.moved[static_cast<std::size_t>(j * stride + i + 1)]);
+                    }
+                    if (j < grid.rows) {
+                        e.gridLines.push_back(a);
+                        e.gridLines.push_back(grid.moved[static_cast<std::size_t>((j + 1) * stride + i)]);
+                    }
+                }
+            }
+        }
+        if (e.showFolds && e.stats.folded > 0) {
+            // The renderer's own lattice (WarpCache, as GlRenderer builds it), so the outline matches the count.
+            const ForwardGrid& grid = e.overlayCache.grid(p, *e.images, layer);
+            for (std::size_t t = 0; t + 2 < grid.indices.size(); t += 3) {
+                const Vec2 r0 = grid.rest[grid.indices[t]];
+                const Vec2 r1 = grid.rest[grid.indices[t + 1]];
+                const Vec2 r2 = grid.rest[grid.indices[t + 2]];
+                const Vec2 m0 = grid.moved[grid.indices[t]];
+                const Vec2 m1 = grid.moved[grid.indices[t + 1]];
+                const Vec2 m2 = grid.moved[grid.indices[t + 2]];
+                const double rest = signedArea2(r0, r1, r2);
+                const double moved = signedArea2(m0, m1, m2);
+                if (rest * moved <= 0.0 && e.foldTriangles.size() < 3 * 200000) {
+                    e.foldTriangles.insert(e.foldTriangles.end(), {m0, m1, m2});
+                }
+            }
+        }
+    }
+}
+
+/// Draws the result (and the source picture) again when the project changed since the last draw.
+void refreshPictures(Editor& e)
+{
+    refreshImages(e);
+    if (!e.images || !e.resultRenderer || !e.sourceRenderer) {
+        return;
+    }
+    const Project& p = e.doc.project();
+    // While a handle is dragged the result is drawn without multisampling (llvmpipe's triangle setup is the limit);
+    // the release draws it again with MSAA. The grid stays: the renderer's WarpCache keeps the lattice and the
+    // source-only field cache while only targets move, and another spacing would rebuild both.
+    const Project& shown = p;
+    const bool preview = e.drag.has_value();
+    if (!e.renderedProject || *e.renderedProject != shown || e.renderedPreview != preview) {
+        GlOptions options = e.resultRenderer->options();
+        options.msaaSamples = preview ? 0 : kResultMsaa;
+        e.resultRenderer->setOptions(options);
+        e.renderedPreview = preview;
+        const auto start = Clock::now();
+        FrameStats stats;
+        auto ok = e.resultRenderer->draw(shown, *e.images, e.time, &stats);
+        e.renderedProject = shown;
+        if (!ok) {
+            showError(e, "Cannot draw the result: " + ok.error().message);
+        } else {
+            e.stats = stats;
+            e.timings = e.resultRenderer->lastTimings();
+        }
+        computeOverlays(e);
+        e.warpMs = msSince(start);
+    }
+    e.sourceImage = std::clamp(e.sourceImage, 0, static_cast<int>(p.images.size()) - 1);
+    // The source pane: the chosen image alone, unwarped, placed on the canvas.
+    Project src;
+    src.canvas = e.images->canvas;
+    src.images = p.images;
+    src.baseDir = p.baseDir;
+    src.defaults.gridSpacing = 64.0; // the identity warp is exact at any spacing
+    src.defaults.border = p.defaults.border;
+    src.blend = {BlendKey{0.0, {{p.images[static_cast<std::size_t>(e.sourceImage)].id, 1.0}}, Interp::Linear}};
+    if (!e.renderedSourceProject || *e.renderedSourceProject != src) {
+        auto ok = e.sourceRenderer->draw(src, *e.images, 0.0, nullptr);
+        e.renderedSourceProject = src;
+        if (!ok) {
+            showError(e, "Cannot draw the source image: " + ok.error().message);
+        }
+    }
+}
+
+/// The result at 1:1 without overlays, as `simplicia render` draws it (no MSAA, no mipmaps).
+Expected<void> writeCapture(Editor& e, const std::filesystem::path& path)
+{
+    if (!e.images || !e.resultRenderer) {
+        return fail("no picture to capture");
+    }
+    const GlOptions shown = e.resultRenderer->options();
+    e.resultRenderer->setOptions(GlOptions{false, 0});
+    auto picture = e.resultRenderer->render(e.doc.project(), *e.images, e.time, nullptr);
+    e.resultRenderer->setOptions(shown);
+    e.renderedProject.reset(); // the canvas texture now holds the capture; draw the shown picture again
+    if (!picture) {
+        return fail(picture.error().message);
+    }
+    return writeImage(path, *picture);
+}
+
+void logViews(Editor& e, Vec2 sourceMin, Vec2 resultMin)
+{
+    if (!e.options.testLog) {
+        return;
+    }
+    char line[512];
+    std::snprintf(line, sizeof line, "view source %.3f %.3f %.6f %.6f %.9f\nview result %.3f %.3f %.6f %.6f %.9f\n",
+                  sourceMin.x, sourceMin.y, e.view.offset.x, e.view.offset.y, e.view.zoom, resultMin.x, resultMin.y,
+                  e.view.offset.x, e.view.offset.y, e.view.zoom);
+    if (e.lastViewLog != line) {
+        e.lastViewLog = line;
+        std::fputs(line, stdout);
+        std::fflush(stdout);
+    }
+}
+
+/// Key presses since the last frame, from our own GLFW callback: ImGui 1.86 polls key state once per frame, so a
+/// press and release within one frame (a fast typist, or xdotool) would be lost.
+struct KeyPress {
+    int key = 0;
+    int mods = 0;
+};
+std::vector<KeyPress> g_keyPresses;
+GLFWkeyfun g_imguiKeyCallback = nullptr;
+/// Keys pressed since the last frame, and releases of those keys held back until ImGui has seen them down for one
+/// frame (so that ImGui's own Enter, Escape and Ctrl work for quick presses too).
+struct HeldRelease {
+    int key = 0;
+    int scancode = 0;
+    int mods = 0;
+};
+std::vector<int> g_pressedThisFrame;
+std::vector<HeldRelease> g_heldReleases;
+
+void onKey(GLFWwindow* window, int key, int scancode, int action, int mods)
+{
+    if (action == GLFW_PRESS) {
+        g_pressedThisFrame.push_back(key);
+    }
+    const bool hold = action == GLFW_RELEASE &&
+                      std::find(g_pressedThisFrame.begin(), g_pressedThisFrame.end(), key) != g_pressedThisFrame.end();
+    if (hold) {
+        g_heldReleases.push_back({key, scancode, mods});
+    } else if (g_imguiKeyCallback != nullptr) {
+        g_imguiKeyCallback(window, key, scancode, action, mods);
+    }
+    if (action == GLFW_PRESS || (action == GLFW_REPEAT && (key == GLFW_KEY_Z || key == GLFW_KEY_Y))) {
+        g_keyPresses.push_back({key, mods});
+    }
+}
+
+/// After a frame: hand ImGui the releases it has not seen yet.
+void releaseHeldKeys(GLFWwindow* window)
+{
+    g_pressedThisFrame.clear();
+    std::vector<HeldRelease> held;
+    held.swap(g_heldReleases);
+    for (const HeldRelease& r : held) {
+        if (g_imguiKeyCallback != nullptr) {
+            g_imguiKeyCallback(window, r.key, r.scancode, GLFW_RELEASE, r.mods);
+        }
+    }
+}
+
+void handleShortcut(Editor& e, const KeyPress& press)
+{
+    const bool ctrl = (press.mods & GLFW_MOD_CONTROL) != 0;
+    const bool shift = (press.mods & GLFW_MOD_SHIFT) != 0;
+    const int key = press.key;
+    if (ctrl) {
+        if (key == GLFW_KEY_Z) {
+            shift ? redo(e) : undo(e);
+        } else if (key == GLFW_KEY_Y) {
+            redo(e);
+        } else if (key == GLFW_KEY_S) {
+            shift ? saveAs(e) : save(e);
+        } else if (key == GLFW_KEY_O || key == GLFW_KEY_N) {
+            openBrowser(e, BrowserMode::Open);
+        } else if (key == GLFW_KEY_D) {
+            duplicateSelection(e);
+        } else if (key == GLFW_KEY_M) {
+            mirrorSelection(e);
+        } else if (key == GLFW_KEY_Q) {
+            requestQuit(e);
+        }
+        return;
+    }
+    switch (key) {
+    case GLFW_KEY_DELETE:
+    case GLFW_KEY_BACKSPACE: deleteSelection(e); break;
+    case GLFW_KEY_ESCAPE:
+        e.pending.clear();
+        e.placingSourceFor.clear();
+        break;
+    case GLFW_KEY_V: e.tool = Tool::Select; e.pending.clear(); break;
+    case GLFW_KEY_P: e.tool = Tool::Point; e.pending.clear(); break;
+    case GLFW_KEY_L: e.tool = Tool::Line; e.pending.clear(); break;
+    case GLFW_KEY_T: e.tool = Tool::Triangle; e.pending.clear(); break;
+    case GLFW_KEY_F: e.fitPending = true; break;
+    case GLFW_KEY_1: e.view = actualSizeView(e.view, e.paneSize); break;
+    case GLFW_KEY_TAB:
+        e.viewMode = e.viewMode == ViewMode::SideBySide ? ViewMode::Source
+                     : e.viewMode == ViewMode::Source    ? ViewMode::Result
+                                                         : ViewMode::SideBySide;
+        break;
+    case GLFW_KEY_G:
+        e.showGrid = !e.showGrid;
+        e.renderedProject.reset();
+        break;
+    default: break;
+    }
+}
+
+void handleShortcuts(Editor& e)
+{
+    std::vector<KeyPress> presses;
+    presses.swap(g_keyPresses);
+    const ImGuiIO& io = ImGui::GetIO();
+    if (io.WantTextInput || ImGui::IsPopupOpen(nullptr, ImGuiPopupFlags_AnyPopupId)) {
+        return;
+    }
+    for (const KeyPress& press : presses) {
+        handleShortcut(e, press);
+    }
+}
+
+void drawMenuBar(Editor& e, bool& showShortcuts)
+{
+    if (!ImGui::BeginMainMenuBar()) {
+        return;
+    }
+    if (ImGui::BeginMenu("File")) {
+        if (ImGui::MenuItem("Open...", "Ctrl+O")) {
+            openBrowser(e, BrowserMode::Open);
+        }
+        if (ImGui::BeginMenu("Open recent", !e.settings.recentFiles.empty())) {
+            for (const std::string& r : e.settings.recentFiles) {
+                if (ImGui::MenuItem(r.c_str())) {
+                    const std::string path = r; // openPath edits the list
+                    openPath(e, path);
+                    break;
+                }
+            }
+            ImGui::EndMenu();
+        }
+        if (ImGui::MenuItem("Add image...", nullptr, false, !e.doc.project().images.empty())) {
+            openBrowser(e, BrowserMode::AddImage);
+        }
+        ImGui::Separator();
+        if (ImGui::MenuItem("Save", "Ctrl+S")) {
+            save(e);
+        }
+        if (ImGui::MenuItem("Save as...", "Ctrl+Shift+S")) {
+            saveAs(e);
+        }
+        ImGui::Separator();
+        if (ImGui::MenuItem("Quit", "Ctrl+Q")) {
+            requestQuit(e);
+        }
+        ImGui::EndMenu();
+    }
+    if (ImGui::BeginMenu("Edit")) {
+        const std::string undoLabel = "Undo " + e.history.undoName();
+        const std::string redoLabel = "Redo " + e.history.redoName();
+        if (ImGui::MenuItem(undoLabel.c_str(), "Ctrl+Z", false, e.history.canUndo())) {
+            undo(e);
+        }
+        if (ImGui::MenuItem(redoLabel.c_str(), "Ctrl+Shift+Z / Ctrl+Y", false, e.history.canRedo())) {
+            redo(e);
+        }
+        ImGui::Separator();
+        const bool any = !e.selection.empty();
+        if (ImGui::MenuItem("Delete", "Del", false, any)) {
+            deleteSelection(e);
+        }
+        if (ImGui::MenuItem("Duplicate", "Ctrl+D", false, any)) {
+            duplicateSelection(e);
+        }
+        if (ImGui::MenuItem("Mirror copy across the axis", "Ctrl+M", false, any)) {
+            mirrorSelection(e);
+        }
+        ImGui::EndMenu();
+    }
+    if (ImGui::BeginMenu("View")) {
+        if (ImGui::MenuItem("Side by side", "Tab", e.viewMode == ViewMode::SideBySide)) {
+            e.viewMode = ViewMode::SideBySide;
+        }
+        if (ImGui::MenuItem("Source only", nullptr, e.viewMode == ViewMode::Source)) {
+            e.viewMode = ViewMode::Source;
+        }
+        if (ImGui::MenuItem("Result only", nullptr, e.viewMode == ViewMode::Result)) {
+            e.viewMode = ViewMode::Result;
+        }
+        ImGui::Separator();
+        if (ImGui::MenuItem("Fit", "F")) {
+            e.fitPending = true;
+        }
+        if (ImGui::MenuItem("1:1", "1")) {
+            e.view = actualSizeView(e.view, e.paneSize);
+        }
+        ImGui::Separator();
+        ImGui::MenuItem("Handles", nullptr, &e.showHandles);
+        if (ImGui::MenuItem("Grid", "G", &e.showGrid) || ImGui::MenuItem("Folded triangles", nullptr, &e.showFolds)) {
+            e.renderedProject.reset();
+        }
+        ImGui::EndMenu();
+    }
+    if (ImGui::BeginMenu("Help")) {
+        if (ImGui::MenuItem("Shortcuts")) {
+            showShortcuts = true;
+        }
+        ImGui::EndMenu();
+    }
+    ImGui::EndMainMenuBar();
+}
+
+void drawShortcutsWindow(bool& open)
+{
+    if (!open) {
+        return;
+    }
+    ImGui::SetNextWindowSize(ImVec2(420.0f, 0.0f), ImGuiCond_FirstUseEver);
+    if (ImGui::Begin("Shortcuts", &open)) {
+        static constexpr const char* kRows[][2] = {
+            {"Ctrl+O", "open a project or image(s)"}, {"Ctrl+S / Ctrl+Shift+S", "save / save as"},
+            {"Ctrl+Z", "undo"},                       {"Ctrl+Shift+Z, Ctrl+Y", "redo"},
+            {"V P L T", "select, point, line, triangle tool"},
+            {"click (P/L/T)", "place a vertex on the source image"},
+            {"drag a handle", "move a source (circle) or target (square) vertex"},
+            {"Del", "delete the selection"},          {"Ctrl+D", "duplicate the selection"},
+            {"Ctrl+M", "mirror copy across the axis"}, {"wheel", "zoom about the cursor"},
+            {"middle drag, Space+drag", "pan"},       {"F / 1", "fit / 1:1"},
+            {"Tab", "side by side, source, result"},  {"G", "grid overlay"},
+            {"Esc", "cancel the feature being placed"}, {"Ctrl+Q", "quit"},
+        };
+        if (ImGui::BeginTable("keys", 2)) {
+            for (const auto& row : kRows) {
+                ImGui::TableNextRow();
+                ImGui::TableNextColumn();
+                ImGui::TextUnformatted(row[0]);
+                ImGui::TableNextColumn();
+                ImGui::TextUnformatted(row[1]);
+            }
+            ImGui::EndTable();
+        }
+    }
+    ImGui::End();
+}
+
+void drawPrompts(Editor& e)
+{
+    if (e.errorPopupPending) {
+        ImGui::OpenPopup("Error");
+        e.errorPopupPending = false;
+    }
+    if (ImGui::BeginPopupModal("Error", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+        ImGui::PushTextWrapPos(ImGui::GetFontSize() * 40.0f);
+        ImGui::TextUnformatted(e.error.c_str());
+        ImGui::PopTextWrapPos();
+        if (ImGui::Button("OK", ImVec2(120.0f, 0.0f)) || ImGui::IsKeyPressed(GLFW_KEY_ENTER, false)) {
+            e.error.clear();
+            ImGui::CloseCurrentPopup();
+        }
+        ImGui::EndPopup();
+    }
+    if (e.closePrompt) {
+        ImGui::OpenPopup("Unsaved changes");
+        e.closePrompt = false;
+    }
+    if (ImGui::BeginPopupModal("Unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+        ImGui::Text("Save the changes to %s before closing?",
+                    e.doc.path().empty() ? "the new project" : e.doc.path().filename().string().c_str());
+        if (ImGui::Button("Save", ImVec2(110.0f, 0.0f))) {
+            ImGui::CloseCurrentPopup();
+            if (e.doc.path().empty()) {
+                saveAs(e);
+            } else if (saveTo(e, e.doc.path())) {
+                e.quit = true;
+            }
+        }
+        ImGui::SameLine();
+        if (ImGui::Button("Discard", ImVec2(110.0f, 0.0f))) {
+            ImGui::CloseCurrentPopup();
+            e.quit = true;
+        }
+        ImGui::SameLine();
+        if (ImGui::Button("Cancel", ImVec2(110.0f, 0.0f)) || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) {
+            ImGui::CloseCurrentPopup();
+        }
+        ImGui::EndPopup();
+    }
+}
+
+void drawFrame(Editor& e, bool& showShortcuts)
+{
+    // Undo can take an image away: keep the shown one valid before any panel indexes with it.
+    e.sourceImage = std::clamp(e.sourceImage, 0, std::max(static_cast<int>(e.doc.project().images.size()) - 1, 0));
+    handleShortcuts(e);
+    drawMenuBar(e, showShortcuts);
+    const ImGuiViewport* vp = ImGui::GetMainViewport();
+    const float menu = ImGui::GetFrameHeight();
+    const float status = ImGui::GetFrameHeight() + 6.0f;
+    const Vec2 origin(vp->Pos.x, vp->Pos.y + menu);
+    const Vec2 size(vp->Size.x, std::max(vp->Size.y - menu - status, 100.0f));
+    const double left = 250.0;
+    const double right = 330.0;
+    drawFeaturesPanel(e, origin, Vec2(left, size.y));
+    drawCanvasPanel(e, origin + Vec2(left, 0.0), Vec2(std::max(size.x - left - right, 100.0), size.y));
+    drawPropertiesPanel(e, origin + Vec2(size.x - right, 0.0), Vec2(right, size.y));
+    drawStatusBar(e, Vec2(origin.x, origin.y + size.y), Vec2(size.x, status));
+    drawFileBrowser(e);
+    drawShortcutsWindow(showShortcuts);
+    drawPrompts(e);
+    // The panes' screen rectangles, for tests that click on canvas points.
+    logViews(e, e.sourcePaneMin, e.resultPaneMin);
+}
+
+/// Before ImGui draws: the default framebuffer, cleared. GlRenderer::draw leaves its own framebuffer bound, and
+/// only src/render includes GL headers (STYLE.md), so the three calls are looked up through GLFW.
+/// TODO(render): a `bindDefaultFramebuffer()` (or draw() restoring the binding) in simplicia_gl would replace this.
+void prepareDefaultFramebuffer(int width, int height)
+{
+    using BindFramebuffer = void (*)(unsigned target, unsigned framebuffer);
+    using Viewport = void (*)(int x, int y, int w, int h);
+    using ClearColor = void (*)(float r, float g, float b, float a);
+    using Clear = void (*)(unsigned mask);
+    constexpr unsigned kFramebuffer = 0x8D40;     // GL_FRAMEBUFFER
+    constexpr unsigned kColorBufferBit = 0x4000;  // GL_COLOR_BUFFER_BIT
+    static const auto bind = reinterpret_cast<BindFramebuffer>(glfwGetProcAddress("glBindFramebuffer"));
+    static const auto viewport = reinterpret_cast<Viewport>(glfwGetProcAddress("glViewport"));
+    static const auto clearColor = reinterpret_cast<ClearColor>(glfwGetProcAddress("glClearColor"));
+    static const auto clear = reinterpret_cast<Clear>(glfwGetProcAddress("glClear"));
+    if (bind == nullptr || viewport == nullptr || clearColor == nullptr || clear == nullptr) {
+        return;
+    }
+    bind(kFramebuffer, 0);
+    viewport(0, 0, width, height);
+    clearColor(0.12f, 0.12f, 0.13f, 1.0f);
+    clear(kColorBufferBit);
+}
+
+/// "name.simplicia.json* - Simplicia": the file and whether it has unsaved changes.
+void updateTitle(Editor& e)
+{
+    const std::string name = e.doc.path().empty() ? std::string("untitled") : e.doc.path().filename().string();
+    const std::string title = name + (e.doc.dirty() ? "*" : "") + " - Simplicia";
+    if (title != e.title) {
+        e.title = title;
+        glfwSetWindowTitle(e.window, title.c_str());
+    }
+}
+
+/// Files dropped onto the window, collected by the GLFW callback and handled in the frame.
+std::vector<std::string> g_dropped;
+
+void onDrop(GLFWwindow*, int count, const char** paths)
+{
+    for (int i = 0; i < count; ++i) {
+        g_dropped.emplace_back(paths[i]);
+    }
+}
+
+void handleDrops(Editor& e)
+{
+    if (g_dropped.empty()) {
+        return;
+    }
+    std::vector<std::string> dropped;
+    dropped.swap(g_dropped);
+    const bool replaces = isProjectFile(dropped.front()) || e.doc.project().images.empty();
+    if (replaces && e.doc.dirty()) {
+        showError(e, "Save or undo the changes before opening another file (dropped: " + dropped.front() + ")");
+        return;
+    }
+    if (isProjectFile(dropped.front())) {
+        openPath(e, dropped.front());
+        return;
+    }
+    if (!e.doc.project().images.empty()) {
+        for (const std::string& path : dropped) {
+            addImageFile(e, path);
+        }
+        return;
+    }
+    if (dropped.size() == 1) {
+        openPath(e, dropped.front());
+        return;
+    }
+    std::vector<std::filesystem::path> paths(dropped.begin(), dropped.end());
+    e.doc = Document(projectFromImages(paths), {});
+    resetEditing(e);
+}
+
+int runLoop(Editor& e, WindowContext& window)
+{
+    bool showShortcuts = false;
+    bool captured = false;
+    while (!e.quit) {
+        if (e.drag || e.panning || !e.options.captureResult.empty()) {
+            glfwPollEvents();
+        } else {
+            glfwWaitEventsTimeout(0.05); // idle: do not spin a shared CPU
+        }
+        if (window.shouldClose()) {
+            glfwSetWindowShouldClose(window.window(), GLFW_FALSE);
+            requestQuit(e);
+        }
+        handleDrops(e);
+        const auto frameStart = Clock::now();
+        try {
+            refreshPictures(e);
+        } catch (const std::exception& ex) {
+            showError(e, std::string("Internal error while drawing: ") + ex.what());
+        }
+        ImGui_ImplOpenGL3_NewFrame();
+        ImGui_ImplGlfw_NewFrame();
+        ImGui::NewFrame();
+        g_pressedThisFrame.clear(); // a release from now on is after ImGui saw the key down
+        const auto uiStart = Clock::now();
+        try {
+            drawFrame(e, showShortcuts);
+        } catch (const std::exception& ex) {
+            ImGui::ErrorCheckEndFrameRecover(nullptr, nullptr);
+            showError(e, std::string("Internal error: ") + ex.what());
+        } catch (...) {
+            ImGui::ErrorCheckEndFrameRecover(nullptr, nullptr);
+            showError(e, "Internal error");
+        }
+        e.uiMs = msSince(uiStart);
+        const auto presentStart = Clock::now();
+        ImGui::Render();
+        int fbWidth = 0;
+        int fbHeight = 0;
+        window.framebufferSize(fbWidth, fbHeight);
+        prepareDefaultFramebuffer(fbWidth, fbHeight);
+        ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+        window.swapBuffers();
+        releaseHeldKeys(window.window());
+        e.presentMs = msSince(presentStart);
+        e.frameMs = msSince(frameStart); // the work of one frame, without the wait for events
+        updateTitle(e);
+        if (!e.options.captureResult.empty() && !captured && e.images && e.renderedProject) {
+            captured = true;
+            auto ok = writeCapture(e, e.options.captureResult);
+            if (!ok) {
+                std::fprintf(stderr, "simplicia: --capture-result: %s\n", ok.error().message.c_str());
+                return 2;
+            }
+            return 0;
+        }
+        if (!e.options.captureResult.empty() && !captured && !e.error.empty()) {
+            std::fprintf(stderr, "simplicia: --capture-result: %s\n", e.error.c_str());
+            return 2;
+        }
+    }
+    int w = 0;
+    int h = 0;
+    glfwGetWindowSize(window.window(), &w, &h);
+    if (w > 0 && h > 0) {
+        e.settings.windowWidth = w;
+        e.settings.windowHeight = h;
+    }
+    saveSettings(e.settings);
+    return 0;
+}
+
+} // namespace
+
+// --- actions ---
+
+void showError(Editor& e, std::string message)
+{
+    std::fprintf(stderr, "simplicia: %s\n", message.c_str());
+    e.error = std::move(message);
+    e.errorPopupPending = true;
+}
+
+bool runCommand(Editor& e, const Command& command)
+{
+    auto ok = e.history.execute(e.doc, command);
+    if (!ok) {
+        e.status = command.name() + ": " + ok.error().message;
+        if (command.dragId() == 0) {
+            showError(e, command.name() + ": " + ok.error().message);
+        }
+        return false;
+    }
+    // Drop selected ids that no longer exist.
+    std::erase_if(e.selection, [&](const std::string& id) { return featureIndex(e.doc.project(), id) < 0; });
+    return true;
+}
+
+bool openPath(Editor& e, const std::filesystem::path& path)
+{
+    if (isProjectFile(path)) {
+        auto loaded = loadProject(path);
+        if (!loaded) {
+            showError(e, loaded.error().message);
+            return false;
+        }
+        for (const std::string& w : loaded->warnings) {
+            e.status = "warning: " + w;
+        }
+        e.doc = Document(std::move(loaded->project), path);
+        e.settings.addRecent(path);
+    } else {
+        auto info = readImageInfo(path);
+        if (!info) {
+            showError(e, path.string() + ": " + info.error().message);
+            return false;
+        }
+        e.doc = Document(projectFromImages({path}), {});
+    }
+    resetEditing(e);
+    e.loadedImageList.clear();
+    e.images.reset();
+    e.status = "opened " + path.string();
+    return true;
+}
+
+bool saveTo(Editor& e, const std::filesystem::path& path)
+{
+    Project p = e.doc.project();
+    std::error_code ec;
+    const std::filesystem::path folder = std::filesystem::absolute(path, ec).parent_path();
+    if (!p.baseDir.empty() && folder != std::filesystem::absolute(p.baseDir, ec)) {
+        showError(e, "Saving into another folder would break the relative image paths; save into " +
+                         p.baseDir.string());
+        return false;
+    }
+    auto ok = saveProject(p, path);
+    if (!ok) {
+        showError(e, "Cannot save: " + ok.error().message);
+        return false;
+    }
+    e.doc.setPath(path);
+    e.doc.markSaved();
+    e.settings.addRecent(path);
+    saveSettings(e.settings);
+    e.status = "saved " + path.string();
+    if (!e.options.captureOnSave.empty()) {
+        if (auto cap = writeCapture(e, e.options.captureOnSave); !cap) {
+            showError(e, "Cannot write the capture: " + cap.error().message);
+        }
+    }
+    return true;
+}
+
+bool addImageFile(Editor& e, const std::filesystem::path& path)
+{
+    auto info = readImageInfo(path);
+    if (!info) {
+        showError(e, path.string() + ": " + info.error().message);
+        return false;
+    }
+    const Project& p = e.doc.project();
+    if (p.images.empty()) {
+        e.doc = Document(projectFromImages({path}), {});
+        resetEditing(e);
+        return true;
+    }
+    std::error_code ec;
+    const std::filesystem::path abs = std::filesystem::absolute(path, ec);
+    const std::filesystem::path rel = abs.lexically_relative(std::filesystem::absolute(p.baseDir, ec));
+    ProjectImage img;
+    img.path = (rel.empty() || rel.string().starts_with("..")) ? abs.string() : rel.string();
+    AddImage add(img);
+    const std::string id = add.resolvedId(p);
+    if (!runCommand(e, add)) {
+        return false;
+    }
+    e.sourceImage = static_cast<int>(e.doc.project().images.size()) - 1;
+    e.status = "added image " + id + " (" + img.path + ")";
+    return true;
+}
+
+void save(Editor& e)
+{
+    if (e.doc.path().empty()) {
+        saveAs(e);
+    } else {
+        saveTo(e, e.doc.path());
+    }
+}
+
+void saveAs(Editor& e)
+{
+    openBrowser(e, BrowserMode::SaveAs);
+}
+
+void openBrowser(Editor& e, BrowserMode mode)
+{
+    e.browser.open = true;
+    e.browser.mode = mode;
+    e.browser.error.clear();
+    std::error_code ec;
+    if (!e.doc.path().empty()) {
+        e.browser.folder = std::filesystem::absolute(e.doc.path(), ec).parent_path();
+    } else if (!e.doc.project().baseDir.empty()) {
+        e.browser.folder = e.doc.project().baseDir;
+    } else if (e.browser.folder.empty()) {
+        e.browser.folder = std::filesystem::current_path(ec);
+    }
+    std::string name = mode == BrowserMode::SaveAs
+                           ? (e.doc.path().empty() ? std::string("untitled.simplicia.json")
+                                                   : e.doc.path().filename().string())
+                           : std::string();
+    std::snprintf(e.browser.fileName, sizeof e.browser.fileName, "%s", name.c_str());
+}
+
+void requestQuit(Editor& e)
+{
+    if (e.doc.dirty()) {
+        e.closePrompt = true;
+    } else {
+        e.quit = true;
+    }
+}
+
+void undo(Editor& e)
+{
+    e.drag.reset();
+    e.pending.clear();
+    if (!e.history.undo(e.doc)) {
+        e.status = "nothing to undo";
+    }
+    std::erase_if(e.selection, [&](const std::string& id) { return featureIndex(e.doc.project(), id) < 0; });
+}
+
+void redo(Editor& e)
+{
+    e.drag.reset();
+    if (!e.history.redo(e.doc)) {
+        e.status = "nothing to redo";
+    }
+    std::erase_if(e.selection, [&](const std::string& id) { return featureIndex(e.doc.project(), id) < 0; });
+}
+
+void deleteSelection(Editor& e)
+{
+    if (!e.selection.empty() && runCommand(e, DeleteFeatures(e.selection))) {
+        e.selection.clear();
+    }
+}
+
+void duplicateSelection(Editor& e)
+{
+    if (e.selection.empty()) {
+        return;
+    }
+    const std::size_t before = e.doc.project().features.size();
+    if (runCommand(e, Duplicate(e.selection, Vec2(12.0, 12.0)))) {
+        e.status = "duplicated " + std::to_string(e.doc.project().features.size() - before) + " feature(s)";
+    }
+}
+
+void mirrorSelection(Editor& e)
+{
+    if (e.selection.empty()) {
+        return;
+    }
+    const double axis = e.mirrorAxis >= 0.0 ? e.mirrorAxis : 0.5 * canvasWidth(e);
+    runCommand(e, Mirror(e.selection, axis, true));
+}
+
+bool isSelected(const Editor& e, const std::string& featureId)
+{
+    return std::find(e.selection.begin(), e.selection.end(), featureId) != e.selection.end();
+}
+
+void selectOnly(Editor& e, const std::string& featureId)
+{
+    e.selection = {featureId};
+}
+
+int canvasWidth(const Editor& e)
+{
+    return e.images ? e.images->canvas.width : 0;
+}
+
+int canvasHeight(const Editor& e)
+{
+    return e.images ? e.images->canvas.height : 0;
+}
+
+int runEditor(const EditorOptions& options)
+{
+    try {
+        Editor e;
+        e.options = options;
+        e.settings = loadSettings();
+        WindowOptions wo;
+        wo.width = options.width > 0 ? options.width : e.settings.windowWidth;
+        wo.height = options.height > 0 ? options.height : e.settings.windowHeight;
+        wo.title = "Simplicia";
+        wo.vsync = true;
+        auto window = WindowContext::create(wo);
+        if (!window) {
+            std::fprintf(stderr, "simplicia: edit: %s\n", window.error().message.c_str());
+            return 2;
+        }
+        e.window = window->window();
+        auto result = GlRenderer::createInCurrentContext(GlOptions{true, kResultMsaa});
+        auto source = GlRenderer::createInCurrentContext(GlOptions{true, 0});
+        if (!result || !source) {
+            std::fprintf(stderr, "simplicia: edit: %s\n",
+                         (!result ? result.error() : source.error()).message.c_str());
+            return 2;
+        }
+        e.resultRenderer = std::move(*result);
+        e.sourceRenderer = std::move(*source);
+
+        IMGUI_CHECKVERSION();
+        ImGui::CreateContext();
+        static std::string iniPath; // ImGui keeps the pointer
+        iniPath = (settingsFolder() / "imgui.ini").string();
+        std::error_code ec;
+        std::filesystem::create_directories(settingsFolder(), ec);
+        ImGui::GetIO().IniFilename = iniPath.c_str();
+        ImGui::StyleColorsDark();
+        ImGui_ImplGlfw_InitForOpenGL(e.window, true);
+        ImGui_ImplOpenGL3_Init("#version 330 core");
+        glfwSetDropCallback(e.window, &onDrop);
+        g_imguiKeyCallback = glfwSetKeyCallback(e.window, &onKey); // chains to ImGui's
+
+        if (options.inputs.size() == 1) {
+            if (!openPath(e, options.inputs.front()) && !options.captureResult.empty()) {
+                return 2;
+            }
+        } else if (options.inputs.size() > 1) {
+            std::vector<std::filesystem::path> paths(options.inputs.begin(), options.inputs.end());
+            e.doc = Document(projectFromImages(paths), {});
+            resetEditing(e);
+        }
+
+        const int status = runLoop(e, *window);
+        // The renderers hold GL objects: release them while the context is current, before the window goes.
+        e.resultRenderer.reset();
+        e.sourceRenderer.reset();
+        ImGui_ImplOpenGL3_Shutdown();
+        ImGui_ImplGlfw_Shutdown();
+        ImGui::DestroyContext();
+        return status;
+    } catch (const std::exception& ex) {
+        std::fprintf(stderr, "simplicia: edit: internal error: %s\n", ex.what());
+        return 1;
+    }
+}
+
+} // namespace simplicia::ui

@@ -1,0 +1,151 @@
+#pragma once
+// The editor's state and the free functions that draw its panels (STYLE.md: one panel per file). Panels read the
+// Editor and change the model only through runCommand() (commands.h), which is what gives undo/redo.
+#include "core/frame.h"
+#include "render/gl_renderer.h"
+#include "ui/commands.h"
+#include "ui/editor.h"
+#include "ui/settings.h"
+#include "ui/view.h"
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+struct GLFWwindow;
+
+namespace simplicia::ui {
+
+enum class Tool { Select, Point, Line, Triangle };
+enum class ViewMode { SideBySide, Source, Result };
+/// Which picture a canvas pane shows: the source image with its sources, or the live result with its targets.
+enum class Pane { Source, Result };
+
+enum class BrowserMode { Open, SaveAs, AddImage };
+
+struct FileBrowserState {
+    bool open = false; ///< true for the frame that asks the popup to open
+    BrowserMode mode = BrowserMode::Open;
+    std::filesystem::path folder;
+    char fileName[512] = {};
+    std::string error;
+};
+
+/// A vertex handle under the mouse or being dragged.
+struct HandleHit {
+    VertexRef ref;
+    Pane pane = Pane::Source;
+};
+
+struct Editor {
+    EditorOptions options;
+    Settings settings;
+    GLFWwindow* window = nullptr;
+
+    Document doc;
+    History history;
+    double time = 0.0; ///< the frame being edited (part 1: always 0)
+
+    // Pictures. The result renderer draws the live warp; the source renderer draws the chosen image unwarped.
+    std::unique_ptr<GlRenderer> resultRenderer;
+    std::unique_ptr<GlRenderer> sourceRenderer;
+    std::optional<ProjectImages> images;           ///< decoded images of the project (nullopt: none or failed)
+    std::vector<ProjectImage> loadedImageList;     ///< what `images` was decoded from
+    std::filesystem::path loadedBaseDir;
+    std::optional<Project> renderedProject;        ///< what the result texture shows
+    bool renderedPreview = false;                  ///< ... drawn as a drag preview (no MSAA)
+    std::optional<Project> renderedSourceProject;  ///< what the source texture shows
+    FrameStats stats;
+    GlTimings timings;
+    double warpMs = 0.0;
+    double frameMs = 0.0;   ///< one frame's work: pictures, panels, present (not the wait for input)
+    double uiMs = 0.0;      ///< building the panels (includes the commands a drag runs)
+    double presentMs = 0.0; ///< ImGui's draw and the buffer swap
+
+    // Overlays, computed with the result when they are on.
+    bool showHandles = true;
+    bool showGrid = false;
+    bool showFolds = true;
+    std::vector<Vec2> gridLines;      ///< pairs of canvas points
+    std::vector<Vec2> foldTriangles;  ///< triples of canvas points
+    WarpCache overlayCache;           ///< the renderer's lattice, for outlining folded triangles
+
+    // Canvas interaction.
+    Tool tool = Tool::Select;
+    ViewMode viewMode = ViewMode::SideBySide;
+    View view;
+    bool fitPending = true;
+    Vec2 paneSize{0.0};
+    Vec2 sourcePaneMin{-1.0}; ///< screen top-left of each pane this frame (-1: not shown)
+    Vec2 resultPaneMin{-1.0};
+    int sourceImage = 0;              ///< index into project.images shown in the source pane
+    std::vector<std::string> selection;
+    std::vector<Vec2> pending;        ///< canvas points of the feature being placed
+    std::string placingSourceFor;     ///< non-empty: the clicks place this feature's source on the shown image
+    std::optional<HandleHit> hover;
+    std::optional<HandleHit> drag;
+    std::uint64_t dragId = 0;
+    Vec2 dragGrab{0.0};               ///< handle position minus the mouse, in canvas pixels
+    bool dragWhole = false;           ///< Shift+drag: the handle's whole simplex moves
+    Vec2 dragStartPoint{0.0};         ///< canvas point where a whole-simplex drag started
+    std::vector<Vec2> dragStartVertices; ///< the simplex's vertices then (image pixels for a source)
+    std::optional<Vec2> boxStart;     ///< canvas point where a box selection started
+    Pane boxPane = Pane::Source;
+    std::uint64_t widgetDragId = 0;   ///< the numeric field being dragged in the properties panel
+    char idField[256] = {};           ///< the properties panel's id and group fields
+    char groupField[256] = {};
+    std::string fieldsShow;           ///< the feature id and group the fields were filled from
+    bool panning = false;
+    double mirrorAxis = -1.0;         ///< canvas x; < 0: the canvas centre
+
+    // Messages, files, closing.
+    std::string error;                ///< shown in a popup until dismissed
+    bool errorPopupPending = false;
+    std::string status;               ///< last notice in the status bar
+    FileBrowserState browser;
+    bool closePrompt = false;         ///< the unsaved-changes prompt is asked for
+    bool quit = false;                ///< leave the main loop
+    std::string lastViewLog;
+    std::string title;                ///< the window title last set
+};
+
+// Actions (editor.cpp).
+/// Runs a command through the history; a failure becomes the editor's error. True on success.
+bool runCommand(Editor& e, const Command& command);
+void showError(Editor& e, std::string message);
+bool openPath(Editor& e, const std::filesystem::path& path);
+bool saveTo(Editor& e, const std::filesystem::path& path);
+/// Adds an image file to the project (a new project when there is none).
+bool addImageFile(Editor& e, const std::filesystem::path& path);
+void save(Editor& e);
+void saveAs(Editor& e);
+void openBrowser(Editor& e, BrowserMode mode);
+void requestQuit(Editor& e);
+void undo(Editor& e);
+void redo(Editor& e);
+void deleteSelection(Editor& e);
+void duplicateSelection(Editor& e);
+void mirrorSelection(Editor& e);
+bool isSelected(const Editor& e, const std::string& featureId);
+void selectOnly(Editor& e, const std::string& featureId);
+/// e.sourceImage clamped to the project's images (a command in this frame may have removed one); 0 without images.
+inline int shownImageIndex(const Editor& e)
+{
+    const int n = static_cast<int>(e.doc.project().images.size());
+    return e.sourceImage < 0 || e.sourceImage >= n ? 0 : e.sourceImage;
+}
+/// The canvas size (0 x 0 without images).
+int canvasWidth(const Editor& e);
+int canvasHeight(const Editor& e);
+
+// Panels, one file each.
+void drawCanvasPanel(Editor& e, Vec2 pos, Vec2 size);     // panel_canvas.cpp
+void drawFeaturesPanel(Editor& e, Vec2 pos, Vec2 size);   // panel_features.cpp
+void drawPropertiesPanel(Editor& e, Vec2 pos, Vec2 size); // panel_properties.cpp
+void drawStatusBar(Editor& e, Vec2 pos, Vec2 size);       // panel_status.cpp
+void drawFileBrowser(Editor& e);                          // file_browser.cpp
+
+} // namespace simplicia::ui

@@ -1,0 +1,497 @@
+// The canvas: the source image with its source simplices and the live result with its target simplices, side by
+// side or one at a time; pan, zoom, tools, handle drags.
+#include "core/track.h"
+#include "ui/editor_state.h"
+#include "ui/imgui_util.h"
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
+
+#include <cmath>
+#include <cstdint>
+
+namespace simplicia::ui {
+
+namespace {
+
+constexpr double kHandleRadius = 6.0;  // screen px
+constexpr double kHitRadius = 9.0;     // screen px
+constexpr ImU32 kSourceColor = IM_COL32(80, 200, 255, 255);
+constexpr ImU32 kTargetColor = IM_COL32(255, 170, 40, 255);
+constexpr ImU32 kSelectedColor = IM_COL32(255, 255, 255, 255);
+constexpr ImU32 kPendingColor = IM_COL32(120, 255, 120, 255);
+
+const char* toolName(Tool t)
+{
+    switch (t) {
+    case Tool::Select: return "Select";
+    case Tool::Point: return "Point";
+    case Tool::Line: return "Line";
+    case Tool::Triangle: return "Triangle";
+    }
+    return "";
+}
+
+int toolVertexCount(Tool t)
+{
+    return t == Tool::Point ? 1 : t == Tool::Line ? 2 : t == Tool::Triangle ? 3 : 0;
+}
+
+const std::string& shownImageId(const Editor& e)
+{
+    return e.doc.project().images[static_cast<std::size_t>(shownImageIndex(e))].id;
+}
+
+Placement shownPlacement(const Editor& e)
+{
+    return e.doc.project().images[static_cast<std::size_t>(shownImageIndex(e))].placement.value_or(Placement{});
+}
+
+/// The vertices a pane shows for a feature: its source on the shown image, or its target at the editor's time.
+std::vector<Vec2> paneVertices(const Editor& e, const Feature& f, Pane pane)
+{
+    if (pane == Pane::Source) {
+        return sourceOnCanvas(e.doc.project(), f, shownImageId(e));
+    }
+    if (f.sourceOn(shownImageId(e)) == nullptr && f.source.empty()) {
+        return {};
+    }
+    return evaluateTarget(e.doc.project(), f, e.time);
+}
+
+std::optional<HandleHit> hitTest(const Editor& e, Pane pane, Vec2 rectMin, Vec2 mouse)
+{
+    std::optional<HandleHit> best;
+    double bestDist = kHitRadius;
+    const Project& p = e.doc.project();
+    // Selected features first, so that a selected handle wins over one beneath it.
+    for (int pass = 0; pass < 2; ++pass) {
+        for (const Feature& f : p.features) {
+            if (isSelected(e, f.id) != (pass == 0)) {
+                continue;
+            }
+            const std::vector<Vec2> verts = paneVertices(e, f, pane);
+            for (std::size_t v = 0; v < verts.size(); ++v) {
+                const double d = glm::length(e.view.toScreen(rectMin, verts[v]) - mouse);
+                if (d < bestDist) {
+                    bestDist = d;
+                    HandleHit hit;
+                    hit.pane = pane;
+                    hit.ref.featureId = f.id;
+                    hit.ref.role = pane == Pane::Source ? Role::Source : Role::Target;
+                    hit.ref.imageId = pane == Pane::Source ? shownImageId(e) : std::string();
+                    hit.ref.vertex = static_cast<int>(v);
+                    best = hit;
+                }
+            }
+        }
+        if (best) {
+            return best;
+        }
+    }
+    return best;
+}
+
+void drawSimplex(ImDrawList* dl, const std::vector<ImVec2>& pts, ImU32 color, float thickness)
+{
+    if (pts.size() == 2) {
+        dl->AddLine(pts[0], pts[1], color, thickness);
+    } else if (pts.size() == 3) {
+        dl->AddTriangleFilled(pts[0], pts[1], pts[2], (color & 0x00FFFFFFu) | 0x30000000u);
+        dl->AddTriangle(pts[0], pts[1], pts[2], color, thickness);
+    }
+}
+
+void drawHandle(ImDrawList* dl, ImVec2 c, Pane pane, ImU32 color, bool hovered)
+{
+    const float r = static_cast<float>(kHandleRadius) * (hovered ? 1.35f : 1.0f);
+    if (pane == Pane::Source) {
+        dl->AddCircleFilled(c, r, IM_COL32(0, 0, 0, 160));
+        dl->AddCircle(c, r, color, 16, 2.0f);
+    } else {
+        dl->AddRectFilled(ImVec2(c.x - r, c.y - r), ImVec2(c.x + r, c.y + r), IM_COL32(0, 0, 0, 160));
+        dl->AddRect(ImVec2(c.x - r, c.y - r), ImVec2(c.x + r, c.y + r), color, 0.0f, 0, 2.0f);
+    }
+    if (hovered) {
+        dl->AddCircle(c, r + 4.0f, kSelectedColor, 16, 1.0f);
+    }
+}
+
+void drawFeatures(Editor& e, ImDrawList* dl, Pane pane, Vec2 rectMin)
+{
+    const Project& p = e.doc.project();
+    for (const Feature& f : p.features) {
+        const std::vector<Vec2> verts = paneVertices(e, f, pane);
+        if (verts.empty()) {
+            continue;
+        }
+        const bool selected = isSelected(e, f.id);
+        const ImU32 base = pane == Pane::Source ? kSourceColor : kTargetColor;
+        const ImU32 color = selected ? kSelectedColor : base;
+        std::vector<ImVec2> pts;
+        for (const Vec2& v : verts) {
+            pts.push_back(im(e.view.toScreen(rectMin, v)));
+        }
+        drawSimplex(dl, pts, color, selected ? 2.5f : 1.5f);
+        for (std::size_t v = 0; v < pts.size(); ++v) {
+            const bool hovered = e.hover && e.hover->pane == pane && e.hover->ref.featureId == f.id &&
+                                 e.hover->ref.vertex == static_cast<int>(v);
+            drawHandle(dl, pts[v], pane, selected ? kSelectedColor : base, hovered);
+        }
+        if (selected || (e.hover && e.hover->ref.featureId == f.id)) {
+            dl->AddText(ImVec2(pts[0].x + 9.0f, pts[0].y - 18.0f), color, f.id.c_str());
+        }
+    }
+}
+
+/// The clicks of "Place on image": the selected feature's source on the shown image (a morph's second face).
+void placeSourceVertex(Editor& e, Vec2 canvasPoint)
+{
+    const int index = featureIndex(e.doc.project(), e.placingSourceFor);
+    if (index < 0) {
+        e.placingSourceFor.clear();
+        e.pending.clear();
+        return;
+    }
+    e.pending.push_back(canvasPoint);
+    const SimplexKind kind = e.doc.project().features[static_cast<std::size_t>(index)].kind;
+    if (static_cast<int>(e.pending.size()) < vertexCount(kind)) {
+        return;
+    }
+    const Placement placement = shownPlacement(e);
+    std::vector<Vec2> source;
+    for (const Vec2& c : e.pending) {
+        source.push_back(placement.applyInverse(c));
+    }
+    const std::string id = e.placingSourceFor;
+    e.pending.clear();
+    e.placingSourceFor.clear();
+    if (runCommand(e, SetSource(id, shownImageId(e), source))) {
+        e.status = "placed " + id + " on " + shownImageId(e);
+    }
+}
+
+void placeVertex(Editor& e, Vec2 canvasPoint)
+{
+    if (!e.placingSourceFor.empty()) {
+        placeSourceVertex(e, canvasPoint);
+        return;
+    }
+    e.pending.push_back(canvasPoint);
+    const int n = toolVertexCount(e.tool);
+    if (static_cast<int>(e.pending.size()) < n) {
+        return;
+    }
+    Feature f;
+    f.kind = e.tool == Tool::Point ? SimplexKind::Point : e.tool == Tool::Line ? SimplexKind::Line : SimplexKind::Triangle;
+    const Placement placement = shownPlacement(e);
+    std::vector<Vec2> source;
+    for (const Vec2& c : e.pending) {
+        source.push_back(placement.applyInverse(c));
+    }
+    f.source = {{shownImageId(e), source}};
+    GeometryKey key;
+    key.t = e.time;
+    key.points = e.pending; // the target starts equal to the source
+    f.target = {key};
+    AddFeature add(f);
+    const std::string id = add.resolvedId(e.doc.project());
+    e.pending.clear();
+    if (runCommand(e, add)) {
+        selectOnly(e, id);
+        e.status = "added " + id;
+    }
+}
+
+void handlePaneInput(Editor& e, Pane pane, Vec2 rectMin, bool hovered)
+{
+    const ImGuiIO& io = ImGui::GetIO();
+    const Vec2 mouse = vec(io.MousePos);
+    const Vec2 canvasPoint = e.view.toCanvas(rectMin, mouse);
+    const bool space = ImGui::IsKeyDown(GLFW_KEY_SPACE) && !io.WantTextInput;
+
+    if (hovered && io.MouseWheel != 0.0f) {
+        e.view = zoomAbout(e.view, mouse - rectMin, std::pow(1.15, static_cast<double>(io.MouseWheel)));
+    }
+    if (hovered && !e.drag &&
+        (ImGui::IsMouseClicked(ImGuiMouseButton_Middle) || (space && ImGui::IsMouseClicked(ImGuiMouseButton_Left)))) {
+        e.panning = true;
+    }
+    if (e.panning) {
+        return; // drawCanvasPanel moves the view once for both panes
+    }
+    if (hovered && !e.drag) {
+        auto hit = e.showHandles ? hitTest(e, pane, rectMin, mouse) : std::nullopt;
+        if (hit) {
+            e.hover = hit;
+        } else if (e.hover && e.hover->pane == pane) {
+            e.hover.reset();
+        }
+    }
+    if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left) && !space) {
+        if (e.hover && featureIndex(e.doc.project(), e.hover->ref.featureId) < 0) {
+            e.hover.reset(); // deleted since it was found
+        }
+        if (e.hover && e.hover->pane == pane && e.pending.empty() && e.placingSourceFor.empty()) {
+            e.drag = e.hover;
+            e.dragId = e.history.newDragId();
+            const Feature& f = e.doc.project().features[static_cast<std::size_t>(
+                featureIndex(e.doc.project(), e.hover->ref.featureId))];
+            const std::vector<Vec2> verts = paneVertices(e, f, pane);
+            e.dragGrab = verts[static_cast<std::size_t>(e.hover->ref.vertex)] - canvasPoint;
+            e.dragWhole = io.KeyShift;
+            e.dragStartPoint = canvasPoint;
+            e.dragStartVertices.clear();
+            for (const Vec2& v : verts) {
+                e.dragStartVertices.push_back(v);
+            }
+            if (io.KeyCtrl) {
+                if (isSelected(e, f.id)) {
+                    std::erase(e.selection, f.id);
+                } else {
+                    e.selection.push_back(f.id);
+                }
+            } else if (!isSelected(e, f.id)) {
+                selectOnly(e, f.id);
+            }
+        } else if ((e.tool != Tool::Select || !e.placingSourceFor.empty()) && pane == Pane::Source) {
+            placeVertex(e, canvasPoint);
+        } else if (e.tool != Tool::Select) {
+            e.status = "place features on the source image (left pane)";
+        } else {
+            e.boxStart = canvasPoint;
+            e.boxPane = pane;
+            if (!io.KeyCtrl) {
+                e.selection.clear();
+            }
+        }
+    }
+    if (e.drag && e.drag->pane == pane) {
+        if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+            if (ImGui::IsMouseDragging(ImGuiMouseButton_Left, 1.0f)) {
+                std::vector<VertexMove> moves;
+                const Placement placement = shownPlacement(e);
+                const auto toModel = [&](Vec2 c) {
+                    return e.drag->ref.role == Role::Source ? placement.applyInverse(c) : c;
+                };
+                if (e.dragWhole) {
+                    const Vec2 delta = canvasPoint - e.dragStartPoint;
+                    for (std::size_t v = 0; v < e.dragStartVertices.size(); ++v) {
+                        VertexRef ref = e.drag->ref;
+                        ref.vertex = static_cast<int>(v);
+                        moves.push_back({ref, toModel(e.dragStartVertices[v] + delta)});
+                    }
+                } else {
+                    moves.push_back({e.drag->ref, toModel(canvasPoint + e.dragGrab)});
+                }
+                runCommand(e, MoveVertices(moves, e.time, e.dragId));
+            }
+            ImGui::SetMouseCursor(e.dragWhole ? ImGuiMouseCursor_ResizeAll : ImGuiMouseCursor_Hand);
+        } else {
+            e.history.endDrag();
+            e.drag.reset();
+        }
+    } else if (hovered && e.hover && e.hover->pane == pane) {
+        ImGui::SetMouseCursor(io.KeyShift ? ImGuiMouseCursor_ResizeAll : ImGuiMouseCursor_Hand);
+    } else if (hovered && e.tool != Tool::Select && pane == Pane::Source) {
+        ImGui::SetMouseCursor(ImGuiMouseCursor_TextInput); // the I-beam is ImGui 1.86's nearest to a crosshair
+    }
+    if (e.boxStart && e.boxPane == pane) {
+        const Vec2 lo = glm::min(*e.boxStart, canvasPoint);
+        const Vec2 hi = glm::max(*e.boxStart, canvasPoint);
+        if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+            ImDrawList* dl = ImGui::GetWindowDrawList();
+            dl->AddRectFilled(im(e.view.toScreen(rectMin, lo)), im(e.view.toScreen(rectMin, hi)),
+                              IM_COL32(120, 160, 255, 40));
+            dl->AddRect(im(e.view.toScreen(rectMin, lo)), im(e.view.toScreen(rectMin, hi)),
+                        IM_COL32(120, 160, 255, 200));
+        } else {
+            // A feature is in the box when all its vertices shown in this pane are.
+            for (const Feature& f : e.doc.project().features) {
+                const std::vector<Vec2> verts = paneVertices(e, f, pane);
+                bool inside = !verts.empty() && glm::length(hi - lo) * e.view.zoom > 3.0;
+                for (const Vec2& v : verts) {
+                    inside = inside && v.x >= lo.x && v.x <= hi.x && v.y >= lo.y && v.y <= hi.y;
+                }
+                if (inside && !isSelected(e, f.id)) {
+                    e.selection.push_back(f.id);
+                }
+            }
+            e.boxStart.reset();
+        }
+    }
+}
+
+void drawPane(Editor& e, Pane pane, Vec2 rectMin, Vec2 rectSize)
+{
+    ImGui::SetCursorScreenPos(im(rectMin));
+    ImGui::InvisibleButton(pane == Pane::Source ? "##source" : "##result", im(rectSize),
+                           ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonMiddle |
+                               ImGuiButtonFlags_MouseButtonRight);
+    const bool hovered = ImGui::IsItemHovered();
+    ImDrawList* dl = ImGui::GetWindowDrawList();
+    const ImVec2 a = im(rectMin);
+    const ImVec2 b = im(rectMin + rectSize);
+    dl->PushClipRect(a, b, true);
+    dl->AddRectFilled(a, b, IM_COL32(38, 38, 42, 255));
+    if (e.images) {
+        const unsigned tex = pane == Pane::Source ? e.sourceRenderer->canvasTexture() : e.resultRenderer->canvasTexture();
+        const Vec2 c0 = e.view.toScreen(rectMin, Vec2(0.0));
+        const Vec2 c1 = e.view.toScreen(rectMin, Vec2(canvasWidth(e), canvasHeight(e)));
+        if (tex != 0) {
+            // GL's row 0 is at the bottom: flip v.
+            dl->AddImage(reinterpret_cast<ImTextureID>(static_cast<std::uintptr_t>(tex)), im(c0), im(c1),
+                         ImVec2(0.0f, 1.0f), ImVec2(1.0f, 0.0f));
+        }
+        dl->AddRect(im(c0), im(c1), IM_COL32(90, 90, 90, 255));
+        if (pane == Pane::Result) {
+            for (std::size_t i = 0; i + 1 < e.gridLines.size(); i += 2) {
+                dl->AddLine(im(e.view.toScreen(rectMin, e.gridLines[i])),
+                            im(e.view.toScreen(rectMin, e.gridLines[i + 1])), IM_COL32(255, 255, 255, 70));
+            }
+            for (std::size_t i = 0; i + 2 < e.foldTriangles.size(); i += 3) {
+                dl->AddTriangleFilled(im(e.view.toScreen(rectMin, e.foldTriangles[i])),
+                                      im(e.view.toScreen(rectMin, e.foldTriangles[i + 1])),
+                                      im(e.view.toScreen(rectMin, e.foldTriangles[i + 2])), IM_COL32(255, 0, 0, 110));
+            }
+        }
+        if (pane == Pane::Source && e.mirrorAxis >= 0.0) {
+            const double x = e.view.toScreen(rectMin, Vec2(e.mirrorAxis, 0.0)).x;
+            dl->AddLine(ImVec2(static_cast<float>(x), a.y), ImVec2(static_cast<float>(x), b.y),
+                        IM_COL32(255, 80, 200, 160), 1.0f);
+        }
+        if (e.showHandles) {
+            drawFeatures(e, dl, pane, rectMin);
+        }
+        if (pane == Pane::Source && !e.pending.empty()) {
+            std::vector<ImVec2> pts;
+            for (const Vec2& v : e.pending) {
+                pts.push_back(im(e.view.toScreen(rectMin, v)));
+            }
+            pts.push_back(ImGui::GetIO().MousePos);
+            for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+                dl->AddLine(pts[i], pts[i + 1], kPendingColor, 1.5f);
+            }
+            for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+                dl->AddCircleFilled(pts[i], 4.0f, kPendingColor);
+            }
+        }
+        handlePaneInput(e, pane, rectMin, hovered);
+    } else {
+        dl->AddText(ImVec2(a.x + 12.0f, a.y + 12.0f), IM_COL32(200, 200, 200, 255),
+                    "No image. Open a project or an image (Ctrl+O), or drop one onto the window.");
+    }
+    dl->AddText(ImVec2(a.x + 6.0f, b.y - 20.0f), IM_COL32(220, 220, 220, 200),
+                pane == Pane::Source ? "source" : "result");
+    dl->PopClipRect();
+}
+
+void drawToolbar(Editor& e)
+{
+    static constexpr Tool kTools[] = {Tool::Select, Tool::Point, Tool::Line, Tool::Triangle};
+    static constexpr const char* kTips[] = {
+        "Select and drag handles (V). Circles are sources, squares are targets.",
+        "Point pair (P): click once on the source image.",
+        "Line pair (L): click the two ends on the source image.",
+        "Triangle pair (T): click the three corners on the source image.",
+    };
+    for (int i = 0; i < 4; ++i) {
+        if (i > 0) {
+            ImGui::SameLine();
+        }
+        if (ImGui::RadioButton(toolName(kTools[i]), e.tool == kTools[i])) {
+            e.tool = kTools[i];
+            e.pending.clear();
+        }
+        tooltip(kTips[i]);
+    }
+    ImGui::SameLine(0.0f, 24.0f);
+    if (ImGui::Button("Fit")) {
+        e.fitPending = true;
+    }
+    tooltip("Fit the canvas into the view (F)");
+    ImGui::SameLine();
+    if (ImGui::Button("1:1")) {
+        e.view = actualSizeView(e.view, e.paneSize);
+    }
+    tooltip("One canvas pixel per screen pixel (1)");
+    ImGui::SameLine();
+    const char* modes[] = {"Side by side", "Source", "Result"};
+    int mode = static_cast<int>(e.viewMode);
+    ImGui::SetNextItemWidth(120.0f);
+    if (ImGui::Combo("##mode", &mode, modes, 3)) {
+        e.viewMode = static_cast<ViewMode>(mode);
+    }
+    tooltip("What the canvas shows (Tab)");
+    const Project& p = e.doc.project();
+    if (p.images.size() > 1) {
+        ImGui::SameLine();
+        ImGui::SetNextItemWidth(100.0f);
+        if (ImGui::BeginCombo("##image", p.images[static_cast<std::size_t>(shownImageIndex(e))].id.c_str())) {
+            for (std::size_t i = 0; i < p.images.size(); ++i) {
+                if (ImGui::Selectable(p.images[i].id.c_str(), static_cast<int>(i) == e.sourceImage)) {
+                    e.sourceImage = static_cast<int>(i);
+                }
+            }
+            ImGui::EndCombo();
+        }
+        tooltip("The image shown in the source pane (and that new features are placed on)");
+    }
+    ImGui::SameLine(0.0f, 24.0f);
+    ImGui::SetNextItemWidth(90.0f);
+    double axis = e.mirrorAxis >= 0.0 ? e.mirrorAxis : 0.5 * canvasWidth(e);
+    if (ImGui::DragScalar("mirror x", ImGuiDataType_Double, &axis, 0.5f, nullptr, nullptr, "%.1f")) {
+        e.mirrorAxis = std::max(axis, 0.0);
+    }
+    tooltip("The vertical axis x = a that Mirror (Ctrl+M) reflects the selection across (shown in magenta)");
+}
+
+} // namespace
+
+void drawCanvasPanel(Editor& e, Vec2 pos, Vec2 size)
+{
+    ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(8.0f, 8.0f));
+    if (beginPanel("Canvas", pos, size, ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoScrollbar |
+                                            ImGuiWindowFlags_NoScrollWithMouse)) {
+        drawToolbar(e);
+        const Vec2 origin = vec(ImGui::GetCursorScreenPos());
+        const Vec2 avail = vec(ImGui::GetContentRegionAvail());
+        const double gap = 4.0;
+        const bool both = e.viewMode == ViewMode::SideBySide;
+        const Vec2 paneSize(both ? std::floor((avail.x - gap) / 2.0) : avail.x, std::max(avail.y, 50.0));
+        e.paneSize = paneSize;
+        if (e.fitPending && e.images) {
+            e.view = fitView(paneSize, canvasWidth(e), canvasHeight(e));
+            e.fitPending = false;
+        }
+        e.sourcePaneMin = Vec2(-1.0);
+        e.resultPaneMin = Vec2(-1.0);
+        if (both || e.viewMode == ViewMode::Source) {
+            e.sourcePaneMin = origin;
+            drawPane(e, Pane::Source, origin, paneSize);
+        }
+        if (both || e.viewMode == ViewMode::Result) {
+            e.resultPaneMin = origin + Vec2(both ? paneSize.x + gap : 0.0, 0.0);
+            drawPane(e, Pane::Result, e.resultPaneMin, paneSize);
+        }
+        if (e.panning) {
+            if (ImGui::IsMouseDown(ImGuiMouseButton_Middle) || ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+                e.view.offset -= vec(ImGui::GetIO().MouseDelta) / e.view.zoom;
+                ImGui::SetMouseCursor(ImGuiMouseCursor_ResizeAll);
+            } else {
+                e.panning = false;
+            }
+        }
+        if (e.drag && !ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+            e.history.endDrag();
+            e.drag.reset();
+        }
+    }
+    ImGui::End();
+    ImGui::PopStyleVar();
+}
+
+} // namespace simplicia::ui

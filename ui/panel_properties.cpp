@@ -1,0 +1,237 @@
+// Properties: the selected feature (id, group, vertices, kernel) and the project defaults (kernel, mapping, grid
+// spacing, border). Every change is a command; dragging a field is one undo step.
+#include "core/track.h"
+#include "ui/editor_state.h"
+#include "ui/imgui_util.h"
+
+#include <cstdio>
+#include <string>
+
+namespace simplicia::ui {
+
+namespace {
+
+/// The drag id of the numeric field just activated (so that its whole drag is one undo step); ends it on release.
+std::uint64_t fieldDrag(Editor& e)
+{
+    if (ImGui::IsItemActivated() || e.widgetDragId == 0) {
+        e.widgetDragId = e.history.newDragId();
+    }
+    return e.widgetDragId;
+}
+
+void endFieldDrag(Editor& e)
+{
+    if (ImGui::IsItemDeactivated()) {
+        e.history.endDrag();
+        e.widgetDragId = 0;
+    }
+}
+
+bool sliderDouble(const char* label, double& v, double lo, double hi, bool logarithmic, const char* tip)
+{
+    const bool changed = ImGui::SliderScalar(label, ImGuiDataType_Double, &v, &lo, &hi, "%.3g",
+                                             logarithmic ? ImGuiSliderFlags_Logarithmic : ImGuiSliderFlags_None);
+    tooltip(tip);
+    return changed;
+}
+
+/// Kind combo and the kind's parameter sliders. True when `k` changed.
+bool kernelEditor(WeightKernel& k)
+{
+    bool changed = false;
+    const char* kinds[] = {"exp", "hermite", "beier-neely"};
+    int kind = static_cast<int>(k.kind);
+    if (ImGui::Combo("kernel", &kind, kinds, 3)) {
+        k = defaultKernel(static_cast<KernelKind>(kind));
+        changed = true;
+    }
+    tooltip("exp: exp(-d/mu).  hermite: smooth falloff to a at d >= mu.  beier-neely: (l L^p / (a + d))^b.");
+    switch (k.kind) {
+    case KernelKind::Exp:
+        changed |= sliderDouble("mu", k.mu, 1.0, 500.0, true, "Falloff distance in canvas pixels");
+        break;
+    case KernelKind::Hermite:
+        changed |= sliderDouble("mu", k.mu, 1.0, 500.0, true, "Distance in pixels where the weight reaches a");
+        changed |= sliderDouble("a", k.a, 0.001, 0.999, false, "Weight beyond mu (0 < a < 1)");
+        break;
+    case KernelKind::BeierNeely:
+        changed |= sliderDouble("a", k.a, 0.01, 200.0, true, "Softening distance in pixels (> 0)");
+        changed |= sliderDouble("b", k.b, 0.05, 4.0, false, "Exponent: how fast the weight falls with distance");
+        changed |= sliderDouble("p", k.p, 0.0, 2.0, false, "Emphasis on long simplices (0: the paper's form)");
+        changed |= sliderDouble("l", k.l, 0.01, 100.0, true, "Per-pair importance");
+        break;
+    }
+    return changed;
+}
+
+void vertexEditor(Editor& e, const Feature& f, Role role, const std::string& imageId, const std::vector<Vec2>& verts)
+{
+    for (std::size_t v = 0; v < verts.size(); ++v) {
+        ImGui::PushID(static_cast<int>(v));
+        double xy[2] = {verts[v].x, verts[v].y};
+        char label[32];
+        std::snprintf(label, sizeof label, "%s %zu", role == Role::Source ? "src" : "dst", v);
+        const bool changed = ImGui::DragScalarN(label, ImGuiDataType_Double, xy, 2, 0.25f, nullptr, nullptr, "%.2f");
+        tooltip(role == Role::Source ? "Source vertex in the image's pixels (drag or Ctrl+click to type)"
+                                     : "Target vertex on the canvas (drag or Ctrl+click to type)");
+        const std::uint64_t drag = fieldDrag(e);
+        if (changed) {
+            VertexMove move{VertexRef{f.id, role, imageId, static_cast<int>(v)}, Vec2(xy[0], xy[1])};
+            runCommand(e, MoveVertices({move}, e.time, drag));
+        }
+        endFieldDrag(e);
+        ImGui::PopID();
+    }
+}
+
+void featureEditor(Editor& e, const Feature& f)
+{
+    // The text fields show the model again whenever it changes (Enter, undo, another feature); typing alone does
+    // not change the model.
+    char* idBuf = e.idField;
+    char* groupBuf = e.groupField;
+    const std::string key = f.id + '\n' + f.group;
+    if (e.fieldsShow != key) {
+        e.fieldsShow = key;
+        std::snprintf(idBuf, sizeof e.idField, "%s", f.id.c_str());
+        std::snprintf(groupBuf, sizeof e.groupField, "%s", f.group.c_str());
+    }
+    ImGui::Text("%s", std::string(simplexKindName(f.kind)).c_str());
+    if (ImGui::InputText("id", idBuf, sizeof e.idField, ImGuiInputTextFlags_EnterReturnsTrue)) {
+        const std::string old = f.id;
+        const std::string id = idBuf;
+        if (runCommand(e, Rename(old, id))) {
+            for (std::string& s : e.selection) {
+                if (s == old) {
+                    s = id;
+                }
+            }
+        }
+        return; // `f` may be gone
+    }
+    tooltip("Rename: type and press Enter");
+    if (ImGui::InputText("group", groupBuf, sizeof e.groupField, ImGuiInputTextFlags_EnterReturnsTrue)) {
+        runCommand(e, SetGroup({f.id}, groupBuf));
+        return;
+    }
+    tooltip("Group: type and press Enter (empty: no group)");
+    const Project& p = e.doc.project();
+    for (const auto& [imageId, verts] : f.source) {
+        ImGui::PushID(imageId.c_str());
+        ImGui::TextDisabled("source on %s", imageId.c_str());
+        const std::vector<Vec2> copy = verts;
+        vertexEditor(e, f, Role::Source, imageId, copy);
+        ImGui::PopID();
+        if (featureIndex(e.doc.project(), f.id) < 0) {
+            return;
+        }
+    }
+    if (p.images.size() > 1 && !p.images.empty()) {
+        const std::string& shown = p.images[static_cast<std::size_t>(shownImageIndex(e))].id;
+        if (f.sourceOn(shown) == nullptr) {
+            const std::string label = "Place on " + shown;
+            if (ImGui::Button(label.c_str())) {
+                e.placingSourceFor = f.id;
+                e.pending.clear();
+            }
+            tooltip("Click the feature's vertices on the image shown in the source pane (the same feature on each "
+                    "face of a morph)");
+        } else if (f.source.size() > 1) {
+            const std::string label = "Remove from " + shown;
+            if (ImGui::Button(label.c_str())) {
+                runCommand(e, SetSource(f.id, shown, std::nullopt));
+                return;
+            }
+        }
+        if (e.placingSourceFor == f.id) {
+            ImGui::SameLine();
+            ImGui::TextDisabled("click %d vertices (Esc cancels)", vertexCount(f.kind));
+        }
+    }
+    ImGui::TextDisabled("target at t = %g%s", e.time, f.target.empty() ? " (anchor: editing adds a key)" : "");
+    vertexEditor(e, f, Role::Target, "", evaluateTarget(p, f, e.time));
+    ImGui::Separator();
+    bool own = f.weight.has_value();
+    if (ImGui::Checkbox("own kernel", &own)) {
+        runCommand(e, SetFeatureWeight(f.id, own ? std::optional<WeightKernel>(p.defaults.weight) : std::nullopt));
+        return;
+    }
+    tooltip("Off: this feature uses the project's kernel");
+    if (f.weight) {
+        ImGui::PushID("own");
+        WeightKernel k = *f.weight;
+        const bool changed = kernelEditor(k);
+        if (changed) {
+            runCommand(e, SetFeatureWeight(f.id, k, fieldDrag(e)));
+        }
+        if (!ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+            e.history.endDrag();
+        }
+        ImGui::PopID();
+    }
+}
+
+void defaultsEditor(Editor& e)
+{
+    Defaults d = e.doc.project().defaults;
+    bool changed = false;
+    ImGui::PushID("defaults");
+    changed |= kernelEditor(d.weight);
+    const char* mappings[] = {"forward", "inverse"};
+    int mapping = static_cast<int>(d.mapping);
+    if (ImGui::Combo("mapping", &mapping, mappings, 2)) {
+        d.mapping = static_cast<Mapping>(mapping);
+        changed = true;
+    }
+    tooltip("forward: the paper's moved texture grid (GPU).  inverse: Beier-Neely's per-pixel warp (CPU, slower).");
+    const double lo = 0.25;
+    const double hi = 64.0;
+    if (ImGui::SliderScalar("grid spacing", ImGuiDataType_Double, &d.gridSpacing, &lo, &hi, "%.2f px",
+                            ImGuiSliderFlags_Logarithmic)) {
+        changed = true;
+    }
+    tooltip("Vertex spacing of the forward grid in image pixels (finer: smoother, slower)");
+    const char* borders[] = {"clamp", "transparent"};
+    int border = static_cast<int>(d.border);
+    if (ImGui::Combo("border", &border, borders, 2)) {
+        d.border = static_cast<Border>(border);
+        changed = true;
+    }
+    tooltip("clamp: pulled-in edges repeat the image's edge.  transparent: outside the image is transparent.");
+    if (changed) {
+        runCommand(e, SetDefaults(d, fieldDrag(e)));
+    }
+    if (!ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+        e.history.endDrag();
+        e.widgetDragId = 0;
+    }
+    ImGui::PopID();
+}
+
+} // namespace
+
+void drawPropertiesPanel(Editor& e, Vec2 pos, Vec2 size)
+{
+    if (beginPanel("Properties", pos, size)) {
+        ImGui::PushItemWidth(-110.0f);
+        const Project& p = e.doc.project();
+        if (ImGui::CollapsingHeader("Feature", ImGuiTreeNodeFlags_DefaultOpen)) {
+            if (e.selection.size() == 1 && featureIndex(p, e.selection.front()) >= 0) {
+                const Feature f = p.features[static_cast<std::size_t>(featureIndex(p, e.selection.front()))];
+                featureEditor(e, f);
+            } else if (e.selection.empty()) {
+                ImGui::TextDisabled("Select a feature to edit it.");
+            } else {
+                ImGui::TextDisabled("%zu features selected.", e.selection.size());
+            }
+        }
+        if (ImGui::CollapsingHeader("Project defaults", ImGuiTreeNodeFlags_DefaultOpen)) {
+            defaultsEditor(e);
+        }
+        ImGui::PopItemWidth();
+    }
+    ImGui::End();
+}
+
+} // namespace simplicia::ui

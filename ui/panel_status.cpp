@@ -1,0 +1,26 @@
+// The status bar: frame time, warp time, features, folds, and the last notice.
+#include "ui/editor_state.h"
+#include "ui/imgui_util.h"
+
+namespace simplicia::ui {
+
+void drawStatusBar(Editor& e, Vec2 pos, Vec2 size)
+{
+    ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(8.0f, 3.0f));
+    if (beginPanel("##status", pos, size, ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoScrollbar)) {
+        const Project& p = e.doc.project();
+        ImGui::Text("frame %5.1f ms (ui %.1f, present %.1f) | warp %5.1f ms (field %.1f, upload %.1f, draw %.1f) | "
+                    "%zu features | %lld folds of %lld | zoom %.0f%%%s",
+                    e.frameMs, e.uiMs, e.presentMs, e.warpMs, e.timings.grid, e.timings.upload, e.timings.draw, p.features.size(),
+                    static_cast<long long>(e.stats.folded), static_cast<long long>(e.stats.triangles),
+                    100.0 * e.view.zoom, e.doc.dirty() ? " | modified" : "");
+        if (!e.status.empty()) {
+            ImGui::SameLine();
+            ImGui::TextDisabled("| %s", e.status.c_str());
+        }
+    }
+    ImGui::End();
+    ImGui::PopStyleVar();
+}
+
+} // namespace simplicia::ui
