@@ -16,6 +16,10 @@ packages=(
     libimgui-dev xvfb xauth xdotool imagemagick
     # video
     libavcodec-dev libavformat-dev libswscale-dev libavutil-dev libavfilter-dev ffmpeg
+    # release quality: fuzzing (AFL++), packaging (dpkg-shlibdeps for cpack's DEB dependencies), man page check
+    afl++ dpkg-dev file man-db
+    # faces: HOG detector (headers) and the 68-point landmark model, loaded at run time
+    libdlib-dev libdlib-data
 )
 
 missing=()

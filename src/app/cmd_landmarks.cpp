@@ -1,0 +1,101 @@
+// simplicia landmarks IMAGE -o PROJECT [--face N]: a one-image project whose features come from the face's 68
+// landmarks, targets equal to sources (docs/faces.md).
+#include "app/commands.h"
+
+#include "core/project_io.h"
+#include "faces/face_features.h"
+#include "faces/landmarks.h"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+namespace simplicia::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct LandmarksArgs {
+    std::string image;
+    std::string output;
+    int face = 0;
+    std::string id;
+    bool stats = false;
+    bool quiet = false;
+};
+
+/// A project-relative path for `file` as seen from the project file at `project` (absolute if no relative one).
+std::string pathFrom(const fs::path& project, const fs::path& file)
+{
+    std::error_code ec;
+    const fs::path dir = fs::absolute(project, ec).parent_path();
+    const fs::path rel = fs::relative(fs::absolute(file, ec), dir, ec);
+    if (ec || rel.empty()) {
+        return fs::absolute(file, ec).string();
+    }
+    return rel.generic_string();
+}
+
+/// An image id from a file name: letters, digits, '-' and '_' of its stem ("face" if none).
+std::string idFromPath(const fs::path& file)
+{
+    std::string id;
+    for (char c : file.stem().string()) {
+        id += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_') ? c : '_';
+    }
+    return id.empty() ? "face" : id;
+}
+
+int runLandmarks(const LandmarksArgs& args)
+{
+    const auto start = std::chrono::steady_clock::now();
+    auto detector = faces::LandmarkDetector::load(faces::modelPath());
+    if (!detector) {
+        return badInput(detector.error().message);
+    }
+    const double loadMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    auto found = faces::detectFaceInFile(*detector, args.image, args.face);
+    if (!found) {
+        return badInput(found.error().message);
+    }
+    const std::string id = args.id.empty() ? idFromPath(args.image) : args.id;
+    Project project = faces::landmarkProject(pathFrom(args.output, args.image), id, found->width, found->height,
+                                             found->face.landmarks);
+    if (auto reparsed = parseProject(serializeProject(project), args.output); !reparsed) {
+        return badInput("internal: the project built from the landmarks does not load: " + reparsed.error().message);
+    }
+    if (auto saved = saveProject(project, args.output); !saved) {
+        return badInput(saved.error().message);
+    }
+    if (args.stats) {
+        const faces::FaceBox& b = found->face.box;
+        std::fprintf(stderr, "landmarks: model %.0f ms, detection and landmarks %.0f ms, %d face(s), using face %d "
+                             "(box %.0f,%.0f-%.0f,%.0f)\n",
+                     loadMs, found->detectMs, found->faceCount, args.face, b.left, b.top, b.right, b.bottom);
+    }
+    if (!args.quiet) {
+        std::printf("%s\n", args.output.c_str());
+    }
+    return kExitOk;
+}
+
+} // namespace
+
+Runner addLandmarksCommand(CLI::App& app)
+{
+    auto* cmd = app.add_subcommand("landmarks", "Detect a face and write a project of editable features built from its "
+                                                "68 landmarks (needs libdlib-data)");
+    auto args = std::make_shared<LandmarksArgs>();
+    cmd->add_option("image", args->image, "Portrait (any format OpenImageIO reads)")->required();
+    cmd->add_option("-o,--output", args->output, "Project file to write (*.simplicia.json)")->required();
+    cmd->add_option("--face", args->face, "Which face when there are several: 0 the largest, 1 the next, ...")
+        ->check(CLI::NonNegativeNumber);
+    cmd->add_option("--id", args->id, "Image id in the project (default: from the file name)");
+    cmd->add_flag("--stats", args->stats, "Print model load and detection times on stderr");
+    cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but errors");
+    return [args]() { return runLandmarks(*args); };
+}
+
+} // namespace simplicia::app

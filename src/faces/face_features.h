@@ -1,0 +1,81 @@
+#pragma once
+// Editable features built from 68 face landmarks, similarity alignment of landmark sets, and exaggeration from
+// the mean face (docs/faces.md). No dlib here: this works on stored landmarks only.
+#include "core/expected.h"
+#include "core/project.h"
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace simplicia::faces {
+
+/// Landmark ids at and above 68 name points derived from the 68 (docs/faces.md): 68 the image-left eye's centre
+/// (mean of 36-41), 69 the image-right eye's centre (mean of 42-47), 70 the top of the forehead
+/// (27 + 0.5 (27 - 8)). Each is an affine combination of landmarks, so it moves with them under exaggeration.
+inline constexpr int kDerivedLeftEye = 68;
+inline constexpr int kDerivedRightEye = 69;
+inline constexpr int kDerivedForehead = 70;
+inline constexpr int kLandmarkIdCount = 71;
+
+/// The point a landmark id stands for, on a set of 68 landmarks.
+Vec2 landmarkPoint(const std::vector<Vec2>& landmarks, int id);
+
+/// The least-squares similarity (scale, rotation, translation; no reflection) carrying `from` onto `to`
+/// (equal sizes, at least 2 distinct points).
+Similarity fitSimilarity(const std::vector<Vec2>& from, const std::vector<Vec2>& to);
+
+/// The same similarity as a project placement (scale, rotate in degrees clockwise on screen, translate).
+Placement toPlacement(const Similarity& s);
+
+/// The mean shape carried onto a face by the least-squares similarity of the 68 points.
+std::vector<Vec2> alignMean(const std::vector<Vec2>& mean, const std::vector<Vec2>& landmarks);
+
+/// A face's size for choosing kernels: the width of its landmarks' bounding box, in pixels.
+double faceWidth(const std::vector<Vec2>& landmarks);
+
+/// The kernel the face features use: exp with mu = 0.15 face widths (30 px for Grace Hopper's 199 px face: no fold
+/// at 5x exaggeration, where 0.12 folds the mouth).
+WeightKernel faceKernel(double faceWidthPx);
+
+/// The face features (brows, eyes, nose, mouth, jaw, cheeks, forehead) with a source on every image listed,
+/// taken from that image's landmarks, and `landmark_ids` per vertex. Targets are left empty for the caller.
+std::vector<Feature> buildFaceFeatures(const std::vector<std::string>& imageIds,
+                                       const std::vector<std::vector<Vec2>>& landmarks);
+
+/// Anchors (no target, group "anchors") that hold the canvas border still: four lines along the canvas edges,
+/// inset by 2 %, with a source on every image of the project (the canvas lines carried into each image's pixels
+/// by the inverse of its placement).
+std::vector<Feature> buildBorderAnchors(const Project& project, int canvasWidth, int canvasHeight);
+
+/// A one-image project from detected landmarks: the image, its landmarks, face features whose targets are
+/// `from` the image (so the picture is unchanged), border anchors, the face kernel.
+Project landmarkProject(const std::string& imagePath, const std::string& imageId, int width, int height,
+                        const std::vector<Vec2>& landmarks);
+
+/// A morph or chain: image 0 unplaced (its size is the canvas), each later image placed so its landmarks fit the
+/// first face's by least-squares similarity; matching face features on every image, targets keyed `from` each
+/// image in turn at i * duration / (n - 1), the blend likewise (both `ease`); border anchors.
+Project morphProject(const std::vector<std::string>& imagePaths, const std::vector<std::string>& imageIds,
+                     int canvasWidth, int canvasHeight, const std::vector<std::vector<Vec2>>& landmarks,
+                     double duration, double fps);
+
+struct ExaggerateOptions {
+    double factor = 1.0;
+    std::map<std::string, double> regions; ///< group -> factor, overriding `factor`
+    std::string imageId;                   ///< the face to exaggerate; empty: the first image with landmarks
+    std::optional<double> at;              ///< write a key at this time; none: the target becomes that one key
+    Interp interp = Interp::Ease;          ///< how the track arrives at the new key
+};
+
+/// targets = mean + K (source - mean) for every feature vertex with a landmark id (K by the feature's group),
+/// where mean is `mean` (68 points, any frame) aligned to the image's landmarks by least-squares similarity;
+/// carried onto the canvas by the image's placement. Features without landmark ids or without a source on the
+/// image are left alone. Fails when the image has no landmarks, or a region names no group of the project.
+Expected<void> exaggerate(Project& project, const std::vector<Vec2>& mean, const ExaggerateOptions& options);
+
+/// "eyes=2,nose=1.5" -> {eyes: 2, nose: 1.5}; an error names the bad item.
+Expected<std::map<std::string, double>> parseRegions(const std::string& text);
+
+} // namespace simplicia::faces
