@@ -2,16 +2,19 @@
 
 # The command layer (model changes with undo/redo) and the canvas view transform. No GL, no ImGui, so their tests
 # need no display.
-add_library(simplicia_commands STATIC commands.cpp view.cpp)
+add_library(simplicia_commands STATIC commands.cpp export_job.cpp recovery.cpp view.cpp)
 target_include_directories(simplicia_commands PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(simplicia_commands PUBLIC simplicia_core PRIVATE simplicia_warnings)
+find_package(Threads REQUIRED)
+target_link_libraries(simplicia_commands PUBLIC simplicia_core Threads::Threads PRIVATE simplicia_warnings)
 
 if(SIMPLICIA_BUILD_TESTS)
     enable_testing() # the top level enables testing after this folder
     find_package(GTest CONFIG REQUIRED)
     include(GoogleTest)
     add_executable(simplicia_ui_tests ${PROJECT_SOURCE_DIR}/tests/ui/test_commands.cpp
-        ${PROJECT_SOURCE_DIR}/tests/ui/test_view.cpp)
+        ${PROJECT_SOURCE_DIR}/tests/ui/test_view.cpp
+        ${PROJECT_SOURCE_DIR}/tests/ui/test_timeline.cpp
+        ${PROJECT_SOURCE_DIR}/tests/ui/test_recovery_export.cpp)
     target_link_libraries(simplicia_ui_tests PRIVATE simplicia_commands simplicia_core simplicia_warnings GTest::gtest_main)
     target_compile_definitions(simplicia_ui_tests PRIVATE SIMPLICIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     gtest_discover_tests(simplicia_ui_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
@@ -44,9 +47,11 @@ add_library(simplicia_ui STATIC
     editor.cpp
     file_browser.cpp
     panel_canvas.cpp
+    panel_export.cpp
     panel_features.cpp
     panel_properties.cpp
     panel_status.cpp
+    panel_timeline.cpp
     settings.cpp)
 target_include_directories(simplicia_ui PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(simplicia_ui

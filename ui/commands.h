@@ -126,9 +126,12 @@ struct VertexMove {
 /// Moves vertices to absolute positions. A target is edited in its key at time `t` (within 1e-9 s); if there is
 /// none (an anchor, or a track without a key at t), a key at t is made from the evaluated target, so that only the
 /// moved vertices change. A `from` key that is moved becomes a `points` key.
+///
+/// With `autoKey` false, a target move at a time without a key edits the key in effect at t instead (the last key at
+/// or before t, else the first), so the track keeps its keys; an anchor still gets its first key, at t.
 class MoveVertices : public Command {
 public:
-    MoveVertices(std::vector<VertexMove> moves, double t = 0.0, std::uint64_t dragId = 0);
+    MoveVertices(std::vector<VertexMove> moves, double t = 0.0, std::uint64_t dragId = 0, bool autoKey = true);
     std::string name() const override { return "Move vertices"; }
     Expected<void> apply(Project& project) const override;
     std::uint64_t dragId() const override { return m_dragId; }
@@ -139,6 +142,7 @@ private:
     std::vector<VertexMove> m_moves;
     double m_t;
     std::uint64_t m_dragId;
+    bool m_autoKey;
 };
 
 /// A feature's source on one image: added (a morph places the same feature on each image), replaced, or removed
@@ -233,6 +237,130 @@ private:
     std::vector<std::string> m_ids;
     double m_axisX;
     bool m_copy;
+};
+
+// --- Timeline: keys of the tracks, fps, duration -------------------------------------------------------------------
+//
+// A track is named by a feature id (its target track) or by kBlendTrack (the project's blend track; feature ids are
+// never empty). A key is named by its time: the key of the track within kKeyTimeTolerance of t.
+
+inline const std::string kBlendTrack;
+inline constexpr double kKeyTimeTolerance = 1e-9; // s
+
+/// The key times of a track, in order (empty for an anchor, an unknown feature, or a project without blend keys).
+std::vector<double> keyTimes(const Project& project, const std::string& track);
+/// Index of the track's key at t (within kKeyTimeTolerance), or -1.
+int keyIndex(const Project& project, const std::string& track, double t);
+/// The time the key at `from` can take nearest to `to` while the keys stay strictly ordered: at least one frame
+/// (1 / fps) from each neighbour, and at least 0. Returns `from` when the key has no room to move.
+double clampKeyTime(const Project& project, const std::string& track, double from, double to);
+
+/// Adds a key at t to a track: a target key holding the feature's evaluated target at t (so the picture does not
+/// change), or a blend key holding the blend weights at t. Fails if the track already has a key at t.
+class AddKey : public Command {
+public:
+    AddKey(std::string track, double t);
+    std::string name() const override { return "Add key"; }
+    Expected<void> apply(Project& project) const override;
+
+private:
+    std::string m_track;
+    double m_t;
+};
+
+/// Deletes the key at t. Deleting a feature's last key makes it an anchor.
+class DeleteKey : public Command {
+public:
+    DeleteKey(std::string track, double t);
+    std::string name() const override { return "Delete key"; }
+    Expected<void> apply(Project& project) const override;
+
+private:
+    std::string m_track;
+    double m_t;
+};
+
+/// Moves the key at `from` to `to`. Fails unless the keys stay strictly ordered and t >= 0 (clampKeyTime gives a
+/// time that does). A drag sends one command per mouse move, each from where the last one left the key, with one
+/// drag id: one undo step.
+class MoveKey : public Command {
+public:
+    MoveKey(std::string track, double from, double to, std::uint64_t dragId = 0);
+    std::string name() const override { return "Move key"; }
+    Expected<void> apply(Project& project) const override;
+    std::uint64_t dragId() const override { return m_dragId; }
+
+private:
+    std::string m_track;
+    double m_from;
+    double m_to;
+    std::uint64_t m_dragId;
+};
+
+/// The interpolation of the segment arriving at the key at t (target or blend key).
+class SetKeyInterp : public Command {
+public:
+    SetKeyInterp(std::string track, double t, Interp interp);
+    std::string name() const override { return "Set interpolation"; }
+    Expected<void> apply(Project& project) const override;
+
+private:
+    std::string m_track;
+    double m_t;
+    Interp m_interp;
+};
+
+/// The motion (vertex, or rigid with `spin` extra turns) of the segment arriving at a target key. Rigid motion needs
+/// a line or a triangle.
+class SetKeyMotion : public Command {
+public:
+    SetKeyMotion(std::string featureId, double t, Motion motion, int spin = 0);
+    std::string name() const override { return "Set motion"; }
+    Expected<void> apply(Project& project) const override;
+
+private:
+    std::string m_featureId;
+    double m_t;
+    Motion m_motion;
+    int m_spin;
+};
+
+/// The weights of the blend key at t (image id -> weight in [0, 1e9], not all 0).
+class SetBlendWeights : public Command {
+public:
+    SetBlendWeights(double t, std::vector<std::pair<std::string, double>> weights, std::uint64_t dragId = 0);
+    std::string name() const override { return "Set blend weights"; }
+    Expected<void> apply(Project& project) const override;
+    std::uint64_t dragId() const override { return m_dragId; }
+
+private:
+    double m_t;
+    std::vector<std::pair<std::string, double>> m_weights;
+    std::uint64_t m_dragId;
+};
+
+class SetFps : public Command {
+public:
+    explicit SetFps(double fps, std::uint64_t dragId = 0);
+    std::string name() const override { return "Set fps"; }
+    Expected<void> apply(Project& project) const override;
+    std::uint64_t dragId() const override { return m_dragId; }
+
+private:
+    double m_fps;
+    std::uint64_t m_dragId;
+};
+
+class SetDuration : public Command {
+public:
+    explicit SetDuration(double duration, std::uint64_t dragId = 0);
+    std::string name() const override { return "Set duration"; }
+    Expected<void> apply(Project& project) const override;
+    std::uint64_t dragId() const override { return m_dragId; }
+
+private:
+    double m_duration;
+    std::uint64_t m_dragId;
 };
 
 /// Undo/redo of commands, as pairs of whole projects (see the top of this file).

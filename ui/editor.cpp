@@ -6,6 +6,7 @@
 #include "core/project_io.h"
 #include "render/window_context.h"
 #include "ui/editor_state.h"
+#include "ui/recovery.h"
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -66,6 +67,11 @@ void resetEditing(Editor& e)
     e.renderedSourceProject.reset();
     e.sourceImage = 0;
     e.fitPending = true;
+    e.time = 0.0;
+    e.playing = false;
+    e.selectedKey.reset();
+    e.keyDragId = 0;
+    e.renderedTime = -1.0;
 }
 
 /// A new project of the given images (ids a, b, c, ...), relative to the first image's folder.
@@ -192,7 +198,7 @@ void refreshPictures(Editor& e)
     // source-only field cache while only targets move, and another spacing would rebuild both.
     const Project& shown = p;
     const bool preview = e.drag.has_value();
-    if (!e.renderedProject || *e.renderedProject != shown || e.renderedPreview != preview) {
+    if (!e.renderedProject || *e.renderedProject != shown || e.renderedPreview != preview || e.renderedTime != e.time) {
         GlOptions options = e.resultRenderer->options();
         options.msaaSamples = preview ? 0 : kResultMsaa;
         e.resultRenderer->setOptions(options);
@@ -201,6 +207,7 @@ void refreshPictures(Editor& e)
         FrameStats stats;
         auto ok = e.resultRenderer->draw(shown, *e.images, e.time, &stats);
         e.renderedProject = shown;
+        e.renderedTime = e.time;
         if (!ok) {
             showError(e, "Cannot draw the result: " + ok.error().message);
         } else {
@@ -243,6 +250,30 @@ Expected<void> writeCapture(Editor& e, const std::filesystem::path& path)
         return fail(picture.error().message);
     }
     return writeImage(path, *picture);
+}
+
+/// Writes the recovery file when there are unsaved changes it does not hold and the interval has passed.
+void autosave(Editor& e)
+{
+    const double now = std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+    if (e.lastAutosave < 0.0) {
+        e.lastAutosave = now;
+    }
+    if (!e.doc.dirty() || e.drag || e.keyDragId != 0 || e.recoveryOffer ||
+        (e.autosaved && *e.autosaved == e.doc.project()) || now - e.lastAutosave < autosaveInterval()) {
+        return;
+    }
+    e.lastAutosave = now;
+    const std::filesystem::path file = recoveryPath(e.doc.path());
+    if (auto ok = writeRecovery(e.doc.project(), file); !ok) {
+        e.status = "autosave failed: " + ok.error().message;
+        return;
+    }
+    e.autosaved = e.doc.project();
+    if (e.options.testLog) {
+        std::printf("autosaved %s\n", file.string().c_str());
+        std::fflush(stdout);
+    }
 }
 
 void logViews(Editor& e, Vec2 sourceMin, Vec2 resultMin)
@@ -323,6 +354,8 @@ void handleShortcut(Editor& e, const KeyPress& press)
             shift ? saveAs(e) : save(e);
         } else if (key == GLFW_KEY_O || key == GLFW_KEY_N) {
             openBrowser(e, BrowserMode::Open);
+        } else if (key == GLFW_KEY_E) {
+            openExport(e, shift);
         } else if (key == GLFW_KEY_D) {
             duplicateSelection(e);
         } else if (key == GLFW_KEY_M) {
@@ -334,7 +367,22 @@ void handleShortcut(Editor& e, const KeyPress& press)
     }
     switch (key) {
     case GLFW_KEY_DELETE:
-    case GLFW_KEY_BACKSPACE: deleteSelection(e); break;
+    case GLFW_KEY_BACKSPACE:
+        if (!deleteSelectedKey(e)) {
+            deleteSelection(e);
+        }
+        break;
+    case GLFW_KEY_ENTER:
+        if (!e.exportOpen) { // the export dialog takes Enter
+            togglePlay(e);
+        }
+        break;
+    case GLFW_KEY_LEFT: seekFrame(e, currentFrame(e) - 1); break;
+    case GLFW_KEY_RIGHT: seekFrame(e, currentFrame(e) + 1); break;
+    case GLFW_KEY_HOME: seekFrame(e, 0); break;
+    case GLFW_KEY_END: seekFrame(e, e.doc.project().frameCount() - 1); break;
+    case GLFW_KEY_K: keySelection(e); break;
+    case GLFW_KEY_O: e.onionSkin = !e.onionSkin; break;
     case GLFW_KEY_ESCAPE:
         e.pending.clear();
         e.placingSourceFor.clear();
@@ -396,6 +444,12 @@ void drawMenuBar(Editor& e, bool& showShortcuts)
         ImGui::Separator();
         if (ImGui::MenuItem("Save", "Ctrl+S")) {
             save(e);
+        }
+        if (ImGui::MenuItem("Export video...", "Ctrl+E", false, !e.doc.project().images.empty())) {
+            openExport(e, false);
+        }
+        if (ImGui::MenuItem("Export frame...", "Ctrl+Shift+E", false, !e.doc.project().images.empty())) {
+            openExport(e, true);
         }
         if (ImGui::MenuItem("Save as...", "Ctrl+Shift+S")) {
             saveAs(e);
@@ -479,6 +533,12 @@ void drawShortcutsWindow(bool& open)
             {"middle drag, Space+drag", "pan"},       {"F / 1", "fit / 1:1"},
             {"Tab", "side by side, source, result"},  {"G", "grid overlay"},
             {"Esc", "cancel the feature being placed"}, {"Ctrl+Q", "quit"},
+            {"Enter", "play / pause"},                {"Left / Right", "previous / next frame"},
+            {"Home / End", "first / last frame"},     {"K", "key the selection at the playhead"},
+            {"Del (key selected)", "delete the key"}, {"double-click a track", "add a key there"},
+            {"drag a key", "move it in time"},        {"right-click a key", "interpolation, motion, spin"},
+            {"Ctrl+E / Ctrl+Shift+E", "export the clip / the current frame"},
+            {"O", "onion skin (previous / next keys)"},
         };
         if (ImGui::BeginTable("keys", 2)) {
             for (const auto& row : kRows) {
@@ -496,6 +556,33 @@ void drawShortcutsWindow(bool& open)
 
 void drawPrompts(Editor& e)
 {
+    if (e.recoveryPromptPending) {
+        ImGui::OpenPopup("Recover unsaved changes");
+        e.recoveryPromptPending = false;
+    }
+    if (ImGui::BeginPopupModal("Recover unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+        ImGui::Text("%s has unsaved changes from a session that did not end (autosaved to\n%s).",
+                    e.doc.path().filename().string().c_str(), recoveryPath(e.doc.path()).string().c_str());
+        ImGui::Text("Recover them? The project opens with them, unsaved; undo starts there.");
+        const bool recover = ImGui::Button("Recover (Enter)", ImVec2(150.0f, 0.0f)) ||
+                             ImGui::IsKeyPressed(GLFW_KEY_ENTER, false) || ImGui::IsKeyPressed(GLFW_KEY_R, false);
+        ImGui::SameLine();
+        const bool discard = ImGui::Button("Discard (Esc)", ImVec2(150.0f, 0.0f)) ||
+                             ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false);
+        if (recover && e.recoveryOffer) {
+            e.doc.setProject(std::move(*e.recoveryOffer)); // saved state stays the file's: the document is dirty
+            e.history.clear();
+            e.renderedProject.reset();
+            e.status = "recovered unsaved changes";
+        } else if (discard) {
+            removeRecovery(recoveryPath(e.doc.path()));
+        }
+        if (recover || discard) {
+            e.recoveryOffer.reset();
+            ImGui::CloseCurrentPopup();
+        }
+        ImGui::EndPopup();
+    }
     if (e.errorPopupPending) {
         ImGui::OpenPopup("Error");
         e.errorPopupPending = false;
@@ -528,6 +615,7 @@ void drawPrompts(Editor& e)
         ImGui::SameLine();
         if (ImGui::Button("Discard", ImVec2(110.0f, 0.0f))) {
             ImGui::CloseCurrentPopup();
+            removeRecovery(recoveryPath(e.doc.path()));
             e.quit = true;
         }
         ImGui::SameLine();
@@ -548,18 +636,27 @@ void drawFrame(Editor& e, bool& showShortcuts)
     const float menu = ImGui::GetFrameHeight();
     const float status = ImGui::GetFrameHeight() + 6.0f;
     const Vec2 origin(vp->Pos.x, vp->Pos.y + menu);
-    const Vec2 size(vp->Size.x, std::max(vp->Size.y - menu - status, 100.0f));
+    const double timeline = std::clamp(vp->Size.y * 0.25, 120.0, 260.0);
+    const Vec2 size(vp->Size.x, std::max(vp->Size.y - menu - status - timeline, 100.0));
     const double left = 250.0;
     const double right = 330.0;
     drawFeaturesPanel(e, origin, Vec2(left, size.y));
     drawCanvasPanel(e, origin + Vec2(left, 0.0), Vec2(std::max(size.x - left - right, 100.0), size.y));
     drawPropertiesPanel(e, origin + Vec2(size.x - right, 0.0), Vec2(right, size.y));
-    drawStatusBar(e, Vec2(origin.x, origin.y + size.y), Vec2(size.x, status));
+    drawTimelinePanel(e, Vec2(origin.x, origin.y + size.y), Vec2(size.x, timeline));
+    drawStatusBar(e, Vec2(origin.x, origin.y + size.y + timeline), Vec2(size.x, status));
     drawFileBrowser(e);
+    drawExportDialog(e);
     drawShortcutsWindow(showShortcuts);
     drawPrompts(e);
     // The panes' screen rectangles, for tests that click on canvas points.
     logViews(e, e.sourcePaneMin, e.resultPaneMin);
+    if (e.options.testLog && e.time != e.loggedTime) {
+        e.loggedTime = e.time;
+        std::printf("time %.6f frame %lld%s\n", e.time, static_cast<long long>(currentFrame(e)),
+                    e.playing ? " playing" : "");
+        std::fflush(stdout);
+    }
 }
 
 /// Before ImGui draws: the default framebuffer, cleared. GlRenderer::draw leaves its own framebuffer bound, and
@@ -645,6 +742,8 @@ int runLoop(Editor& e, WindowContext& window)
     while (!e.quit) {
         if (e.drag || e.panning || !e.options.captureResult.empty()) {
             glfwPollEvents();
+        } else if (e.playing) {
+            glfwWaitEventsTimeout(0.25 / std::max(e.doc.project().fps, 4.0)); // wake for the next frame
         } else {
             glfwWaitEventsTimeout(0.05); // idle: do not spin a shared CPU
         }
@@ -653,6 +752,8 @@ int runLoop(Editor& e, WindowContext& window)
             requestQuit(e);
         }
         handleDrops(e);
+        updatePlayback(e);
+        autosave(e);
         const auto frameStart = Clock::now();
         try {
             refreshPictures(e);
@@ -750,6 +851,11 @@ bool openPath(Editor& e, const std::filesystem::path& path)
         }
         e.doc = Document(std::move(loaded->project), path);
         e.settings.addRecent(path);
+        e.recoveryOffer = readRecovery(recoveryPath(path), path, e.doc.project());
+        if (e.recoveryOffer && *e.recoveryOffer == e.doc.project()) {
+            e.recoveryOffer.reset();
+        }
+        e.recoveryPromptPending = e.recoveryOffer.has_value();
     } else {
         auto info = readImageInfo(path);
         if (!info) {
@@ -780,6 +886,9 @@ bool saveTo(Editor& e, const std::filesystem::path& path)
         showError(e, "Cannot save: " + ok.error().message);
         return false;
     }
+    removeRecovery(recoveryPath(e.doc.path()));
+    removeRecovery(recoveryPath(path));
+    e.autosaved.reset();
     e.doc.setPath(path);
     e.doc.markSaved();
     e.settings.addRecent(path);
@@ -917,6 +1026,7 @@ bool isSelected(const Editor& e, const std::string& featureId)
 
 void selectOnly(Editor& e, const std::string& featureId)
 {
+    e.selectedKey.reset();
     e.selection = {featureId};
 }
 

@@ -5,6 +5,7 @@
 #include "render/gl_renderer.h"
 #include "ui/commands.h"
 #include "ui/editor.h"
+#include "ui/export_job.h"
 #include "ui/settings.h"
 #include "ui/view.h"
 
@@ -13,6 +14,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 struct GLFWwindow;
@@ -47,7 +49,45 @@ struct Editor {
 
     Document doc;
     History history;
-    double time = 0.0; ///< the frame being edited (part 1: always 0)
+    double time = 0.0; ///< the time being edited and shown (the timeline's playhead), seconds
+
+    // Timeline (panel_timeline.cpp).
+    bool playing = false;
+    bool loop = true;
+    bool autoKey = true;              ///< moving a target at a time without a key adds one there
+    bool onionSkin = false;           ///< the previous and next keys' targets, faint, in the result pane
+    double playOrigin = 0.0;          ///< the time playback started from
+    double playStartSeconds = 0.0;    ///< glfwGetTime() then; the playhead follows the wall clock
+    std::optional<std::pair<std::string, double>> selectedKey; ///< track (kBlendTrack: blend) and key time
+    std::string keyDragTrack;         ///< the key being dragged in time ...
+    double keyDragTime = 0.0;         ///< ... where it is now
+    std::uint64_t keyDragId = 0;      ///< 0: no key drag
+    bool scrubbing = false;
+    std::string keyMenuTrack;         ///< the key the right-click menu edits
+    double keyMenuTime = 0.0;
+    std::uint64_t timelineFieldDragId = 0;
+    double renderedTime = -1.0;       ///< the time the result texture shows
+
+    // Autosave and recovery (recovery.h).
+    double lastAutosave = -1.0;           ///< steady-clock seconds of the last autosave (< 0: none yet)
+    std::optional<Project> autosaved;     ///< what the recovery file holds
+    std::optional<Project> recoveryOffer; ///< a recovered project the start-up prompt offers
+    bool recoveryPromptPending = false;
+    double loggedTime = -1.0;             ///< --test-log: the playhead last printed
+    std::string lastTimelineLog;          ///< --test-log: the timeline geometry last printed
+
+    // Export (panel_export.cpp).
+    bool exportOpen = false;
+    bool exportStill = false;             ///< the dialog exports the current frame
+    int exportFormat = 0;                 ///< video: mp4, webm, gif, png sequence; still: png, jpg, tif, exr
+    char exportPath[1024] = {};
+    int exportWidth = 0;
+    int exportHeight = 0;
+    double exportFps = 0.0;
+    int exportQuality = 75;
+    std::unique_ptr<ExportJob> exportJob;
+    bool exportReported = false;          ///< the finished job's result went to the status bar
+    std::int64_t exportLogged = -1;       ///< --test-log: the progress last printed
 
     // Pictures. The result renderer draws the live warp; the source renderer draws the chosen image unwarped.
     std::unique_ptr<GlRenderer> resultRenderer;
@@ -147,5 +187,22 @@ void drawFeaturesPanel(Editor& e, Vec2 pos, Vec2 size);   // panel_features.cpp
 void drawPropertiesPanel(Editor& e, Vec2 pos, Vec2 size); // panel_properties.cpp
 void drawStatusBar(Editor& e, Vec2 pos, Vec2 size);       // panel_status.cpp
 void drawFileBrowser(Editor& e);                          // file_browser.cpp
+void drawTimelinePanel(Editor& e, Vec2 pos, Vec2 size);   // panel_timeline.cpp
+void drawExportDialog(Editor& e);                         // panel_export.cpp
+/// Opens the export dialog for a clip (still = false) or the current frame.
+void openExport(Editor& e, bool still);
+
+// Timeline actions (panel_timeline.cpp).
+/// Advances the playhead by the wall clock while playing (frames are dropped when drawing is slow).
+void updatePlayback(Editor& e);
+void togglePlay(Editor& e);
+/// Moves the playhead to frame k (clamped to the clip).
+void seekFrame(Editor& e, std::int64_t k);
+/// The frame the playhead is on.
+std::int64_t currentFrame(const Editor& e);
+/// Keys the selected features (or, with none, the blend track of a morph) at the playhead.
+void keySelection(Editor& e);
+/// Deletes the selected key; false when none is selected.
+bool deleteSelectedKey(Editor& e);
 
 } // namespace simplicia::ui

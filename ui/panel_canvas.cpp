@@ -120,9 +120,44 @@ void drawHandle(ImDrawList* dl, ImVec2 c, Pane pane, ImU32 color, bool hovered)
     }
 }
 
+/// Onion skin: each feature's previous and next keys' targets, drawn faintly (previous green, next red).
+void drawOnionSkin(const Editor& e, ImDrawList* dl, Vec2 rectMin)
+{
+    const Project& p = e.doc.project();
+    for (const Feature& f : p.features) {
+        const GeometryKey* prev = nullptr;
+        const GeometryKey* next = nullptr;
+        for (const GeometryKey& k : f.target) {
+            if (k.t < e.time - kKeyTimeTolerance) {
+                prev = &k;
+            } else if (k.t > e.time + kKeyTimeTolerance && next == nullptr) {
+                next = &k;
+            }
+        }
+        const std::pair<const GeometryKey*, ImU32> faint[] = {{prev, IM_COL32(90, 255, 120, 110)},
+                                                               {next, IM_COL32(255, 90, 90, 110)}};
+        for (const auto& [key, color] : faint) {
+            if (key == nullptr) {
+                continue;
+            }
+            std::vector<ImVec2> pts;
+            for (const Vec2& v : keyGeometry(p, f, *key)) {
+                pts.push_back(im(e.view.toScreen(rectMin, v)));
+            }
+            drawSimplex(dl, pts, color, 1.0f);
+            for (const ImVec2& c : pts) {
+                dl->AddCircle(c, 3.0f, color, 8, 1.0f);
+            }
+        }
+    }
+}
+
 void drawFeatures(Editor& e, ImDrawList* dl, Pane pane, Vec2 rectMin)
 {
     const Project& p = e.doc.project();
+    if (pane == Pane::Result && e.onionSkin) {
+        drawOnionSkin(e, dl, rectMin);
+    }
     for (const Feature& f : p.features) {
         const std::vector<Vec2> verts = paneVertices(e, f, pane);
         if (verts.empty()) {
@@ -287,7 +322,7 @@ void handlePaneInput(Editor& e, Pane pane, Vec2 rectMin, bool hovered)
                 } else {
                     moves.push_back({e.drag->ref, toModel(canvasPoint + e.dragGrab)});
                 }
-                runCommand(e, MoveVertices(moves, e.time, e.dragId));
+                runCommand(e, MoveVertices(moves, e.time, e.dragId, e.autoKey));
             }
             ImGui::SetMouseCursor(e.dragWhole ? ImGuiMouseCursor_ResizeAll : ImGuiMouseCursor_Hand);
         } else {

@@ -78,7 +78,7 @@ void vertexEditor(Editor& e, const Feature& f, Role role, const std::string& ima
         const std::uint64_t drag = fieldDrag(e);
         if (changed) {
             VertexMove move{VertexRef{f.id, role, imageId, static_cast<int>(v)}, Vec2(xy[0], xy[1])};
-            runCommand(e, MoveVertices({move}, e.time, drag));
+            runCommand(e, MoveVertices({move}, e.time, drag, e.autoKey));
         }
         endFieldDrag(e);
         ImGui::PopID();

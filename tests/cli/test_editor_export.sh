@@ -1,0 +1,86 @@
+# End-to-end test of the editor's export dialog under Xvfb, driven by xdotool: open a copy of
+# examples/hopper_animated, Ctrl+E (export video; the default is PROJECT.mp4 at the project's size, fps and
+# quality 75), Enter (export); the editor runs `simplicia render` on a snapshot in a child process. Checks the MP4
+# with ffprobe (91 frames, 30 fps) and that its decoded frames are identical (framemd5) to those of
+# `simplicia render` of the same project.
+# Usage: bash test_editor_export.sh SIMPLICIA_BIN SOURCE_DIR WORK_DIR
+set -euo pipefail
+
+if [ "${1:-}" = "--inner" ]; then
+    BIN=$SIMPLICIA_BIN
+    WORK=$SIMPLICIA_WORK
+    LOG=$WORK/editor.log
+    "$BIN" edit "$WORK/hopper.simplicia.json" --width 1600 --height 1000 --test-log >"$LOG" 2>"$WORK/editor.err" &
+    PID=$!
+    trap 'kill -9 "$PID" 2>/dev/null || true' EXIT
+    WID=$(timeout 30 xdotool search --sync --onlyvisible --name "Simplicia" | head -1)
+    for _ in $(seq 100); do
+        grep -q "^view source" "$LOG" && break
+        sleep 0.2
+    done
+    grep -q "^view source" "$LOG" || { echo "FAIL: the editor logged no view" >&2; cat "$WORK/editor.err" >&2; exit 1; }
+    sleep 1
+    xdotool windowfocus --sync "$WID" 2>/dev/null || true
+    xdotool key --clearmodifiers ctrl+e
+    sleep 1
+    xdotool key --clearmodifiers Return
+    sleep 2
+    import -window root "$WORK/export-dialog.png"
+    for _ in $(seq 1200); do
+        grep -q "^export done" "$LOG" && break
+        sleep 0.25
+    done
+    grep "^export done" "$LOG" || { echo "FAIL: the export did not finish" >&2; cat "$WORK/editor.err" >&2; exit 1; }
+    grep -q "^export done ok" "$LOG" || { echo "FAIL: the export failed" >&2; exit 1; }
+    # The dialog showed the child's progress while it ran.
+    grep -Eq "^export progress [1-9][0-9]*/91$" "$LOG" || { echo "FAIL: no progress was shown" >&2; grep "^export" "$LOG" >&2; exit 1; }
+    # The editor stayed responsive: it still draws and quits on Ctrl+Q (nothing unsaved).
+    xdotool key --clearmodifiers ctrl+q
+    for _ in $(seq 50); do
+        kill -0 "$PID" 2>/dev/null || break
+        sleep 0.2
+    done
+    if kill -0 "$PID" 2>/dev/null; then
+        echo "FAIL: the editor did not quit" >&2
+        exit 1
+    fi
+    echo "export session done"
+    exit 0
+fi
+
+BIN=$(realpath "$1")
+SRC=$(realpath "$2")
+WORK=$3
+if ! "$BIN" --help 2>&1 | grep -q "edit"; then
+    echo "SKIP: this simplicia was built without the editor"
+    exit 0
+fi
+for tool in xvfb-run xdotool import ffprobe ffmpeg; do
+    if ! command -v "$tool" >/dev/null; then
+        echo "FAIL: $tool is missing (CI installs xvfb, xauth, xdotool, imagemagick and ffmpeg)" >&2
+        exit 1
+    fi
+done
+rm -rf "$WORK"
+mkdir -p "$WORK/faces" "$WORK/config" "$WORK/state"
+WORK=$(realpath "$WORK")
+cp "$SRC/examples/hopper_animated.simplicia.json" "$WORK/hopper.simplicia.json"
+cp "$SRC/examples/faces/grace_hopper.jpg" "$WORK/faces/"
+export XDG_CONFIG_HOME="$WORK/config" XDG_STATE_HOME="$WORK/state"
+export SIMPLICIA_BIN="$BIN" SIMPLICIA_WORK="$WORK"
+xvfb-run -a -s "-screen 0 1600x1000x24" bash "$(realpath "$0")" --inner
+
+test -s "$WORK/hopper.mp4" || { echo "FAIL: no $WORK/hopper.mp4" >&2; exit 1; }
+frames=$(ffprobe -v error -select_streams v:0 -count_frames -show_entries stream=nb_read_frames -of csv=p=0 "$WORK/hopper.mp4")
+rate=$(ffprobe -v error -select_streams v:0 -show_entries stream=r_frame_rate -of csv=p=0 "$WORK/hopper.mp4")
+echo "exported: $frames frames at $rate"
+[ "$frames" = 91 ] || { echo "FAIL: expected 91 frames, got $frames" >&2; exit 1; }
+[ "$rate" = "30/1" ] || { echo "FAIL: expected 30 fps, got $rate" >&2; exit 1; }
+"$BIN" render "$WORK/hopper.simplicia.json" -o "$WORK/reference.mp4" --quiet
+ffmpeg -v error -i "$WORK/hopper.mp4" -f framemd5 "$WORK/export.md5"
+ffmpeg -v error -i "$WORK/reference.mp4" -f framemd5 "$WORK/reference.md5"
+if ! diff <(grep -v '^#' "$WORK/export.md5") <(grep -v '^#' "$WORK/reference.md5") >/dev/null; then
+    echo "FAIL: the exported frames differ from simplicia render's" >&2
+    exit 1
+fi
+echo "PASS: the editor's export equals simplicia render frame for frame"

@@ -1,0 +1,108 @@
+# End-to-end test of autosave and crash recovery in `simplicia edit`, under Xvfb, driven by xdotool: open a copy of
+# an example, add a point (P, click), wait for the autosave (SIMPLICIA_AUTOSAVE_SECONDS=1), kill the editor with
+# SIGKILL, start it again on the same project, accept the recovery prompt (Enter), save (Ctrl+S), and check that the
+# saved JSON has the point. Also: a second start after the save offers nothing (the recovery file is gone).
+# Usage: bash test_editor_recovery.sh SIMPLICIA_BIN SOURCE_DIR WORK_DIR
+set -euo pipefail
+
+if [ "${1:-}" = "--inner" ]; then
+    BIN=$SIMPLICIA_BIN
+    WORK=$SIMPLICIA_WORK
+    start_editor() { # LOG
+        "$BIN" edit "$WORK/hopper.simplicia.json" --width 1600 --height 1000 --test-log >"$1" 2>>"$WORK/editor.err" &
+        PID=$!
+        WID=$(timeout 30 xdotool search --sync --onlyvisible --name "Simplicia" | head -1)
+        for _ in $(seq 100); do
+            grep -q "^view source" "$1" && break
+            sleep 0.2
+        done
+        grep -q "^view source" "$1" || { echo "FAIL: the editor logged no view" >&2; cat "$WORK/editor.err" >&2; exit 1; }
+        sleep 1
+        xdotool windowfocus --sync "$WID" 2>/dev/null || true
+    }
+    screen() { # LOG pane x y
+        grep "^view $2 " "$1" | tail -1 | awk -v x="$3" -v y="$4" \
+            '{ printf "%d %d\n", $3 + (x - $5) * $7 + 0.5, $4 + (y - $6) * $7 + 0.5 }'
+    }
+    key() {
+        xdotool key --clearmodifiers "$1"
+        sleep 0.5
+    }
+    trap 'kill -9 "$PID" 2>/dev/null || true' EXIT
+
+    # 1. A change, the autosave, and a crash.
+    start_editor "$WORK/first.log"
+    read -r sx sy < <(screen "$WORK/first.log" source 400 520)
+    xdotool mousemove --window "$WID" "$sx" "$sy"
+    sleep 0.3
+    key p
+    xdotool click 1
+    sleep 0.5
+    for _ in $(seq 50); do
+        grep -q "^autosaved " "$WORK/first.log" && break
+        sleep 0.2
+    done
+    grep -q "^autosaved " "$WORK/first.log" || { echo "FAIL: no autosave" >&2; exit 1; }
+    sleep 0.3
+    kill -9 "$PID"
+    wait "$PID" 2>/dev/null || true
+    ls "$XDG_STATE_HOME/simplicia/recovery/"
+
+    # 2. The next start offers the recovery; Enter accepts it; Ctrl+S saves it.
+    start_editor "$WORK/second.log"
+    import -window root "$WORK/recovery-prompt.png"
+    key Return
+    sleep 0.5
+    key ctrl+s
+    sleep 1
+    key ctrl+q
+    for _ in $(seq 50); do
+        kill -0 "$PID" 2>/dev/null || break
+        sleep 0.2
+    done
+    if kill -0 "$PID" 2>/dev/null; then
+        echo "FAIL: the editor did not quit after saving the recovered project" >&2
+        exit 1
+    fi
+    test -z "$(ls -A "$XDG_STATE_HOME/simplicia/recovery/")" || { echo "FAIL: the save left the recovery file" >&2; exit 1; }
+    echo "recovery session done"
+    exit 0
+fi
+
+BIN=$(realpath "$1")
+SRC=$(realpath "$2")
+WORK=$3
+if ! "$BIN" --help 2>&1 | grep -q "edit"; then
+    echo "SKIP: this simplicia was built without the editor"
+    exit 0
+fi
+for tool in xvfb-run xdotool import python3; do
+    if ! command -v "$tool" >/dev/null; then
+        echo "FAIL: $tool is missing (CI installs xvfb, xauth, xdotool and imagemagick)" >&2
+        exit 1
+    fi
+done
+rm -rf "$WORK"
+mkdir -p "$WORK/faces" "$WORK/config" "$WORK/state"
+WORK=$(realpath "$WORK")
+cp "$SRC/examples/hopper_caricature.simplicia.json" "$WORK/hopper.simplicia.json"
+cp "$SRC/examples/faces/grace_hopper.jpg" "$WORK/faces/"
+cp "$WORK/hopper.simplicia.json" "$WORK/original.json"
+export XDG_CONFIG_HOME="$WORK/config" XDG_STATE_HOME="$WORK/state" SIMPLICIA_AUTOSAVE_SECONDS=1
+export SIMPLICIA_BIN="$BIN" SIMPLICIA_WORK="$WORK"
+xvfb-run -a -s "-screen 0 1600x1000x24" bash "$(realpath "$0")" --inner
+
+python3 - "$WORK/original.json" "$WORK/hopper.simplicia.json" <<'PY'
+import json, math, sys
+before = json.load(open(sys.argv[1]))
+after = json.load(open(sys.argv[2]))
+old = {f["id"] for f in before["features"]}
+new = [f for f in after["features"] if f["id"] not in old]
+assert len(new) == 1 and new[0]["kind"] == "point", f"expected the recovered point, got {new}"
+p = new[0]["source"]["hopper"][0]
+assert math.hypot(p[0] - 400, p[1] - 520) <= 2.5, p
+assert after["images"] == before["images"], ("image paths changed", after["images"])
+assert [f for f in after["features"] if f["id"] in old] == before["features"]
+print("recovered and saved:", new[0]["id"], p)
+PY
+echo "PASS"

@@ -1,0 +1,152 @@
+# End-to-end test of the editor's timeline under Xvfb, driven by xdotool: open a copy of examples/hopper_animated,
+# step to frame 15 (Right x15, t = 0.5 s), drag the anchor-left target in the result pane (auto-key adds its key at
+# 0.5 s), drag the mouth's key from 1.5 s to 2 s on the timeline, click the nose's key at 1.5 s and delete it (Del),
+# play for a second (Enter, Enter) and check that the playhead followed the wall clock, take a screenshot of the
+# timeline at work, save, quit; check the saved JSON.
+# Usage: bash test_editor_timeline.sh SIMPLICIA_BIN SOURCE_DIR WORK_DIR
+set -euo pipefail
+
+if [ "${1:-}" = "--inner" ]; then
+    BIN=$SIMPLICIA_BIN
+    WORK=$SIMPLICIA_WORK
+    LOG=$WORK/editor.log
+    "$BIN" edit "$WORK/hopper.simplicia.json" --width 1600 --height 1000 --test-log >"$LOG" 2>"$WORK/editor.err" &
+    PID=$!
+    trap 'kill -9 "$PID" 2>/dev/null || true' EXIT
+    WID=$(timeout 30 xdotool search --sync --onlyvisible --name "Simplicia" | head -1)
+    for _ in $(seq 100); do
+        grep -q "^view source" "$LOG" && break
+        sleep 0.2
+    done
+    grep -q "^view source" "$LOG" || { echo "FAIL: the editor logged no view" >&2; cat "$WORK/editor.err" >&2; exit 1; }
+    sleep 1
+    xdotool windowfocus --sync "$WID" 2>/dev/null || true
+    screen() { # pane x y
+        grep "^view $1 " "$LOG" | tail -1 | awk -v x="$2" -v y="$3" \
+            '{ printf "%d %d\n", $3 + (x - $5) * $7 + 0.5, $4 + (y - $6) * $7 + 0.5 }'
+    }
+    moveto() { # pane x y
+        read -r sx sy < <(screen "$1" "$2" "$3")
+        xdotool mousemove --window "$WID" "$sx" "$sy"
+        sleep 0.2
+    }
+    key() {
+        xdotool key --clearmodifiers "$1"
+        sleep 0.3
+    }
+
+    # 1. Scrub by the keyboard to frame 15.
+    moveto result 300 400
+    for _ in $(seq 15); do
+        xdotool key --clearmodifiers Right
+        sleep 0.1
+    done
+    sleep 0.5
+    grep -q "^time 0.500000 frame 15" "$LOG" || { echo "FAIL: the playhead is not at frame 15" >&2; tail -3 "$LOG" >&2; exit 1; }
+    # 2. Drag the anchor's target: auto-key adds a key at 0.5 s.
+    moveto result 40 250
+    xdotool mousedown 1
+    sleep 0.3
+    for i in 1 2 3 4 5 6; do
+        moveto result "$((40 + 5 * i))" "$(awk -v i="$i" 'BEGIN { print 250 + 20 * i / 6 }')"
+    done
+    sleep 0.3
+    xdotool mouseup 1
+    sleep 0.5
+    # 3. Drag the mouth's key at 1.5 s to 2 s on the timeline; select the nose's key at 1.5 s and delete it (Del).
+    keypos() { # row t
+        grep "^timeline " "$LOG" | tail -1 | awk -v r="$1" -v t="$2" \
+            '{ printf "%d %d\n", $2 + t / $4 * $3 + 0.5, $5 + (r + 0.5) * $6 + 0.5 }'
+    }
+    read -r kx ky < <(keypos 1 1.5)
+    xdotool mousemove --window "$WID" "$kx" "$ky"
+    sleep 0.3
+    xdotool mousedown 1
+    sleep 0.3
+    for i in 1 2 3 4 5; do
+        read -r kx ky < <(keypos 1 "$(awk -v i="$i" 'BEGIN { print 1.5 + 0.1 * i }')")
+        xdotool mousemove --window "$WID" "$kx" "$ky"
+        sleep 0.15
+    done
+    sleep 0.3
+    xdotool mouseup 1
+    sleep 0.5
+    read -r kx ky < <(keypos 0 1.5)
+    xdotool mousemove --window "$WID" "$kx" "$ky"
+    sleep 0.3
+    xdotool click 1
+    sleep 0.4
+    key Delete
+    # 4. Play for about a second.
+    key Return
+    sleep 1
+    key Return
+    sleep 0.5
+    key o # onion skin on for the screenshot
+    sleep 0.5
+    import -window root "$WORK/timeline.png"
+    key ctrl+s
+    sleep 1
+    key ctrl+q
+    for _ in $(seq 50); do
+        kill -0 "$PID" 2>/dev/null || break
+        sleep 0.2
+    done
+    if kill -0 "$PID" 2>/dev/null; then
+        echo "FAIL: the editor did not quit" >&2
+        exit 1
+    fi
+    echo "timeline session done"
+    exit 0
+fi
+
+BIN=$(realpath "$1")
+SRC=$(realpath "$2")
+WORK=$3
+if ! "$BIN" --help 2>&1 | grep -q "edit"; then
+    echo "SKIP: this simplicia was built without the editor"
+    exit 0
+fi
+for tool in xvfb-run xdotool import python3; do
+    if ! command -v "$tool" >/dev/null; then
+        echo "FAIL: $tool is missing (CI installs xvfb, xauth, xdotool and imagemagick)" >&2
+        exit 1
+    fi
+done
+rm -rf "$WORK"
+mkdir -p "$WORK/faces" "$WORK/config" "$WORK/state"
+WORK=$(realpath "$WORK")
+cp "$SRC/examples/hopper_animated.simplicia.json" "$WORK/hopper.simplicia.json"
+cp "$SRC/examples/faces/grace_hopper.jpg" "$WORK/faces/"
+cp "$WORK/hopper.simplicia.json" "$WORK/original.json"
+export XDG_CONFIG_HOME="$WORK/config" XDG_STATE_HOME="$WORK/state"
+export SIMPLICIA_BIN="$BIN" SIMPLICIA_WORK="$WORK"
+xvfb-run -a -s "-screen 0 1600x1000x24" bash "$(realpath "$0")" --inner
+
+python3 - "$WORK/original.json" "$WORK/hopper.simplicia.json" "$WORK/editor.log" <<'PY'
+import json, math, sys
+before = json.load(open(sys.argv[1]))
+after = json.load(open(sys.argv[2]))
+f = next(g for g in after["features"] if g["id"] == "anchor-left")
+assert len(f.get("target", [])) == 1, f"auto-key should have given the anchor one key: {f}"
+key = f["target"][0]
+assert abs(key["t"] - 0.5) < 1e-9, key
+p = key["points"][0]
+assert math.hypot(p[0] - 70, p[1] - 270) <= 4.0, f"the key holds {p}, expected about (70, 270)"
+times = lambda feats, i: [k["t"] for k in next(g for g in feats if g["id"] == i)["target"]]
+assert times(after["features"], "mouth") == [0, 2, 3], ("the mouth key was not dragged to 2 s", times(after["features"], "mouth"))
+assert times(after["features"], "nose") == [0, 3], ("the nose key at 1.5 s was not deleted", times(after["features"], "nose"))
+b_mouth = next(g for g in before["features"] if g["id"] == "mouth")["target"]
+a_mouth = next(g for g in after["features"] if g["id"] == "mouth")["target"]
+strip = lambda keys: [{k: v for k, v in key.items() if k != "t"} for key in keys]
+assert strip(a_mouth) == strip(b_mouth), "a key drag changes only the time"
+same = lambda feats: [g for g in feats if g["id"] not in ("anchor-left", "mouth", "nose")]
+assert same(after["features"]) == same(before["features"])
+# Playback: frames advanced by the wall clock, about 30 per second, from frame 15.
+playing = [l.split() for l in open(sys.argv[3]) if l.startswith("time ") and l.rstrip().endswith("playing")]
+assert playing, "no frame was shown while playing"
+last = int(playing[-1][3])
+assert 15 + 20 <= last <= 15 + 60, f"after about a second of play the playhead is at frame {last}"
+print("auto-key ok:", key, "; played to frame", last, "with", len(playing), "frames shown")
+PY
+echo "PASS"
