@@ -35,6 +35,11 @@ if(TARGET simplicia_gl)
     endif()
 endif()
 
+# Face tests (tests/faces/), when simplicia_faces is built (dlib).
+if(TARGET simplicia_faces)
+    add_subdirectory(faces)
+endif()
+
 # End-to-end tests of the `simplicia` executable (tests/cli/*.sh), run by ctest.
 file(GLOB SIMPLICIA_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_*.sh)
 foreach(script ${SIMPLICIA_CLI_TESTS})
@@ -42,3 +47,8 @@ foreach(script ${SIMPLICIA_CLI_TESTS})
     add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:simplicia> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli-work/${name})
     set_tests_properties(cli.${name} PROPERTIES TIMEOUT 600)
 endforeach()
+
+# Release quality (issue 9): the save-kill subject for tests/cli/test_kill.sh, and the fuzz targets' corpus
+# replays.
+add_subdirectory(kill)
+add_subdirectory(fuzz)

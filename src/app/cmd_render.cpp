@@ -3,6 +3,7 @@
 #include "app/commands.h"
 
 #include "app/frame_renderer.h"
+#include "app/stale_temp.h"
 #include "app/progress.h"
 #include "core/frame.h"
 #include "core/image_io.h"
@@ -386,6 +387,8 @@ int runRender(const RenderArgs& args)
     if (auto f = checkFolder(args.output, out); !f) {
         return badInput(f.error().message);
     }
+    // Temporaries that an earlier, killed render left beside the output (their process is gone).
+    removeStaleTemporaries(out.parent_path().empty() ? fs::path(".") : out.parent_path());
     if (args.fps) {
         if (!std::isfinite(*args.fps) || *args.fps <= 0.0 || *args.fps > 1000.0) {
             return badInput("--fps must be above 0 and at most 1000");
@@ -447,6 +450,7 @@ int runRender(const RenderArgs& args)
         if (auto f = checkFolder("--stmap " + args.stmap, first); !f) {
             return badInput(f.error().message);
         }
+        removeStaleTemporaries(first.parent_path().empty() ? fs::path(".") : first.parent_path());
     }
     if (!args.audio.empty()) {
         if (plan.kind != OutputKind::Video || plan.videoFormat == video::VideoFormat::Gif) {

@@ -172,33 +172,22 @@ const ForwardGrid& WarpCache::grid(const Project& project, const ProjectImages& 
         e.placement = placement;
         e.options = options;
     }
-    auto sameSources = [](const std::vector<SimplexPair>& a, const std::vector<SimplexPair>& b) {
-        if (a.size() != b.size()) {
-            return false;
-        }
-        for (std::size_t k = 0; k < a.size(); ++k) {
-            if (!(a[k].source == b[k].source) || !(a[k].weight == b[k].weight)) {
-                return false;
-            }
-        }
-        return true;
-    };
-    const bool cached = sameLattice && e.cache.pairCount() == layer.pairs.size() && e.cache.pointCount() > 0 &&
-                        e.cache.matches(layer.pairs);
-    const bool secondFrame = sameLattice && !cached && !e.grid.rest.empty() && sameSources(e.directPairs, layer.pairs);
-    bool rebuildLattice = !sameLattice || e.grid.rest.empty() || (!cached && !secondFrame && m_kind == GridKind::Adaptive);
-    bool useCache = cached || secondFrame;
+    // Every frame goes through the cache, whatever came before it, so that a frame renders to the same pixels
+    // whether it is the first of a shard or the hundredth of a clip (--frames shards concatenate exactly).
+    const bool cached = sameLattice && e.cache.pointCount() > 0 && e.cache.matches(layer.pairs);
+    bool rebuildLattice = !sameLattice || e.grid.rest.empty() || (!cached && m_kind == GridKind::Adaptive);
     for (;;) {
         if (rebuildLattice) {
             if (m_kind == GridKind::Adaptive) {
-                // One lattice for the whole clip: refined wherever any sampled frame's field bends.
+                // Clip-wide: refined wherever any sampled frame's field bends; the samples depend on the project
+                // alone, never on which frame asked first. Otherwise: this frame's field.
                 std::vector<TranslationField> fields;
-                fields.emplace_back(layer.pairs);
-                for (double time : m_clipWide ? clipSampleTimes(project) : std::vector<double>{}) {
-                    std::vector<SimplexPair> pairs = imagePairs(project, index, time);
-                    if (!(pairs == layer.pairs)) {
-                        fields.emplace_back(std::move(pairs));
+                if (m_clipWide) {
+                    for (double time : clipSampleTimes(project)) {
+                        fields.emplace_back(imagePairs(project, index, time));
                     }
+                } else {
+                    fields.emplace_back(layer.pairs);
                 }
                 std::vector<const TranslationField*> fieldPtrs;
                 for (const TranslationField& f : fields) {
@@ -217,25 +206,13 @@ const ForwardGrid& WarpCache::grid(const Project& project, const ProjectImages& 
             e.cache = FieldCache();
             e.valid = true;
             ++m_builds;
-            useCache = false;
         }
         e.grid.moved.resize(e.placed.size());
-        if (useCache) {
-            if (!e.cache.matches(layer.pairs) || e.cache.pointCount() != e.placed.size()) {
-                e.cache = FieldCache(e.placed, layer.pairs);
-                ++m_builds;
-            }
-            e.cache.evaluate(layer.pairs, e.grid.moved);
-        } else {
-            parallelFor(
-                e.placed.size(),
-                [&](std::size_t begin, std::size_t end) {
-                    evaluateFieldFast(std::span<const Vec2>(e.placed).subspan(begin, end - begin), layer.pairs,
-                                      std::span<Vec2>(e.grid.moved).subspan(begin, end - begin));
-                },
-                1024);
-            e.directPairs = layer.pairs;
+        if (!e.cache.matches(layer.pairs) || e.cache.pointCount() != e.placed.size()) {
+            e.cache = FieldCache(e.placed, layer.pairs);
+            ++m_builds;
         }
+        e.cache.evaluate(layer.pairs, e.grid.moved);
         if (options.border == Border::Transparent || e.marginLevel >= kMaxMarginLevel ||
             gridCoversCanvas(e.grid, e.canvasW, e.canvasH)) {
             break;

@@ -49,9 +49,8 @@ struct FrameStats {
 /// Per-image grids and source-only field caches kept across frames (ARCHITECTURE.md §4). An image's lattice and
 /// cache are rebuilt only when its sources, kernels, placement, grid spacing, border, or the image or canvas size
 /// change, or when the moved margin stops covering the canvas; otherwise a frame costs one weighted sum per
-/// vertex. A lattice's first frame is evaluated directly (vectorised, no cache): a still never pays for a cache;
-/// the cache is built when a second frame with the same sources asks for the lattice. Not thread-safe: one
-/// cache per renderer.
+/// vertex. Every frame is evaluated through the cache, so a frame's pixels never depend on which frames came
+/// before it. Not thread-safe: one cache per renderer.
 class WarpCache {
 public:
     /// grid: Adaptive builds an error-bounded lattice per image (makeAdaptiveLattice) from the field of the frame
@@ -83,7 +82,6 @@ private:
         ForwardGrid grid;
         std::vector<Vec2> placed; ///< rest positions carried onto the canvas
         FieldCache cache;
-        std::vector<SimplexPair> directPairs; ///< sources of a lattice evaluated directly, before any cache
     };
     std::vector<Entry> m_entries; // by image index
     GridKind m_kind;

@@ -180,9 +180,9 @@ TEST(WarpCache, BuildsOncePerClipAndMatchesTheDirectGrid)
             ASSERT_LT(glm::length(cached.moved[i] - direct.moved[i]), 0.01) << "t=" << t << " vertex " << i; // px
         }
     }
-    // Targets changed every frame, sources never did: one lattice, and one cache built for the second frame.
+    // Targets changed every frame, sources never did: one lattice and one cache.
     EXPECT_EQ(cache.builds(), 2);
-    // A changed source is evaluated afresh (directly first, cached again from the next frame on).
+    // A changed source builds a new cache (the uniform lattice stays).
     p.features[0].source[0].second[0].x += 2.0;
     for (double t : {0.5, 0.75}) {
         const auto layers = frameLayers(p, t);
