@@ -28,9 +28,14 @@ export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:abort_on_error=1:strict_stri
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$supp/ubsan.supp"
 export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0"
 
+# Also left out by default, to keep all of .ci/run within its time: the editor's Xvfb sessions (xdotool timing,
+# ImGui and Mesa uninstrumented), the kill tests (200 s of timed SIGKILLs; they test the file protocol, not
+# memory), the package test (a cpack build) and the hostile-file corpus (its inputs are replayed by the fuzzers'
+# corpus under ASan, and the loader and image checks it drives are the core tests'). SIMPLICIA_SANITIZE_ALL=1
+# runs everything.
 exclude=()
 if [ "${SIMPLICIA_SANITIZE_ALL:-0}" != "1" ]; then
-    exclude=(-E '^(gl\.|Gl[A-Za-z]*\.|[A-Za-z]*/Gl[A-Za-z]*\.)')
+    exclude=(-E '^(gl\.|Gl[A-Za-z]*\.|[A-Za-z]*/Gl[A-Za-z]*\.|cli\.test_editor.*|cli\.test_kill|cli\.test_package|cli\.test_hostile)')
 fi
 start=$(date +%s)
 cd build-asan
