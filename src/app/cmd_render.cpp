@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -29,6 +30,17 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// SIMPLICIA_BACKEND (cpu or gl) sets the default renderer; an explicit --backend wins. The sanitizer suite uses
+// cpu: through GL, Mesa's JIT allocates from code that LeakSanitizer cannot attribute.
+std::string defaultBackend()
+{
+    const char* env = std::getenv("SIMPLICIA_BACKEND");
+    if (env && (std::string(env) == "cpu" || std::string(env) == "gl")) {
+        return env;
+    }
+    return "auto";
+}
+
 struct RenderArgs {
     std::string project;
     std::string output;
@@ -41,7 +53,7 @@ struct RenderArgs {
     std::string preset = "medium";
     std::string audio;
     std::string stmap;
-    std::string backend = "auto";
+    std::string backend = defaultBackend();
     bool stats = false;
     bool quiet = false;
 };
@@ -549,9 +561,8 @@ Runner addRenderCommand(CLI::App& app)
                                "veryslow"}));
     cmd->add_option("--audio", args->audio, "Audio file to mux into .mp4 (AAC) or .webm (Opus), trimmed to the clip");
     cmd->add_option("--stmap", args->stmap, "Also write the warp as UV maps, e.g. DIR/uv_%04d.exr (docs/video.md)");
-    cmd->add_option("--backend", args->backend, "Renderer: auto, gl or cpu")
-        ->check(CLI::IsMember({"auto", "gl", "cpu"}))
-        ->default_str("auto");
+    cmd->add_option("--backend", args->backend, "Renderer: auto, gl or cpu (default auto, or $SIMPLICIA_BACKEND)")
+        ->check(CLI::IsMember({"auto", "gl", "cpu"}));
     cmd->add_flag("--stats", args->stats, "Print triangles, folded triangles and render time per frame on stderr");
     cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but errors");
     return [args]() { return runRender(*args); };
