@@ -23,9 +23,10 @@ if(TARGET simplicia_gl)
         target_compile_definitions(simplicia_gl_tests PRIVATE
             SIMPLICIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
             SIMPLICIA_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
-        gtest_discover_tests(simplicia_gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
-        # The GLFW window test needs an X server: run it once more under Xvfb, where it cannot skip.
-        find_program(SIMPLICIA_XVFB_RUN xvfb-run)
+        # The GLFW window test needs an X server: it is registered only under Xvfb, where it cannot skip.
+        find_program(SIMPLICIA_XVFB_RUN xvfb-run REQUIRED)
+        gtest_discover_tests(simplicia_gl_tests TEST_FILTER "-GlWindow.*" DISCOVERY_TIMEOUT 60
+            PROPERTIES TIMEOUT 600)
         if(SIMPLICIA_XVFB_RUN)
             add_test(NAME gl.window_under_xvfb
                 COMMAND ${SIMPLICIA_XVFB_RUN} -a -s "-screen 0 1600x1000x24"

@@ -165,14 +165,19 @@ fi
 # expect_refused NAME DIR -- CMD...: exit 2 (or 1 when $allow_internal is set: a write that fails midway is
 # reported as an internal failure by the video path), one line on stderr, DIR unchanged (no output, no temporary).
 allow_internal=""
+# listing DIR: what is in DIR, names and sizes (not the folder's own mtime, which a created-and-removed temporary
+# moves, so a plain `ls -la` differs whenever the minute turns during the command).
+listing() {
+    find "$1" -mindepth 1 -printf '%P %s %y\n' | sort
+}
 expect_refused() {
     local name=$1 dir=$2
     shift 3
     local before after rc lines
-    before=$(ls -la "$dir")
+    before=$(listing "$dir")
     "$@" >"$work/refused.out" 2>"$work/refused.err"
     rc=$?
-    after=$(ls -la "$dir")
+    after=$(listing "$dir")
     lines=$(wc -l <"$work/refused.err")
     if [ "$rc" -ne 2 ] && { [ -z "$allow_internal" ] || [ "$rc" -ne 1 ]; }; then
         fail "$name: exit $rc, expected 2: $(head -c 400 "$work/refused.err")"
@@ -216,10 +221,10 @@ if [ "$(id -u)" -eq 0 ] && mount -t tmpfs -o size=1m tmpfs "$full" 2>/dev/null; 
     expect_refused "full disk tif" "$full" -- "$bin" render "$src/examples/hopper_caricature.simplicia.json" -o "$full/still.tif" --size 4000x4000 --backend cpu --quiet
     # the save path: a project too big for the disk
     if [ -x "$save_loop" ]; then
-        before=$(ls -la "$full")
+        before=$(listing "$full")
         timeout 300 "$save_loop" "$full/big.simplicia.json" >/dev/null 2>"$work/full.err"
         rc=$?
-        after=$(ls -la "$full")
+        after=$(listing "$full")
         if [ "$rc" -eq 1 ] && grep -q "cannot write project file" "$work/full.err" && [ "$before" = "$after" ]; then
             pass
         else
