@@ -7,6 +7,12 @@ target_include_directories(simplicia_commands PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(Threads REQUIRED)
 target_link_libraries(simplicia_commands PUBLIC simplicia_core Threads::Threads PRIVATE simplicia_warnings)
 
+# The face commands (Detect face, Exaggerate), when simplicia_faces is built (dlib). Their tests are in tests/faces.
+if(TARGET simplicia_faces)
+    add_library(simplicia_face_commands STATIC face_commands.cpp)
+    target_link_libraries(simplicia_face_commands PUBLIC simplicia_commands simplicia_faces PRIVATE simplicia_warnings)
+endif()
+
 if(SIMPLICIA_BUILD_TESTS)
     enable_testing() # the top level enables testing after this folder
     find_package(GTest CONFIG REQUIRED)
@@ -48,6 +54,7 @@ add_library(simplicia_ui STATIC
     file_browser.cpp
     panel_canvas.cpp
     panel_export.cpp
+    panel_face.cpp
     panel_features.cpp
     panel_properties.cpp
     panel_status.cpp
@@ -57,3 +64,7 @@ target_include_directories(simplicia_ui PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(simplicia_ui
     PUBLIC simplicia_commands simplicia_gl simplicia_core
     PRIVATE simplicia_warnings simplicia_imgui_backends nlohmann_json::nlohmann_json)
+if(TARGET simplicia_face_commands)
+    target_link_libraries(simplicia_ui PRIVATE simplicia_face_commands)
+    target_compile_definitions(simplicia_ui PRIVATE SIMPLICIA_HAVE_FACES=1)
+endif()

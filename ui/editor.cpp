@@ -362,6 +362,12 @@ void handleShortcut(Editor& e, const KeyPress& press)
             mirrorSelection(e);
         } else if (key == GLFW_KEY_Q) {
             requestQuit(e);
+        } else if (key == GLFW_KEY_L) {
+            startFaceDetection(e);
+        } else if (key == GLFW_KEY_RIGHT_BRACKET) {
+            stepExaggeration(e, 1.0);
+        } else if (key == GLFW_KEY_LEFT_BRACKET) {
+            stepExaggeration(e, -1.0);
         }
         return;
     }
@@ -506,6 +512,26 @@ void drawMenuBar(Editor& e, bool& showShortcuts)
         }
         ImGui::EndMenu();
     }
+    if (ImGui::BeginMenu("Face")) {
+        const bool haveImages = !e.doc.project().images.empty();
+        if (ImGui::MenuItem("Detect face", "Ctrl+L", false, haveImages && !faceDetectionRunning(e))) {
+            startFaceDetection(e);
+        }
+        ImGui::Separator();
+        if (ImGui::MenuItem("Exaggerate more", "Ctrl+]", false, haveImages)) {
+            stepExaggeration(e, 1.0);
+        }
+        if (ImGui::MenuItem("Exaggerate less", "Ctrl+[", false, haveImages)) {
+            stepExaggeration(e, -1.0);
+        }
+        if (ImGui::MenuItem("Reset to the face", nullptr, false, haveImages)) {
+            resetExaggeration(e);
+        }
+        if (ImGui::MenuItem("Exaggeration sliders", nullptr, e.faceSectionOpen)) {
+            e.faceSectionOpen = !e.faceSectionOpen;
+        }
+        ImGui::EndMenu();
+    }
     if (ImGui::BeginMenu("Help")) {
         if (ImGui::MenuItem("Shortcuts")) {
             showShortcuts = true;
@@ -539,6 +565,8 @@ void drawShortcutsWindow(bool& open)
             {"drag a key", "move it in time"},        {"right-click a key", "interpolation, motion, spin"},
             {"Ctrl+E / Ctrl+Shift+E", "export the clip / the current frame"},
             {"O", "onion skin (previous / next keys)"},
+            {"Ctrl+L", "detect the face (adds face features)"},
+            {"Ctrl+] / Ctrl+[", "exaggerate the face more / less (by 0.5)"},
         };
         if (ImGui::BeginTable("keys", 2)) {
             for (const auto& row : kRows) {
@@ -752,6 +780,7 @@ int runLoop(Editor& e, WindowContext& window)
             requestQuit(e);
         }
         handleDrops(e);
+        pollFaceDetection(e);
         updatePlayback(e);
         autosave(e);
         const auto frameStart = Clock::now();
@@ -894,6 +923,10 @@ bool saveTo(Editor& e, const std::filesystem::path& path)
     e.settings.addRecent(path);
     saveSettings(e.settings);
     e.status = "saved " + path.string();
+    if (e.options.testLog) {
+        std::printf("saved %s\n", path.string().c_str());
+        std::fflush(stdout);
+    }
     if (!e.options.captureOnSave.empty()) {
         if (auto cap = writeCapture(e, e.options.captureOnSave); !cap) {
             showError(e, "Cannot write the capture: " + cap.error().message);

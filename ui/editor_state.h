@@ -89,6 +89,14 @@ struct Editor {
     bool exportReported = false;          ///< the finished job's result went to the status bar
     std::int64_t exportLogged = -1;       ///< --test-log: the progress last printed
 
+    // Faces (panel_face.cpp).
+    std::shared_ptr<struct FaceDetectJob> faceJob; ///< "Detect face" running in the background
+    std::optional<std::vector<Vec2>> meanFace;     ///< dlib's mean face, read once
+    std::string meanFaceError;                     ///< why it could not be read (names libdlib-data)
+    bool faceSectionOpen = false;                  ///< the Properties panel's Face section is unfolded
+    bool faceKeyAtPlayhead = true;                 ///< the sliders key at the playhead (animated projects)
+    std::uint64_t faceDragId = 0;                  ///< the exaggeration slider being dragged
+
     // Pictures. The result renderer draws the live warp; the source renderer draws the chosen image unwarped.
     std::unique_ptr<GlRenderer> resultRenderer;
     std::unique_ptr<GlRenderer> sourceRenderer;
@@ -191,6 +199,17 @@ void drawTimelinePanel(Editor& e, Vec2 pos, Vec2 size);   // panel_timeline.cpp
 void drawExportDialog(Editor& e);                         // panel_export.cpp
 /// Opens the export dialog for a clip (still = false) or the current frame.
 void openExport(Editor& e, bool still);
+
+// Face actions (panel_face.cpp).
+/// Detects the faces of every image in a background thread; pollFaceDetection adds their features when done.
+void startFaceDetection(Editor& e);
+void pollFaceDetection(Editor& e);
+bool faceDetectionRunning(const Editor& e);
+/// Raises (delta > 0) or lowers the exaggeration of every face feature to the next multiple of 0.5.
+void stepExaggeration(Editor& e, double delta);
+void resetExaggeration(Editor& e);
+/// The Face section of the Properties panel: Detect face and the exaggeration sliders.
+void drawFaceSection(Editor& e);
 
 // Timeline actions (panel_timeline.cpp).
 /// Advances the playhead by the wall clock while playing (frames are dropped when drawing is slow).

@@ -226,6 +226,7 @@ void drawPropertiesPanel(Editor& e, Vec2 pos, Vec2 size)
                 ImGui::TextDisabled("%zu features selected.", e.selection.size());
             }
         }
+        drawFaceSection(e);
         if (ImGui::CollapsingHeader("Project defaults", ImGuiTreeNodeFlags_DefaultOpen)) {
             defaultsEditor(e);
         }

@@ -1,5 +1,6 @@
-// simplicia landmarks IMAGE -o PROJECT [--face N]: a one-image project whose features come from the face's 68
-// landmarks, targets equal to sources (docs/faces.md).
+// simplicia landmarks IMAGE -o PROJECT [--face N] [--factor K] [--region G=K,...]: a one-image project whose
+// features come from the face's 68 landmarks, targets equal to sources or, with --factor / --region, exaggerated
+// from the mean face as `simplicia exaggerate` does (docs/faces.md): a caricature project in one command.
 #include "app/commands.h"
 
 #include "core/project_io.h"
@@ -7,6 +8,8 @@
 #include "faces/landmarks.h"
 
 #include <chrono>
+#include <cmath>
+#include <optional>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -22,6 +25,8 @@ struct LandmarksArgs {
     std::string output;
     int face = 0;
     std::string id;
+    std::optional<double> factor;
+    std::string regions;
     bool stats = false;
     bool quiet = false;
 };
@@ -50,6 +55,18 @@ std::string idFromPath(const fs::path& file)
 
 int runLandmarks(const LandmarksArgs& args)
 {
+    faces::ExaggerateOptions exaggeration;
+    exaggeration.factor = args.factor.value_or(1.0);
+    if (!std::isfinite(exaggeration.factor)) {
+        return badInput("--factor must be a finite number");
+    }
+    if (!args.regions.empty()) {
+        auto regions = faces::parseRegions(args.regions);
+        if (!regions) {
+            return badInput(regions.error().message);
+        }
+        exaggeration.regions = std::move(*regions);
+    }
     const auto start = std::chrono::steady_clock::now();
     auto detector = faces::LandmarkDetector::load(faces::modelPath());
     if (!detector) {
@@ -63,6 +80,11 @@ int runLandmarks(const LandmarksArgs& args)
     const std::string id = args.id.empty() ? idFromPath(args.image) : args.id;
     Project project = faces::landmarkProject(pathFrom(args.output, args.image), id, found->width, found->height,
                                              found->face.landmarks);
+    if (args.factor || !exaggeration.regions.empty()) {
+        if (auto done = faces::exaggerate(project, detector->meanShape(), exaggeration); !done) {
+            return badInput(done.error().message);
+        }
+    }
     if (auto reparsed = parseProject(serializeProject(project), args.output); !reparsed) {
         return badInput("internal: the project built from the landmarks does not load: " + reparsed.error().message);
     }
@@ -93,6 +115,9 @@ Runner addLandmarksCommand(CLI::App& app)
     cmd->add_option("--face", args->face, "Which face when there are several: 0 the largest, 1 the next, ...")
         ->check(CLI::NonNegativeNumber);
     cmd->add_option("--id", args->id, "Image id in the project (default: from the file name)");
+    cmd->add_option("--factor", args->factor,
+                    "Exaggerate from the mean face by K (1 the face, 0 the average, > 1 a caricature; as `exaggerate`)");
+    cmd->add_option("--region", args->regions, "Per-group factors, e.g. eyes=2,nose=3,mouth=0.5 (as `exaggerate`)");
     cmd->add_flag("--stats", args->stats, "Print model load and detection times on stderr");
     cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but errors");
     return [args]() { return runLandmarks(*args); };

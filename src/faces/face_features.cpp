@@ -1,7 +1,10 @@
 // Face features from landmarks, alignment and exaggeration (docs/faces.md).
 #include "faces/face_features.h"
 
+#include "core/track.h"
 #include "faces/landmarks.h"
+
+#include <glm/geometric.hpp>
 
 #include <algorithm>
 #include <array>
@@ -375,6 +378,129 @@ Expected<void> exaggerate(Project& project, const std::vector<Vec2>& mean, const
         project.duration = *options.at;
     }
     return {};
+}
+
+Expected<void> addFaceFeatures(Project& project, const std::vector<std::string>& imageIds,
+                               const std::vector<std::vector<Vec2>>& landmarks, int canvasWidth, int canvasHeight)
+{
+    if (imageIds.empty() || imageIds.size() != landmarks.size()) {
+        return fail("no face to add");
+    }
+    std::vector<ProjectImage*> images;
+    for (std::size_t i = 0; i < imageIds.size(); ++i) {
+        auto it = std::find_if(project.images.begin(), project.images.end(),
+                               [&](const ProjectImage& img) { return img.id == imageIds[i]; });
+        if (it == project.images.end()) {
+            return fail("no image '" + imageIds[i] + "' in the project");
+        }
+        if (landmarks[i].size() != static_cast<std::size_t>(kLandmarkCount)) {
+            return fail("image '" + imageIds[i] + "': " + std::to_string(landmarks[i].size()) +
+                        " landmarks, expected 68");
+        }
+        images.push_back(&*it);
+    }
+    if (canvasWidth <= 0 || canvasHeight <= 0) {
+        return fail("the canvas has no size");
+    }
+    // Place later faces on the first one as the canvas shows it.
+    const Similarity firstToCanvas = images[0]->placement.value_or(Placement{}).forward();
+    std::vector<Vec2> firstOnCanvas;
+    for (const Vec2& p : landmarks[0]) {
+        firstOnCanvas.push_back(firstToCanvas.apply(p));
+    }
+    for (std::size_t i = 0; i < images.size(); ++i) {
+        images[i]->landmarks = landmarks[i];
+        if (i > 0 && !images[i]->placement) {
+            images[i]->placement = toPlacement(fitSimilarity(landmarks[i], firstOnCanvas));
+        }
+    }
+    std::erase_if(project.features, [](const Feature& f) { return !f.landmarkIds.empty(); });
+    const bool alone = project.features.empty();
+    const bool haveAnchors = std::any_of(project.features.begin(), project.features.end(),
+                                         [](const Feature& f) { return f.group == "anchors"; });
+    const auto unique = [&](const std::string& base) {
+        const auto taken = [&](const std::string& id) {
+            return std::any_of(project.features.begin(), project.features.end(),
+                               [&](const Feature& f) { return f.id == id; });
+        };
+        if (!taken(base)) {
+            return base;
+        }
+        for (int k = 2;; ++k) {
+            const std::string id = base + "-" + std::to_string(k);
+            if (!taken(id)) {
+                return id;
+            }
+        }
+    };
+    const WeightKernel kernel = faceKernel(faceWidth(landmarks[0]) * std::hypot(firstToCanvas.c, firstToCanvas.s));
+    if (alone) {
+        project.defaults.weight = kernel;
+    }
+    const std::size_t n = imageIds.size();
+    const bool keyed = n > 1 && project.duration > 0.0;
+    for (Feature& f : buildFaceFeatures(imageIds, landmarks)) {
+        f.id = unique(f.id);
+        if (!alone) {
+            f.weight = kernel;
+        }
+        for (std::size_t i = 0; i < (keyed ? n : 1); ++i) {
+            GeometryKey k;
+            k.t = keyed ? project.duration * static_cast<double>(i) / static_cast<double>(n - 1) : 0.0;
+            k.from = imageIds[i];
+            k.interp = keyed ? Interp::Ease : Interp::Linear;
+            f.target.push_back(k);
+        }
+        project.features.push_back(std::move(f));
+    }
+    if (!haveAnchors) {
+        for (Feature& a : buildBorderAnchors(project, canvasWidth, canvasHeight)) {
+            a.id = unique(a.id);
+            project.features.push_back(std::move(a));
+        }
+    }
+    return {};
+}
+
+std::map<std::string, double> estimateFactors(const Project& project, const std::vector<Vec2>& mean,
+                                              const std::string& imageId, double t)
+{
+    std::map<std::string, double> out;
+    auto it = std::find_if(project.images.begin(), project.images.end(),
+                           [&](const ProjectImage& img) { return img.id == imageId; });
+    if (it == project.images.end() || it->landmarks.size() != static_cast<std::size_t>(kLandmarkCount) ||
+        mean.size() != static_cast<std::size_t>(kLandmarkCount)) {
+        return out;
+    }
+    const std::vector<Vec2> aligned = alignMean(mean, it->landmarks);
+    const Similarity toCanvas = it->placement.value_or(Placement{}).forward();
+    std::map<std::string, std::pair<double, double>> sums; // group -> (sum d.(t - m), sum |d|^2), d = s - m
+    for (const Feature& f : project.features) {
+        const std::vector<Vec2>* src = f.sourceOn(imageId);
+        if (f.landmarkIds.empty() || src == nullptr || f.target.empty()) {
+            continue;
+        }
+        const std::vector<Vec2> target = evaluateTarget(project, f, t);
+        for (std::size_t v = 0; v < src->size() && v < target.size() && v < f.landmarkIds.size(); ++v) {
+            const int id = f.landmarkIds[v];
+            if (id < 0 || id >= kLandmarkIdCount) {
+                continue;
+            }
+            const Vec2 m = toCanvas.apply(landmarkPoint(aligned, id));
+            const Vec2 d = toCanvas.apply((*src)[v]) - m;
+            const Vec2 e = target[v] - m;
+            for (const std::string& g : {f.group, std::string()}) {
+                sums[g].first += glm::dot(d, e);
+                sums[g].second += glm::dot(d, d);
+            }
+        }
+    }
+    for (const auto& [group, s] : sums) {
+        if (s.second > 1e-9) {
+            out[group] = s.first / s.second;
+        }
+    }
+    return out;
 }
 
 Expected<std::map<std::string, double>> parseRegions(const std::string& text)

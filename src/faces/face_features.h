@@ -75,6 +75,24 @@ struct ExaggerateOptions {
 /// image are left alone. Fails when the image has no landmarks, or a region names no group of the project.
 Expected<void> exaggerate(Project& project, const std::vector<Vec2>& mean, const ExaggerateOptions& options);
 
+/// Adds face features for detected landmarks to an existing project (the editor's "Detect face"). `imageIds` are
+/// images of the project (at least one), `landmarks` their 68 points each. The images get those landmarks; face
+/// features already in the project (features with landmark ids) are replaced; the new ones have a source on each
+/// listed image, and their targets are `from` the first listed image (with several images and a duration > 0:
+/// keyed `from` each image in turn at i * duration / (n - 1), like `morphProject`). A later listed image without a
+/// placement is placed so its face fits the first one's on the canvas. Border anchors are added when the project
+/// has no feature in group "anchors". The face kernel becomes the project's default when it had no other
+/// features, else it is set on each new feature. Ids taken by other features get a suffix ("brow-left-2").
+Expected<void> addFaceFeatures(Project& project, const std::vector<std::string>& imageIds,
+                               const std::vector<std::vector<Vec2>>& landmarks, int canvasWidth, int canvasHeight);
+
+/// The exaggeration factor of each group of face features at time t (and "" for all of them together): the
+/// least-squares K of target = mean + K (source - mean) over the group's landmark vertices, on the canvas, with
+/// the mean aligned as in `exaggerate`. Groups whose sources coincide with the mean are left out. Empty when the
+/// image has no 68 landmarks.
+std::map<std::string, double> estimateFactors(const Project& project, const std::vector<Vec2>& mean,
+                                              const std::string& imageId, double t);
+
 /// "eyes=2,nose=1.5" -> {eyes: 2, nose: 1.5}; an error names the bad item.
 Expected<std::map<std::string, double>> parseRegions(const std::string& text);
 

@@ -94,6 +94,18 @@ fi
 "$bin" exaggerate "$work/hopper.simplicia.json" --region ears=2 -o "$work/none.json" >/dev/null 2>"$work/err"
 [ $? -eq 2 ] && grep -q "ears" "$work/err" && [ ! -e "$work/none.json" ] && pass || fail "bad region: $(cat "$work/err")"
 
+# landmarks --factor: a caricature project in one command, the same as landmarks then exaggerate (file equality:
+# the same computation, so the same numbers); a bad region is refused before anything is written.
+if "$bin" landmarks "$hopper" --factor 4 --region nose=5 -o "$work/one-step.simplicia.json" -q &&
+    "$bin" exaggerate "$work/hopper.simplicia.json" --factor 4 --region nose=5 -o "$work/two-step.simplicia.json" -q; then
+    cmp -s "$work/one-step.simplicia.json" "$work/two-step.simplicia.json" && pass ||
+        fail "landmarks --factor 4 --region nose=5 differs from landmarks then exaggerate"
+else
+    fail "landmarks --factor failed"
+fi
+"$bin" landmarks "$hopper" --region ears=2 -o "$work/none2.json" >/dev/null 2>"$work/err"
+[ $? -eq 2 ] && grep -q "ears" "$work/err" && [ ! -e "$work/none2.json" ] && pass || fail "landmarks bad region: $(cat "$work/err")"
+
 # morph: the first frame is the first photo; the last is the second photo as placed on the canvas.
 # an output folder that does not exist is refused like `render` refuses it
 "$bin" morph "$hopper" "$collins" -o "$work/nowhere/frame_%02d.png" --duration 1 -q >/dev/null 2>"$work/err"

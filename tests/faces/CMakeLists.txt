@@ -3,6 +3,10 @@
 file(GLOB SIMPLICIA_FACES_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(simplicia_faces_tests ${SIMPLICIA_FACES_TEST_SOURCES})
 target_link_libraries(simplicia_faces_tests PRIVATE simplicia_faces simplicia_core simplicia_warnings GTest::gtest_main)
+if(TARGET simplicia_face_commands)
+    target_link_libraries(simplicia_faces_tests PRIVATE simplicia_face_commands)
+    target_include_directories(simplicia_faces_tests PRIVATE ${PROJECT_SOURCE_DIR})
+endif()
 target_include_directories(simplicia_faces_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(simplicia_faces_tests PRIVATE
     SIMPLICIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -299,6 +300,123 @@ TEST(Morph, LaterFacesArePlacedOnTheFirst)
     }
     auto parsed = parseProject(serializeProject(p), "morph.json");
     ASSERT_TRUE(parsed) << parsed.error().message;
+}
+
+TEST(AddFace, OnAProjectWithFeaturesKeepsThemAndMatchesTheLandmarkProject)
+{
+    const std::vector<Vec2> lm = hopperLandmarks();
+    const Project reference = landmarkProject("faces/grace_hopper.jpg", "hopper", 512, 600, lm);
+    // A project of the same image with one hand-placed point and its own anchor.
+    Project p;
+    ProjectImage img;
+    img.id = "hopper";
+    img.path = "faces/grace_hopper.jpg";
+    p.images.push_back(img);
+    Feature mine;
+    mine.id = "nose-tip"; // taken by a face feature: the face's gets a suffix
+    mine.kind = SimplexKind::Point;
+    mine.source.emplace_back("hopper", std::vector<Vec2>{Vec2(10.0, 20.0)});
+    GeometryKey k;
+    k.points = {Vec2(30.0, 20.0)};
+    mine.target.push_back(k);
+    p.features.push_back(mine);
+    ASSERT_TRUE(addFaceFeatures(p, {"hopper"}, {lm}, 512, 600));
+    ASSERT_EQ(p.images[0].landmarks.size(), 68u);
+    EXPECT_EQ(p.features.front(), mine);
+    // Every face feature of the landmark project is there with the same geometry; the one whose id was taken is
+    // renamed; the new features carry the face kernel themselves (the project's default is the user's).
+    std::size_t faceFeatures = 0;
+    for (const Feature& r : reference.features) {
+        if (r.landmarkIds.empty()) {
+            continue;
+        }
+        ++faceFeatures;
+        const std::string id = r.id == "nose-tip" ? "nose-tip-2" : r.id;
+        const int i = static_cast<int>(std::find_if(p.features.begin(), p.features.end(),
+                                                    [&](const Feature& f) { return f.id == id; }) -
+                                       p.features.begin());
+        ASSERT_LT(i, static_cast<int>(p.features.size())) << id;
+        const Feature& f = p.features[static_cast<std::size_t>(i)];
+        EXPECT_EQ(f.source, r.source) << id;
+        EXPECT_EQ(f.target, r.target) << id;
+        EXPECT_EQ(f.landmarkIds, r.landmarkIds) << id;
+        ASSERT_TRUE(f.weight) << id;
+        EXPECT_EQ(*f.weight, reference.defaults.weight) << id;
+    }
+    EXPECT_GT(faceFeatures, 20u);
+    EXPECT_EQ(p.features.size(), 1 + faceFeatures + 4);
+    EXPECT_EQ(p.defaults, Project{}.defaults);
+    // Anchors were added (the project had none).
+    EXPECT_EQ(std::count_if(p.features.begin(), p.features.end(), [](const Feature& f) { return f.group == "anchors"; }),
+              4);
+    auto parsed = parseProject(serializeProject(p), "added.json");
+    ASSERT_TRUE(parsed) << parsed.error().message;
+
+    // Detecting again replaces the face features instead of doubling them.
+    const std::size_t count = p.features.size();
+    ASSERT_TRUE(addFaceFeatures(p, {"hopper"}, {lm}, 512, 600));
+    EXPECT_EQ(p.features.size(), count);
+
+    // Bad input: an unknown image, a wrong landmark count.
+    Project q = p;
+    EXPECT_FALSE(addFaceFeatures(q, {"nobody"}, {lm}, 512, 600));
+    EXPECT_FALSE(addFaceFeatures(q, {"hopper"}, {std::vector<Vec2>(5)}, 512, 600));
+}
+
+TEST(AddFace, TwoImagesArePlacedAndKeyedLikeAMorph)
+{
+    auto a = detectFaceInFile(detector(), kSource / "examples/faces/grace_hopper.jpg");
+    auto b = detectFaceInFile(detector(), kSource / "examples/faces/eileen_collins.jpg");
+    ASSERT_TRUE(a && b);
+    const Project reference = morphProject({"a.jpg", "b.jpg"}, {"a", "b"}, 512, 600,
+                                           {a->face.landmarks, b->face.landmarks}, 2.0, 24.0);
+    Project p;
+    for (const char* id : {"a", "b"}) {
+        ProjectImage img;
+        img.id = id;
+        img.path = std::string(id) + ".jpg";
+        p.images.push_back(img);
+    }
+    p.duration = 2.0;
+    ASSERT_TRUE(addFaceFeatures(p, {"a", "b"}, {a->face.landmarks, b->face.landmarks}, 512, 600));
+    ASSERT_TRUE(p.images[1].placement);
+    const Placement& got = *p.images[1].placement;
+    const Placement& want = *reference.images[1].placement;
+    EXPECT_NEAR(got.scale, want.scale, 1e-9);
+    EXPECT_NEAR(got.rotate, want.rotate, 1e-9);
+    EXPECT_NEAR(got.translate.x, want.translate.x, 1e-9);
+    EXPECT_NEAR(got.translate.y, want.translate.y, 1e-9);
+    for (const Feature& f : p.features) {
+        if (f.landmarkIds.empty()) {
+            continue;
+        }
+        ASSERT_EQ(f.target.size(), 2u) << f.id;
+        EXPECT_EQ(f.target[0].from, "a");
+        EXPECT_EQ(f.target[1].from, "b");
+        EXPECT_DOUBLE_EQ(f.target[1].t, 2.0);
+    }
+}
+
+TEST(Exaggerate, EstimateFactorsReadsBackWhatWasApplied)
+{
+    ExaggerateOptions o;
+    o.factor = 2.0;
+    o.regions = {{"nose", 3.5}};
+    o.at = 1.0;
+    const Exaggerated e = exaggerated(o);
+    auto mean = readMeanShape(modelPath());
+    ASSERT_TRUE(mean);
+    // At the key: the applied factors (1e-9: least squares of an exact scaling); at t = 0 the face itself (K = 1);
+    // half-way (ease: 0.5 at s = 0.5) half-way between.
+    const auto atKey = estimateFactors(e.project, *mean, "hopper", 1.0);
+    ASSERT_TRUE(atKey.count("nose") && atKey.count("eyes") && atKey.count(""));
+    EXPECT_NEAR(atKey.at("nose"), 3.5, 1e-9);
+    EXPECT_NEAR(atKey.at("eyes"), 2.0, 1e-9);
+    EXPECT_GT(atKey.at(""), 2.0);
+    EXPECT_LT(atKey.at(""), 3.5);
+    EXPECT_NEAR(estimateFactors(e.project, *mean, "hopper", 0.0).at("nose"), 1.0, 1e-9);
+    EXPECT_NEAR(estimateFactors(e.project, *mean, "hopper", 0.5).at("nose"), 2.25, 1e-9);
+    EXPECT_TRUE(estimateFactors(e.project, *mean, "nobody", 0.0).empty());
 }
 
 } // namespace

@@ -1,0 +1,159 @@
+# End-to-end test of the editor's Face actions under Xvfb, driven by xdotool: open a project of Grace Hopper's
+# portrait with no features, Ctrl+L (Detect face: the 68 landmarks in a background thread, then the face
+# features as one undo step), Ctrl+S; then Ctrl+] four times (exaggeration 1 -> 3), Ctrl+S; Ctrl+Z once (back to
+# 2.5), Ctrl+S. Checks each saved project against the command line:
+#  - after detection: the same landmarks (to 1e-6 px) and the same face features (ids, landmark ids, sources) as
+#    `simplicia landmarks` of the same image, plus border anchors;
+#  - after the four steps: every target equal (to 1e-6 px) to `simplicia exaggerate --factor 3` of the first save;
+#  - after the undo: equal to `--factor 2.5`.
+# Usage: bash test_editor_face.sh SIMPLICIA_BIN SOURCE_DIR WORK_DIR
+set -euo pipefail
+
+if [ "${1:-}" = "--inner" ]; then
+    BIN=$SIMPLICIA_BIN
+    WORK=$SIMPLICIA_WORK
+    LOG=$WORK/editor.log
+    "$BIN" edit "$WORK/hopper.simplicia.json" --width 1600 --height 1000 --test-log >"$LOG" 2>"$WORK/editor.err" &
+    PID=$!
+    trap 'kill -9 "$PID" 2>/dev/null || true' EXIT
+    WID=$(timeout 30 xdotool search --sync --onlyvisible --name "Simplicia" | head -1)
+    for _ in $(seq 100); do
+        grep -q "^view source" "$LOG" && break
+        sleep 0.2
+    done
+    grep -q "^view source" "$LOG" || { echo "FAIL: the editor logged no view" >&2; cat "$WORK/editor.err" >&2; exit 1; }
+    sleep 1
+    xdotool windowfocus --sync "$WID" 2>/dev/null || true
+    # wait_log PATTERN WHAT: wait up to 60 s for a line of the log.
+    wait_log() {
+        for _ in $(seq 240); do
+            grep -Eq "$1" "$LOG" && return 0
+            sleep 0.25
+        done
+        echo "FAIL: $2 (no '$1' in the log)" >&2
+        cat "$WORK/editor.err" >&2
+        exit 1
+    }
+    # save_as NAME: Ctrl+S, then keep a copy of what was saved.
+    saves=0
+    save_as() {
+        saves=$((saves + 1))
+        xdotool key --clearmodifiers ctrl+s
+        for _ in $(seq 100); do
+            [ "$(grep -c '^saved ' "$LOG" || true)" -ge "$saves" ] && break
+            sleep 0.1
+        done
+        [ "$(grep -c '^saved ' "$LOG" || true)" -ge "$saves" ] || { echo "FAIL: save $saves was not logged" >&2; exit 1; }
+        cp "$WORK/hopper.simplicia.json" "$WORK/$1"
+    }
+    xdotool key --clearmodifiers ctrl+l
+    wait_log "^face detected 1 images features [0-9]+" "Detect face did not finish"
+    sleep 0.5
+    save_as detected.json
+    for _ in 1 2 3 4; do
+        xdotool key --clearmodifiers ctrl+bracketright
+        sleep 0.4
+    done
+    wait_log "^face exaggerated hopper factor 3.0000" "the fourth Ctrl+] did not reach factor 3"
+    sleep 1.0
+    import -window root "$WORK/face-exaggerated.png"
+    save_as factor3.json
+    xdotool key --clearmodifiers ctrl+z
+    sleep 0.5
+    save_as undone.json
+    xdotool key --clearmodifiers ctrl+q
+    for _ in $(seq 50); do
+        kill -0 "$PID" 2>/dev/null || break
+        sleep 0.2
+    done
+    if kill -0 "$PID" 2>/dev/null; then
+        echo "FAIL: the editor did not quit" >&2
+        exit 1
+    fi
+    echo "face session done"
+    exit 0
+fi
+
+BIN=$(realpath "$1")
+SRC=$(realpath "$2")
+WORK=$3
+if ! "$BIN" --help 2>&1 | grep -q "edit"; then
+    echo "SKIP: this simplicia was built without the editor"
+    exit 0
+fi
+if ! "$BIN" --help 2>&1 | grep -q "landmarks"; then
+    echo "FAIL: this simplicia was built without dlib (CI installs libdlib-dev and libdlib-data)" >&2
+    exit 1
+fi
+for tool in xvfb-run xdotool import python3; do
+    if ! command -v "$tool" >/dev/null; then
+        echo "FAIL: $tool is missing (CI installs xvfb, xauth, xdotool and imagemagick)" >&2
+        exit 1
+    fi
+done
+rm -rf "$WORK"
+mkdir -p "$WORK/faces" "$WORK/config" "$WORK/state"
+WORK=$(realpath "$WORK")
+cp "$SRC/examples/faces/grace_hopper.jpg" "$WORK/faces/"
+cat >"$WORK/hopper.simplicia.json" <<'JSON'
+{
+  "format": "simplicia",
+  "version": 1,
+  "fps": 30,
+  "duration": 0,
+  "images": [{"id": "hopper", "path": "faces/grace_hopper.jpg"}],
+  "features": []
+}
+JSON
+export XDG_CONFIG_HOME="$WORK/config" XDG_STATE_HOME="$WORK/state"
+export SIMPLICIA_BIN="$BIN" SIMPLICIA_WORK="$WORK"
+xvfb-run -a -s "-screen 0 1600x1000x24" bash "$(realpath "$0")" --inner
+
+"$BIN" landmarks "$WORK/faces/grace_hopper.jpg" --id hopper -o "$WORK/cli-landmarks.json" --quiet
+"$BIN" exaggerate "$WORK/detected.json" --factor 3 -o "$WORK/cli-factor3.json" --quiet
+"$BIN" exaggerate "$WORK/detected.json" --factor 2.5 -o "$WORK/cli-factor2.5.json" --quiet
+python3 - "$WORK" <<'PY'
+import json, sys
+work = sys.argv[1]
+def load(name):
+    with open(f"{work}/{name}") as f:
+        return json.load(f)
+def close(a, b, tol=1e-6):
+    if isinstance(a, list):
+        return isinstance(b, list) and len(a) == len(b) and all(close(x, y, tol) for x, y in zip(a, b))
+    return abs(a - b) <= tol
+failures = []
+detected, cli = load("detected.json"), load("cli-landmarks.json")
+if not close(detected["images"][0].get("landmarks", []), cli["images"][0]["landmarks"]):
+    failures.append("the editor's landmarks differ from `simplicia landmarks`")
+face = {f["id"]: f for f in detected["features"] if f.get("landmark_ids")}
+want = {f["id"]: f for f in cli["features"] if f.get("landmark_ids")}
+if sorted(face) != sorted(want):
+    failures.append(f"face features {sorted(face)} != {sorted(want)}")
+for fid, f in want.items():
+    g = face.get(fid)
+    if g is None:
+        continue
+    if g["landmark_ids"] != f["landmark_ids"] or g["kind"] != f["kind"] or g.get("group") != f.get("group"):
+        failures.append(f"{fid}: kind, group or landmark ids differ")
+    if not close(g["source"]["hopper"], f["source"]["hopper"]):
+        failures.append(f"{fid}: sources differ")
+anchors = [f for f in detected["features"] if f.get("group") == "anchors"]
+if len(anchors) != 4:
+    failures.append(f"{len(anchors)} border anchors, expected 4")
+for saved, reference in (("factor3.json", "cli-factor3.json"), ("undone.json", "cli-factor2.5.json")):
+    got = {f["id"]: f for f in load(saved)["features"]}
+    for f in load(reference)["features"]:
+        if not f.get("landmark_ids"):
+            continue
+        g = got.get(f["id"])
+        if g is None or not close(g["target"][0]["points"], f["target"][0]["points"]):
+            failures.append(f"{saved}: {f['id']} target differs from {reference}")
+            break
+print(f"editor face: {len(face)} face features, {len(anchors)} anchors; factor 3 and undo to 2.5 match the CLI")
+if failures:
+    for m in failures:
+        print("FAIL:", m, file=sys.stderr)
+    sys.exit(1)
+PY
+echo "test_editor_face: passed"

@@ -1,0 +1,382 @@
+// The Face section (Properties panel) and the Face menu's actions: "Detect face" finds the 68 landmarks of every
+// image in a background thread (dlib, about 0.5 s for the model the first time and 0.2-1 s per image) and adds
+// the editable face features (faces::addFaceFeatures) as one undo step; the exaggeration sliders set the face
+// features' targets to mean + K (source - mean) (faces::exaggerate), keyed at the playhead or for the whole clip.
+// The sliders show the factors the project has at the playhead (faces::estimateFactors), so undo, keys and
+// playback move them too. Without dlib (SIMPLICIA_HAVE_FACES unset) the section says how to get it.
+#include "ui/editor_state.h"
+#include "ui/imgui_util.h"
+
+#ifdef SIMPLICIA_HAVE_FACES
+#include "faces/face_features.h"
+#include "faces/landmarks.h"
+#include "ui/face_commands.h"
+
+#include <GLFW/glfw3.h>
+#endif
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <mutex>
+#include <thread>
+
+namespace simplicia::ui {
+
+#ifdef SIMPLICIA_HAVE_FACES
+
+/// One run of "Detect face": the images to look at, copied, and what was found on each.
+struct FaceDetectJob {
+    std::vector<std::string> imageIds;
+    std::vector<std::string> imagePaths; ///< to notice a project that changed under the job
+    std::vector<Image> images;
+    int canvasWidth = 0;
+    int canvasHeight = 0;
+
+    std::atomic<bool> done{false};
+    std::string error;                      ///< the model could not be loaded
+    std::vector<std::vector<Vec2>> found;   ///< per image: its largest face's landmarks, or empty
+    std::vector<int> faceCounts;
+    double seconds = 0.0;
+    std::jthread thread;
+};
+
+namespace {
+
+/// The detector, loaded once by the first job and kept for the next ones (jobs never overlap).
+std::mutex g_detectorMutex;
+std::unique_ptr<faces::LandmarkDetector> g_detector;
+
+void runDetection(FaceDetectJob& job)
+{
+    const auto start = std::chrono::steady_clock::now();
+    {
+        std::lock_guard lock(g_detectorMutex);
+        if (!g_detector) {
+            auto loaded = faces::LandmarkDetector::load(faces::modelPath());
+            if (!loaded) {
+                job.error = loaded.error().message;
+            } else {
+                g_detector = std::make_unique<faces::LandmarkDetector>(std::move(*loaded));
+            }
+        }
+        if (g_detector) {
+            for (const Image& image : job.images) {
+                const std::vector<faces::DetectedFace> faces = g_detector->detect(image);
+                job.faceCounts.push_back(static_cast<int>(faces.size()));
+                job.found.push_back(faces.empty() ? std::vector<Vec2>{} : faces.front().landmarks);
+            }
+        }
+    }
+    job.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    job.done = true;
+    glfwPostEmptyEvent(); // wake the editor's loop
+}
+
+/// The mean face, read once from the model (a few ms: it is at the start of the file).
+const std::vector<Vec2>* meanFace(Editor& e)
+{
+    if (!e.meanFace && e.meanFaceError.empty()) {
+        auto mean = faces::readMeanShape(faces::modelPath());
+        if (mean) {
+            e.meanFace = std::move(*mean);
+        } else {
+            e.meanFaceError = mean.error().message;
+        }
+    }
+    return e.meanFace ? &*e.meanFace : nullptr;
+}
+
+/// The image whose face the sliders exaggerate: the shown one when it has landmarks, else the first that has.
+const ProjectImage* faceImage(const Editor& e)
+{
+    const Project& p = e.doc.project();
+    const int shown = shownImageIndex(e);
+    if (shown < static_cast<int>(p.images.size()) && p.images[static_cast<std::size_t>(shown)].landmarks.size() == 68) {
+        return &p.images[static_cast<std::size_t>(shown)];
+    }
+    for (const ProjectImage& img : p.images) {
+        if (img.landmarks.size() == 68) {
+            return &img;
+        }
+    }
+    return nullptr;
+}
+
+bool hasFaceFeatures(const Project& p, const std::string& imageId)
+{
+    return std::any_of(p.features.begin(), p.features.end(),
+                       [&](const Feature& f) { return !f.landmarkIds.empty() && f.sourceOn(imageId) != nullptr; });
+}
+
+/// Runs one exaggeration: `factor` for every group, `regions` overriding it.
+bool exaggerateFace(Editor& e, double factor, std::map<std::string, double> regions, std::uint64_t dragId)
+{
+    const std::vector<Vec2>* mean = meanFace(e);
+    const ProjectImage* image = faceImage(e);
+    if (mean == nullptr || image == nullptr) {
+        showError(e, mean == nullptr ? "Exaggerate: " + e.meanFaceError
+                                     : std::string("Exaggerate: no image has landmarks; use Face > Detect face first"));
+        return false;
+    }
+    faces::ExaggerateOptions o;
+    o.factor = factor;
+    o.regions = std::move(regions);
+    o.imageId = image->id; // a copy: the command replaces the project `image` points into
+    if (e.faceKeyAtPlayhead && e.doc.project().duration > 0.0) {
+        o.at = e.time;
+    }
+    if (!runCommand(e, ExaggerateFace(*mean, o, dragId))) {
+        return false;
+    }
+    if (e.options.testLog) {
+        std::printf("face exaggerated %s factor %.4f%s\n", o.imageId.c_str(), factor,
+                    o.at ? (" at " + std::to_string(*o.at)).c_str() : "");
+        std::fflush(stdout);
+    }
+    return true;
+}
+
+constexpr const char* kGroups[] = {"brows", "eyes", "nose", "mouth", "jaw", "cheeks", "forehead"};
+
+} // namespace
+
+void startFaceDetection(Editor& e)
+{
+    if (e.faceJob && !e.faceJob->done) {
+        e.status = "Detect face: already running";
+        return;
+    }
+    const Project& p = e.doc.project();
+    if (p.images.empty() || !e.images || e.images->images.size() != p.images.size()) {
+        showError(e, "Detect face: open a portrait first (File > Open, or drop an image on the window)");
+        return;
+    }
+    auto job = std::make_shared<FaceDetectJob>();
+    for (std::size_t i = 0; i < p.images.size(); ++i) {
+        job->imageIds.push_back(p.images[i].id);
+        job->imagePaths.push_back(p.images[i].path);
+    }
+    job->images = e.images->images;
+    job->canvasWidth = canvasWidth(e);
+    job->canvasHeight = canvasHeight(e);
+    FaceDetectJob* raw = job.get();
+    job->thread = std::jthread([raw] { runDetection(*raw); });
+    e.faceJob = std::move(job);
+    e.status = "Detecting faces...";
+}
+
+void pollFaceDetection(Editor& e)
+{
+    if (!e.faceJob || !e.faceJob->done) {
+        return;
+    }
+    std::shared_ptr<FaceDetectJob> job = std::move(e.faceJob);
+    job->thread.join();
+    if (!job->error.empty()) {
+        showError(e, "Detect face: " + job->error);
+        return;
+    }
+    const Project& p = e.doc.project();
+    bool same = p.images.size() == job->imageIds.size();
+    for (std::size_t i = 0; same && i < p.images.size(); ++i) {
+        same = p.images[i].id == job->imageIds[i] && p.images[i].path == job->imagePaths[i];
+    }
+    if (!same) {
+        e.status = "Detect face: the images changed while detecting; run it again";
+        return;
+    }
+    std::vector<std::string> ids;
+    std::vector<std::vector<Vec2>> landmarks;
+    std::string missing;
+    for (std::size_t i = 0; i < job->found.size(); ++i) {
+        if (job->found[i].empty()) {
+            missing += (missing.empty() ? "" : ", ") + job->imageIds[i];
+        } else {
+            ids.push_back(job->imageIds[i]);
+            landmarks.push_back(job->found[i]);
+        }
+    }
+    if (ids.empty()) {
+        showError(e, "Detect face: no frontal face found on " + missing +
+                         " (the detector wants a face at least about 80 pixels wide, looking at the camera)");
+        return;
+    }
+    const std::size_t before = p.features.size();
+    if (!runCommand(e, AddFace(ids, landmarks, job->canvasWidth, job->canvasHeight))) {
+        return;
+    }
+    const Project& now = e.doc.project();
+    const auto faceFeatures = std::count_if(now.features.begin(), now.features.end(),
+                                            [](const Feature& f) { return !f.landmarkIds.empty(); });
+    char buf[512];
+    std::snprintf(buf, sizeof buf, "Detect face: %lld face features on %zu image%s in %.1f s%s%s",
+                  static_cast<long long>(faceFeatures), ids.size(), ids.size() == 1 ? "" : "s", job->seconds,
+                  missing.empty() ? "" : "; no face on ", missing.c_str());
+    e.status = buf;
+    e.faceSectionOpen = true;
+    if (e.options.testLog) {
+        std::printf("face detected %zu images features %lld (was %zu features)\n", ids.size(),
+                    static_cast<long long>(faceFeatures), before);
+        std::fflush(stdout);
+    }
+}
+
+bool faceDetectionRunning(const Editor& e)
+{
+    return e.faceJob && !e.faceJob->done;
+}
+
+void stepExaggeration(Editor& e, double delta)
+{
+    const std::vector<Vec2>* mean = meanFace(e);
+    const ProjectImage* image = faceImage(e);
+    if (mean == nullptr || image == nullptr || !hasFaceFeatures(e.doc.project(), image->id)) {
+        showError(e, mean == nullptr ? "Exaggerate: " + e.meanFaceError
+                                     : std::string("Exaggerate: no face features; use Face > Detect face first"));
+        return;
+    }
+    const auto factors = faces::estimateFactors(e.doc.project(), *mean, image->id, e.time);
+    const double now = factors.count("") ? factors.at("") : 1.0;
+    // Steps land on multiples of 0.5, so K goes 1, 1.5, 2, ... from wherever it was.
+    const double next = std::clamp(delta > 0.0 ? std::floor(now * 2.0 + 1e-6) / 2.0 + 0.5
+                                               : std::ceil(now * 2.0 - 1e-6) / 2.0 - 0.5,
+                                   0.0, 10.0);
+    if (exaggerateFace(e, next, {}, 0)) {
+        e.status = "Exaggeration " + std::to_string(next).substr(0, 4);
+    }
+}
+
+void resetExaggeration(Editor& e)
+{
+    if (exaggerateFace(e, 1.0, {}, 0)) {
+        e.status = "Exaggeration 1: the face itself";
+    }
+}
+
+void drawFaceSection(Editor& e)
+{
+    ImGui::SetNextItemOpen(e.faceSectionOpen, ImGuiCond_Always);
+    e.faceSectionOpen = ImGui::CollapsingHeader("Face");
+    if (!e.faceSectionOpen) {
+        return;
+    }
+    const bool running = faceDetectionRunning(e);
+    ImGui::BeginDisabled(running || e.doc.project().images.empty());
+    if (ImGui::Button(running ? "Detecting..." : "Detect face")) {
+        startFaceDetection(e);
+    }
+    ImGui::EndDisabled();
+    tooltip("Ctrl+L. Finds the 68 landmarks of the largest face on every image and adds editable lines, triangles\n"
+            "and points for brows, eyes, nose, mouth, jaw, cheeks and forehead (and border anchors).\n"
+            "Detecting again replaces the face features.");
+    const std::vector<Vec2>* mean = meanFace(e);
+    if (mean == nullptr) {
+        ImGui::TextWrapped("%s", e.meanFaceError.c_str());
+        return;
+    }
+    const ProjectImage* image = faceImage(e);
+    if (image == nullptr || !hasFaceFeatures(e.doc.project(), image->id)) {
+        ImGui::TextDisabled("No face features yet: Detect face.");
+        return;
+    }
+    const std::string imageId = image->id;
+    const Project& p = e.doc.project();
+    const bool animated = p.duration > 0.0;
+    if (animated) {
+        ImGui::Checkbox("Key at the playhead", &e.faceKeyAtPlayhead);
+        tooltip("On: the sliders write a key at the playhead, so the clip can grow into the caricature.\n"
+                "Off: they set the face features' targets for the whole clip (their keys are replaced).");
+    }
+    std::map<std::string, double> factors = faces::estimateFactors(p, *mean, imageId, e.time);
+    ImGui::Text("Exaggeration of '%s'%s", imageId.c_str(),
+                animated && e.faceKeyAtPlayhead ? (" at " + std::to_string(e.time).substr(0, 5) + " s").c_str() : "");
+    tooltip("K = 1 is the face itself, 0 the average face, above 1 a caricature (target = mean + K (source - mean)).\n"
+            "Ctrl+] and Ctrl+[ step it by 0.5. The sliders replace hand-made target edits of the face features.");
+    const auto slider = [&](const char* label, const std::string& group) {
+        double k = factors.count(group) ? factors.at(group) : 1.0;
+        const double lo = 0.0;
+        const double hi = 6.0;
+        ImGui::PushID(label);
+        const bool changed = ImGui::SliderScalar(label, ImGuiDataType_Double, &k, &lo, &hi, "%.2f");
+        if (ImGui::IsItemActivated() || (changed && e.faceDragId == 0)) {
+            e.faceDragId = e.history.newDragId(); // the whole drag is one undo step
+        }
+        if (changed) {
+            if (group.empty()) {
+                exaggerateFace(e, k, {}, e.faceDragId);
+            } else {
+                // Keep the other groups where they are.
+                std::map<std::string, double> regions;
+                for (const auto& [g, v] : factors) {
+                    if (!g.empty()) {
+                        regions[g] = v;
+                    }
+                }
+                regions[group] = k;
+                exaggerateFace(e, factors.count("") ? factors.at("") : 1.0, regions, e.faceDragId);
+            }
+        }
+        if (ImGui::IsItemDeactivated()) {
+            e.history.endDrag();
+            e.faceDragId = 0;
+        }
+        ImGui::PopID();
+    };
+    slider("all", "");
+    ImGui::Indent();
+    for (const char* g : kGroups) {
+        if (factors.count(g)) {
+            slider(g, g);
+        }
+    }
+    ImGui::Unindent();
+    if (ImGui::Button("Reset to the face")) {
+        resetExaggeration(e);
+    }
+}
+
+#else // no dlib
+
+struct FaceDetectJob {
+    bool done = true;
+};
+
+void startFaceDetection(Editor& e)
+{
+    showError(e, "Detect face: this Simplicia was built without dlib (Debian: apt-get install libdlib-dev "
+                 "libdlib-data, then rebuild)");
+}
+
+void pollFaceDetection(Editor&) {}
+
+bool faceDetectionRunning(const Editor&)
+{
+    return false;
+}
+
+void stepExaggeration(Editor& e, double)
+{
+    startFaceDetection(e);
+}
+
+void resetExaggeration(Editor& e)
+{
+    startFaceDetection(e);
+}
+
+void drawFaceSection(Editor& e)
+{
+    if (ImGui::CollapsingHeader("Face")) {
+        ImGui::TextWrapped("Built without dlib: install libdlib-dev and libdlib-data and rebuild for face detection "
+                           "and exaggeration.");
+    }
+    (void)e;
+}
+
+#endif
+
+} // namespace simplicia::ui
