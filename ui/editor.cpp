@@ -589,19 +589,41 @@ void drawPrompts(Editor& e)
         e.recoveryPromptPending = false;
     }
     if (ImGui::BeginPopupModal("Recover unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
-        ImGui::Text("%s has unsaved changes from a session that did not end (autosaved to\n%s).",
-                    e.doc.path().filename().string().c_str(), recoveryPath(e.doc.path()).string().c_str());
-        ImGui::Text("Recover them? The project opens with them, unsaved; undo starts there.");
+        if (e.doc.path().empty()) {
+            const std::size_t features = e.recoveryOffer ? e.recoveryOffer->features.size() : 0;
+            const std::size_t images = e.recoveryOffer ? e.recoveryOffer->images.size() : 0;
+            ImGui::Text("A project that was never saved (%zu image%s, %zu feature%s) was autosaved to\n%s\n"
+                        "by a session that did not end.",
+                        images, images == 1 ? "" : "s", features, features == 1 ? "" : "s",
+                        recoveryPath({}).string().c_str());
+            ImGui::Text("Recover it? It opens unsaved (Save as to keep it); undo starts there.");
+        } else {
+            ImGui::Text("%s has unsaved changes from a session that did not end (autosaved to\n%s).",
+                        e.doc.path().filename().string().c_str(), recoveryPath(e.doc.path()).string().c_str());
+            ImGui::Text("Recover them? The project opens with them, unsaved; undo starts there.");
+        }
         const bool recover = ImGui::Button("Recover (Enter)", ImVec2(150.0f, 0.0f)) ||
                              ImGui::IsKeyPressed(GLFW_KEY_ENTER, false) || ImGui::IsKeyPressed(GLFW_KEY_R, false);
         ImGui::SameLine();
         const bool discard = ImGui::Button("Discard (Esc)", ImVec2(150.0f, 0.0f)) ||
                              ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false);
         if (recover && e.recoveryOffer) {
+            if (e.doc.path().empty()) {
+                // Whatever this start opened (nothing, or images) gives way to the recovered project.
+                e.doc = Document(Project{}, {});
+                resetEditing(e);
+                e.loadedImageList.clear();
+                e.images.reset();
+            }
             e.doc.setProject(std::move(*e.recoveryOffer)); // saved state stays the file's: the document is dirty
             e.history.clear();
             e.renderedProject.reset();
             e.status = "recovered unsaved changes";
+            if (e.options.testLog) {
+                std::printf("recovered features %zu images %zu%s\n", e.doc.project().features.size(),
+                            e.doc.project().images.size(), e.doc.dirty() ? " dirty" : "");
+                std::fflush(stdout);
+            }
         } else if (discard) {
             removeRecovery(recoveryPath(e.doc.path()));
         }
@@ -1121,6 +1143,12 @@ int runEditor(const EditorOptions& options)
             std::vector<std::filesystem::path> paths(options.inputs.begin(), options.inputs.end());
             e.doc = Document(projectFromImages(paths), {});
             resetEditing(e);
+        }
+        // A never-saved project from a session that did not end (its autosave is untitled.simplicia.json) is
+        // offered when this start has no project file either.
+        if (e.doc.path().empty() && options.captureResult.empty()) {
+            e.recoveryOffer = readRecovery(recoveryPath({}), {}, Project{});
+            e.recoveryPromptPending = e.recoveryOffer.has_value();
         }
 
         const int status = runLoop(e, *window);

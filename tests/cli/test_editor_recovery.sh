@@ -2,21 +2,28 @@
 # an example, add a point (P, click), wait for the autosave (SIMPLICIA_AUTOSAVE_SECONDS=1), kill the editor with
 # SIGKILL, start it again on the same project, accept the recovery prompt (Enter), save (Ctrl+S), and check that the
 # saved JSON has the point. Also: a second start after the save offers nothing (the recovery file is gone).
+# Then a project that was never saved: open the bare image (a new project), add a point, wait for the autosave
+# (untitled.simplicia.json), SIGKILL; `simplicia edit` with no file offers it; Enter recovers the image and the
+# point, unsaved (Ctrl+Q then asks instead of quitting).
 # Usage: bash test_editor_recovery.sh SIMPLICIA_BIN SOURCE_DIR WORK_DIR
 set -euo pipefail
 
 if [ "${1:-}" = "--inner" ]; then
     BIN=$SIMPLICIA_BIN
     WORK=$SIMPLICIA_WORK
-    start_editor() { # LOG
-        "$BIN" edit "$WORK/hopper.simplicia.json" --width 1600 --height 1000 --test-log >"$1" 2>>"$WORK/editor.err" &
+    start_editor() { # LOG [INPUT ...] (default: the project)
+        local log=$1
+        shift
+        if [ "$#" -eq 0 ]; then set -- "$WORK/hopper.simplicia.json"; fi
+        [ "$1" = "--none" ] && shift
+        "$BIN" edit "$@" --width 1600 --height 1000 --test-log >"$log" 2>>"$WORK/editor.err" &
         PID=$!
         WID=$(timeout 30 xdotool search --sync --onlyvisible --name "Simplicia" | head -1)
         for _ in $(seq 100); do
-            grep -q "^view source" "$1" && break
+            grep -q "^view source" "$log" && break
             sleep 0.2
         done
-        grep -q "^view source" "$1" || { echo "FAIL: the editor logged no view" >&2; cat "$WORK/editor.err" >&2; exit 1; }
+        grep -q "^view source" "$log" || { echo "FAIL: the editor logged no view" >&2; cat "$WORK/editor.err" >&2; exit 1; }
         sleep 1
         xdotool windowfocus --sync "$WID" 2>/dev/null || true
     }
@@ -65,6 +72,35 @@ if [ "${1:-}" = "--inner" ]; then
         exit 1
     fi
     test -z "$(ls -A "$XDG_STATE_HOME/simplicia/recovery/")" || { echo "FAIL: the save left the recovery file" >&2; exit 1; }
+
+    # 3. A project that was never saved: the image alone, a point, the autosave, a crash.
+    start_editor "$WORK/third.log" "$WORK/faces/grace_hopper.jpg"
+    read -r sx sy < <(screen "$WORK/third.log" source 300 200)
+    xdotool mousemove --window "$WID" "$sx" "$sy"
+    sleep 0.3
+    key p
+    xdotool click 1
+    sleep 0.5
+    for _ in $(seq 50); do
+        grep -q "^autosaved .*untitled.simplicia.json" "$WORK/third.log" && break
+        sleep 0.2
+    done
+    grep -q "^autosaved .*untitled.simplicia.json" "$WORK/third.log" || { echo "FAIL: no untitled autosave" >&2; exit 1; }
+    sleep 0.3
+    kill -9 "$PID"
+    wait "$PID" 2>/dev/null || true
+    # The next start, with no file, offers it; Enter recovers it.
+    start_editor "$WORK/fourth.log" --none
+    import -window root "$WORK/recovery-untitled-prompt.png"
+    key Return
+    sleep 0.5
+    grep -q "^recovered features 1 images 1 dirty$" "$WORK/fourth.log" ||
+        { echo "FAIL: the untitled project was not recovered: $(grep '^recovered' "$WORK/fourth.log")" >&2; exit 1; }
+    key ctrl+q
+    sleep 1
+    kill -0 "$PID" 2>/dev/null || { echo "FAIL: the recovered, unsaved project quit without asking" >&2; exit 1; }
+    kill -9 "$PID"
+    wait "$PID" 2>/dev/null || true
     echo "recovery session done"
     exit 0
 fi
