@@ -618,6 +618,80 @@ Expected<void> AddKey::apply(Project& project) const
     return {};
 }
 
+std::optional<KeyClip> copyKey(const Project& project, const std::string& track, double t)
+{
+    auto at = findKey(project, track, t);
+    if (!at) {
+        return std::nullopt;
+    }
+    KeyClip clip;
+    clip.track = track;
+    clip.blend = isBlend(track);
+    if (clip.blend) {
+        clip.weights = project.blend[*at];
+    } else {
+        clip.geometry = project.features[static_cast<std::size_t>(featureIndex(project, track))].target[*at];
+    }
+    return clip;
+}
+
+PasteKey::PasteKey(std::string track, double t, KeyClip clip, std::uint64_t dragId)
+    : m_track(std::move(track))
+    , m_t(t)
+    , m_clip(std::move(clip))
+    , m_dragId(dragId)
+{
+}
+
+Expected<void> PasteKey::apply(Project& project) const
+{
+    if (!validTime(m_t)) {
+        return fail("a key's time must be finite and at least 0");
+    }
+    auto times = trackTimes(project, m_track);
+    if (!times) {
+        return fail(times.error().message);
+    }
+    if (m_clip.blend != isBlend(m_track)) {
+        return fail(m_clip.blend ? "a blend key pastes onto the blend track only"
+                                 : "a feature's key pastes onto a feature's track, not the blend track");
+    }
+    const int existing = keyIndex(project, m_track, m_t);
+    const auto at = static_cast<std::ptrdiff_t>(std::upper_bound(times->begin(), times->end(), m_t) - times->begin());
+    if (m_clip.blend) {
+        BlendKey key = m_clip.weights;
+        key.t = existing >= 0 ? project.blend[static_cast<std::size_t>(existing)].t : m_t;
+        if (existing >= 0) {
+            project.blend[static_cast<std::size_t>(existing)] = std::move(key);
+        } else {
+            project.blend.insert(project.blend.begin() + at, std::move(key));
+        }
+        return {};
+    }
+    Feature* f = findFeature(project, m_track);
+    GeometryKey key = m_clip.geometry;
+    if (key.from.empty() && key.points.size() != static_cast<std::size_t>(vertexCount(f->kind))) {
+        return fail("the copied key has " + std::to_string(key.points.size()) + " vertices; feature \"" + f->id +
+                    "\" has " + std::to_string(vertexCount(f->kind)));
+    }
+    if (!key.from.empty() && f->sourceOn(key.from) == nullptr) {
+        return fail("the copied key is the geometry of image \"" + key.from + "\", where feature \"" + f->id +
+                    "\" has no source");
+    }
+    if (key.motion == Motion::Rigid && f->kind == SimplexKind::Point) {
+        key.motion = Motion::Vertex;
+        key.spin = 0;
+    }
+    if (existing >= 0) {
+        key.t = f->target[static_cast<std::size_t>(existing)].t;
+        f->target[static_cast<std::size_t>(existing)] = std::move(key);
+    } else {
+        key.t = m_t;
+        f->target.insert(f->target.begin() + at, std::move(key));
+    }
+    return {};
+}
+
 DeleteKey::DeleteKey(std::string track, double t)
     : m_track(std::move(track))
     , m_t(t)

@@ -268,6 +268,35 @@ private:
     double m_t;
 };
 
+/// A copied key (Edit > Copy key): what a key holds, without its time. A target key's geometry (`points` or
+/// `from`), interpolation and motion; or a blend key's weights and interpolation.
+struct KeyClip {
+    bool blend = false;
+    std::string track;   ///< where it was copied from
+    GeometryKey geometry; ///< !blend
+    BlendKey weights;     ///< blend
+};
+/// The key of `track` at t as a clip; nullopt when there is none.
+std::optional<KeyClip> copyKey(const Project& project, const std::string& track, double t);
+
+/// Pastes a clip as the key at t of `track` (a key already there is replaced). A target key pastes onto a feature
+/// of the same vertex count (and, for `from` geometry, with a source on that image); a blend key onto the blend
+/// track. Keys stay ordered by time.
+class PasteKey : public Command {
+public:
+    /// A paste onto several tracks passes one drag id to each, making them one undo step.
+    PasteKey(std::string track, double t, KeyClip clip, std::uint64_t dragId = 0);
+    std::string name() const override { return "Paste key"; }
+    Expected<void> apply(Project& project) const override;
+    std::uint64_t dragId() const override { return m_dragId; }
+
+private:
+    std::string m_track;
+    double m_t;
+    KeyClip m_clip;
+    std::uint64_t m_dragId;
+};
+
 /// Deletes the key at t. Deleting a feature's last key makes it an anchor.
 class DeleteKey : public Command {
 public:

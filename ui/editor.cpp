@@ -362,6 +362,12 @@ void handleShortcut(Editor& e, const KeyPress& press)
             mirrorSelection(e);
         } else if (key == GLFW_KEY_Q) {
             requestQuit(e);
+        } else if (key == GLFW_KEY_C) {
+            if (!copySelectedKey(e)) {
+                e.status = "Nothing to copy: click a key diamond on the timeline first";
+            }
+        } else if (key == GLFW_KEY_V) {
+            pasteKey(e);
         } else if (key == GLFW_KEY_L) {
             startFaceDetection(e);
         } else if (key == GLFW_KEY_RIGHT_BRACKET) {
@@ -486,6 +492,13 @@ void drawMenuBar(Editor& e, bool& showShortcuts)
         if (ImGui::MenuItem("Mirror copy across the axis", "Ctrl+M", false, any)) {
             mirrorSelection(e);
         }
+        ImGui::Separator();
+        if (ImGui::MenuItem("Copy key", "Ctrl+C", false, e.selectedKey.has_value())) {
+            copySelectedKey(e);
+        }
+        if (ImGui::MenuItem("Paste key at the playhead", "Ctrl+V", false, e.keyClip.has_value())) {
+            pasteKey(e);
+        }
         ImGui::EndMenu();
     }
     if (ImGui::BeginMenu("View")) {
@@ -565,6 +578,7 @@ void drawShortcutsWindow(bool& open)
             {"drag a key", "move it in time"},        {"right-click a key", "interpolation, motion, spin"},
             {"Ctrl+E / Ctrl+Shift+E", "export the clip / the current frame"},
             {"O", "onion skin (previous / next keys)"},
+            {"Ctrl+C / Ctrl+V", "copy the selected key / paste it at the playhead"},
             {"Ctrl+L", "detect the face (adds face features)"},
             {"Ctrl+] / Ctrl+[", "exaggerate the face more / less (by 0.5)"},
         };

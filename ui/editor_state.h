@@ -59,6 +59,7 @@ struct Editor {
     double playOrigin = 0.0;          ///< the time playback started from
     double playStartSeconds = 0.0;    ///< glfwGetTime() then; the playhead follows the wall clock
     std::optional<std::pair<std::string, double>> selectedKey; ///< track (kBlendTrack: blend) and key time
+    std::optional<KeyClip> keyClip;   ///< the key Ctrl+C copied
     std::string keyDragTrack;         ///< the key being dragged in time ...
     double keyDragTime = 0.0;         ///< ... where it is now
     std::uint64_t keyDragId = 0;      ///< 0: no key drag
@@ -223,5 +224,10 @@ std::int64_t currentFrame(const Editor& e);
 void keySelection(Editor& e);
 /// Deletes the selected key; false when none is selected.
 bool deleteSelectedKey(Editor& e);
+/// Copies the selected key (its geometry or weights, interpolation and motion); false when none is selected.
+bool copySelectedKey(Editor& e);
+/// Pastes the copied key at the playhead: a blend key on the blend track; a target key on each selected feature,
+/// or on the track it came from when none is selected. One undo step.
+void pasteKey(Editor& e);
 
 } // namespace simplicia::ui

@@ -132,6 +132,10 @@ void drawKeyMenu(Editor& e)
         }
     }
     ImGui::Separator();
+    if (ImGui::MenuItem("Copy key", "Ctrl+C")) {
+        e.selectedKey = std::make_pair(track, e.keyMenuTime);
+        copySelectedKey(e);
+    }
     if (ImGui::MenuItem("Delete key", "Del")) {
         runCommand(e, DeleteKey(track, e.keyMenuTime));
         e.selectedKey.reset();
@@ -153,7 +157,10 @@ void drawKeys(Editor& e, const std::string& track, const Axis& axis, float y, bo
         ImGui::InvisibleButton("##key", ImVec2(2.0f * kDiamond + 2.0f, 2.0f * kDiamond + 2.0f));
         const bool hovered = ImGui::IsItemHovered();
         if (ImGui::IsItemActivated()) {
-            e.selectedKey = std::make_pair(track, t);
+            if (track != kBlendTrack) {
+                selectOnly(e, track); // a key's feature is selected with it, so Ctrl+V pastes back onto it
+            }
+            e.selectedKey = std::make_pair(track, t); // after selectOnly, which clears it
             e.keyDragTrack = track;
             e.keyDragTime = t;
             e.keyDragId = e.history.newDragId();
@@ -289,6 +296,65 @@ bool deleteSelectedKey(Editor& e)
     }
     runCommand(e, DeleteKey(track, t));
     return true;
+}
+
+bool copySelectedKey(Editor& e)
+{
+    if (!e.selectedKey) {
+        return false;
+    }
+    const auto& [track, t] = *e.selectedKey;
+    e.keyClip = copyKey(e.doc.project(), track, t);
+    if (!e.keyClip) {
+        return false;
+    }
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "Copied the key of %s at %.3f s (Ctrl+V pastes it at the playhead)",
+                  track.empty() ? "the blend" : ("\"" + track + "\"").c_str(), t);
+    e.status = buf;
+    if (e.options.testLog) {
+        std::printf("copied key %s %.6f\n", track.empty() ? "(blend)" : track.c_str(), t);
+        std::fflush(stdout);
+    }
+    return true;
+}
+
+void pasteKey(Editor& e)
+{
+    if (!e.keyClip) {
+        e.status = "Nothing to paste: select a key and Ctrl+C first";
+        return;
+    }
+    std::vector<std::string> tracks;
+    if (e.keyClip->blend) {
+        tracks.push_back(kBlendTrack);
+    } else {
+        for (const std::string& id : e.selection) {
+            if (featureIndex(e.doc.project(), id) >= 0) {
+                tracks.push_back(id);
+            }
+        }
+        if (tracks.empty()) {
+            tracks.push_back(e.keyClip->track);
+        }
+    }
+    const std::uint64_t step = e.history.newDragId();
+    int pasted = 0;
+    for (const std::string& track : tracks) {
+        pasted += runCommand(e, PasteKey(track, e.time, *e.keyClip, step)) ? 1 : 0;
+    }
+    e.history.endDrag();
+    if (pasted > 0) {
+        e.selectedKey = std::make_pair(tracks.front(), e.time);
+        char buf[128];
+        std::snprintf(buf, sizeof buf, "Pasted the key on %d track%s at %.3f s", pasted, pasted == 1 ? "" : "s",
+                      e.time);
+        e.status = buf;
+    }
+    if (e.options.testLog) {
+        std::printf("pasted key on %d of %zu tracks at %.6f\n", pasted, tracks.size(), e.time);
+        std::fflush(stdout);
+    }
 }
 
 void drawTimelinePanel(Editor& e, Vec2 pos, Vec2 size)

@@ -1,7 +1,7 @@
 # End-to-end test of the editor's timeline under Xvfb, driven by xdotool: open a copy of examples/hopper_animated,
 # step to frame 15 (Right x15, t = 0.5 s), drag the anchor-left target in the result pane (auto-key adds its key at
 # 0.5 s), drag the mouth's key from 1.5 s to 2 s on the timeline, click the nose's key at 1.5 s and delete it (Del),
-# play for a second (Enter, Enter) and check that the playhead followed the wall clock, take a screenshot of the
+# click the mouth's key at 2 s, copy it (Ctrl+C) and paste it at the playhead (Ctrl+V, 0.5 s), play for a second (Enter, Enter) and check that the playhead followed the wall clock, take a screenshot of the
 # timeline at work, save, quit; check the saved JSON.
 # Usage: bash test_editor_timeline.sh SIMPLICIA_BIN SOURCE_DIR WORK_DIR
 set -euo pipefail
@@ -77,6 +77,15 @@ if [ "${1:-}" = "--inner" ]; then
     xdotool click 1
     sleep 0.4
     key Delete
+    # Copy the mouth's key at 2 s; paste it at the playhead (0.5 s).
+    read -r kx ky < <(keypos 1 2.0)
+    xdotool mousemove --window "$WID" "$kx" "$ky"
+    sleep 0.3
+    xdotool click 1
+    sleep 0.4
+    key ctrl+c
+    key ctrl+v
+    import -window root "$WORK/pasted.png"
     # 4. Play for about a second.
     key Return
     sleep 1
@@ -134,12 +143,13 @@ assert abs(key["t"] - 0.5) < 1e-9, key
 p = key["points"][0]
 assert math.hypot(p[0] - 70, p[1] - 270) <= 4.0, f"the key holds {p}, expected about (70, 270)"
 times = lambda feats, i: [k["t"] for k in next(g for g in feats if g["id"] == i)["target"]]
-assert times(after["features"], "mouth") == [0, 2, 3], ("the mouth key was not dragged to 2 s", times(after["features"], "mouth"))
+assert times(after["features"], "mouth") == [0, 0.5, 2, 3], ("the mouth key was not dragged to 2 s and pasted at 0.5 s", times(after["features"], "mouth"))
 assert times(after["features"], "nose") == [0, 3], ("the nose key at 1.5 s was not deleted", times(after["features"], "nose"))
 b_mouth = next(g for g in before["features"] if g["id"] == "mouth")["target"]
 a_mouth = next(g for g in after["features"] if g["id"] == "mouth")["target"]
 strip = lambda keys: [{k: v for k, v in key.items() if k != "t"} for key in keys]
-assert strip(a_mouth) == strip(b_mouth), "a key drag changes only the time"
+assert strip(a_mouth[1:2]) == strip(a_mouth[2:3]), ("the pasted key differs from the copied one", a_mouth[1], a_mouth[2])
+assert strip(a_mouth[:1] + a_mouth[2:]) == strip(b_mouth), "a key drag changes only the time"
 same = lambda feats: [g for g in feats if g["id"] not in ("anchor-left", "mouth", "nose")]
 assert same(after["features"]) == same(before["features"])
 # Playback: frames advanced by the wall clock, about 30 per second, from frame 15.

@@ -131,6 +131,68 @@ TEST(Timeline, BlendKeyTakesTheBlendAtItsTime)
     EXPECT_FALSE(history.execute(doc, SetBlendWeights(0.5, {{"hopper", 1.0}})).has_value()); // no key at 0.5
 }
 
+TEST(Timeline, CopiedKeysPasteAtAnotherTimeAndOntoAnotherFeature)
+{
+    Document doc(animated(), "");
+    History history;
+    const Feature nose = feature(doc.project(), "nose");
+    ASSERT_GE(nose.target.size(), 2u);
+    // The nose's key at 1.5 s, pasted at 2.2 s: a new key with the same geometry, interpolation and motion.
+    auto clip = copyKey(doc.project(), "nose", 1.5);
+    ASSERT_TRUE(clip);
+    EXPECT_EQ(clip->geometry, nose.target[1]);
+    EXPECT_FALSE(copyKey(doc.project(), "nose", 0.7)); // no key there
+    expectExactUndoRedo(doc, history, PasteKey("nose", 2.2, *clip));
+    const Feature& pasted = feature(doc.project(), "nose");
+    ASSERT_EQ(pasted.target.size(), nose.target.size() + 1);
+    EXPECT_EQ(keyTimes(doc.project(), "nose"), (std::vector<double>{0.0, 1.5, 2.2, 3.0}));
+    GeometryKey want = nose.target[1];
+    want.t = 2.2;
+    EXPECT_EQ(pasted.target[2], want);
+    // Pasting onto an existing key replaces it (at its own time).
+    auto first = copyKey(doc.project(), "nose", 0.0);
+    ASSERT_TRUE(first);
+    expectExactUndoRedo(doc, history, PasteKey("nose", 3.0, *first));
+    EXPECT_EQ(feature(doc.project(), "nose").target.back().points, nose.target.front().points);
+    EXPECT_EQ(feature(doc.project(), "nose").target.size(), nose.target.size() + 1);
+    // Onto another feature of the same kind; refused onto the blend track, a point, or an unknown feature.
+    std::string otherLine;
+    std::string point;
+    for (const Feature& f : doc.project().features) {
+        if (f.id != "nose" && f.kind == nose.kind && otherLine.empty()) {
+            otherLine = f.id;
+        }
+        if (f.kind == SimplexKind::Point && point.empty()) {
+            point = f.id;
+        }
+    }
+    ASSERT_FALSE(otherLine.empty());
+    expectExactUndoRedo(doc, history, PasteKey(otherLine, 0.5, *clip));
+    EXPECT_EQ(evaluateTarget(doc.project(), feature(doc.project(), otherLine), 0.5), nose.target[1].points);
+    const Project before = doc.project();
+    EXPECT_FALSE(history.execute(doc, PasteKey(kBlendTrack, 1.0, *clip)).has_value());
+    EXPECT_FALSE(history.execute(doc, PasteKey("no-such-feature", 1.0, *clip)).has_value());
+    EXPECT_FALSE(history.execute(doc, PasteKey("nose", -1.0, *clip)).has_value());
+    if (!point.empty() && nose.kind != SimplexKind::Point) {
+        EXPECT_FALSE(history.execute(doc, PasteKey(point, 1.0, *clip)).has_value());
+    }
+    EXPECT_EQ(doc.project(), before);
+}
+
+TEST(Timeline, CopiedBlendKeysPasteOnTheBlendTrack)
+{
+    Document doc(morph(), "");
+    History history;
+    auto clip = copyKey(doc.project(), kBlendTrack, 0.0);
+    ASSERT_TRUE(clip);
+    EXPECT_TRUE(clip->blend);
+    expectExactUndoRedo(doc, history, PasteKey(kBlendTrack, 2.0, *clip));
+    ASSERT_EQ(doc.project().blend.size(), 3u);
+    EXPECT_EQ(doc.project().blend[1].t, 2.0);
+    EXPECT_EQ(doc.project().blend[1].weights, doc.project().blend[0].weights);
+    EXPECT_FALSE(history.execute(doc, PasteKey("nose", 1.0, *clip)).has_value());
+}
+
 TEST(Timeline, MoveKeyKeepsKeysStrictlyOrdered)
 {
     Document doc(animated(), "");
