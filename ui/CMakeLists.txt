@@ -2,7 +2,7 @@
 
 # The command layer (model changes with undo/redo) and the canvas view transform. No GL, no ImGui, so their tests
 # need no display.
-add_library(simplicia_commands STATIC commands.cpp export_job.cpp recovery.cpp view.cpp)
+add_library(simplicia_commands STATIC commands.cpp curves.cpp export_job.cpp recovery.cpp view.cpp)
 target_include_directories(simplicia_commands PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(Threads REQUIRED)
 target_link_libraries(simplicia_commands PUBLIC simplicia_core Threads::Threads PRIVATE simplicia_warnings)

@@ -395,6 +395,7 @@ void handleShortcut(Editor& e, const KeyPress& press)
     case GLFW_KEY_END: seekFrame(e, e.doc.project().frameCount() - 1); break;
     case GLFW_KEY_K: keySelection(e); break;
     case GLFW_KEY_O: e.onionSkin = !e.onionSkin; break;
+    case GLFW_KEY_C: e.showCurves = !e.showCurves; break;
     case GLFW_KEY_ESCAPE:
         e.pending.clear();
         e.placingSourceFor.clear();
@@ -578,6 +579,7 @@ void drawShortcutsWindow(bool& open)
             {"drag a key", "move it in time"},        {"right-click a key", "interpolation, motion, spin"},
             {"Ctrl+E / Ctrl+Shift+E", "export the clip / the current frame"},
             {"O", "onion skin (previous / next keys)"},
+            {"C", "timeline: curves (warp and dissolve) / key tracks"},
             {"Ctrl+C / Ctrl+V", "copy the selected key / paste it at the playhead"},
             {"Ctrl+L", "detect the face (adds face features)"},
             {"Ctrl+] / Ctrl+[", "exaggerate the face more / less (by 0.5)"},

@@ -4,6 +4,7 @@
 #include "core/frame.h"
 #include "render/gl_renderer.h"
 #include "ui/commands.h"
+#include "ui/curves.h"
 #include "ui/editor.h"
 #include "ui/export_job.h"
 #include "ui/settings.h"
@@ -60,6 +61,10 @@ struct Editor {
     double playStartSeconds = 0.0;    ///< glfwGetTime() then; the playhead follows the wall clock
     std::optional<std::pair<std::string, double>> selectedKey; ///< track (kBlendTrack: blend) and key time
     std::optional<KeyClip> keyClip;   ///< the key Ctrl+C copied
+    bool showCurves = false;          ///< the timeline shows the warp and dissolve curves instead of the tracks
+    TimelineCurves curves;            ///< ... computed for this project and selection
+    std::optional<Project> curveProject;
+    std::vector<std::string> curveSelection;
     std::string keyDragTrack;         ///< the key being dragged in time ...
     double keyDragTime = 0.0;         ///< ... where it is now
     std::uint64_t keyDragId = 0;      ///< 0: no key drag

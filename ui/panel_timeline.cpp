@@ -1,6 +1,8 @@
 // The timeline: transport (play / pause / loop at the project's fps, by the wall clock), ruler with scrubbing, a
 // track row per feature and one for the blend, keyframe diamonds (click selects, drag moves in time, right-click
-// edits interpolation / motion / spin), auto-key, fps and duration.
+// edits interpolation / motion / spin), auto-key, fps and duration; or, with "curves" on, the warp and the
+// dissolve as curves over the same time axis (curves.h).
+#include "ui/curves.h"
 #include "ui/editor_state.h"
 #include "ui/imgui_util.h"
 
@@ -203,6 +205,74 @@ void drawKeys(Editor& e, const std::string& track, const Axis& axis, float y, bo
     }
 }
 
+/// The curve view: the warp of the selected features (all of them when none is selected) and each image's blend
+/// weight, as two lanes over the timeline's axis, with their key times; click or drag to scrub.
+void drawCurves(Editor& e, const Axis& axis, ImVec2 origin, ImVec2 size)
+{
+    const Project& p = e.doc.project();
+    if (!e.curveProject || *e.curveProject != p || e.curveSelection != e.selection) {
+        const int samples = std::clamp(static_cast<int>(axis.width / 3.0f), 2, 600);
+        e.curves = timelineCurves(p, e.selection, samples);
+        e.curveProject = p;
+        e.curveSelection = e.selection;
+    }
+    const TimelineCurves& c = e.curves;
+    ImDrawList* dl = ImGui::GetWindowDrawList();
+    const float gap = 6.0f;
+    const float laneHeight = std::max((size.y - gap) * 0.5f, 20.0f);
+    static constexpr ImU32 kImageColours[] = {IM_COL32(90, 170, 255, 255), IM_COL32(255, 150, 60, 255),
+                                              IM_COL32(120, 220, 120, 255), IM_COL32(230, 100, 200, 255)};
+    const auto lane = [&](int index, const char* title, const std::vector<double>& keys) {
+        const float y0 = origin.y + static_cast<float>(index) * (laneHeight + gap);
+        dl->AddRectFilled(ImVec2(axis.x0 - kDiamond, y0), ImVec2(axis.x0 + axis.width + kDiamond, y0 + laneHeight),
+                          IM_COL32(36, 36, 40, 255));
+        dl->AddText(ImVec2(origin.x + 4.0f, y0 + 2.0f), IM_COL32(220, 220, 220, 255), title);
+        for (double t : keys) {
+            const float x = axis.x(t);
+            dl->AddLine(ImVec2(x, y0), ImVec2(x, y0 + laneHeight), IM_COL32(90, 90, 100, 255));
+            dl->AddQuadFilled(ImVec2(x, y0), ImVec2(x + 4.0f, y0 + 4.0f), ImVec2(x, y0 + 8.0f),
+                              ImVec2(x - 4.0f, y0 + 4.0f), IM_COL32(170, 170, 190, 255));
+        }
+        return y0;
+    };
+    const auto plot = [&](float y0, const std::vector<double>& values, ImU32 colour) {
+        std::vector<ImVec2> points;
+        for (std::size_t i = 0; i < values.size() && i < c.times.size(); ++i) {
+            const float v = static_cast<float>(std::clamp(values[i], 0.0, 1.0));
+            points.emplace_back(axis.x(c.times[i]), y0 + laneHeight - 3.0f - v * (laneHeight - 12.0f));
+        }
+        if (points.size() >= 2) {
+            dl->AddPolyline(points.data(), static_cast<int>(points.size()), colour, ImDrawFlags_None, 2.0f);
+        }
+    };
+    char title[96];
+    std::snprintf(title, sizeof title, "warp%s\n(100%% = %.0f px)", e.selection.empty() ? "" : " (selection)",
+                  c.warpMaxPixels);
+    const float warpY = lane(0, title, c.warpKeys);
+    plot(warpY, c.warp, IM_COL32(255, 210, 80, 255));
+    const float blendY = lane(1, "dissolve", c.blendKeys);
+    for (std::size_t k = 0; k < c.blend.size(); ++k) {
+        const ImU32 colour = kImageColours[k % std::size(kImageColours)];
+        plot(blendY, c.blend[k], colour);
+        if (k < p.images.size()) {
+            dl->AddText(ImVec2(origin.x + 12.0f, blendY + 16.0f + 14.0f * static_cast<float>(k)), colour,
+                        p.images[k].id.c_str());
+        }
+    }
+    // Click or drag on the lanes to scrub; the playhead across both.
+    ImGui::SetCursorScreenPos(ImVec2(axis.x0 - kDiamond, origin.y));
+    ImGui::InvisibleButton("##curves", ImVec2(axis.width + 2.0f * kDiamond, 2.0f * laneHeight + gap));
+    tooltip("The warp (how far the targets have moved from where they start, yellow) and the dissolve (each image's "
+            "blend weight) over time: two independent tracks. Click or drag to scrub.");
+    if (ImGui::IsItemActive() && p.fps > 0.0) {
+        const double t = snapToFrame(p, axis.t(ImGui::GetIO().MousePos.x));
+        seekFrame(e, static_cast<std::int64_t>(std::llround(t * p.fps)));
+    }
+    const float px = axis.x(e.time);
+    dl->AddLine(ImVec2(px, origin.y), ImVec2(px, origin.y + 2.0f * laneHeight + gap), IM_COL32(255, 80, 60, 255),
+                2.0f);
+}
+
 } // namespace
 
 std::int64_t currentFrame(const Editor& e)
@@ -384,6 +454,9 @@ void drawTimelinePanel(Editor& e, Vec2 pos, Vec2 size)
                 "effect");
         ImGui::SameLine();
         ImGui::Checkbox("onion skin", &e.onionSkin);
+        ImGui::SameLine();
+        ImGui::Checkbox("curves", &e.showCurves);
+        tooltip("Show the warp and the dissolve as curves over time instead of the key tracks (C)");
         tooltip("Draw each feature's previous (green) and next (red) key faintly in the result pane (O)");
         ImGui::SameLine();
         if (ImGui::Button("Key")) {
@@ -458,70 +531,75 @@ void drawTimelinePanel(Editor& e, Vec2 pos, Vec2 size)
         const ImVec2 rowsOrigin(origin.x, origin.y + kRulerHeight + 2.0f);
         ImGui::SetCursorScreenPos(rowsOrigin);
         const ImVec2 childSize(avail, std::max(ImGui::GetContentRegionAvail().y, kRowHeight));
-        bool menuRequested = false;
-        if (ImGui::BeginChild("##tracks", childSize, false)) {
-            ImDrawList* cdl = ImGui::GetWindowDrawList();
-            const ImVec2 c0 = ImGui::GetCursorScreenPos();
-            std::vector<std::string> tracks;
-            if (q.images.size() > 1 || !q.blend.empty()) {
-                tracks.push_back(kBlendTrack);
-            }
-            for (const Feature& f : q.features) {
-                tracks.push_back(f.id);
-            }
-            if (e.options.testLog) { // where the rows are, so a test can click on keys
-                char line[160];
-                std::snprintf(line, sizeof line, "timeline %.3f %.3f %.9f %.3f %.3f\n", axis.x0, axis.width,
-                              axis.length, c0.y, kRowHeight);
-                if (e.lastTimelineLog != line) {
-                    e.lastTimelineLog = line;
-                    std::fputs(line, stdout);
-                    std::fflush(stdout);
-                }
-            }
-            float y = c0.y;
-            for (std::size_t row = 0; row < tracks.size(); ++row) {
-                const std::string& track = tracks[row];
-                const bool selected = !track.empty() && isSelected(e, track);
-                const ImU32 bg = selected ? IM_COL32(60, 70, 95, 255)
-                                          : (row % 2 == 0 ? IM_COL32(36, 36, 40, 255) : IM_COL32(42, 42, 46, 255));
-                cdl->AddRectFilled(ImVec2(c0.x, y), ImVec2(c0.x + avail, y + kRowHeight), bg);
-                ImGui::SetCursorScreenPos(ImVec2(c0.x + 4.0f, y + 1.0f));
-                ImGui::PushID(static_cast<int>(row));
-                if (ImGui::Selectable(track.empty() ? "(blend)" : track.c_str(), selected, 0,
-                                      ImVec2(kNamesWidth - 8.0f, kRowHeight - 2.0f)) &&
-                    !track.empty()) {
-                    selectOnly(e, track);
-                }
-                // The keys first, so that they take the mouse before the lane under them.
-                drawKeys(e, track, axis, y, menuRequested);
-                // Double-click on the row's lane: a key there. A click deselects the key.
-                ImGui::SetCursorScreenPos(ImVec2(axis.x0 - kDiamond, y));
-                ImGui::InvisibleButton("##lane", ImVec2(axis.width + 2.0f * kDiamond, kRowHeight));
-                if (ImGui::IsItemHovered() && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) {
-                    const double t = snapToFrame(e.doc.project(), axis.t(ImGui::GetIO().MousePos.x));
-                    if (keyIndex(e.doc.project(), track, t) < 0 && runCommand(e, AddKey(track, t))) {
-                        e.selectedKey = std::make_pair(track, t);
-                    }
-                } else if (ImGui::IsItemClicked(ImGuiMouseButton_Left)) {
-                    e.selectedKey.reset();
-                }
-                ImGui::PopID();
-                y += kRowHeight;
-            }
-            // Keep the child's content size right for scrolling.
-            ImGui::SetCursorScreenPos(ImVec2(c0.x, y));
-            ImGui::Dummy(ImVec2(1.0f, 1.0f));
-            // The playhead.
-            const float px = axis.x(e.time);
-            cdl->AddLine(ImVec2(px, c0.y), ImVec2(px, std::max(y, c0.y + childSize.y)), IM_COL32(255, 80, 60, 255),
-                         2.0f);
-            if (menuRequested) {
-                ImGui::OpenPopup("##keymenu");
-            }
-            drawKeyMenu(e);
+        if (e.showCurves) {
+            drawCurves(e, axis, rowsOrigin, childSize);
         }
-        ImGui::EndChild();
+        if (!e.showCurves) {
+            bool menuRequested = false;
+            if (ImGui::BeginChild("##tracks", childSize, false)) {
+                ImDrawList* cdl = ImGui::GetWindowDrawList();
+                const ImVec2 c0 = ImGui::GetCursorScreenPos();
+                std::vector<std::string> tracks;
+                if (q.images.size() > 1 || !q.blend.empty()) {
+                    tracks.push_back(kBlendTrack);
+                }
+                for (const Feature& f : q.features) {
+                    tracks.push_back(f.id);
+                }
+                if (e.options.testLog) { // where the rows are, so a test can click on keys
+                    char line[160];
+                    std::snprintf(line, sizeof line, "timeline %.3f %.3f %.9f %.3f %.3f\n", axis.x0, axis.width,
+                                  axis.length, c0.y, kRowHeight);
+                    if (e.lastTimelineLog != line) {
+                        e.lastTimelineLog = line;
+                        std::fputs(line, stdout);
+                        std::fflush(stdout);
+                    }
+                }
+                float y = c0.y;
+                for (std::size_t row = 0; row < tracks.size(); ++row) {
+                    const std::string& track = tracks[row];
+                    const bool selected = !track.empty() && isSelected(e, track);
+                    const ImU32 bg = selected ? IM_COL32(60, 70, 95, 255)
+                                              : (row % 2 == 0 ? IM_COL32(36, 36, 40, 255) : IM_COL32(42, 42, 46, 255));
+                    cdl->AddRectFilled(ImVec2(c0.x, y), ImVec2(c0.x + avail, y + kRowHeight), bg);
+                    ImGui::SetCursorScreenPos(ImVec2(c0.x + 4.0f, y + 1.0f));
+                    ImGui::PushID(static_cast<int>(row));
+                    if (ImGui::Selectable(track.empty() ? "(blend)" : track.c_str(), selected, 0,
+                                          ImVec2(kNamesWidth - 8.0f, kRowHeight - 2.0f)) &&
+                        !track.empty()) {
+                        selectOnly(e, track);
+                    }
+                    // The keys first, so that they take the mouse before the lane under them.
+                    drawKeys(e, track, axis, y, menuRequested);
+                    // Double-click on the row's lane: a key there. A click deselects the key.
+                    ImGui::SetCursorScreenPos(ImVec2(axis.x0 - kDiamond, y));
+                    ImGui::InvisibleButton("##lane", ImVec2(axis.width + 2.0f * kDiamond, kRowHeight));
+                    if (ImGui::IsItemHovered() && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) {
+                        const double t = snapToFrame(e.doc.project(), axis.t(ImGui::GetIO().MousePos.x));
+                        if (keyIndex(e.doc.project(), track, t) < 0 && runCommand(e, AddKey(track, t))) {
+                            e.selectedKey = std::make_pair(track, t);
+                        }
+                    } else if (ImGui::IsItemClicked(ImGuiMouseButton_Left)) {
+                        e.selectedKey.reset();
+                    }
+                    ImGui::PopID();
+                    y += kRowHeight;
+                }
+                // Keep the child's content size right for scrolling.
+                ImGui::SetCursorScreenPos(ImVec2(c0.x, y));
+                ImGui::Dummy(ImVec2(1.0f, 1.0f));
+                // The playhead.
+                const float px = axis.x(e.time);
+                cdl->AddLine(ImVec2(px, c0.y), ImVec2(px, std::max(y, c0.y + childSize.y)), IM_COL32(255, 80, 60, 255),
+                             2.0f);
+                if (menuRequested) {
+                    ImGui::OpenPopup("##keymenu");
+                }
+                drawKeyMenu(e);
+            }
+            ImGui::EndChild();
+        }
         const float px = axis.x(e.time);
         dl->AddTriangleFilled(ImVec2(px - 6.0f, r0.y), ImVec2(px + 6.0f, r0.y), ImVec2(px, r0.y + 10.0f),
                               IM_COL32(255, 80, 60, 255));

@@ -1,6 +1,7 @@
 // Timeline commands without a window: keys added, deleted, moved (one undo step per drag), interpolation, motion,
 // blend weights, fps and duration; every one undoes to the exact previous project and redoes to the exact next.
 #include "ui/commands.h"
+#include "ui/curves.h"
 
 #include "core/frame.h"
 #include "core/project_io.h"
@@ -191,6 +192,40 @@ TEST(Timeline, CopiedBlendKeysPasteOnTheBlendTrack)
     EXPECT_EQ(doc.project().blend[1].t, 2.0);
     EXPECT_EQ(doc.project().blend[1].weights, doc.project().blend[0].weights);
     EXPECT_FALSE(history.execute(doc, PasteKey("nose", 1.0, *clip)).has_value());
+}
+
+TEST(Timeline, CurvesOfAMorphAreItsEaseForTheWarpAndTheDissolve)
+{
+    // Every target eases from Hopper's geometry at 0 s to Collins's at 3 s, and the blend eases likewise. For the
+    // features with vertex motion the warp curve is the ease profile 3s^2 - 2s^3 itself (all their vertices move in
+    // proportion; 1e-9), and so is Collins's weight. With the nose and mouth too (rigid motion: not in
+    // proportion) it still runs from 0 to 1, never backwards, within 0.02 of the ease.
+    const Project p = morph();
+    const TimelineCurves c = timelineCurves(p, {"left-pupil", "right-pupil", "left-brow", "right-brow", "chin"}, 31);
+    const TimelineCurves all = timelineCurves(p, {}, 31);
+    ASSERT_EQ(c.times.size(), 31u);
+    ASSERT_EQ(c.blend.size(), 2u);
+    EXPECT_GT(c.warpMaxPixels, 5.0);
+    for (std::size_t i = 0; i < c.times.size(); ++i) {
+        const double s = c.times[i] / p.duration;
+        const double ease = easeProfile(Interp::Ease, s);
+        EXPECT_NEAR(c.warp[i], ease, 1e-9) << "t = " << c.times[i];
+        EXPECT_NEAR(c.blend[1][i], ease, 1e-9) << "t = " << c.times[i];
+        EXPECT_NEAR(c.blend[0][i] + c.blend[1][i], 1.0, 1e-12);
+        EXPECT_NEAR(all.warp[i], ease, 0.02) << "t = " << c.times[i];
+        if (i > 0) {
+            EXPECT_GE(all.warp[i], all.warp[i - 1]) << "t = " << c.times[i];
+        }
+    }
+    EXPECT_EQ(all.warp.front(), 0.0);
+    EXPECT_EQ(all.warp.back(), 1.0);
+    EXPECT_EQ(c.warpKeys, (std::vector<double>{0.0, 3.0}));
+    EXPECT_EQ(c.blendKeys, (std::vector<double>{0.0, 3.0}));
+    // One feature only; an unknown one covers nothing, so its curve is flat.
+    EXPECT_NEAR(timelineCurves(p, {p.features.front().id}, 5).warp[2], easeProfile(Interp::Ease, 0.5), 1e-9);
+    const TimelineCurves none = timelineCurves(p, {"no-such-feature"}, 5);
+    EXPECT_EQ(none.warpMaxPixels, 0.0);
+    EXPECT_TRUE(none.warpKeys.empty());
 }
 
 TEST(Timeline, MoveKeyKeepsKeysStrictlyOrdered)
