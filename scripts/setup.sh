@@ -13,7 +13,7 @@ packages=(
     # GL: headless EGL on Mesa, windowed GLFW
     libegl-dev libgl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri libgbm1 libglfw3-dev
     # editor
-    libimgui-dev xvfb xauth xdotool imagemagick
+    libimgui-dev libx11-dev xvfb xauth xdotool imagemagick xclip
     # video
     libavcodec-dev libavformat-dev libswscale-dev libavutil-dev libavfilter-dev ffmpeg
     # release quality: fuzzing (AFL++), packaging (dpkg-shlibdeps for cpack's DEB dependencies), man page check

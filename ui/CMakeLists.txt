@@ -53,6 +53,7 @@ add_library(simplicia_ui STATIC
     editor.cpp
     file_browser.cpp
     panel_canvas.cpp
+    clipboard_x11.cpp
     panel_export.cpp
     panel_face.cpp
     panel_features.cpp
@@ -64,6 +65,12 @@ target_include_directories(simplicia_ui PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(simplicia_ui
     PUBLIC simplicia_commands simplicia_gl simplicia_core
     PRIVATE simplicia_warnings simplicia_imgui_backends nlohmann_json::nlohmann_json)
+# The clipboard's image offer talks X11 itself (GLFW 3.3's clipboard is text only).
+find_package(X11)
+if(X11_FOUND)
+    target_link_libraries(simplicia_ui PRIVATE X11::X11)
+    target_compile_definitions(simplicia_ui PRIVATE SIMPLICIA_HAVE_X11=1)
+endif()
 if(TARGET simplicia_face_commands)
     target_link_libraries(simplicia_ui PRIVATE simplicia_face_commands)
     target_compile_definitions(simplicia_ui PRIVATE SIMPLICIA_HAVE_FACES=1)

@@ -5,6 +5,7 @@
 #include "core/image_io.h"
 #include "core/project_io.h"
 #include "render/window_context.h"
+#include "ui/clipboard_x11.h"
 #include "ui/editor_state.h"
 #include "ui/recovery.h"
 
@@ -19,7 +20,11 @@
 #include <chrono>
 #include <cstdio>
 #include <exception>
+#include <fstream>
+#include <iterator>
 #include <string_view>
+
+#include <unistd.h>
 
 namespace simplicia::ui {
 
@@ -252,6 +257,58 @@ Expected<void> writeCapture(Editor& e, const std::filesystem::path& path)
     return writeImage(path, *picture);
 }
 
+} // namespace
+
+void copyFrameToClipboard(Editor& e)
+{
+    if (!e.images || !e.resultRenderer) {
+        showError(e, "Copy frame: no picture yet (open a project or an image)");
+        return;
+    }
+    // The frame as `simplicia render` draws a still (the renderer's defaults: mipmaps, 4x MSAA), at the canvas size.
+    const GlOptions shown = e.resultRenderer->options();
+    e.resultRenderer->setOptions(GlOptions{});
+    auto picture = e.resultRenderer->render(e.doc.project(), *e.images, e.time, nullptr);
+    e.resultRenderer->setOptions(shown);
+    e.renderedProject.reset();
+    if (!picture) {
+        showError(e, "Copy frame: " + picture.error().message);
+        return;
+    }
+    std::error_code ec;
+    const std::filesystem::path file =
+        std::filesystem::temp_directory_path(ec) / ("simplicia-clipboard-" + std::to_string(getpid()) + ".png");
+    auto written = writeImage(file, *picture);
+    std::vector<unsigned char> png;
+    if (written) {
+        std::ifstream in(file, std::ios::binary);
+        png.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+    std::filesystem::remove(file, ec);
+    if (!written || png.empty()) {
+        showError(e, "Copy frame: cannot encode the PNG" + (written ? std::string() : ": " + written.error().message));
+        return;
+    }
+    if (!e.clipboard) {
+        e.clipboard = std::make_shared<ImageClipboard>();
+    }
+    const std::size_t bytes = png.size();
+    if (auto ok = e.clipboard->offerPng(std::move(png)); !ok) {
+        showError(e, "Copy frame: " + ok.error().message);
+        return;
+    }
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "Copied the frame at %.3f s to the clipboard (%dx%d PNG, %.0f kB)", e.time,
+                  picture->width, picture->height, static_cast<double>(bytes) / 1e3);
+    e.status = buf;
+    if (e.options.testLog) {
+        std::printf("clipboard frame %.6f %dx%d %zu bytes\n", e.time, picture->width, picture->height, bytes);
+        std::fflush(stdout);
+    }
+}
+
+namespace {
+
 /// Writes the recovery file when there are unsaved changes it does not hold and the interval has passed.
 void autosave(Editor& e)
 {
@@ -362,6 +419,8 @@ void handleShortcut(Editor& e, const KeyPress& press)
             mirrorSelection(e);
         } else if (key == GLFW_KEY_Q) {
             requestQuit(e);
+        } else if (key == GLFW_KEY_C && shift) {
+            copyFrameToClipboard(e);
         } else if (key == GLFW_KEY_C) {
             if (!copySelectedKey(e)) {
                 e.status = "Nothing to copy: click a key diamond on the timeline first";
@@ -500,6 +559,10 @@ void drawMenuBar(Editor& e, bool& showShortcuts)
         if (ImGui::MenuItem("Paste key at the playhead", "Ctrl+V", false, e.keyClip.has_value())) {
             pasteKey(e);
         }
+        ImGui::Separator();
+        if (ImGui::MenuItem("Copy frame to the clipboard", "Ctrl+Shift+C", false, e.images.has_value())) {
+            copyFrameToClipboard(e);
+        }
         ImGui::EndMenu();
     }
     if (ImGui::BeginMenu("View")) {
@@ -581,6 +644,7 @@ void drawShortcutsWindow(bool& open)
             {"O", "onion skin (previous / next keys)"},
             {"C", "timeline: curves (warp and dissolve) / key tracks"},
             {"Ctrl+C / Ctrl+V", "copy the selected key / paste it at the playhead"},
+            {"Ctrl+Shift+C", "copy the current frame to the clipboard (PNG)"},
             {"Ctrl+L", "detect the face (adds face features)"},
             {"Ctrl+] / Ctrl+[", "exaggerate the face more / less (by 0.5)"},
         };

@@ -95,6 +95,9 @@ struct Editor {
     bool exportReported = false;          ///< the finished job's result went to the status bar
     std::int64_t exportLogged = -1;       ///< --test-log: the progress last printed
 
+    // The clipboard (clipboard_x11.h): the frame Ctrl+Shift+C copied, offered until another client takes it.
+    std::shared_ptr<class ImageClipboard> clipboard;
+
     // Faces (panel_face.cpp).
     std::shared_ptr<struct FaceDetectJob> faceJob; ///< "Detect face" running in the background
     std::optional<std::vector<Vec2>> meanFace;     ///< dlib's mean face, read once
@@ -178,6 +181,8 @@ void save(Editor& e);
 void saveAs(Editor& e);
 void openBrowser(Editor& e, BrowserMode mode);
 void requestQuit(Editor& e);
+/// Renders the current frame as a still (the renderer's defaults) and offers it on the clipboard as a PNG.
+void copyFrameToClipboard(Editor& e);
 void undo(Editor& e);
 void redo(Editor& e);
 void deleteSelection(Editor& e);

@@ -2,7 +2,8 @@
 # examples/hopper_animated, Ctrl+E (export video; the default is PROJECT.mp4 at the project's size, fps and
 # quality 75), Enter (export); the editor runs `simplicia render` on a snapshot in a child process. Checks the MP4
 # with ffprobe (91 frames, 30 fps) and that its decoded frames are identical (framemd5) to those of
-# `simplicia render` of the same project.
+# `simplicia render` of the same project. Then Ctrl+Shift+C (copy the frame): the X clipboard offers image/png
+# (xclip reads it while the editor runs), and that PNG equals `simplicia render --time 0` of the project.
 # Usage: bash test_editor_export.sh SIMPLICIA_BIN SOURCE_DIR WORK_DIR
 set -euo pipefail
 
@@ -34,6 +35,16 @@ if [ "${1:-}" = "--inner" ]; then
     grep -q "^export done ok" "$LOG" || { echo "FAIL: the export failed" >&2; exit 1; }
     # The dialog showed the child's progress while it ran.
     grep -Eq "^export progress [1-9][0-9]*/91$" "$LOG" || { echo "FAIL: no progress was shown" >&2; grep "^export" "$LOG" >&2; exit 1; }
+    # Copy the frame at the playhead (0 s) to the clipboard; read it back with xclip.
+    xdotool key --clearmodifiers ctrl+shift+c
+    for _ in $(seq 100); do
+        grep -q "^clipboard frame" "$LOG" && break
+        sleep 0.1
+    done
+    grep -q "^clipboard frame 0.000000 " "$LOG" || { echo "FAIL: Ctrl+Shift+C copied no frame" >&2; cat "$WORK/editor.err" >&2; exit 1; }
+    timeout 10 xclip -selection clipboard -t TARGETS -o >"$WORK/targets.txt"
+    grep -qx "image/png" "$WORK/targets.txt" || { echo "FAIL: the clipboard offers $(cat "$WORK/targets.txt")" >&2; exit 1; }
+    timeout 10 xclip -selection clipboard -t image/png -o >"$WORK/clipboard.png"
     # The editor stayed responsive: it still draws and quits on Ctrl+Q (nothing unsaved).
     xdotool key --clearmodifiers ctrl+q
     for _ in $(seq 50); do
@@ -55,9 +66,9 @@ if ! "$BIN" --help 2>&1 | grep -q "edit"; then
     echo "SKIP: this simplicia was built without the editor"
     exit 0
 fi
-for tool in xvfb-run xdotool import ffprobe ffmpeg; do
+for tool in xvfb-run xdotool import ffprobe ffmpeg xclip; do
     if ! command -v "$tool" >/dev/null; then
-        echo "FAIL: $tool is missing (CI installs xvfb, xauth, xdotool, imagemagick and ffmpeg)" >&2
+        echo "FAIL: $tool is missing (CI installs xvfb, xauth, xdotool, imagemagick, ffmpeg and xclip)" >&2
         exit 1
     fi
 done
@@ -84,3 +95,11 @@ if ! diff <(grep -v '^#' "$WORK/export.md5") <(grep -v '^#' "$WORK/reference.md5
     exit 1
 fi
 echo "PASS: the editor's export equals simplicia render frame for frame"
+
+# The clipboard's PNG is the still `simplicia render` draws at 0 s: the same renderer with the same defaults.
+"$BIN" render "$WORK/hopper.simplicia.json" -o "$WORK/still0.png" --time 0 --quiet
+identify "$WORK/clipboard.png" >/dev/null || { echo "FAIL: the clipboard did not hold a PNG" >&2; exit 1; }
+diff_pixels=$(compare -metric AE "$WORK/clipboard.png" "$WORK/still0.png" null: 2>&1 || true)
+echo "clipboard vs render --time 0: $diff_pixels differing pixels"
+[ "$diff_pixels" = 0 ] || { echo "FAIL: the clipboard's frame differs from simplicia render's still" >&2; exit 1; }
+echo "PASS: the clipboard holds the frame simplicia render draws"
