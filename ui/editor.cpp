@@ -77,6 +77,8 @@ void resetEditing(Editor& e)
     e.selectedKey.reset();
     e.keyDragId = 0;
     e.renderedTime = -1.0;
+    e.hiddenGroups.clear();
+    e.lockedGroups.clear();
 }
 
 /// A new project of the given images (ids a, b, c, ...), relative to the first image's folder.

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -140,6 +141,9 @@ struct Editor {
     Vec2 resultPaneMin{-1.0};
     int sourceImage = 0;              ///< index into project.images shown in the source pane
     std::vector<std::string> selection;
+    std::set<std::string> hiddenGroups; ///< groups whose simplices the canvas does not show (view state, not saved)
+    std::set<std::string> lockedGroups; ///< groups whose handles the canvas does not let move or select
+    std::string lastGroupLog;         ///< --test-log: the features panel's group buttons last printed
     std::vector<Vec2> pending;        ///< canvas points of the feature being placed
     std::string placingSourceFor;     ///< non-empty: the clicks place this feature's source on the shown image
     std::optional<HandleHit> hover;
@@ -195,6 +199,15 @@ inline int shownImageIndex(const Editor& e)
 {
     const int n = static_cast<int>(e.doc.project().images.size());
     return e.sourceImage < 0 || e.sourceImage >= n ? 0 : e.sourceImage;
+}
+/// Hidden features are not drawn on the canvas; locked ones are drawn but cannot be dragged or box-selected there.
+inline bool featureHidden(const Editor& e, const Feature& f)
+{
+    return e.hiddenGroups.count(f.group) > 0;
+}
+inline bool featureLocked(const Editor& e, const Feature& f)
+{
+    return e.lockedGroups.count(f.group) > 0;
 }
 /// The canvas size (0 x 0 without images).
 int canvasWidth(const Editor& e);

@@ -70,7 +70,7 @@ std::optional<HandleHit> hitTest(const Editor& e, Pane pane, Vec2 rectMin, Vec2 
     // Selected features first, so that a selected handle wins over one beneath it.
     for (int pass = 0; pass < 2; ++pass) {
         for (const Feature& f : p.features) {
-            if (isSelected(e, f.id) != (pass == 0)) {
+            if (isSelected(e, f.id) != (pass == 0) || featureHidden(e, f) || featureLocked(e, f)) {
                 continue;
             }
             const std::vector<Vec2> verts = paneVertices(e, f, pane);
@@ -159,12 +159,18 @@ void drawFeatures(Editor& e, ImDrawList* dl, Pane pane, Vec2 rectMin)
         drawOnionSkin(e, dl, rectMin);
     }
     for (const Feature& f : p.features) {
+        if (featureHidden(e, f)) {
+            continue;
+        }
         const std::vector<Vec2> verts = paneVertices(e, f, pane);
         if (verts.empty()) {
             continue;
         }
         const bool selected = isSelected(e, f.id);
-        const ImU32 base = pane == Pane::Source ? kSourceColor : kTargetColor;
+        // A locked feature is drawn faint: it warps the picture but its handles do not move.
+        const ImU32 base = featureLocked(e, f) ? (pane == Pane::Source ? kSourceColor : kTargetColor) & 0x70FFFFFFu
+                           : pane == Pane::Source ? kSourceColor
+                                                  : kTargetColor;
         const ImU32 color = selected ? kSelectedColor : base;
         std::vector<ImVec2> pts;
         for (const Vec2& v : verts) {
@@ -346,6 +352,9 @@ void handlePaneInput(Editor& e, Pane pane, Vec2 rectMin, bool hovered)
         } else {
             // A feature is in the box when all its vertices shown in this pane are.
             for (const Feature& f : e.doc.project().features) {
+                if (featureHidden(e, f) || featureLocked(e, f)) {
+                    continue;
+                }
                 const std::vector<Vec2> verts = paneVertices(e, f, pane);
                 bool inside = !verts.empty() && glm::length(hi - lo) * e.view.zoom > 3.0;
                 for (const Vec2& v : verts) {

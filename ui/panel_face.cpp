@@ -126,6 +126,7 @@ bool exaggerateFace(Editor& e, double factor, std::map<std::string, double> regi
     o.factor = factor;
     o.regions = std::move(regions);
     o.imageId = image->id; // a copy: the command replaces the project `image` points into
+    o.keepGroups = e.lockedGroups; // locked groups keep their targets
     if (e.faceKeyAtPlayhead && e.doc.project().duration > 0.0) {
         o.at = e.time;
     }
@@ -141,6 +142,21 @@ bool exaggerateFace(Editor& e, double factor, std::map<std::string, double> regi
 }
 
 constexpr const char* kGroups[] = {"brows", "eyes", "nose", "mouth", "jaw", "cheeks", "forehead"};
+
+/// The whole face's factor as the sliders move it: the mean over the groups that are not locked (they all have one
+/// factor unless a group slider set its own); 1 when every group is locked.
+double overallFactor(const Editor& e, const std::map<std::string, double>& factors)
+{
+    double sum = 0.0;
+    int n = 0;
+    for (const auto& [group, k] : factors) {
+        if (!group.empty() && e.lockedGroups.count(group) == 0) {
+            sum += k;
+            ++n;
+        }
+    }
+    return n > 0 ? sum / n : 1.0;
+}
 
 } // namespace
 
@@ -240,7 +256,7 @@ void stepExaggeration(Editor& e, double delta)
         return;
     }
     const auto factors = faces::estimateFactors(e.doc.project(), *mean, image->id, e.time);
-    const double now = factors.count("") ? factors.at("") : 1.0;
+    const double now = overallFactor(e, factors);
     // Steps land on multiples of 0.5, so K goes 1, 1.5, 2, ... from wherever it was.
     const double next = std::clamp(delta > 0.0 ? std::floor(now * 2.0 + 1e-6) / 2.0 + 0.5
                                                : std::ceil(now * 2.0 - 1e-6) / 2.0 - 0.5,
@@ -292,10 +308,14 @@ void drawFaceSection(Editor& e)
                 "Off: they set the face features' targets for the whole clip (their keys are replaced).");
     }
     std::map<std::string, double> factors = faces::estimateFactors(p, *mean, imageId, e.time);
+    if (!factors.empty()) {
+        factors[""] = overallFactor(e, factors);
+    }
     ImGui::Text("Exaggeration of '%s'%s", imageId.c_str(),
                 animated && e.faceKeyAtPlayhead ? (" at " + std::to_string(e.time).substr(0, 5) + " s").c_str() : "");
     tooltip("K = 1 is the face itself, 0 the average face, above 1 a caricature (target = mean + K (source - mean)).\n"
-            "Ctrl+] and Ctrl+[ step it by 0.5. The sliders replace hand-made target edits of the face features.");
+            "Ctrl+] and Ctrl+[ step it by 0.5. The sliders replace hand-made target edits of the face features;\n"
+            "groups locked in the Features panel keep theirs.");
     const auto slider = [&](const char* label, const std::string& group) {
         double k = factors.count(group) ? factors.at(group) : 1.0;
         const double lo = 0.0;
@@ -330,7 +350,14 @@ void drawFaceSection(Editor& e)
     ImGui::Indent();
     for (const char* g : kGroups) {
         if (factors.count(g)) {
+            const bool locked = e.lockedGroups.count(g) > 0;
+            ImGui::BeginDisabled(locked);
             slider(g, g);
+            ImGui::EndDisabled();
+            if (locked) {
+                ImGui::SameLine();
+                ImGui::TextDisabled("(locked)");
+            }
         }
     }
     ImGui::Unindent();

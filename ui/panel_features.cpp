@@ -1,10 +1,71 @@
-// The feature list: select (Ctrl+click adds), delete, duplicate, mirror.
+// The feature list: select (Ctrl+click adds), delete, duplicate, mirror; per group (the format's `group`): select
+// the group, hide it on the canvas, lock it against canvas edits.
 #include "ui/editor_state.h"
 #include "ui/imgui_util.h"
 
+#include <algorithm>
+#include <cstdio>
 #include <string>
 
 namespace simplicia::ui {
+
+namespace {
+
+std::string groupLog; ///< --test-log: "group NAME HIDE_X HIDE_Y LOCK_X LOCK_Y" lines of this frame
+
+/// A group's header: its name (click selects the group, Ctrl+click adds it), then hide and lock toggles.
+void drawGroupHeader(Editor& e, const std::string& group)
+{
+    const Project& p = e.doc.project();
+    ImGui::PushID(("group:" + group).c_str());
+    const bool hidden = e.hiddenGroups.count(group) > 0;
+    const bool locked = e.lockedGroups.count(group) > 0;
+    ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+    const float width = std::max(ImGui::GetContentRegionAvail().x - 96.0f, 40.0f);
+    if (ImGui::Selectable(group.empty() ? "(no group)" : group.c_str(), false, 0, ImVec2(width, 0.0f))) {
+        if (!ImGui::GetIO().KeyCtrl) {
+            e.selection.clear();
+        }
+        for (const Feature& f : p.features) {
+            if (f.group == group && !isSelected(e, f.id)) {
+                e.selection.push_back(f.id);
+            }
+        }
+        e.selectedKey.reset();
+    }
+    ImGui::PopStyleColor();
+    tooltip("Click selects the group (Ctrl+click adds it to the selection)");
+    ImGui::SameLine();
+    const ImVec2 hidePos = ImGui::GetCursorScreenPos();
+    if (ImGui::SmallButton(hidden ? "show" : "hide")) {
+        if (hidden) {
+            e.hiddenGroups.erase(group);
+        } else {
+            e.hiddenGroups.insert(group);
+        }
+    }
+    tooltip(hidden ? "Show this group's simplices on the canvas again"
+                   : "Hide this group's simplices on the canvas (they still warp the picture)");
+    ImGui::SameLine();
+    const ImVec2 lockPos = ImGui::GetCursorScreenPos();
+    if (ImGui::SmallButton(locked ? "unlock" : "lock")) {
+        if (locked) {
+            e.lockedGroups.erase(group);
+        } else {
+            e.lockedGroups.insert(group);
+        }
+    }
+    tooltip(locked ? "Let this group's handles be dragged and box-selected again"
+                   : "Lock this group: its handles cannot be dragged or box-selected on the canvas");
+    char line[256];
+    const float h = ImGui::GetFrameHeight() * 0.5f;
+    std::snprintf(line, sizeof line, "group %s %.0f %.0f %.0f %.0f\n", group.empty() ? "-" : group.c_str(),
+                  hidePos.x + 12.0f, hidePos.y + h, lockPos.x + 12.0f, lockPos.y + h);
+    groupLog += line;
+    ImGui::PopID();
+}
+
+} // namespace
 
 void drawFeaturesPanel(Editor& e, Vec2 pos, Vec2 size)
 {
@@ -33,7 +94,11 @@ void drawFeaturesPanel(Editor& e, Vec2 pos, Vec2 size)
             for (const Feature& f : p.features) {
                 if (f.group != lastGroup) {
                     lastGroup = f.group;
-                    ImGui::TextDisabled("%s", f.group.empty() ? "(no group)" : f.group.c_str());
+                    drawGroupHeader(e, f.group);
+                }
+                const bool dim = featureHidden(e, f) || featureLocked(e, f);
+                if (dim) {
+                    ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
                 }
                 const std::string label = std::string(f.kind == SimplexKind::Point  ? "o  "
                                                       : f.kind == SimplexKind::Line ? "/  "
@@ -56,7 +121,16 @@ void drawFeaturesPanel(Editor& e, Vec2 pos, Vec2 size)
                                       std::string(simplexKindName(f.kind)).c_str(), f.id.c_str());
                 }
                 ImGui::PopID();
+                if (dim) {
+                    ImGui::PopStyleColor();
+                }
             }
+            if (e.options.testLog && groupLog != e.lastGroupLog) {
+                e.lastGroupLog = groupLog;
+                std::fputs(groupLog.c_str(), stdout);
+                std::fflush(stdout);
+            }
+            groupLog.clear();
             if (p.features.empty()) {
                 ImGui::TextWrapped("No features yet. Pick the Point, Line or Triangle tool and click on the source "
                                    "image.");

@@ -324,7 +324,7 @@ Expected<void> exaggerate(Project& project, const std::vector<Vec2>& mean, const
     const Similarity toCanvas = image->placement.value_or(Placement{}).forward();
     const std::string imageId = image->id;
     for (Feature& f : project.features) {
-        if (f.landmarkIds.empty()) {
+        if (f.landmarkIds.empty() || options.keepGroups.count(f.group) > 0) {
             continue;
         }
         const std::vector<Vec2>* src = f.sourceOn(imageId);

@@ -6,6 +6,7 @@
 
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -64,6 +65,7 @@ Project morphProject(const std::vector<std::string>& imagePaths, const std::vect
 struct ExaggerateOptions {
     double factor = 1.0;
     std::map<std::string, double> regions; ///< group -> factor, overriding `factor`
+    std::set<std::string> keepGroups;      ///< groups left as they are (the editor's locked groups)
     std::string imageId;                   ///< the face to exaggerate; empty: the first image with landmarks
     std::optional<double> at;              ///< write a key at this time; none: the target becomes that one key
     Interp interp = Interp::Ease;          ///< how the track arrives at the new key

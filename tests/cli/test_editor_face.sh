@@ -1,11 +1,14 @@
 # End-to-end test of the editor's Face actions under Xvfb, driven by xdotool: open a project of Grace Hopper's
 # portrait with no features, Ctrl+L (Detect face: the 68 landmarks in a background thread, then the face
-# features as one undo step), Ctrl+S; then Ctrl+] four times (exaggeration 1 -> 3), Ctrl+S; Ctrl+Z once (back to
-# 2.5), Ctrl+S. Checks each saved project against the command line:
+# features as one undo step), Ctrl+S; lock the nose group and hide the jaw group (Features panel), try to drag the
+# nose tip's and the chin tip's targets, Ctrl+S; then Ctrl+] four times (exaggeration 1 -> 3), Ctrl+S; Ctrl+Z once
+# (back to 2.5), Ctrl+S. Checks each saved project against the command line:
 #  - after detection: the same landmarks (to 1e-6 px) and the same face features (ids, landmark ids, sources) as
 #    `simplicia landmarks` of the same image, plus border anchors;
-#  - after the four steps: every target equal (to 1e-6 px) to `simplicia exaggerate --factor 3` of the first save;
-#  - after the undo: equal to `--factor 2.5`.
+#  - after the drags: nothing moved (a locked and a hidden group's handles do not take the mouse);
+#  - after the four steps: every target equal (to 1e-6 px) to `simplicia exaggerate --factor 3` of the first save,
+#    except the locked nose's, which stay as detected;
+#  - after the undo: equal to `--factor 2.5`, the nose still as detected.
 # Usage: bash test_editor_face.sh SIMPLICIA_BIN SOURCE_DIR WORK_DIR
 set -euo pipefail
 
@@ -50,6 +53,41 @@ if [ "${1:-}" = "--inner" ]; then
     wait_log "^face detected 1 images features [0-9]+" "Detect face did not finish"
     sleep 0.5
     save_as detected.json
+    # Lock the nose and hide the jaw (the Features panel's group buttons), then try to drag the nose tip's and the
+    # chin tip's targets in the result pane: neither may move.
+    wait_log "^group nose " "the features panel logged no group buttons"
+    click_at() {
+        xdotool mousemove --window "$WID" "$1" "$2"
+        sleep 0.3
+        xdotool click 1
+        sleep 0.4
+    }
+    read -r _ _ _ _ lx ly < <(grep "^group nose " "$LOG" | tail -1)
+    click_at "$lx" "$ly"
+    read -r _ _ hx hy _ _ < <(grep "^group jaw " "$LOG" | tail -1)
+    click_at "$hx" "$hy"
+    screen() { # pane x y
+        grep "^view $1 " "$LOG" | tail -1 | awk -v x="$2" -v y="$3" \
+            '{ printf "%d %d\n", $3 + (x - $5) * $7 + 0.5, $4 + (y - $6) * $7 + 0.5 }'
+    }
+    for id in nose-tip chin-tip; do
+        read -r px py < <(python3 -c "
+import json, sys
+f = next(f for f in json.load(open('$WORK/detected.json'))['features'] if f['id'] == '$id')
+print(*f['source']['hopper'][0])")
+        read -r sx sy < <(screen result "$px" "$py")
+        xdotool mousemove --window "$WID" "$sx" "$sy"
+        sleep 0.3
+        xdotool mousedown 1
+        for i in 1 2 3 4 5 6; do
+            xdotool mousemove --window "$WID" "$((sx + 6 * i))" "$((sy + 4 * i))"
+            sleep 0.1
+        done
+        xdotool mouseup 1
+        sleep 0.4
+    done
+    import -window root "$WORK/face-locked.png"
+    save_as dragged.json
     for _ in 1 2 3 4; do
         xdotool key --clearmodifiers ctrl+bracketright
         sleep 0.4
@@ -141,16 +179,23 @@ for fid, f in want.items():
 anchors = [f for f in detected["features"] if f.get("group") == "anchors"]
 if len(anchors) != 4:
     failures.append(f"{len(anchors)} border anchors, expected 4")
+if load("dragged.json")["features"] != detected["features"]:
+    failures.append("dragging the locked nose tip or the hidden chin tip changed the project")
 for saved, reference in (("factor3.json", "cli-factor3.json"), ("undone.json", "cli-factor2.5.json")):
     got = {f["id"]: f for f in load(saved)["features"]}
     for f in load(reference)["features"]:
         if not f.get("landmark_ids"):
             continue
         g = got.get(f["id"])
-        if g is None or not close(g["target"][0]["points"], f["target"][0]["points"]):
+        if f.get("group") == "nose":
+            if g is None or g["target"] != face[f["id"]]["target"]:
+                failures.append(f"{saved}: the locked {f['id']} was exaggerated")
+                break
+        elif g is None or not close(g["target"][0]["points"], f["target"][0]["points"]):
             failures.append(f"{saved}: {f['id']} target differs from {reference}")
             break
-print(f"editor face: {len(face)} face features, {len(anchors)} anchors; factor 3 and undo to 2.5 match the CLI")
+print(f"editor face: {len(face)} face features, {len(anchors)} anchors; locked and hidden handles held; "
+      "factor 3 and undo to 2.5 match the CLI, the locked nose kept")
 if failures:
     for m in failures:
         print("FAIL:", m, file=sys.stderr)

@@ -270,6 +270,30 @@ TEST(Exaggerate, RegionsAndKeysOnTheTimeline)
     EXPECT_FALSE(exaggerate(p, *mean, bad));
 }
 
+TEST(Exaggerate, KeptGroupsKeepTheirTargets)
+{
+    ExaggerateOptions o;
+    o.factor = 3.0;
+    o.keepGroups = {"nose"};
+    const Exaggerated e = exaggerated(o);
+    const Project face = landmarkProject("faces/grace_hopper.jpg", "hopper", 512, 600, hopperLandmarks());
+    int kept = 0;
+    int moved = 0;
+    for (std::size_t i = 0; i < face.features.size(); ++i) {
+        const Feature& before = face.features[i];
+        const Feature& after = e.project.features[i];
+        if (before.group == "nose") {
+            EXPECT_EQ(after.target, before.target) << after.id;
+            ++kept;
+        } else if (!before.landmarkIds.empty()) {
+            EXPECT_NE(after.target, before.target) << after.id;
+            ++moved;
+        }
+    }
+    EXPECT_EQ(kept, 3);
+    EXPECT_GT(moved, 15);
+}
+
 TEST(Exaggerate, ParseRegions)
 {
     auto r = parseRegions("eyes=2,nose=1.5");
