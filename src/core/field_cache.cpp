@@ -110,11 +110,16 @@ SourceFrame sourceFrame(const SimplexPair& p)
     }
     const WeightKernel& k = p.weight;
     f.kernel = k.kind;
-    f.invMu = static_cast<float>(1.0 / k.mu);
+    // Extreme kernels the loader accepts (mu = 1e-300, b = 1e300, a = 1e300, ...) must not overflow float: 1/mu
+    // and b are capped at 1e29 and a kept within [1e-30, 1e30], so that a log-weight (|d| < 3e9 px) stays finite
+    // and 0 * (1/mu) at d = 0 is 0, not NaN. Such kernels are winner-take-all already; the caps keep the winner.
+    constexpr double kCap = 1e29;
+    f.invMu = static_cast<float>(std::min(1.0 / k.mu, kCap));
     f.oneMinusA = static_cast<float>(1.0 - k.a);
-    f.a = static_cast<float>(k.a);
-    f.b = static_cast<float>(k.b);
-    f.logConst = static_cast<float>(k.b * (std::log(k.l) + k.p * std::log(simplexLength(p.source))));
+    f.a = static_cast<float>(std::clamp(k.a, 1e-30, 1e30));
+    f.b = static_cast<float>(std::min(k.b, kCap));
+    f.logConst = static_cast<float>(
+        std::clamp(k.b * (std::log(k.l) + k.p * std::log(simplexLength(p.source))), -1e30, 1e30));
     return f;
 }
 
