@@ -1,12 +1,15 @@
 #include "core/image_io.h"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
 #include <cstdint>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <system_error>
 #include <fcntl.h>
 #include <unistd.h>
@@ -210,6 +213,41 @@ std::filesystem::path tempPathFor(const std::filesystem::path& target)
     return target.parent_path() / ("." + stem + ".simplicia-tmp-" + std::to_string(::getpid()) + ext);
 }
 
+namespace {
+
+/// Writes bytes to a new file, checking every write, the fsync and the close (a full disk shows up in one of them).
+Expected<void> writeFileChecked(const std::filesystem::path& file, const std::vector<unsigned char>& bytes)
+{
+    const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) {
+        return fail(std::string("cannot create file (") + std::strerror(errno) + ")");
+    }
+    std::size_t done = 0;
+    while (done < bytes.size()) {
+        const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+        if (n < 0 && errno == EINTR) {
+            continue;
+        }
+        if (n <= 0) {
+            const int err = n < 0 ? errno : ENOSPC;
+            ::close(fd);
+            return fail(std::string("writing failed (") + std::strerror(err) + ")");
+        }
+        done += static_cast<std::size_t>(n);
+    }
+    if (::fsync(fd) != 0) {
+        const int err = errno;
+        ::close(fd);
+        return fail(std::string("writing failed (") + std::strerror(err) + ")");
+    }
+    if (::close(fd) != 0) {
+        return fail(std::string("writing failed (") + std::strerror(errno) + ")");
+    }
+    return {};
+}
+
+} // namespace
+
 Expected<void> writeImage(const std::filesystem::path& path, const Image& image)
 {
     if (image.empty()) {
@@ -255,6 +293,12 @@ Expected<void> writeImage(const std::filesystem::path& path, const Image& image)
         std::error_code ec;
         std::filesystem::remove(tmp, ec);
     };
+    // Encode into memory where the format's writer takes an I/O proxy (PNG, JPEG, TIFF, EXR do), then write the
+    // bytes ourselves: some writers do not report a failed write (libpng's on a full disk left a truncated PNG and
+    // said nothing), and here every write() and the fsync() are checked.
+    std::vector<unsigned char> encoded;
+    OIIO::Filesystem::IOVecOutput memory(encoded);
+    const bool inMemory = out->supports("ioproxy") && out->set_ioproxy(&memory);
     if (!out->open(tmp.string(), spec)) {
         std::string why = firstLine(out->geterror());
         cleanup();
@@ -267,6 +311,12 @@ Expected<void> writeImage(const std::filesystem::path& path, const Image& image)
         return fail(quoted(path) + ": writing failed" + (why.empty() ? "" : " (" + why + ")"));
     }
     out.reset();
+    if (inMemory) {
+        if (auto written = writeFileChecked(tmp, encoded); !written) {
+            cleanup();
+            return fail(quoted(path) + ": " + written.error().message);
+        }
+    }
     std::error_code ec;
     std::filesystem::rename(tmp, path, ec);
     if (ec) {

@@ -218,7 +218,11 @@ if [ "$(id -u)" -eq 0 ] && mount -t tmpfs -o size=1m tmpfs "$full" 2>/dev/null; 
     dd if=/dev/zero of="$full/filler" bs=1k count=960 2>/dev/null
     allow_internal=1
     expect_refused "full disk mp4" "$full" -- "$bin" render "$example" -o "$full/clip.mp4" --backend cpu --quiet
-    expect_refused "full disk tif" "$full" -- "$bin" render "$src/examples/hopper_caricature.simplicia.json" -o "$full/still.tif" --size 4000x4000 --backend cpu --quiet
+    for ext in tif png jpg exr; do
+        expect_refused "full disk $ext" "$full" -- "$bin" render "$src/examples/hopper_caricature.simplicia.json" -o "$full/still.$ext" --size 4000x4000 --backend cpu --quiet
+        # The message says why (a full disk), not only that the write failed.
+        grep -q "No space left on device" "$work/refused.err" && pass || fail "full disk $ext: $(cat "$work/refused.err")"
+    done
     # the save path: a project too big for the disk
     if [ -x "$save_loop" ]; then
         before=$(listing "$full")
