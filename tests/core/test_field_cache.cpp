@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
+#include <cstdio>
 #include <random>
+#include <span>
 
 using namespace simplicia;
 
@@ -82,6 +84,45 @@ TEST(FieldCache, FastDirectEvaluationEqualsTheDoubleField)
     for (std::size_t i = 0; i < pts.size(); i += 7) {
         ASSERT_EQ(inPlace[i], fast[i]);
     }
+}
+
+TEST(FieldCache, VectorLanesEqualTheScalarPath)
+{
+    // The fast evaluator's inner loops vectorise (AVX2 on this machine, target_clones); a block shorter than a
+    // vector runs the scalar remainder code. Each point evaluated alone (scalar) must give what it gives inside
+    // full blocks (vector lanes), within 1e-4 px (float arithmetic); likewise the cache built per point vs built
+    // for all. The same point set is also evaluated at offsets 1..7 into the array so that every lane position
+    // and alignment is taken. (gcc -fopt-info-vec: the kernel loops vectorise with 32- and 16-byte vectors; the
+    // remainder is scalar. Measured: bit-identical, as the clones use no FMA contraction.)
+    const auto pairs = mixedPairs(40, 5, 800);
+    const auto pts = gridPoints(800, 13.7, 120);
+    ASSERT_GT(pts.size(), 3000u);
+    std::vector<Vec2> together(pts.size());
+    evaluateFieldFast(pts, pairs, together);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < pts.size(); i += 7) {
+        std::vector<Vec2> one(1);
+        evaluateFieldFast(std::span<const Vec2>(&pts[i], 1), pairs, one);
+        worst = std::max(worst, glm::length(one[0] - together[i]));
+    }
+    for (std::size_t offset = 1; offset < 8; ++offset) {
+        std::vector<Vec2> shifted(offset, Vec2(5.0, 5.0));
+        shifted.insert(shifted.end(), pts.begin(), pts.begin() + 1000);
+        std::vector<Vec2> out(shifted.size());
+        evaluateFieldFast(shifted, pairs, out);
+        for (std::size_t i = 0; i < 1000; ++i) {
+            worst = std::max(worst, glm::length(out[offset + i] - together[i]));
+        }
+    }
+    std::vector<Vec2> cachedAll(pts.size());
+    FieldCache(pts, pairs).evaluate(pairs, cachedAll);
+    for (std::size_t i = 0; i < pts.size(); i += 97) {
+        std::vector<Vec2> one(1);
+        FieldCache(std::span<const Vec2>(&pts[i], 1), pairs).evaluate(pairs, one);
+        worst = std::max(worst, glm::length(one[0] - cachedAll[i]));
+    }
+    std::printf("[ lanes    ] worst |vector - scalar| = %.3g px over %zu points\n", worst, pts.size());
+    EXPECT_LT(worst, 1e-4);
 }
 
 TEST(FieldCache, ReusedForNewTargetsAndOnePairUpdates)
