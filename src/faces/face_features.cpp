@@ -438,7 +438,22 @@ Expected<void> addFaceFeatures(Project& project, const std::vector<std::string>&
         project.defaults.weight = kernel;
     }
     const std::size_t n = imageIds.size();
-    const bool keyed = n > 1 && project.duration > 0.0;
+    const bool keyed = n > 1;
+    if (keyed && !(project.duration > 0.0)) {
+        project.duration = 3.0 * static_cast<double>(n - 1); // a morph needs time: 3 s per face-to-face step
+    }
+    if (keyed && project.blend.empty()) {
+        // The dissolve follows the warp: all of image i at its key, eased, as `morphProject` does.
+        for (std::size_t i = 0; i < n; ++i) {
+            BlendKey b;
+            b.t = project.duration * static_cast<double>(i) / static_cast<double>(n - 1);
+            b.interp = Interp::Ease;
+            for (std::size_t j = 0; j < n; ++j) {
+                b.weights.emplace_back(imageIds[j], i == j ? 1.0 : 0.0);
+            }
+            project.blend.push_back(b);
+        }
+    }
     for (Feature& f : buildFaceFeatures(imageIds, landmarks)) {
         f.id = unique(f.id);
         if (!alone) {

@@ -80,9 +80,10 @@ Expected<void> exaggerate(Project& project, const std::vector<Vec2>& mean, const
 /// Adds face features for detected landmarks to an existing project (the editor's "Detect face"). `imageIds` are
 /// images of the project (at least one), `landmarks` their 68 points each. The images get those landmarks; face
 /// features already in the project (features with landmark ids) are replaced; the new ones have a source on each
-/// listed image, and their targets are `from` the first listed image (with several images and a duration > 0:
-/// keyed `from` each image in turn at i * duration / (n - 1), like `morphProject`). A later listed image without a
-/// placement is placed so its face fits the first one's on the canvas. Border anchors are added when the project
+/// listed image, and their targets are `from` the first listed image. With several images it is a morph, like
+/// `morphProject`: targets keyed `from` each image in turn at i * duration / (n - 1) (a project without a duration
+/// gets 3 s per step), and, when the project has no blend keys, a blend keyed the same way (all of image i at its
+/// key, ease). A later listed image without a placement is placed so its face fits the first one's on the canvas. Border anchors are added when the project
 /// has no feature in group "anchors". The face kernel becomes the project's default when it had no other
 /// features, else it is set on each new feature. Ids taken by other features get a suffix ("brow-left-2").
 Expected<void> addFaceFeatures(Project& project, const std::vector<std::string>& imageIds,

@@ -419,6 +419,16 @@ TEST(AddFace, TwoImagesArePlacedAndKeyedLikeAMorph)
         EXPECT_EQ(f.target[1].from, "b");
         EXPECT_DOUBLE_EQ(f.target[1].t, 2.0);
     }
+    // The dissolve is keyed like the warp, as in the morph command's project.
+    EXPECT_EQ(p.blend, reference.blend);
+    // Without a duration, a morph gets 3 s per step.
+    Project q;
+    q.images = p.images;
+    q.images[1].placement.reset();
+    ASSERT_TRUE(addFaceFeatures(q, {"a", "b"}, {a->face.landmarks, b->face.landmarks}, 512, 600));
+    EXPECT_DOUBLE_EQ(q.duration, 3.0);
+    ASSERT_EQ(q.blend.size(), 2u);
+    EXPECT_DOUBLE_EQ(q.blend[1].t, 3.0);
 }
 
 TEST(Exaggerate, EstimateFactorsReadsBackWhatWasApplied)
