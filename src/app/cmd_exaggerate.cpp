@@ -31,18 +31,11 @@ int runExaggerate(const ExaggerateArgs& args)
     if (!args.factor && args.regions.empty()) {
         return badInput("exaggerate: give --factor K and/or --region GROUP=K,...");
     }
-    faces::ExaggerateOptions options;
-    options.factor = args.factor.value_or(1.0);
-    if (!std::isfinite(options.factor)) {
-        return badInput("--factor must be a finite number");
+    auto factors = faces::exaggerateFactors(args.factor, args.regions);
+    if (!factors) {
+        return badInput(factors.error().message);
     }
-    if (!args.regions.empty()) {
-        auto regions = faces::parseRegions(args.regions);
-        if (!regions) {
-            return badInput(regions.error().message);
-        }
-        options.regions = std::move(*regions);
-    }
+    faces::ExaggerateOptions options = std::move(*factors);
     options.at = args.at;
     options.imageId = args.image;
     options.interp = args.interp == "linear" ? Interp::Linear

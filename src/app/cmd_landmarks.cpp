@@ -55,18 +55,11 @@ std::string idFromPath(const fs::path& file)
 
 int runLandmarks(const LandmarksArgs& args)
 {
-    faces::ExaggerateOptions exaggeration;
-    exaggeration.factor = args.factor.value_or(1.0);
-    if (!std::isfinite(exaggeration.factor)) {
-        return badInput("--factor must be a finite number");
+    auto factors = faces::exaggerateFactors(args.factor, args.regions);
+    if (!factors) {
+        return badInput(factors.error().message);
     }
-    if (!args.regions.empty()) {
-        auto regions = faces::parseRegions(args.regions);
-        if (!regions) {
-            return badInput(regions.error().message);
-        }
-        exaggeration.regions = std::move(*regions);
-    }
+    const faces::ExaggerateOptions exaggeration = std::move(*factors);
     const auto start = std::chrono::steady_clock::now();
     auto detector = faces::LandmarkDetector::load(faces::modelPath());
     if (!detector) {

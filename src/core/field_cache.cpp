@@ -66,16 +66,7 @@ inline float segmentDistance(float rx, float ry, float dx, float dy, float invLe
     return std::sqrt(ex * ex + ey * ey);
 }
 
-// What the block kernel needs of one pair, in float, relative to the source's first vertex.
-struct SourceFrame {
-    SimplexKind kind;
-    double s0x, s0y;
-    float dux, duy, dvx, dvy;       // local coordinates u = r·du, v = r·dv
-    float e1x, e1y, e2x, e2y;       // triangle edges from s0 (lines: e1 = Q - P)
-    float invE1, invE2, invE3;      // inverse squared lengths of the edges s0s1, s0s2, s1s2
-    KernelKind kernel;
-    float invMu, oneMinusA, a, b, logConst;
-};
+} // namespace
 
 SourceFrame sourceFrame(const SimplexPair& p)
 {
@@ -122,6 +113,8 @@ SourceFrame sourceFrame(const SimplexPair& p)
         std::clamp(k.b * (std::log(k.l) + k.p * std::log(simplexLength(p.source))), -1e30, 1e30));
     return f;
 }
+
+namespace {
 
 // One pair over a block of n vertices: log-weights and local coordinates.
 __attribute__((target_clones("avx2", "default"))) void pairBlock(const SourceFrame& f, const double* px,

@@ -23,6 +23,21 @@ struct TargetFrame {
 };
 TargetFrame targetFrame(const SimplexPair& pair);
 
+/// What the float fast path computes with for one pair, relative to the source's first vertex: local coordinates
+/// u = r·du, v = r·dv with r = x - s0, the source's edges for distances, and the kernel's parameters in float with
+/// the caps for extreme kernels applied. Public so that other evaluators (the GL renderer's field shader) use the
+/// very same constants.
+struct SourceFrame {
+    SimplexKind kind;
+    double s0x, s0y;
+    float dux, duy, dvx, dvy;  // local coordinates u = r·du, v = r·dv
+    float e1x, e1y, e2x, e2y;  // triangle edges from s0 (lines: e1 = Q - P)
+    float invE1, invE2, invE3; // inverse squared lengths of the edges s0s1, s0s2, s1s2
+    KernelKind kernel;
+    float invMu, oneMinusA, a, b, logConst;
+};
+SourceFrame sourceFrame(const SimplexPair& pair);
+
 /// Direct evaluation of the field without keeping a cache: the same vectorised float arithmetic as FieldCache
 /// (so the same 0.01 px bound against TranslationField), block by block, on the calling thread.
 void evaluateFieldFast(std::span<const Vec2> points, const std::vector<SimplexPair>& pairs, std::span<Vec2> out);

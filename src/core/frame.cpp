@@ -149,7 +149,31 @@ std::vector<ImageLayer> frameLayers(const Project& project, double t)
     return layers;
 }
 
-const ForwardGrid& WarpCache::grid(const Project& project, const ProjectImages& images, const ImageLayer& layer)
+namespace {
+
+// Same sources and kernels, in the same order (targets do not matter to the lattice or the field cache).
+bool sameSources(const std::vector<SimplexPair>& a, const std::vector<SimplexPair>& b)
+{
+    if (a.size() != b.size()) {
+        return false;
+    }
+    for (std::size_t k = 0; k < a.size(); ++k) {
+        if (a[k].source.kind != b[k].source.kind || !(a[k].weight == b[k].weight)) {
+            return false;
+        }
+        for (int v = 0; v < vertexCount(a[k].source.kind); ++v) {
+            if (a[k].source.v[v] != b[k].source.v[v]) {
+                return false;
+            }
+        }
+    }
+    return true;
+}
+
+} // namespace
+
+WarpCache::Entry& WarpCache::update(const Project& project, const ProjectImages& images, const ImageLayer& layer,
+                                    bool moveAll)
 {
     const auto index = static_cast<std::size_t>(layer.imageIndex);
     if (m_entries.size() <= index) {
@@ -174,8 +198,9 @@ const ForwardGrid& WarpCache::grid(const Project& project, const ProjectImages& 
     }
     // Every frame goes through the cache, whatever came before it, so that a frame renders to the same pixels
     // whether it is the first of a shard or the hundredth of a clip (--frames shards concatenate exactly).
-    const bool cached = sameLattice && e.cache.pointCount() > 0 && e.cache.matches(layer.pairs);
+    const bool cached = sameLattice && !e.grid.rest.empty() && sameSources(e.sources, layer.pairs);
     bool rebuildLattice = !sameLattice || e.grid.rest.empty() || (!cached && m_kind == GridKind::Adaptive);
+    std::vector<Vec2> boundaryIn, boundaryOut;
     for (;;) {
         if (rebuildLattice) {
             if (m_kind == GridKind::Adaptive) {
@@ -204,15 +229,31 @@ const ForwardGrid& WarpCache::grid(const Project& project, const ProjectImages& 
                 e.placed[i] = toCanvas.apply(e.grid.rest[i]);
             }
             e.cache = FieldCache();
+            e.sources = layer.pairs;
             e.valid = true;
             ++m_builds;
         }
         e.grid.moved.resize(e.placed.size());
-        if (!e.cache.matches(layer.pairs) || e.cache.pointCount() != e.placed.size()) {
-            e.cache = FieldCache(e.placed, layer.pairs);
-            ++m_builds;
+        if (moveAll) {
+            if (!e.cache.matches(layer.pairs) || e.cache.pointCount() != e.placed.size()) {
+                e.cache = FieldCache(e.placed, layer.pairs);
+                e.sources = layer.pairs;
+                ++m_builds;
+            }
+            e.cache.evaluate(layer.pairs, e.grid.moved);
+        } else {
+            // Only the boundary decides the margin; the rest of `moved` is left as it was.
+            boundaryIn.resize(e.grid.boundary.size());
+            boundaryOut.resize(e.grid.boundary.size());
+            for (std::size_t i = 0; i < e.grid.boundary.size(); ++i) {
+                boundaryIn[i] = e.placed[e.grid.boundary[i]];
+            }
+            evaluateFieldFast(boundaryIn, layer.pairs, boundaryOut);
+            for (std::size_t i = 0; i < e.grid.boundary.size(); ++i) {
+                e.grid.moved[e.grid.boundary[i]] = boundaryOut[i];
+            }
+            e.sources = layer.pairs;
         }
-        e.cache.evaluate(layer.pairs, e.grid.moved);
         if (options.border == Border::Transparent || e.marginLevel >= kMaxMarginLevel ||
             gridCoversCanvas(e.grid, e.canvasW, e.canvasH)) {
             break;
@@ -221,7 +262,18 @@ const ForwardGrid& WarpCache::grid(const Project& project, const ProjectImages& 
         ++e.marginLevel;
         rebuildLattice = true;
     }
-    return e.grid;
+    return e;
+}
+
+const ForwardGrid& WarpCache::grid(const Project& project, const ProjectImages& images, const ImageLayer& layer)
+{
+    return update(project, images, layer, true).grid;
+}
+
+WarpCache::Lattice WarpCache::lattice(const Project& project, const ProjectImages& images, const ImageLayer& layer)
+{
+    const Entry& e = update(project, images, layer, false);
+    return Lattice{&e.grid, e.placed};
 }
 
 std::size_t WarpCache::bytes() const

@@ -7,6 +7,7 @@
 #include "core/project.h"
 #include "core/translation_field.h"
 
+#include <span>
 #include <vector>
 
 namespace simplicia {
@@ -67,6 +68,16 @@ public:
     /// The grid of `layer`, moved to the layer's targets. Forward mapping only.
     const ForwardGrid& grid(const Project& project, const ProjectImages& images, const ImageLayer& layer);
 
+    /// The same lattice as grid() would use, for an evaluator of the field elsewhere (the GL renderer's field
+    /// shader): rest, uv, indices, and `placed`, the rest positions carried onto the canvas (the field's input).
+    /// The field is evaluated only at the boundary vertices (evaluateFieldFast), to grow the clamp margin exactly
+    /// as grid() does; no field cache is built. `grid->moved` is not meaningful after this call.
+    struct Lattice {
+        const ForwardGrid* grid = nullptr;
+        std::span<const Vec2> placed;
+    };
+    Lattice lattice(const Project& project, const ProjectImages& images, const ImageLayer& layer);
+
     /// How many lattices and field caches were built (for tests and statistics).
     int builds() const { return m_builds; }
     /// Memory held by the field caches, in bytes.
@@ -81,8 +92,12 @@ private:
         bool valid = false;
         ForwardGrid grid;
         std::vector<Vec2> placed; ///< rest positions carried onto the canvas
+        std::vector<SimplexPair> sources; ///< the pairs the lattice was built for (sources and kernels count)
         FieldCache cache;
     };
+    // Brings the entry's lattice up to date for `layer`; with moveAll the whole grid is moved through the field
+    // cache (grid()), otherwise only its boundary (lattice()).
+    Entry& update(const Project& project, const ProjectImages& images, const ImageLayer& layer, bool moveAll);
     std::vector<Entry> m_entries; // by image index
     GridKind m_kind;
     double m_tolerance;

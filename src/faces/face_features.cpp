@@ -518,6 +518,23 @@ std::map<std::string, double> estimateFactors(const Project& project, const std:
     return out;
 }
 
+Expected<ExaggerateOptions> exaggerateFactors(std::optional<double> factor, const std::string& regions)
+{
+    ExaggerateOptions options;
+    options.factor = factor.value_or(1.0);
+    if (!std::isfinite(options.factor)) {
+        return fail("--factor must be a finite number");
+    }
+    if (!regions.empty()) {
+        auto parsed = parseRegions(regions);
+        if (!parsed) {
+            return fail(parsed.error().message);
+        }
+        options.regions = std::move(*parsed);
+    }
+    return options;
+}
+
 Expected<std::map<std::string, double>> parseRegions(const std::string& text)
 {
     std::map<std::string, double> out;

@@ -96,6 +96,10 @@ Expected<void> addFaceFeatures(Project& project, const std::vector<std::string>&
 std::map<std::string, double> estimateFactors(const Project& project, const std::vector<Vec2>& mean,
                                               const std::string& imageId, double t);
 
+/// The factor options of `exaggerate` and `landmarks` (--factor K, --region G=K,...): K (default 1) must be
+/// finite, and the regions parse (parseRegions). An error is one line naming the bad option.
+Expected<ExaggerateOptions> exaggerateFactors(std::optional<double> factor, const std::string& regions);
+
 /// "eyes=2,nose=1.5" -> {eyes: 2, nose: 1.5}; an error names the bad item.
 Expected<std::map<std::string, double>> parseRegions(const std::string& text);
 

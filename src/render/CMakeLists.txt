@@ -25,6 +25,7 @@ add_library(simplicia_gl STATIC
     shader_library.cpp
     headless_context.cpp
     gl_renderer.cpp
+    field_shader.cpp
     ${SIMPLICIA_SHADER_INC}
 )
 target_include_directories(simplicia_gl PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

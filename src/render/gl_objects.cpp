@@ -195,7 +195,8 @@ Expected<Shader> Shader::compile(std::string_view name, unsigned stage, std::str
     return shader;
 }
 
-Expected<Program> Program::link(std::string_view name, const Shader& vertex, const Shader& fragment)
+Expected<Program> Program::link(std::string_view name, const Shader& vertex, const Shader& fragment,
+                               std::span<const char* const> feedbackVaryings)
 {
     Program program(glCreateProgram());
     if (!program) {
@@ -203,6 +204,11 @@ Expected<Program> Program::link(std::string_view name, const Shader& vertex, con
     }
     SIMPLICIA_GL_CHECK(glAttachShader(program.id(), vertex.id()));
     SIMPLICIA_GL_CHECK(glAttachShader(program.id(), fragment.id()));
+    if (!feedbackVaryings.empty()) {
+        // Must precede the link: the varyings' layout in the feedback buffer is fixed when linking.
+        SIMPLICIA_GL_CHECK(glTransformFeedbackVaryings(program.id(), static_cast<GLsizei>(feedbackVaryings.size()),
+                                                       feedbackVaryings.data(), GL_INTERLEAVED_ATTRIBS));
+    }
     SIMPLICIA_GL_CHECK(glLinkProgram(program.id()));
     GLint ok = GL_FALSE;
     SIMPLICIA_GL_CHECK(glGetProgramiv(program.id(), GL_LINK_STATUS, &ok));

@@ -6,6 +6,7 @@
 #include "core/expected.h"
 
 #include <cstddef>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -125,7 +126,9 @@ private:
 class Program : public detail::Handle<detail::releaseProgram> {
 public:
     /// Links the two stages; on failure the error names the program and carries the linker's log.
-    static Expected<Program> link(std::string_view name, const Shader& vertex, const Shader& fragment);
+    /// `feedbackVaryings`, when given, are captured by transform feedback (GL_INTERLEAVED_ATTRIBS, in that order).
+    static Expected<Program> link(std::string_view name, const Shader& vertex, const Shader& fragment,
+                                  std::span<const char* const> feedbackVaryings = {});
 
     void use() const;
     /// -1 when the program has no active uniform of that name (then setting it is a no-op, as in GL).

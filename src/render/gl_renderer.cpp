@@ -4,6 +4,7 @@
 #include "core/raster.h"
 #include "core/translation_field.h"
 #include "render/gl.h"
+#include "render/field_shader.h"
 #include "render/gl_check.h"
 #include "render/gl_objects.h"
 #include "render/headless_context.h"
@@ -14,6 +15,7 @@
 #include <cstdint>
 #include <cstring>
 #include <optional>
+#include <span>
 #include <vector>
 
 namespace simplicia {
@@ -158,7 +160,11 @@ struct LayerMesh {
     gl::Buffer positions{GL_ARRAY_BUFFER};
     gl::Buffer uvs{GL_ARRAY_BUFFER};
     gl::Buffer indices{GL_ELEMENT_ARRAY_BUFFER};
+    gl::FieldPairBuffer pairs; // FieldEval::Shader: this frame's pairs for grid_field.vert
     std::vector<float> uvData; // what `uvs` holds
+    // FieldEval::Shader uploads the rest positions on the canvas, which change only with the lattice: the lattice
+    // generation they are from, 0 when `positions` holds moved (CPU) positions.
+    std::uint64_t restGeneration = 0;
     std::uint64_t generation = 0; // of the ForwardGrid lattice whose indices are uploaded
     std::size_t indexCount = 0;
 };
@@ -178,10 +184,20 @@ struct GlRenderer::Impl {
     GlTimings timings;
 
     std::optional<gl::Program> gridProgram;
+    std::optional<gl::Program> gridFieldProgram;
     std::optional<gl::Program> accumulateProgram;
     std::optional<gl::Program> solidProgram;
     int gridCanvasSize = -1;
     int gridImage = -1;
+    int fieldCanvasSize = -1;
+    int fieldImage = -1;
+    int fieldPairs = -1;
+    int fieldPairCount = -1;
+    // FieldEval::Auto: frames timed so far and the counted (second) frame time of each mode.
+    int autoFrames = 0;
+    double autoCpuMs = 0.0;
+    double autoShaderMs = 0.0;
+    FieldEval fieldUsed = FieldEval::Cpu;
     int accumulateLayer = -1;
     int accumulateWeight = -1;
     int solidColor = -1;
@@ -216,9 +232,16 @@ struct GlRenderer::Impl {
     Expected<void> init();
     Expected<void> ensureTargets(int w, int h);
     Expected<const gl::Texture*> imageTexture(int index, const Image& image);
-    void uploadMesh(LayerMesh& mesh, const ForwardGrid& grid, int imageW, int imageH);
-    /// Draws the mesh into `output` (cleared to transparent first), through the multisampled target if asked.
-    void warpPass(const LayerMesh& mesh, const gl::Texture& texture, bool multisample, Target& output);
+    /// positions: the moved ones (Cpu), or the rest ones on the canvas with `restGeneration` their lattice's
+    /// generation (Shader; uploaded only when the lattice changed).
+    void uploadMesh(LayerMesh& mesh, const ForwardGrid& grid, std::span<const Vec2> positions, int imageW, int imageH,
+                    std::uint64_t restGeneration = 0);
+    /// Draws the mesh into `output` (cleared to transparent first), through the multisampled target if asked;
+    /// with fieldShader, through grid_field.vert and the mesh's pairs.
+    void warpPass(const LayerMesh& mesh, const gl::Texture& texture, bool multisample, Target& output,
+                  bool fieldShader = false);
+    /// The mode this frame uses (FieldEval::Auto: Cpu, Cpu, Shader, Shader, then the faster).
+    FieldEval frameFieldEval() const;
     void accumulatePass(float weight);
     void backgroundPass(const glm::dvec4& background);
     Expected<void> drawFrame(const Project& project, const ProjectImages& images, double t, FrameStats* stats);
@@ -240,8 +263,8 @@ Expected<void> GlRenderer::Impl::init()
         const auto* version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
         description = std::string(renderer != nullptr ? renderer : "?") + ", " + (version != nullptr ? version : "?");
     }
-    for (auto [program, name] : {std::pair{&gridProgram, "grid"}, std::pair{&accumulateProgram, "accumulate"},
-                                 std::pair{&solidProgram, "solid"}}) {
+    for (auto [program, name] : {std::pair{&gridProgram, "grid"}, std::pair{&gridFieldProgram, "grid_field"},
+                                 std::pair{&accumulateProgram, "accumulate"}, std::pair{&solidProgram, "solid"}}) {
         Expected<gl::Program> built = gl::buildProgram(name);
         if (!built) {
             return std::unexpected(built.error());
@@ -250,6 +273,10 @@ Expected<void> GlRenderer::Impl::init()
     }
     gridCanvasSize = gridProgram->uniformLocation("uCanvasSize");
     gridImage = gridProgram->uniformLocation("uImage");
+    fieldCanvasSize = gridFieldProgram->uniformLocation("uCanvasSize");
+    fieldImage = gridFieldProgram->uniformLocation("uImage");
+    fieldPairs = gridFieldProgram->uniformLocation("uPairs");
+    fieldPairCount = gridFieldProgram->uniformLocation("uPairCount");
     accumulateLayer = accumulateProgram->uniformLocation("uLayer");
     accumulateWeight = accumulateProgram->uniformLocation("uWeight");
     solidColor = solidProgram->uniformLocation("uColor");
@@ -365,15 +392,21 @@ Expected<const gl::Texture*> GlRenderer::Impl::imageTexture(int index, const Ima
     return &slot->texture;
 }
 
-void GlRenderer::Impl::uploadMesh(LayerMesh& mesh, const ForwardGrid& grid, int imageW, int imageH)
+void GlRenderer::Impl::uploadMesh(LayerMesh& mesh, const ForwardGrid& grid, std::span<const Vec2> positions,
+                                  int imageW, int imageH, std::uint64_t restGeneration)
 {
     mesh.vao.bind();
-    positionData.resize(grid.moved.size() * 2);
-    for (std::size_t i = 0; i < grid.moved.size(); ++i) {
-        positionData[2 * i] = static_cast<float>(grid.moved[i].x);
-        positionData[2 * i + 1] = static_cast<float>(grid.moved[i].y);
+    if (restGeneration == 0 || restGeneration != mesh.restGeneration) {
+        positionData.resize(positions.size() * 2);
+        for (std::size_t i = 0; i < positions.size(); ++i) {
+            positionData[2 * i] = static_cast<float>(positions[i].x);
+            positionData[2 * i + 1] = static_cast<float>(positions[i].y);
+        }
+        mesh.positions.upload(positionData.data(), positionData.size() * sizeof(float),
+                              restGeneration == 0 ? GL_STREAM_DRAW : GL_STATIC_DRAW);
+        mesh.restGeneration = restGeneration;
     }
-    mesh.positions.upload(positionData.data(), positionData.size() * sizeof(float), GL_STREAM_DRAW);
+    mesh.positions.bind();
     SIMPLICIA_GL_CHECK(glEnableVertexAttribArray(0));
     SIMPLICIA_GL_CHECK(glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr));
 
@@ -403,7 +436,8 @@ void GlRenderer::Impl::uploadMesh(LayerMesh& mesh, const ForwardGrid& grid, int 
     mesh.indices.bind();
 }
 
-void GlRenderer::Impl::warpPass(const LayerMesh& mesh, const gl::Texture& texture, bool multisample, Target& output)
+void GlRenderer::Impl::warpPass(const LayerMesh& mesh, const gl::Texture& texture, bool multisample, Target& output,
+                                bool fieldShader)
 {
     const bool msaa = multisample && layerMsaa.has_value();
     const Target& target = msaa ? *layerMsaa : output;
@@ -424,9 +458,18 @@ void GlRenderer::Impl::warpPass(const LayerMesh& mesh, const gl::Texture& textur
     SIMPLICIA_GL_CHECK(glClearColor(0.0f, 0.0f, 0.0f, 0.0f));
     SIMPLICIA_GL_CHECK(glClear(GL_COLOR_BUFFER_BIT));
 
-    gridProgram->use();
-    SIMPLICIA_GL_CHECK(glUniform2f(gridCanvasSize, static_cast<float>(width), static_cast<float>(height)));
-    SIMPLICIA_GL_CHECK(glUniform1i(gridImage, 0));
+    if (fieldShader) {
+        gridFieldProgram->use();
+        SIMPLICIA_GL_CHECK(glUniform2f(fieldCanvasSize, static_cast<float>(width), static_cast<float>(height)));
+        SIMPLICIA_GL_CHECK(glUniform1i(fieldImage, 0));
+        SIMPLICIA_GL_CHECK(glUniform1i(fieldPairs, 1));
+        SIMPLICIA_GL_CHECK(glUniform1i(fieldPairCount, mesh.pairs.pairCount()));
+        mesh.pairs.bind(1);
+    } else {
+        gridProgram->use();
+        SIMPLICIA_GL_CHECK(glUniform2f(gridCanvasSize, static_cast<float>(width), static_cast<float>(height)));
+        SIMPLICIA_GL_CHECK(glUniform1i(gridImage, 0));
+    }
     texture.bind(0);
     mesh.vao.bind();
     SIMPLICIA_GL_CHECK(glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(mesh.indexCount), GL_UNSIGNED_INT, nullptr));
@@ -478,6 +521,7 @@ Expected<void> GlRenderer::Impl::drawFrame(const Project& project, const Project
     }
     timings = GlTimings{};
     const SavedState saved;
+    const FieldEval fieldEval = frameFieldEval();
     const Canvas& canvasSpec = images.canvas;
     if (Expected<void> ok = ensureTargets(canvasSpec.width, canvasSpec.height); !ok) {
         return ok;
@@ -532,7 +576,7 @@ Expected<void> GlRenderer::Impl::drawFrame(const Project& project, const Project
             SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST));
             SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST));
             SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 0));
-            uploadMesh(mesh, quad, width, height);
+            uploadMesh(mesh, quad, quad.moved, width, height);
             timings.upload += msSince(start);
             start = Clock::now();
             warpPass(mesh, *cpuLayer, false, output);
@@ -547,9 +591,20 @@ Expected<void> GlRenderer::Impl::drawFrame(const Project& project, const Project
         if (warpCache.clipWide() != options.clipGrid) {
             warpCache = WarpCache(GridKind::Adaptive, 0.25, options.clipGrid);
         }
-        const ForwardGrid& grid = warpCache.grid(project, images, frameLayer);
-        total.triangles += static_cast<std::int64_t>(grid.triangleCount());
-        total.folded += countFoldedTriangles(grid);
+        const bool shader = fieldEval == FieldEval::Shader;
+        const ForwardGrid* grid = nullptr;
+        std::span<const Vec2> positions;
+        if (shader) {
+            // The same lattice; the field is the vertex shader's. Folds are not counted (no moved positions here).
+            const WarpCache::Lattice lattice = warpCache.lattice(project, images, frameLayer);
+            grid = lattice.grid;
+            positions = lattice.placed;
+        } else {
+            grid = &warpCache.grid(project, images, frameLayer);
+            positions = grid->moved;
+            total.folded += countFoldedTriangles(*grid);
+        }
+        total.triangles += static_cast<std::int64_t>(grid->triangleCount());
         timings.grid += msSince(start);
 
         start = Clock::now();
@@ -557,11 +612,14 @@ Expected<void> GlRenderer::Impl::drawFrame(const Project& project, const Project
         if (!texture) {
             return std::unexpected(texture.error());
         }
-        uploadMesh(mesh, grid, image.width, image.height);
+        uploadMesh(mesh, *grid, positions, image.width, image.height, shader ? grid->generation : 0);
+        if (shader) {
+            mesh.pairs.upload(frameLayer.pairs);
+        }
         timings.upload += msSince(start);
 
         start = Clock::now();
-        warpPass(mesh, **texture, true, output);
+        warpPass(mesh, **texture, true, output, shader);
         if (!direct) {
             accumulatePass(static_cast<float>(frameLayer.weight));
         }
@@ -574,7 +632,30 @@ Expected<void> GlRenderer::Impl::drawFrame(const Project& project, const Project
     if (stats != nullptr) {
         *stats = total;
     }
+    fieldUsed = fieldEval;
+    if (options.fieldEval == FieldEval::Auto && autoFrames < 4) {
+        // The first frame of each mode warms it up (lattice and cache builds, texture uploads, shader JIT); the
+        // second is the one compared.
+        const double ms = timings.grid + timings.upload + timings.draw;
+        if (autoFrames == 1) {
+            autoCpuMs = ms;
+        } else if (autoFrames == 3) {
+            autoShaderMs = ms;
+        }
+        ++autoFrames;
+    }
     return {};
+}
+
+FieldEval GlRenderer::Impl::frameFieldEval() const
+{
+    if (options.fieldEval != FieldEval::Auto) {
+        return options.fieldEval;
+    }
+    if (autoFrames < 4) {
+        return autoFrames < 2 ? FieldEval::Cpu : FieldEval::Shader;
+    }
+    return autoShaderMs < autoCpuMs ? FieldEval::Shader : FieldEval::Cpu;
 }
 
 Image GlRenderer::Impl::readCanvas()
@@ -673,6 +754,9 @@ const GlOptions& GlRenderer::options() const
 
 void GlRenderer::setOptions(const GlOptions& options)
 {
+    if (options.fieldEval != m_impl->options.fieldEval) {
+        m_impl->autoFrames = 0; // Auto measures afresh
+    }
     m_impl->options = options;
 }
 
@@ -684,6 +768,11 @@ const GlTimings& GlRenderer::lastTimings() const
 int GlRenderer::effectiveSamples() const
 {
     return samplesFor(m_impl->options, m_impl->maxSamples);
+}
+
+FieldEval GlRenderer::fieldEvalUsed() const
+{
+    return m_impl->fieldUsed;
 }
 
 void GlRenderer::releaseTextures()

@@ -33,16 +33,28 @@ enum class FramebufferFormat {
     Rgba32F, ///< floats: the CPU twin's precision; for EXR and 16-bit TIFF output
 };
 
+/// Where the warp pass evaluates the field at the grid vertices.
+enum class FieldEval {
+    Cpu,    ///< core's WarpCache (source-only field cache, a weighted sum per vertex per frame): the default
+    Shader, ///< shaders/grid_field.vert, per vertex per frame; the CPU builds only the lattice. Fold counts are
+            ///< not available (FrameStats::folded stays 0): they need the moved positions on the CPU
+    Auto,   ///< times Cpu and Shader on the first frames (2 each, the second of each counted) and keeps the faster
+};
+
 struct GlOptions {
     bool mipmaps = true; ///< trilinear minification (extreme exaggeration squeezes regions, which would alias)
     int msaaSamples = 4; ///< multisampling of the warp pass; 0 or 1 is off. Clamped to what the driver has.
     FramebufferFormat format = FramebufferFormat::Rgba8;
     bool clipGrid = false; ///< build each image's adaptive grid for the whole clip (WarpCache clipWide), for exports
+    /// Cpu by default: on llvmpipe (2 cores) the cached CPU field is faster for animations, where the cache is
+    /// built once and a frame is a weighted sum (bench/gl: Cpu vs Shader); Shader pays the full kernel per vertex
+    /// per frame. Shader can win for one-off frames or on a real GPU; Auto measures.
+    FieldEval fieldEval = FieldEval::Cpu;
 };
 
 /// Wall-clock milliseconds of the last render() or draw(), on the calling thread.
 struct GlTimings {
-    double grid = 0.0;     ///< CPU: buildForwardGrid (field at every vertex) and countFoldedTriangles
+    double grid = 0.0;     ///< CPU: lattice and field at every vertex (Cpu) or lattice only (Shader), and folds
     double upload = 0.0;   ///< vertex/index buffers, and image textures on first use (cached afterwards)
     double draw = 0.0;     ///< warp, accumulate and background passes, waited for (glFinish)
     double readback = 0.0; ///< glReadPixels and the row flip (render() only)
@@ -80,6 +92,8 @@ public:
     const GlTimings& lastTimings() const;
     /// Multisampling actually used (after clamping to the driver's limit); 0 when off.
     int effectiveSamples() const;
+    /// The field evaluation the last frame used (Cpu or Shader; with FieldEval::Auto, what it has measured so far).
+    FieldEval fieldEvalUsed() const;
 
     /// Image textures are cached across frames, keyed by the image's storage, size and a content fingerprint.
     /// Call this after changing an image's pixels in place.

@@ -15,6 +15,7 @@ constexpr ShaderSource kShaders[] = {
 
 constexpr ProgramSource kPrograms[] = {
     {"grid", "grid.vert", "grid.frag"},
+    {"grid_field", "grid_field.vert", "grid.frag"},
     {"accumulate", "fullscreen.vert", "accumulate.frag"},
     {"solid", "fullscreen.vert", "solid.frag"},
 };
