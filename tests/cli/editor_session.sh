@@ -1,12 +1,12 @@
-# The interactive part of test_editor.sh, run inside xvfb-run. Environment: SIMPLICIA_BIN, SIMPLICIA_WORK.
+# The interactive part of test_editor.sh, run inside xvfb-run. Environment: SIMPLICIA_BIN, SIMPLICIA_WORK,
+# SIMPLICIA_SOURCE (editor_prepare in editor_lib.sh sets them).
 set -euo pipefail
-BIN=$SIMPLICIA_BIN
+source "$SIMPLICIA_SOURCE/tests/cli/editor_lib.sh"
 WORK=$SIMPLICIA_WORK
 LOG=$WORK/editor.log
 
-"$BIN" edit "$WORK/hopper.simplicia.json" --width 1600 --height 1000 --test-log \
-    --test-capture-on-save "$WORK/capture.png" >"$LOG" 2>"$WORK/editor.err" &
-PID=$!
+# The window, and the panes' view transforms from --test-log.
+editor_start "$LOG" "$WORK/hopper.simplicia.json" --test-capture-on-save "$WORK/capture.png"
 cleanup() {
     if kill -0 "$PID" 2>/dev/null; then
         kill "$PID" 2>/dev/null || true
@@ -14,22 +14,8 @@ cleanup() {
 }
 trap cleanup EXIT
 
-# The window, and the panes' view transforms from --test-log.
-WID=$(timeout 30 xdotool search --sync --onlyvisible --name "Simplicia" | head -1)
-for _ in $(seq 100); do
-    grep -q "^view source" "$LOG" && break
-    sleep 0.2
-done
-grep -q "^view source" "$LOG" || { echo "FAIL: the editor logged no view" >&2; cat "$WORK/editor.err" >&2; exit 1; }
-sleep 1
-xdotool windowfocus --sync "$WID" 2>/dev/null || true
-
 # screen POINT: window coordinates of canvas point (x, y) in pane source|result.
-screen() {
-    local pane=$1 x=$2 y=$3
-    grep "^view $pane " "$LOG" | tail -1 | awk -v x="$x" -v y="$y" \
-        '{ printf "%d %d\n", $3 + (x - $5) * $7 + 0.5, $4 + (y - $6) * $7 + 0.5 }'
-}
+screen() { editor_screen "$LOG" "$@"; }
 move() { # pane x y
     read -r sx sy < <(screen "$1" "$2" "$3")
     xdotool mousemove --window "$WID" "$sx" "$sy"

@@ -5,31 +5,13 @@
 # Usage: bash test_editor.sh SIMPLICIA_BIN SOURCE_DIR WORK_DIR
 set -euo pipefail
 
-BIN=$(realpath "$1")
-SRC=$(realpath "$2")
-WORK=$3
-
-if ! "$BIN" --help 2>&1 | grep -q "edit"; then
-    echo "SKIP: this simplicia was built without the editor"
-    exit 0
-fi
-for tool in xvfb-run xdotool import convert python3; do
-    if ! command -v "$tool" >/dev/null; then
-        echo "FAIL: $tool is missing (CI installs xvfb, xauth, xdotool and imagemagick)" >&2
-        exit 1
-    fi
-done
-
-rm -rf "$WORK"
-mkdir -p "$WORK/faces" "$WORK/config"
-WORK=$(realpath "$WORK")
+source "$(dirname "$(realpath "$0")")/editor_lib.sh"
+editor_prepare "$1" "$2" "$3" convert
 cp "$SRC/examples/hopper_caricature.simplicia.json" "$WORK/hopper.simplicia.json"
 cp "$SRC/examples/faces/grace_hopper.jpg" "$WORK/faces/"
 cp "$WORK/hopper.simplicia.json" "$WORK/original.json"
 
-export XDG_CONFIG_HOME="$WORK/config"
-export SIMPLICIA_BIN="$BIN" SIMPLICIA_WORK="$WORK" SIMPLICIA_SOURCE="$SRC"
-xvfb-run -a -s "-screen 0 1600x1000x24" bash "$SRC/tests/cli/editor_session.sh"
+editor_run_inner "$SRC/tests/cli/editor_session.sh"
 
 # The saved project gained one line feature, placed where we clicked, whose target was dragged away.
 python3 - "$WORK/original.json" "$WORK/hopper.simplicia.json" "$WORK/undone.json" <<'EOF'

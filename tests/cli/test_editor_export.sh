@@ -7,21 +7,13 @@
 # Usage: bash test_editor_export.sh SIMPLICIA_BIN SOURCE_DIR WORK_DIR
 set -euo pipefail
 
+source "$(dirname "$(realpath "$0")")/editor_lib.sh"
+
 if [ "${1:-}" = "--inner" ]; then
-    BIN=$SIMPLICIA_BIN
     WORK=$SIMPLICIA_WORK
     LOG=$WORK/editor.log
-    "$BIN" edit "$WORK/hopper.simplicia.json" --width 1600 --height 1000 --test-log >"$LOG" 2>"$WORK/editor.err" &
-    PID=$!
+    editor_start "$LOG" "$WORK/hopper.simplicia.json"
     trap 'kill -9 "$PID" 2>/dev/null || true' EXIT
-    WID=$(timeout 30 xdotool search --sync --onlyvisible --name "Simplicia" | head -1)
-    for _ in $(seq 100); do
-        grep -q "^view source" "$LOG" && break
-        sleep 0.2
-    done
-    grep -q "^view source" "$LOG" || { echo "FAIL: the editor logged no view" >&2; cat "$WORK/editor.err" >&2; exit 1; }
-    sleep 1
-    xdotool windowfocus --sync "$WID" 2>/dev/null || true
     xdotool key --clearmodifiers ctrl+e
     sleep 1
     xdotool key --clearmodifiers Return
@@ -46,40 +38,15 @@ if [ "${1:-}" = "--inner" ]; then
     grep -qx "image/png" "$WORK/targets.txt" || { echo "FAIL: the clipboard offers $(cat "$WORK/targets.txt")" >&2; exit 1; }
     timeout 10 xclip -selection clipboard -t image/png -o >"$WORK/clipboard.png"
     # The editor stayed responsive: it still draws and quits on Ctrl+Q (nothing unsaved).
-    xdotool key --clearmodifiers ctrl+q
-    for _ in $(seq 50); do
-        kill -0 "$PID" 2>/dev/null || break
-        sleep 0.2
-    done
-    if kill -0 "$PID" 2>/dev/null; then
-        echo "FAIL: the editor did not quit" >&2
-        exit 1
-    fi
+    editor_quit "after the export"
     echo "export session done"
     exit 0
 fi
 
-BIN=$(realpath "$1")
-SRC=$(realpath "$2")
-WORK=$3
-if ! "$BIN" --help 2>&1 | grep -q "edit"; then
-    echo "SKIP: this simplicia was built without the editor"
-    exit 0
-fi
-for tool in xvfb-run xdotool import ffprobe ffmpeg xclip; do
-    if ! command -v "$tool" >/dev/null; then
-        echo "FAIL: $tool is missing (CI installs xvfb, xauth, xdotool, imagemagick, ffmpeg and xclip)" >&2
-        exit 1
-    fi
-done
-rm -rf "$WORK"
-mkdir -p "$WORK/faces" "$WORK/config" "$WORK/state"
-WORK=$(realpath "$WORK")
+editor_prepare "$1" "$2" "$3" ffprobe ffmpeg xclip
 cp "$SRC/examples/hopper_animated.simplicia.json" "$WORK/hopper.simplicia.json"
 cp "$SRC/examples/faces/grace_hopper.jpg" "$WORK/faces/"
-export XDG_CONFIG_HOME="$WORK/config" XDG_STATE_HOME="$WORK/state"
-export SIMPLICIA_BIN="$BIN" SIMPLICIA_WORK="$WORK"
-xvfb-run -a -s "-screen 0 1600x1000x24" bash "$(realpath "$0")" --inner
+editor_run_inner "$0"
 
 test -s "$WORK/hopper.mp4" || { echo "FAIL: no $WORK/hopper.mp4" >&2; exit 1; }
 frames=$(ffprobe -v error -select_streams v:0 -count_frames -show_entries stream=nb_read_frames -of csv=p=0 "$WORK/hopper.mp4")

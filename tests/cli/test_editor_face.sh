@@ -12,31 +12,14 @@
 # Usage: bash test_editor_face.sh SIMPLICIA_BIN SOURCE_DIR WORK_DIR
 set -euo pipefail
 
+source "$(dirname "$(realpath "$0")")/editor_lib.sh"
+
 if [ "${1:-}" = "--inner" ]; then
-    BIN=$SIMPLICIA_BIN
     WORK=$SIMPLICIA_WORK
     LOG=$WORK/editor.log
-    "$BIN" edit "$WORK/hopper.simplicia.json" --width 1600 --height 1000 --test-log >"$LOG" 2>"$WORK/editor.err" &
-    PID=$!
+    editor_start "$LOG" "$WORK/hopper.simplicia.json"
     trap 'kill -9 "$PID" 2>/dev/null || true' EXIT
-    WID=$(timeout 30 xdotool search --sync --onlyvisible --name "Simplicia" | head -1)
-    for _ in $(seq 100); do
-        grep -q "^view source" "$LOG" && break
-        sleep 0.2
-    done
-    grep -q "^view source" "$LOG" || { echo "FAIL: the editor logged no view" >&2; cat "$WORK/editor.err" >&2; exit 1; }
-    sleep 1
-    xdotool windowfocus --sync "$WID" 2>/dev/null || true
-    # wait_log PATTERN WHAT: wait up to 60 s for a line of the log.
-    wait_log() {
-        for _ in $(seq 240); do
-            grep -Eq "$1" "$LOG" && return 0
-            sleep 0.25
-        done
-        echo "FAIL: $2 (no '$1' in the log)" >&2
-        cat "$WORK/editor.err" >&2
-        exit 1
-    }
+    wait_log() { editor_wait_log "$LOG" "$1" "$2"; }
     # save_as NAME: Ctrl+S, then keep a copy of what was saved.
     saves=0
     save_as() {
@@ -66,16 +49,12 @@ if [ "${1:-}" = "--inner" ]; then
     click_at "$lx" "$ly"
     read -r _ _ hx hy _ _ < <(grep "^group jaw " "$LOG" | tail -1)
     click_at "$hx" "$hy"
-    screen() { # pane x y
-        grep "^view $1 " "$LOG" | tail -1 | awk -v x="$2" -v y="$3" \
-            '{ printf "%d %d\n", $3 + (x - $5) * $7 + 0.5, $4 + (y - $6) * $7 + 0.5 }'
-    }
     for id in nose-tip chin-tip; do
         read -r px py < <(python3 -c "
 import json, sys
 f = next(f for f in json.load(open('$WORK/detected.json'))['features'] if f['id'] == '$id')
 print(*f['source']['hopper'][0])")
-        read -r sx sy < <(screen result "$px" "$py")
+        read -r sx sy < <(editor_screen "$LOG" result "$px" "$py")
         xdotool mousemove --window "$WID" "$sx" "$sy"
         sleep 0.3
         xdotool mousedown 1
@@ -99,39 +78,16 @@ print(*f['source']['hopper'][0])")
     xdotool key --clearmodifiers ctrl+z
     sleep 0.5
     save_as undone.json
-    xdotool key --clearmodifiers ctrl+q
-    for _ in $(seq 50); do
-        kill -0 "$PID" 2>/dev/null || break
-        sleep 0.2
-    done
-    if kill -0 "$PID" 2>/dev/null; then
-        echo "FAIL: the editor did not quit" >&2
-        exit 1
-    fi
+    editor_quit "after the last save"
     echo "face session done"
     exit 0
 fi
 
-BIN=$(realpath "$1")
-SRC=$(realpath "$2")
-WORK=$3
-if ! "$BIN" --help 2>&1 | grep -q "edit"; then
-    echo "SKIP: this simplicia was built without the editor"
-    exit 0
-fi
+editor_prepare "$1" "$2" "$3"
 if ! "$BIN" --help 2>&1 | grep -q "landmarks"; then
     echo "FAIL: this simplicia was built without dlib (CI installs libdlib-dev and libdlib-data)" >&2
     exit 1
 fi
-for tool in xvfb-run xdotool import python3; do
-    if ! command -v "$tool" >/dev/null; then
-        echo "FAIL: $tool is missing (CI installs xvfb, xauth, xdotool and imagemagick)" >&2
-        exit 1
-    fi
-done
-rm -rf "$WORK"
-mkdir -p "$WORK/faces" "$WORK/config" "$WORK/state"
-WORK=$(realpath "$WORK")
 cp "$SRC/examples/faces/grace_hopper.jpg" "$WORK/faces/"
 cat >"$WORK/hopper.simplicia.json" <<'JSON'
 {
@@ -143,9 +99,7 @@ cat >"$WORK/hopper.simplicia.json" <<'JSON'
   "features": []
 }
 JSON
-export XDG_CONFIG_HOME="$WORK/config" XDG_STATE_HOME="$WORK/state"
-export SIMPLICIA_BIN="$BIN" SIMPLICIA_WORK="$WORK"
-xvfb-run -a -s "-screen 0 1600x1000x24" bash "$(realpath "$0")" --inner
+editor_run_inner "$0"
 
 "$BIN" landmarks "$WORK/faces/grace_hopper.jpg" --id hopper -o "$WORK/cli-landmarks.json" --quiet
 "$BIN" exaggerate "$WORK/detected.json" --factor 3 -o "$WORK/cli-factor3.json" --quiet

@@ -8,33 +8,19 @@
 # Usage: bash test_editor_recovery.sh SIMPLICIA_BIN SOURCE_DIR WORK_DIR
 set -euo pipefail
 
+source "$(dirname "$(realpath "$0")")/editor_lib.sh"
+
 if [ "${1:-}" = "--inner" ]; then
-    BIN=$SIMPLICIA_BIN
     WORK=$SIMPLICIA_WORK
-    start_editor() { # LOG [INPUT ...] (default: the project)
+    start_editor() { # LOG [INPUT ...] (default: the project; --none: no file)
         local log=$1
         shift
         if [ "$#" -eq 0 ]; then set -- "$WORK/hopper.simplicia.json"; fi
         [ "$1" = "--none" ] && shift
-        "$BIN" edit "$@" --width 1600 --height 1000 --test-log >"$log" 2>>"$WORK/editor.err" &
-        PID=$!
-        WID=$(timeout 30 xdotool search --sync --onlyvisible --name "Simplicia" | head -1)
-        for _ in $(seq 100); do
-            grep -q "^view source" "$log" && break
-            sleep 0.2
-        done
-        grep -q "^view source" "$log" || { echo "FAIL: the editor logged no view" >&2; cat "$WORK/editor.err" >&2; exit 1; }
-        sleep 1
-        xdotool windowfocus --sync "$WID" 2>/dev/null || true
+        editor_start "$log" "$@"
     }
-    screen() { # LOG pane x y
-        grep "^view $2 " "$1" | tail -1 | awk -v x="$3" -v y="$4" \
-            '{ printf "%d %d\n", $3 + (x - $5) * $7 + 0.5, $4 + (y - $6) * $7 + 0.5 }'
-    }
-    key() {
-        xdotool key --clearmodifiers "$1"
-        sleep 0.5
-    }
+    screen() { editor_screen "$@"; } # LOG pane x y
+    key() { editor_key "$1"; }
     trap 'kill -9 "$PID" 2>/dev/null || true' EXIT
 
     # 1. A change, the autosave, and a crash.
@@ -62,15 +48,7 @@ if [ "${1:-}" = "--inner" ]; then
     sleep 0.5
     key ctrl+s
     sleep 1
-    key ctrl+q
-    for _ in $(seq 50); do
-        kill -0 "$PID" 2>/dev/null || break
-        sleep 0.2
-    done
-    if kill -0 "$PID" 2>/dev/null; then
-        echo "FAIL: the editor did not quit after saving the recovered project" >&2
-        exit 1
-    fi
+    editor_quit "after saving the recovered project"
     test -z "$(ls -A "$XDG_STATE_HOME/simplicia/recovery/")" || { echo "FAIL: the save left the recovery file" >&2; exit 1; }
 
     # 3. A project that was never saved: the image alone, a point, the autosave, a crash.
@@ -105,28 +83,12 @@ if [ "${1:-}" = "--inner" ]; then
     exit 0
 fi
 
-BIN=$(realpath "$1")
-SRC=$(realpath "$2")
-WORK=$3
-if ! "$BIN" --help 2>&1 | grep -q "edit"; then
-    echo "SKIP: this simplicia was built without the editor"
-    exit 0
-fi
-for tool in xvfb-run xdotool import python3; do
-    if ! command -v "$tool" >/dev/null; then
-        echo "FAIL: $tool is missing (CI installs xvfb, xauth, xdotool and imagemagick)" >&2
-        exit 1
-    fi
-done
-rm -rf "$WORK"
-mkdir -p "$WORK/faces" "$WORK/config" "$WORK/state"
-WORK=$(realpath "$WORK")
+editor_prepare "$1" "$2" "$3"
 cp "$SRC/examples/hopper_caricature.simplicia.json" "$WORK/hopper.simplicia.json"
 cp "$SRC/examples/faces/grace_hopper.jpg" "$WORK/faces/"
 cp "$WORK/hopper.simplicia.json" "$WORK/original.json"
-export XDG_CONFIG_HOME="$WORK/config" XDG_STATE_HOME="$WORK/state" SIMPLICIA_AUTOSAVE_SECONDS=1
-export SIMPLICIA_BIN="$BIN" SIMPLICIA_WORK="$WORK"
-xvfb-run -a -s "-screen 0 1600x1000x24" bash "$(realpath "$0")" --inner
+export SIMPLICIA_AUTOSAVE_SECONDS=1
+editor_run_inner "$0"
 
 python3 - "$WORK/original.json" "$WORK/hopper.simplicia.json" <<'PY'
 import json, math, sys

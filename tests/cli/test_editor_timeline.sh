@@ -6,25 +6,14 @@
 # Usage: bash test_editor_timeline.sh SIMPLICIA_BIN SOURCE_DIR WORK_DIR
 set -euo pipefail
 
+source "$(dirname "$(realpath "$0")")/editor_lib.sh"
+
 if [ "${1:-}" = "--inner" ]; then
-    BIN=$SIMPLICIA_BIN
     WORK=$SIMPLICIA_WORK
     LOG=$WORK/editor.log
-    "$BIN" edit "$WORK/hopper.simplicia.json" --width 1600 --height 1000 --test-log >"$LOG" 2>"$WORK/editor.err" &
-    PID=$!
+    editor_start "$LOG" "$WORK/hopper.simplicia.json"
     trap 'kill -9 "$PID" 2>/dev/null || true' EXIT
-    WID=$(timeout 30 xdotool search --sync --onlyvisible --name "Simplicia" | head -1)
-    for _ in $(seq 100); do
-        grep -q "^view source" "$LOG" && break
-        sleep 0.2
-    done
-    grep -q "^view source" "$LOG" || { echo "FAIL: the editor logged no view" >&2; cat "$WORK/editor.err" >&2; exit 1; }
-    sleep 1
-    xdotool windowfocus --sync "$WID" 2>/dev/null || true
-    screen() { # pane x y
-        grep "^view $1 " "$LOG" | tail -1 | awk -v x="$2" -v y="$3" \
-            '{ printf "%d %d\n", $3 + (x - $5) * $7 + 0.5, $4 + (y - $6) * $7 + 0.5 }'
-    }
+    screen() { editor_screen "$LOG" "$@"; } # pane x y
     moveto() { # pane x y
         read -r sx sy < <(screen "$1" "$2" "$3")
         xdotool mousemove --window "$WID" "$sx" "$sy"
@@ -96,41 +85,16 @@ if [ "${1:-}" = "--inner" ]; then
     import -window root "$WORK/timeline.png"
     key ctrl+s
     sleep 1
-    key ctrl+q
-    for _ in $(seq 50); do
-        kill -0 "$PID" 2>/dev/null || break
-        sleep 0.2
-    done
-    if kill -0 "$PID" 2>/dev/null; then
-        echo "FAIL: the editor did not quit" >&2
-        exit 1
-    fi
+    editor_quit "after saving"
     echo "timeline session done"
     exit 0
 fi
 
-BIN=$(realpath "$1")
-SRC=$(realpath "$2")
-WORK=$3
-if ! "$BIN" --help 2>&1 | grep -q "edit"; then
-    echo "SKIP: this simplicia was built without the editor"
-    exit 0
-fi
-for tool in xvfb-run xdotool import python3; do
-    if ! command -v "$tool" >/dev/null; then
-        echo "FAIL: $tool is missing (CI installs xvfb, xauth, xdotool and imagemagick)" >&2
-        exit 1
-    fi
-done
-rm -rf "$WORK"
-mkdir -p "$WORK/faces" "$WORK/config" "$WORK/state"
-WORK=$(realpath "$WORK")
+editor_prepare "$1" "$2" "$3"
 cp "$SRC/examples/hopper_animated.simplicia.json" "$WORK/hopper.simplicia.json"
 cp "$SRC/examples/faces/grace_hopper.jpg" "$WORK/faces/"
 cp "$WORK/hopper.simplicia.json" "$WORK/original.json"
-export XDG_CONFIG_HOME="$WORK/config" XDG_STATE_HOME="$WORK/state"
-export SIMPLICIA_BIN="$BIN" SIMPLICIA_WORK="$WORK"
-xvfb-run -a -s "-screen 0 1600x1000x24" bash "$(realpath "$0")" --inner
+editor_run_inner "$0"
 
 python3 - "$WORK/original.json" "$WORK/hopper.simplicia.json" "$WORK/editor.log" <<'PY'
 import json, math, sys
