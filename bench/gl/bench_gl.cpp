@@ -3,12 +3,15 @@
 // the CPU twin at the same sizes for comparison.
 // Run: ./build/bench/gl/simplicia_bench_gl   (figures and machine in bench/README.md)
 #include "core/frame.h"
+#include "core/project_io.h"
 #include "render/gl_renderer.h"
 
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
 #include <memory>
+#include <optional>
+#include <random>
 #include <string>
 
 using namespace simplicia;
@@ -161,6 +164,105 @@ void BM_CpuFrame(benchmark::State& state)
     state.SetLabel(std::to_string(w) + "x" + std::to_string(h) + " spacing " + std::to_string(state.range(1)));
 }
 BENCHMARK(BM_CpuFrame)->ArgsProduct({{720, 1080}, {4, 8}})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+
+// Field on the CPU (WarpCache) vs in the vertex shader (grid_field.vert), one frame, defaults (mip + 4x MSAA),
+// draw only. range(0): 0 = Cpu, 1 = Shader. range(1), the workload:
+//   0: 1024^2 image and canvas, 50 mixed features (points, lines, triangles; exp, mu = 64 px), the frame repeated
+//      (Cpu: one cached weighted sum per vertex per frame);
+//   1: the same, but every frame moves the sources by 1/1000 px, so the lattice and the CPU field cache are
+//      rebuilt each frame: the cost of a one-off still or of dragging a source;
+//   2: examples/hopper_animated.simplicia.json played through its frames.
+Workload fiftyFeatures(double shift)
+{
+    constexpr int size = 1024;
+    Workload wl;
+    wl.project.canvas = Canvas{size, size, {0, 0, 0, 1}};
+    ProjectImage img;
+    img.id = "a";
+    img.path = "synthetic";
+    wl.project.images = {img};
+    wl.project.defaults.gridSpacing = 4.0;
+    wl.project.defaults.weight = WeightKernel{KernelKind::Exp, size / 16.0};
+    std::mt19937 rng(2);
+    std::uniform_real_distribution<double> u(0.1 * size, 0.9 * size);
+    std::uniform_real_distribution<double> j(-1, 1);
+    const double s = size / 40.0;
+    while (wl.project.features.size() < 50) {
+        const auto kind = static_cast<SimplexKind>(1 + wl.project.features.size() % 3);
+        const Vec2 c(u(rng), u(rng));
+        std::vector<Vec2> src, dst;
+        for (int v = 0; v < vertexCount(kind); ++v) {
+            src.push_back(c + s * Vec2(j(rng), j(rng)) + Vec2(shift, 0.0));
+            dst.push_back(src.back() + 0.3 * s * Vec2(j(rng), j(rng)));
+        }
+        Simplex probe;
+        probe.kind = kind;
+        std::copy(src.begin(), src.end(), probe.v.begin());
+        if (validateSource(probe).empty()) {
+            wl.project.features.push_back(feature("f" + std::to_string(wl.project.features.size()), kind, src, dst));
+        }
+    }
+    wl.images.images = {gradientImage(size, size)};
+    wl.images.canvas = *wl.project.canvas;
+    return wl;
+}
+
+void BM_GlFieldEval(benchmark::State& state)
+{
+    GlRenderer* r = renderer(state);
+    if (r == nullptr) {
+        return;
+    }
+    const bool shader = state.range(0) != 0;
+    const int workloadKind = static_cast<int>(state.range(1));
+    GlOptions options;
+    options.fieldEval = shader ? FieldEval::Shader : FieldEval::Cpu;
+    r->setOptions(options);
+    std::vector<Workload> workloads;
+    if (workloadKind == 2) {
+        auto loaded = loadProject(std::string(SIMPLICIA_SOURCE_DIR) + "/examples/hopper_animated.simplicia.json");
+        auto images = loaded ? loadProjectImages(loaded->project) : Expected<ProjectImages>(fail("no project"));
+        if (!loaded || !images) {
+            state.SkipWithError("examples/hopper_animated.simplicia.json does not load");
+            return;
+        }
+        workloads.push_back(Workload{loaded->project, *images});
+    } else {
+        workloads.push_back(fiftyFeatures(0.0));
+        if (workloadKind == 1) {
+            workloads.push_back(fiftyFeatures(1e-3));
+        }
+    }
+    const std::int64_t frames = workloadKind == 2 ? workloads[0].project.frameCount() : 1;
+    (void)r->draw(workloads[0].project, workloads[0].images, 0.0); // textures, targets, shader JIT: not timed
+    GlTimings sum;
+    std::int64_t k = 0;
+    FrameStats stats;
+    for (auto _ : state) {
+        const Workload& wl = workloads[static_cast<std::size_t>(k) % workloads.size()];
+        const double t = workloadKind == 2 ? wl.project.frameTime(k % frames) : 0.0;
+        (void)r->draw(wl.project, wl.images, t, &stats);
+        const GlTimings& g = r->lastTimings();
+        sum.grid += g.grid;
+        sum.upload += g.upload;
+        sum.draw += g.draw;
+        ++k;
+    }
+    const auto n = static_cast<double>(state.iterations());
+    state.counters["fps"] = benchmark::Counter(n, benchmark::Counter::kIsRate);
+    state.counters["field_ms"] = sum.grid / n;
+    state.counters["upload_ms"] = sum.upload / n;
+    state.counters["draw_ms"] = sum.draw / n;
+    state.counters["triangles"] = static_cast<double>(stats.triangles);
+    static const char* const names[] = {"1024^2/50 features, repeated", "1024^2/50 features, sources change",
+                                        "hopper_animated, played"};
+    state.SetLabel(std::string(shader ? "Shader: " : "Cpu: ") + names[workloadKind]);
+}
+BENCHMARK(BM_GlFieldEval)
+    ->ArgsProduct({{0, 1}, {0, 1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(2.0);
 
 } // namespace
 

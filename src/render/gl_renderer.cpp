@@ -160,11 +160,16 @@ struct LayerMesh {
     gl::Buffer positions{GL_ARRAY_BUFFER};
     gl::Buffer uvs{GL_ARRAY_BUFFER};
     gl::Buffer indices{GL_ELEMENT_ARRAY_BUFFER};
-    gl::FieldPairBuffer pairs; // FieldEval::Shader: this frame's pairs for grid_field.vert
+    // FieldEval::Shader: grid_field.vert moves the rest positions (on the canvas; they change only with the
+    // lattice) into `positions` by transform feedback, once per vertex, and the grid pass draws those. Drawing
+    // through grid_field.vert directly would shade a vertex for each triangle that uses it (llvmpipe's vertex
+    // cache is small): about 3 times the field evaluations.
+    gl::VertexArray fieldVao;
+    gl::Buffer restPositions{GL_ARRAY_BUFFER};
+    gl::FieldPairBuffer pairs; // this frame's pairs for grid_field.vert
+    std::uint64_t restGeneration = 0; // the lattice generation `restPositions` holds, 0 for none
+    std::size_t vertexCount = 0;
     std::vector<float> uvData; // what `uvs` holds
-    // FieldEval::Shader uploads the rest positions on the canvas, which change only with the lattice: the lattice
-    // generation they are from, 0 when `positions` holds moved (CPU) positions.
-    std::uint64_t restGeneration = 0;
     std::uint64_t generation = 0; // of the ForwardGrid lattice whose indices are uploaded
     std::size_t indexCount = 0;
 };
@@ -190,7 +195,6 @@ struct GlRenderer::Impl {
     int gridCanvasSize = -1;
     int gridImage = -1;
     int fieldCanvasSize = -1;
-    int fieldImage = -1;
     int fieldPairs = -1;
     int fieldPairCount = -1;
     // FieldEval::Auto: frames timed so far and the counted (second) frame time of each mode.
@@ -263,8 +267,22 @@ Expected<void> GlRenderer::Impl::init()
         const auto* version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
         description = std::string(renderer != nullptr ? renderer : "?") + ", " + (version != nullptr ? version : "?");
     }
-    for (auto [program, name] : {std::pair{&gridProgram, "grid"}, std::pair{&gridFieldProgram, "grid_field"},
-                                 std::pair{&accumulateProgram, "accumulate"}, std::pair{&solidProgram, "solid"}}) {
+    {
+        // grid_field.vert writes its moved positions by transform feedback (the varyings are fixed at link time).
+        Expected<gl::Shader> vertex = gl::compileShader("grid_field.vert");
+        Expected<gl::Shader> fragment = gl::compileShader("grid.frag");
+        if (!vertex || !fragment) {
+            return std::unexpected(!vertex ? vertex.error() : fragment.error());
+        }
+        const char* const varyings[] = {"vMoved"};
+        Expected<gl::Program> built = gl::Program::link("grid_field", *vertex, *fragment, varyings);
+        if (!built) {
+            return std::unexpected(built.error());
+        }
+        gridFieldProgram.emplace(std::move(*built));
+    }
+    for (auto [program, name] : {std::pair{&gridProgram, "grid"}, std::pair{&accumulateProgram, "accumulate"},
+                                 std::pair{&solidProgram, "solid"}}) {
         Expected<gl::Program> built = gl::buildProgram(name);
         if (!built) {
             return std::unexpected(built.error());
@@ -274,7 +292,6 @@ Expected<void> GlRenderer::Impl::init()
     gridCanvasSize = gridProgram->uniformLocation("uCanvasSize");
     gridImage = gridProgram->uniformLocation("uImage");
     fieldCanvasSize = gridFieldProgram->uniformLocation("uCanvasSize");
-    fieldImage = gridFieldProgram->uniformLocation("uImage");
     fieldPairs = gridFieldProgram->uniformLocation("uPairs");
     fieldPairCount = gridFieldProgram->uniformLocation("uPairCount");
     accumulateLayer = accumulateProgram->uniformLocation("uLayer");
@@ -396,15 +413,33 @@ void GlRenderer::Impl::uploadMesh(LayerMesh& mesh, const ForwardGrid& grid, std:
                                   int imageW, int imageH, std::uint64_t restGeneration)
 {
     mesh.vao.bind();
-    if (restGeneration == 0 || restGeneration != mesh.restGeneration) {
+    auto toFloats = [&] {
         positionData.resize(positions.size() * 2);
         for (std::size_t i = 0; i < positions.size(); ++i) {
             positionData[2 * i] = static_cast<float>(positions[i].x);
             positionData[2 * i + 1] = static_cast<float>(positions[i].y);
         }
-        mesh.positions.upload(positionData.data(), positionData.size() * sizeof(float),
-                              restGeneration == 0 ? GL_STREAM_DRAW : GL_STATIC_DRAW);
-        mesh.restGeneration = restGeneration;
+    };
+    mesh.vertexCount = positions.size();
+    if (restGeneration == 0) {
+        toFloats();
+        mesh.positions.upload(positionData.data(), positionData.size() * sizeof(float), GL_STREAM_DRAW);
+    } else {
+        if (restGeneration != mesh.restGeneration) {
+            toFloats();
+            mesh.fieldVao.bind();
+            mesh.restPositions.upload(positionData.data(), positionData.size() * sizeof(float), GL_STATIC_DRAW);
+            SIMPLICIA_GL_CHECK(glEnableVertexAttribArray(0));
+            SIMPLICIA_GL_CHECK(glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr));
+            SIMPLICIA_GL_CHECK(glDisableVertexAttribArray(1));
+            mesh.restGeneration = restGeneration;
+            mesh.vao.bind();
+        }
+        // The transform feedback pass fills it.
+        const std::size_t bytes = positions.size() * 2 * sizeof(float);
+        if (mesh.positions.size() != bytes) {
+            mesh.positions.upload(nullptr, bytes, GL_DYNAMIC_COPY);
+        }
     }
     mesh.positions.bind();
     SIMPLICIA_GL_CHECK(glEnableVertexAttribArray(0));
@@ -455,21 +490,29 @@ void GlRenderer::Impl::warpPass(const LayerMesh& mesh, const gl::Texture& textur
     } else {
         SIMPLICIA_GL_CHECK(glDisable(GL_MULTISAMPLE));
     }
-    SIMPLICIA_GL_CHECK(glClearColor(0.0f, 0.0f, 0.0f, 0.0f));
-    SIMPLICIA_GL_CHECK(glClear(GL_COLOR_BUFFER_BIT));
-
     if (fieldShader) {
+        // The field pass: rest positions -> moved positions, one shader invocation per vertex, no fragments. Before
+        // the clear, which the rasteriser discard would discard too; a complete framebuffer is bound, as a draw needs.
         gridFieldProgram->use();
         SIMPLICIA_GL_CHECK(glUniform2f(fieldCanvasSize, static_cast<float>(width), static_cast<float>(height)));
-        SIMPLICIA_GL_CHECK(glUniform1i(fieldImage, 0));
         SIMPLICIA_GL_CHECK(glUniform1i(fieldPairs, 1));
         SIMPLICIA_GL_CHECK(glUniform1i(fieldPairCount, mesh.pairs.pairCount()));
         mesh.pairs.bind(1);
-    } else {
-        gridProgram->use();
-        SIMPLICIA_GL_CHECK(glUniform2f(gridCanvasSize, static_cast<float>(width), static_cast<float>(height)));
-        SIMPLICIA_GL_CHECK(glUniform1i(gridImage, 0));
+        mesh.fieldVao.bind();
+        SIMPLICIA_GL_CHECK(glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, mesh.positions.id()));
+        SIMPLICIA_GL_CHECK(glEnable(GL_RASTERIZER_DISCARD));
+        SIMPLICIA_GL_CHECK(glBeginTransformFeedback(GL_POINTS));
+        SIMPLICIA_GL_CHECK(glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(mesh.vertexCount)));
+        SIMPLICIA_GL_CHECK(glEndTransformFeedback());
+        SIMPLICIA_GL_CHECK(glDisable(GL_RASTERIZER_DISCARD));
+        SIMPLICIA_GL_CHECK(glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, 0));
     }
+    SIMPLICIA_GL_CHECK(glClearColor(0.0f, 0.0f, 0.0f, 0.0f));
+    SIMPLICIA_GL_CHECK(glClear(GL_COLOR_BUFFER_BIT));
+
+    gridProgram->use();
+    SIMPLICIA_GL_CHECK(glUniform2f(gridCanvasSize, static_cast<float>(width), static_cast<float>(height)));
+    SIMPLICIA_GL_CHECK(glUniform1i(gridImage, 0));
     texture.bind(0);
     mesh.vao.bind();
     SIMPLICIA_GL_CHECK(glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(mesh.indexCount), GL_UNSIGNED_INT, nullptr));

@@ -5,8 +5,9 @@
 //
 // Passes per frame, each setting all the state it relies on:
 //   1. warp, per image layer: buildForwardGrid (core) -> positions (canvas px) and uv (image px / image size) in
-//      vertex buffers, the rest-order index buffer; triangles drawn in index order with depth test and blending
-//      off, so in a fold the later triangle in rest order wins, as on the CPU. Into the layer framebuffer
+//      vertex buffers, the rest-order index buffer (FieldEval::Shader: the rest positions, moved by grid_field.vert
+//      in a transform feedback pass over the vertices first); triangles drawn in index order with depth test and
+//      blending off, so in a fold the later triangle in rest order wins, as on the CPU. Into the layer framebuffer
 //      (multisampled and resolved when msaaSamples > 1), cleared to transparent.
 //   2. accumulate: canvas += weight * layer (additive blending).
 //   3. background: canvas = canvas + (1 - canvas.a) * background (premultiplied "over").
@@ -46,9 +47,11 @@ struct GlOptions {
     int msaaSamples = 4; ///< multisampling of the warp pass; 0 or 1 is off. Clamped to what the driver has.
     FramebufferFormat format = FramebufferFormat::Rgba8;
     bool clipGrid = false; ///< build each image's adaptive grid for the whole clip (WarpCache clipWide), for exports
-    /// Cpu by default: on llvmpipe (2 cores) the cached CPU field is faster for animations, where the cache is
-    /// built once and a frame is a weighted sum (bench/gl: Cpu vs Shader); Shader pays the full kernel per vertex
-    /// per frame. Shader can win for one-off frames or on a real GPU; Auto measures.
+    /// Cpu by default, as measured (bench/gl BM_GlFieldEval, llvmpipe on 2 cores): with the sources fixed (playing,
+    /// dragging a target) the cached CPU field costs ~8 ms a frame for 1024^2 / 50 features where the shader's
+    /// field pass costs ~100 ms (the full kernel per vertex per pair, every frame); when the sources change every
+    /// frame the two are even (the CPU lattice build dominates both); on the small animated example they are within
+    /// noise. A real GPU may well reverse this: Auto measures on the machine at hand.
     FieldEval fieldEval = FieldEval::Cpu;
 };
 
@@ -56,7 +59,7 @@ struct GlOptions {
 struct GlTimings {
     double grid = 0.0;     ///< CPU: lattice and field at every vertex (Cpu) or lattice only (Shader), and folds
     double upload = 0.0;   ///< vertex/index buffers, and image textures on first use (cached afterwards)
-    double draw = 0.0;     ///< warp, accumulate and background passes, waited for (glFinish)
+    double draw = 0.0;     ///< warp (and Shader's field pass), accumulate, background, waited for (glFinish)
     double readback = 0.0; ///< glReadPixels and the row flip (render() only)
 };
 
