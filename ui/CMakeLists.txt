@@ -48,6 +48,15 @@ add_library(simplicia_imgui_backends STATIC
     ${SIMPLICIA_IMGUI_BACKENDS}/imgui_impl_opengl3.cpp)
 target_include_directories(simplicia_imgui_backends SYSTEM PUBLIC /usr/include/imgui /usr/include/imgui/backends)
 target_link_libraries(simplicia_imgui_backends PUBLIC PkgConfig::IMGUI glfw ${CMAKE_DL_LIBS})
+# Debian's Dear ImGui 1.86 OpenGL 3 backend (third-party sources compiled into the editor above) has an
+# off-by-one in its GL loader: imgui_impl_opengl3_loader.h fills `GL3WProcs::ptr[53]` from 54 proc_names, so UBSan
+# reports "index 53 out of bounds" at every editor start. The write stays inside the union (its struct member has
+# 54 pointers), so it is harmless, but the report would abort the editor. Its bounds checks are made recoverable
+# here so that tests/sanitizer-suppressions/ubsan.supp can name that one header; any other UBSan report in these
+# backends still stops the process (UBSAN_OPTIONS=halt_on_error=1 in scripts/test-sanitize.sh).
+if(SIMPLICIA_SANITIZE MATCHES "undefined")
+    target_compile_options(simplicia_imgui_backends PRIVATE -fsanitize-recover=bounds)
+endif()
 
 add_library(simplicia_ui STATIC
     editor.cpp

@@ -30,8 +30,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// SIMPLICIA_BACKEND (cpu or gl) sets the default renderer; an explicit --backend wins. The sanitizer suite uses
-// cpu: through GL, Mesa's JIT allocates from code that LeakSanitizer cannot attribute.
+// SIMPLICIA_BACKEND (cpu or gl) sets the default renderer; an explicit --backend wins.
 std::string defaultBackend()
 {
     const char* env = std::getenv("SIMPLICIA_BACKEND");

@@ -8,6 +8,9 @@
 #  - an unwritable folder (as user nobody; root ignores permissions) and a full disk (a 1 MiB tmpfs, where
 #    mounting is allowed) fail with exit 2, one line, and nothing left behind.
 # Usage: test_kill.sh SIMPLICIA SOURCE_DIR WORK_DIR. SIMPLICIA_KILL_ITERATIONS (default 20) per scenario;
+# SIMPLICIA_KILL_DELAY_SCALE (default 1) multiplies the random kill delays, for a build whose processes are slower
+# (scripts/test-sanitize.sh sets it: under ASan a process starts and renders about 3x slower, so the usual delays
+# would kill most renders before their first frame);
 # SIMPLICIA_SAVE_LOOP overrides the path of simplicia_save_loop (default: beside the build's tests/).
 set -u
 bin=$1
@@ -23,8 +26,12 @@ iterations=${SIMPLICIA_KILL_ITERATIONS:-20}
 build=$(cd "$(dirname "$bin")/../.." && pwd)
 save_loop=${SIMPLICIA_SAVE_LOOP:-$build/tests/kill/simplicia_save_loop}
 example="$src/examples/hopper_animated.simplicia.json"
-# A random delay in seconds between $1 and $2 (milliseconds).
-delay() { awk -v lo="$1" -v hi="$2" -v r="$RANDOM" 'BEGIN { printf "%.3f", (lo + (hi - lo) * r / 32767) / 1000 }'; }
+delay_scale=${SIMPLICIA_KILL_DELAY_SCALE:-1}
+# A random delay in seconds between $1 and $2 (milliseconds), times SIMPLICIA_KILL_DELAY_SCALE.
+delay() {
+    awk -v lo="$1" -v hi="$2" -v r="$RANDOM" -v k="$delay_scale" \
+        'BEGIN { printf "%.3f", k * (lo + (hi - lo) * r / 32767) / 1000 }'
+}
 
 # --- save ---------------------------------------------------------------------------------------------------
 if [ ! -x "$save_loop" ]; then
