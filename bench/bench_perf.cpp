@@ -163,6 +163,42 @@ void BM_DragOneTarget(benchmark::State& state)
 }
 BENCHMARK(BM_DragOneTarget)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// Drag of one source (the editor holds the lattice while a source handle moves): a fresh cache build for the
+// new sources vs FieldCache::updateSources, which recomputes the dragged feature's column only (and any rows it
+// dominated).
+void BM_SourceDragFullBuild(benchmark::State& state)
+{
+    auto pairs = mixedPairs(50, 1024, 2);
+    const auto pts = gridVertices(1024);
+    std::vector<Vec2> out(pts.size());
+    for (auto _ : state) {
+        pairs[5].source.v[0].x += 0.25;
+        const FieldCache cache(pts, pairs);
+        cache.evaluate(pairs, out);
+        benchmark::DoNotOptimize(out.data());
+    }
+    setVertices(state, pts.size());
+}
+BENCHMARK(BM_SourceDragFullBuild)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_SourceDragUpdate(benchmark::State& state)
+{
+    auto pairs = mixedPairs(50, 1024, 2);
+    const auto pts = gridVertices(1024);
+    FieldCache cache(pts, pairs);
+    std::vector<Vec2> out(pts.size());
+    std::size_t rows = 0;
+    for (auto _ : state) {
+        pairs[5].source.v[0].x += 0.25;
+        rows += cache.updateSources(pairs).rows;
+        cache.evaluate(pairs, out); // the frame's positions, as the editor draws them
+        benchmark::DoNotOptimize(out.data());
+    }
+    setVertices(state, pts.size());
+    state.counters["rows_rebuilt"] = benchmark::Counter(static_cast<double>(rows), benchmark::Counter::kAvgIterations);
+}
+BENCHMARK(BM_SourceDragUpdate)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 // End to end in-process (image I/O excluded): a 2048^2 still with 100 features, forward vs inverse, and a
 // 60-frame sequence with the WarpCache vs 60 fresh stills.
 Project bigProject(Mapping mapping)

@@ -202,12 +202,14 @@ void refreshPictures(Editor& e)
     const Project& p = e.doc.project();
     // While a handle is dragged the result is drawn without multisampling (llvmpipe's triangle setup is the limit);
     // the release draws it again with MSAA. The grid stays: the renderer's WarpCache keeps the lattice and the
-    // source-only field cache while only targets move, and another spacing would rebuild both.
+    // source-only field cache while only targets move, and while a source moves it holds the lattice and updates
+    // the dragged feature's part of the cache; the release rebuilds the adaptive lattice for the new sources.
     const Project& shown = p;
     const bool preview = e.drag.has_value();
     if (!e.renderedProject || *e.renderedProject != shown || e.renderedPreview != preview || e.renderedTime != e.time) {
         GlOptions options = e.resultRenderer->options();
         options.msaaSamples = preview ? 0 : kResultMsaa;
+        options.holdLattice = preview; // a source drag updates the dragged feature's cache columns only
         e.resultRenderer->setOptions(options);
         e.renderedPreview = preview;
         const auto start = Clock::now();

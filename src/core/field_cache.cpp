@@ -189,16 +189,38 @@ __attribute__((target_clones("avx2", "default"))) void expShifted(float* x, cons
     }
 }
 
-__attribute__((target_clones("avx2", "default"))) void normaliseStore(const float* w, const float* u, const float* v,
-                                                                        const float* invSum, std::size_t n, float* wo,
-                                                                        float* wuo, float* wvo)
+// Stores one pair's weights of a block with the drop applied, and adds the stored weights to the block's sums.
+__attribute__((target_clones("avx2", "default"))) void storeDropped(const float* w, const float* u, const float* v,
+                                                                      const float* floor, std::size_t n, float* wo,
+                                                                      float* wuo, float* wvo, float* stored)
 {
     for (std::size_t i = 0; i < n; ++i) {
-        float wn = w[i] * invSum[i];
-        wn = wn < FieldCache::kDropWeight ? 0.0f : wn;
-        wo[i] = wn;
-        wuo[i] = wn * u[i];
-        wvo[i] = wn * v[i];
+        const float wd = w[i] < floor[i] ? 0.0f : w[i];
+        wo[i] = wd;
+        wuo[i] = wd * u[i];
+        wvo[i] = wd * v[i];
+        stored[i] += wd;
+    }
+}
+
+// A new pair's weights of a block on the rows' existing scale (shift), with the rows' drop floor; a weight beyond
+// e^overflowLog times the row's old largest is flagged (its row is rebuilt) and stored as 0 meanwhile.
+__attribute__((target_clones("avx2", "default"))) void addColumnBlock(const float* logw, const float* u, const float* v,
+                                                                        const float* shift, const float* floor,
+                                                                        float overflowLog, std::size_t n, float* wo,
+                                                                        float* wuo, float* wvo, double* sum,
+                                                                        std::uint8_t* over)
+{
+    for (std::size_t i = 0; i < n; ++i) {
+        const float d = logw[i] - shift[i];
+        const bool big = d > overflowLog;
+        float w = fastExp(std::min(d, overflowLog));
+        w = (big || w < floor[i]) ? 0.0f : w;
+        wo[i] = w;
+        wuo[i] = w * u[i];
+        wvo[i] = w * v[i];
+        sum[i] += static_cast<double>(w);
+        over[i] |= big ? 1 : 0;
     }
 }
 
@@ -319,73 +341,269 @@ void evaluateFieldFast(std::span<const Vec2> points, const std::vector<SimplexPa
     }
 }
 
+struct FieldCache::Scratch {
+    explicit Scratch(std::size_t k)
+        : logw(k * kBlock)
+        , u(k * kBlock)
+        , v(k * kBlock)
+    {
+    }
+    std::vector<float> logw, u, v;
+    std::vector<float> ow, owu, owv; // gathered rows: the block's columns before they are scattered
+};
+
 FieldCache::FieldCache(std::span<const Vec2> points, const std::vector<SimplexPair>& pairs)
     : m_points(points.begin(), points.end())
-    , m_sources(pairs)
 {
+    build(pairs);
+}
+
+void FieldCache::build(const std::vector<SimplexPair>& pairs)
+{
+    const std::size_t n = m_points.size();
+    const std::size_t k = pairs.size();
+    m_sources = pairs;
     for (SimplexPair& p : m_sources) {
         p.target = Simplex{};
     }
-    const std::size_t n = m_points.size();
-    const std::size_t k = pairs.size();
+    m_kinds.clear();
     m_kinds.reserve(k);
     for (const SimplexPair& p : pairs) {
         m_kinds.push_back(p.source.kind);
     }
-    m_columnFloats = 3 * n * k;
-    if (m_columnFloats > 0) {
-        constexpr std::size_t kHuge = 2u << 20;
-        const std::size_t bytes = (m_columnFloats * sizeof(float) + kHuge - 1) / kHuge * kHuge;
-        void* mem = std::aligned_alloc(kHuge, bytes);
-        if (!mem) {
-            throw std::bad_alloc();
-        }
-        ::madvise(mem, bytes, MADV_HUGEPAGE);
-        m_columns.reset(static_cast<float*>(mem));
-        m_w = m_columns.get();
-        m_wu = m_w + n * k;
-        m_wv = m_wu + n * k;
+    m_columns.clear();
+    m_slab.reset();
+    m_slabFloats = 3 * n * k;
+    m_shift.assign(n, 0.0f);
+    m_sum.assign(n, 1.0);
+    m_invSum.assign(n, 1.0);
+    m_floor.assign(n, 0.0f);
+    m_columns.resize(k);
+    if (m_slabFloats == 0) {
+        return;
     }
-    const std::size_t blocks = (n + kBlock - 1) / kBlock;
-    parallelFor(blocks, [&](std::size_t b0, std::size_t b1) { buildRange(b0 * kBlock, std::min(n, b1 * kBlock), pairs); });
-}
-
-void FieldCache::buildRange(std::size_t begin, std::size_t end, const std::vector<SimplexPair>& pairs)
-{
-    const std::size_t n = m_points.size();
-    const std::size_t k = pairs.size();
+    constexpr std::size_t kHuge = 2u << 20;
+    const std::size_t bytes = (m_slabFloats * sizeof(float) + kHuge - 1) / kHuge * kHuge;
+    void* mem = std::aligned_alloc(kHuge, bytes);
+    if (!mem) {
+        throw std::bad_alloc();
+    }
+    ::madvise(mem, bytes, MADV_HUGEPAGE);
+    m_slab.reset(static_cast<float*>(mem));
+    for (std::size_t j = 0; j < k; ++j) {
+        float* base = m_slab.get() + 3 * n * j;
+        m_columns[j].w = base;
+        m_columns[j].wu = base + n;
+        m_columns[j].wv = base + 2 * n;
+    }
     std::vector<SourceFrame> frames;
     frames.reserve(k);
     for (const SimplexPair& p : pairs) {
         frames.push_back(sourceFrame(p));
     }
-    std::vector<float> logw(k * kBlock), u(k * kBlock), v(k * kBlock);
+    const std::size_t blocks = (n + kBlock - 1) / kBlock;
+    parallelFor(blocks,
+                [&](std::size_t b0, std::size_t b1) { buildRows(frames, nullptr, b0 * kBlock, std::min(n, b1 * kBlock)); });
+}
+
+FieldCache::Column FieldCache::allocateColumn() const
+{
+    const std::size_t n = m_points.size();
+    const std::size_t bytes = (3 * n * sizeof(float) + 63) / 64 * 64;
+    void* mem = std::aligned_alloc(64, std::max<std::size_t>(bytes, 64));
+    if (!mem) {
+        throw std::bad_alloc();
+    }
+    Column c;
+    c.own.reset(static_cast<float*>(mem));
+    c.w = c.own.get();
+    c.wu = c.w + n;
+    c.wv = c.w + 2 * n;
+    return c;
+}
+
+void FieldCache::buildRows(const std::vector<SourceFrame>& frames, const std::uint32_t* rows, std::size_t begin,
+                           std::size_t end)
+{
+    const std::size_t k = frames.size();
+    Scratch s(k);
+    if (rows != nullptr) {
+        s.ow.resize(k * kBlock);
+        s.owu.resize(k * kBlock);
+        s.owv.resize(k * kBlock);
+    }
     double px[kBlock], py[kBlock];
-    float maxLog[kBlock], sum[kBlock];
+    float maxLog[kBlock], sum[kBlock], floor[kBlock], stored[kBlock];
     for (std::size_t b = begin; b < end; b += kBlock) {
         const std::size_t m = std::min(kBlock, end - b);
         for (std::size_t i = 0; i < m; ++i) {
-            px[i] = m_points[b + i].x;
-            py[i] = m_points[b + i].y;
+            const std::size_t r = rows != nullptr ? rows[b + i] : b + i;
+            px[i] = m_points[r].x;
+            py[i] = m_points[r].y;
             maxLog[i] = -3.0e38f;
             sum[i] = 0.0f;
+            stored[i] = 0.0f;
         }
         for (std::size_t j = 0; j < k; ++j) {
-            pairBlock(frames[j], px, py, m, &logw[j * kBlock], &u[j * kBlock], &v[j * kBlock]);
-            maxInto(&logw[j * kBlock], m, maxLog);
+            pairBlock(frames[j], px, py, m, &s.logw[j * kBlock], &s.u[j * kBlock], &s.v[j * kBlock]);
+            maxInto(&s.logw[j * kBlock], m, maxLog);
         }
-        // Normalised weights in log space: the largest is exp(0) = 1, so the sum is >= 1 and never 0/0.
+        // Weights in log space relative to the row's largest: that one is exp(0) = 1, so the sum is >= 1.
         for (std::size_t j = 0; j < k; ++j) {
-            expShifted(&logw[j * kBlock], maxLog, m, sum);
+            expShifted(&s.logw[j * kBlock], maxLog, m, sum);
         }
         for (std::size_t i = 0; i < m; ++i) {
-            sum[i] = 1.0f / sum[i];
+            floor[i] = kDropWeight * sum[i];
         }
         for (std::size_t j = 0; j < k; ++j) {
-            normaliseStore(&logw[j * kBlock], &u[j * kBlock], &v[j * kBlock], sum, m, &m_w[j * n + b], &m_wu[j * n + b],
-                           &m_wv[j * n + b]);
+            const Column& c = m_columns[j];
+            if (rows == nullptr) {
+                storeDropped(&s.logw[j * kBlock], &s.u[j * kBlock], &s.v[j * kBlock], floor, m, c.w + b, c.wu + b,
+                             c.wv + b, stored);
+            } else {
+                const std::size_t o = j * kBlock;
+                storeDropped(&s.logw[o], &s.u[o], &s.v[o], floor, m, &s.ow[o], &s.owu[o], &s.owv[o], stored);
+                for (std::size_t i = 0; i < m; ++i) {
+                    const std::uint32_t r = rows[b + i];
+                    c.w[r] = s.ow[o + i];
+                    c.wu[r] = s.owu[o + i];
+                    c.wv[r] = s.owv[o + i];
+                }
+            }
+        }
+        for (std::size_t i = 0; i < m; ++i) {
+            const std::size_t r = rows != nullptr ? rows[b + i] : b + i;
+            m_shift[r] = maxLog[i];
+            m_sum[r] = static_cast<double>(stored[i]);
+            m_invSum[r] = 1.0 / m_sum[r];
+            m_floor[r] = floor[i];
         }
     }
+}
+
+FieldCache::SourceUpdate FieldCache::updateSources(const std::vector<SimplexPair>& pairs)
+{
+    const std::size_t n = m_points.size();
+    const std::size_t kOld = m_sources.size();
+    const std::size_t kNew = pairs.size();
+    std::size_t first = 0;
+    while (first < kOld && first < kNew && sameSource(m_sources[first], pairs[first])) {
+        ++first;
+    }
+    std::size_t last = 0; // unchanged pairs at the end
+    while (last < kOld - first && last < kNew - first && sameSource(m_sources[kOld - 1 - last], pairs[kNew - 1 - last])) {
+        ++last;
+    }
+    SourceUpdate report;
+    report.removed = kOld - first - last;
+    report.columns = kNew - first - last;
+    if (report.removed == 0 && report.columns == 0) {
+        return report;
+    }
+    if (n == 0 || kOld == 0 || kNew == 0 || 2 * report.columns > kNew) {
+        build(pairs);
+        report.rows = n;
+        report.full = true;
+        return report;
+    }
+
+    // The changed range's new columns: the old ones' storage where there is one (each block reads the old
+    // weights before it writes the new ones), fresh allocations for the rest.
+    std::vector<SourceFrame> addedFrames;
+    addedFrames.reserve(report.columns);
+    for (std::size_t a = 0; a < report.columns; ++a) {
+        addedFrames.push_back(sourceFrame(pairs[first + a]));
+    }
+    const float overflowLog = 40.0f; // a new weight above e^40 times the row's old largest: rebuild the row
+    const double rebuildBelow = kRowRebuildRatio / static_cast<double>(kDropWeight);
+    std::vector<std::uint8_t> rebuild(n, 0);
+    std::vector<Column> fresh;
+    for (std::size_t a = report.removed; a < report.columns; ++a) {
+        fresh.push_back(allocateColumn());
+    }
+    // Pointers for the block loop: removed[r] is old column first + r; target[a] the storage of new column a.
+    std::vector<const Column*> removedCols;
+    for (std::size_t r = 0; r < report.removed; ++r) {
+        removedCols.push_back(&m_columns[first + r]);
+    }
+    std::vector<Column*> targets;
+    for (std::size_t a = 0; a < report.columns; ++a) {
+        targets.push_back(a < report.removed ? &m_columns[first + a] : &fresh[a - report.removed]);
+    }
+    const std::size_t blocks = (n + kBlock - 1) / kBlock;
+    parallelFor(blocks, [&](std::size_t b0, std::size_t b1) {
+        double px[kBlock], py[kBlock], sum[kBlock];
+        float logw[kBlock], u[kBlock], v[kBlock];
+        for (std::size_t b = b0 * kBlock; b < std::min(n, b1 * kBlock); b += kBlock) {
+            const std::size_t m = std::min(kBlock, n - b);
+            for (std::size_t i = 0; i < m; ++i) {
+                px[i] = m_points[b + i].x;
+                py[i] = m_points[b + i].y;
+                sum[i] = m_sum[b + i];
+            }
+            for (const Column* c : removedCols) {
+                for (std::size_t i = 0; i < m; ++i) {
+                    sum[i] -= static_cast<double>(c->w[b + i]);
+                }
+            }
+            for (std::size_t a = 0; a < addedFrames.size(); ++a) {
+                pairBlock(addedFrames[a], px, py, m, logw, u, v);
+                Column& c = *targets[a];
+                addColumnBlock(logw, u, v, &m_shift[b], &m_floor[b], overflowLog, m, c.w + b, c.wu + b, c.wv + b, sum,
+                               &rebuild[b]);
+            }
+            for (std::size_t i = 0; i < m; ++i) {
+                m_sum[b + i] = sum[i];
+                if (!(sum[i] >= rebuildBelow * static_cast<double>(m_floor[b + i]))) {
+                    rebuild[b + i] = 1; // the row's kept weights no longer bound its dropped ones (or it is empty)
+                } else {
+                    m_invSum[b + i] = 1.0 / sum[i];
+                }
+            }
+        }
+    });
+
+    // Splice: the unchanged head, the new range, the unchanged tail.
+    std::vector<Column> columns;
+    columns.reserve(kNew);
+    for (std::size_t j = 0; j < first; ++j) {
+        columns.push_back(std::move(m_columns[j]));
+    }
+    for (std::size_t a = 0; a < report.columns; ++a) {
+        columns.push_back(a < report.removed ? std::move(m_columns[first + a]) : std::move(fresh[a - report.removed]));
+    }
+    for (std::size_t j = kOld - last; j < kOld; ++j) {
+        columns.push_back(std::move(m_columns[j]));
+    }
+    m_columns = std::move(columns); // the removed range's own columns are freed here
+    m_sources = pairs;
+    for (SimplexPair& p : m_sources) {
+        p.target = Simplex{};
+    }
+    m_kinds.clear();
+    for (const SimplexPair& p : pairs) {
+        m_kinds.push_back(p.source.kind);
+    }
+
+    std::vector<std::uint32_t> rows;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (rebuild[i] != 0) {
+            rows.push_back(static_cast<std::uint32_t>(i));
+        }
+    }
+    report.rows = rows.size();
+    if (!rows.empty()) {
+        std::vector<SourceFrame> frames;
+        frames.reserve(kNew);
+        for (const SimplexPair& p : pairs) {
+            frames.push_back(sourceFrame(p));
+        }
+        const std::size_t chunks = (rows.size() + kBlock - 1) / kBlock;
+        parallelFor(chunks, [&](std::size_t c0, std::size_t c1) {
+            buildRows(frames, rows.data(), c0 * kBlock, std::min(rows.size(), c1 * kBlock));
+        });
+    }
+    return report;
 }
 
 bool FieldCache::matches(const std::vector<SimplexPair>& pairs) const
@@ -425,16 +643,16 @@ void FieldCache::evaluate(const std::vector<SimplexPair>& pairs, std::span<Vec2>
             std::fill(sw, sw + m, 0.0f);
             for (std::size_t j = 0; j < k; ++j) {
                 const TargetFrame& f = frames[j];
-                const std::size_t o = j * n + b;
-                accumulate(&m_w[o], &m_wu[o], &m_wv[o], m, static_cast<float>(f.t0.x), static_cast<float>(f.t0.y),
+                const Column& col = m_columns[j];
+                accumulate(col.w + b, col.wu + b, col.wv + b, m, static_cast<float>(f.t0.x), static_cast<float>(f.t0.y),
                            static_cast<float>(f.t1.x), static_cast<float>(f.t1.y), static_cast<float>(f.t2.x),
                            static_cast<float>(f.t2.y), ax, ay);
                 if (m_kinds[j] == SimplexKind::Point) {
-                    accumulateWeight(&m_w[o], m, sw); // the "+ W x" of a point's translation
+                    accumulateWeight(col.w + b, m, sw); // the "+ w x" of a point's translation
                 }
             }
             for (std::size_t i = 0; i < m; ++i) {
-                out[b + i] = Vec2(ax[i], ay[i]) + static_cast<double>(sw[i]) * m_points[b + i];
+                out[b + i] = (Vec2(ax[i], ay[i]) + static_cast<double>(sw[i]) * m_points[b + i]) * m_invSum[b + i];
             }
         }
     });
@@ -446,18 +664,23 @@ void FieldCache::updatePair(std::size_t k, const SimplexPair& before, const Simp
     const TargetFrame b = targetFrame(after);
     const Vec2 d0 = b.t0 - a.t0, d1 = b.t1 - a.t1, d2 = b.t2 - a.t2;
     const std::size_t n = m_points.size();
-    const float* w = &m_w[k * n];
-    const float* wu = &m_wu[k * n];
-    const float* wv = &m_wv[k * n];
+    const Column& c = m_columns[k];
     for (std::size_t i = 0; i < n; ++i) {
-        out[i] += static_cast<double>(w[i]) * d0 + static_cast<double>(wu[i]) * d1 + static_cast<double>(wv[i]) * d2;
+        out[i] += (static_cast<double>(c.w[i]) * d0 + static_cast<double>(c.wu[i]) * d1 +
+                   static_cast<double>(c.wv[i]) * d2) *
+                  m_invSum[i];
     }
 }
 
 std::size_t FieldCache::bytes() const
 {
-    return m_columnFloats * sizeof(float) + m_points.capacity() * sizeof(Vec2) +
-           m_sources.capacity() * sizeof(SimplexPair);
+    std::size_t own = 0;
+    for (const Column& c : m_columns) {
+        own += c.own ? 3 * m_points.size() * sizeof(float) : 0;
+    }
+    return m_slabFloats * sizeof(float) + own + m_points.capacity() * sizeof(Vec2) +
+           m_sources.capacity() * sizeof(SimplexPair) +
+           m_shift.capacity() * (sizeof(float) + sizeof(double) + sizeof(double) + sizeof(float));
 }
 
 } // namespace simplicia

@@ -6,7 +6,9 @@
 //     x'_i = sum_k W_ki (x_i + t0_k)                          (points)
 // where W are the normalised weights and (t0, t1, t2) depend on the target only (see TargetFrame). Playing an
 // animation or dragging a target is then a weighted sum over cached numbers; dragging one target changes one
-// term, so only that feature's column is visited.
+// term, so only that feature's column is visited. The columns hold unnormalised weights w_ki on a per-vertex
+// scale, with the per-vertex sum S_i = sum_k w_ki kept beside them (W_ki = w_ki / S_i), so that editing one
+// source replaces one column and adjusts the sums, and only the vertices that feature dominated are rebuilt.
 #include "core/translation_field.h"
 
 #include <cstdint>
@@ -44,10 +46,14 @@ void evaluateFieldFast(std::span<const Vec2> points, const std::vector<SimplexPa
 
 class FieldCache {
 public:
-    /// Weights whose normalised value is below this are dropped (stored as 0). The position error this causes
-    /// is at most kDropWeight * (number of features) * D, where D is the largest distance between two pairs'
-    /// mapped positions of a point; for D < 10^4 px and up to 1000 features, under 0.01 px.
-    static constexpr float kDropWeight = 1e-9f;
+    /// A weight below this fraction of its vertex's weight sum (when the vertex's row was last built) is stored
+    /// as 0. A row is rebuilt whenever a source edit brings its sum below kRowRebuildRatio of that sum, so the
+    /// dropped weights of a vertex are always under K * kDropWeight / kRowRebuildRatio = K * 1e-9 of its sum, and the
+    /// position error they cause is at most K * 1e-9 * D, where K is the number of features and D the largest
+    /// distance between two pairs' mapped positions of a point: for D < 10^4 px and up to 1000 features, under
+    /// 0.01 px.
+    static constexpr float kDropWeight = 1e-10f;
+    static constexpr double kRowRebuildRatio = 0.1;
 
     FieldCache() = default;
     /// Builds the cache for `points` (canvas pixels) against the pairs' sources and kernels; targets are ignored.
@@ -64,29 +70,63 @@ public:
     /// feature k's column.
     void updatePair(std::size_t k, const SimplexPair& before, const SimplexPair& after, std::span<Vec2> out) const;
 
+    /// What updateSources did.
+    struct SourceUpdate {
+        std::size_t columns = 0; ///< feature columns computed (added or changed pairs)
+        std::size_t removed = 0; ///< feature columns dropped (removed or changed pairs)
+        std::size_t rows = 0;    ///< vertices whose whole row was rebuilt
+        bool full = false;       ///< the whole cache was rebuilt (most pairs changed)
+    };
+    /// Brings the cache to `pairs` after an edit of sources or kernels, touching only what changed: the pairs
+    /// before the first changed one and after the last changed one keep their columns; the changed range's old
+    /// columns leave the weight sums, its new columns are computed (one pass over the points per column), and
+    /// only the vertices whose weight sum fell below kRowRebuildRatio of its value at their last build (the
+    /// changed feature dominated them) or whose new weight would overflow the row's scale are rebuilt across all
+    /// pairs. The result equals a fresh FieldCache(points, pairs) within float rounding (tested to 2e-3 px).
+    /// When more than half of the pairs changed, it simply rebuilds.
+    SourceUpdate updateSources(const std::vector<SimplexPair>& pairs);
+
     std::size_t pointCount() const { return m_points.size(); }
     std::size_t pairCount() const { return m_kinds.size(); }
     /// Memory held by the cache, in bytes.
     std::size_t bytes() const;
 
 private:
-    void buildRange(std::size_t begin, std::size_t end, const std::vector<SimplexPair>& pairs);
-
     struct FreeDeleter {
         void operator()(float* p) const { std::free(p); }
     };
+    // One feature's three float columns, m_points.size() entries each: w, w*u, w*v, where w = exp(logw - shift)
+    // is the unnormalised weight on the vertex's row scale. A column lives in the slab of the last full build or
+    // in its own allocation (added by updateSources).
+    struct Column {
+        float* w = nullptr;
+        float* wu = nullptr;
+        float* wv = nullptr;
+        std::unique_ptr<float[], FreeDeleter> own;
+    };
+    struct Scratch;
+
+    void build(const std::vector<SimplexPair>& pairs);
+    // Rebuilds rows [begin, end) (rows == nullptr) or rows[begin, end) across every pair.
+    void buildRows(const std::vector<SourceFrame>& frames, const std::uint32_t* rows, std::size_t begin,
+                   std::size_t end);
+    Column allocateColumn() const;
 
     std::vector<Vec2> m_points;
     std::vector<SimplexPair> m_sources; // targets cleared: what the cache depends on
     std::vector<SimplexKind> m_kinds;
-    // Feature-major columns, m_points.size() entries per pair: W, W*u, W*v (float), in one allocation that is not
-    // zero-filled and asks for transparent huge pages: at hundreds of MB, page faults otherwise cost more than
-    // the arithmetic.
-    std::unique_ptr<float[], FreeDeleter> m_columns;
-    std::size_t m_columnFloats = 0;
-    float* m_w = nullptr;
-    float* m_wu = nullptr;
-    float* m_wv = nullptr;
+    std::vector<Column> m_columns;
+    // Per vertex: the row's log-weight scale (the largest log-weight at its last build), the weight sum of the
+    // stored weights (double: source edits add and remove columns), its inverse, and the drop floor.
+    std::vector<float> m_shift;
+    std::vector<double> m_sum;
+    std::vector<double> m_invSum;
+    std::vector<float> m_floor;
+    // The columns of the last full build, in one allocation that is not zero-filled and asks for transparent huge
+    // pages: at hundreds of MB, page faults otherwise cost more than the arithmetic.
+    std::unique_ptr<float[], FreeDeleter> m_slab;
+    std::size_t m_slabFloats = 0;
+    std::size_t m_ownFloats = 0;
 };
 
 } // namespace simplicia

@@ -198,8 +198,10 @@ WarpCache::Entry& WarpCache::update(const Project& project, const ProjectImages&
     }
     // Every frame goes through the cache, whatever came before it, so that a frame renders to the same pixels
     // whether it is the first of a shard or the hundredth of a clip (--frames shards concatenate exactly).
-    const bool cached = sameLattice && !e.grid.rest.empty() && sameSources(e.sources, layer.pairs);
-    bool rebuildLattice = !sameLattice || e.grid.rest.empty() || (!cached && m_kind == GridKind::Adaptive);
+    // An adaptive lattice is refined for the field of its sources; a uniform one depends on the image alone. A
+    // held lattice (holdLattice) stays through a change of sources until the hold ends.
+    const bool latticeFits = m_kind == GridKind::Uniform || sameSources(e.sources, layer.pairs);
+    bool rebuildLattice = !sameLattice || e.grid.rest.empty() || (!latticeFits && !m_hold);
     std::vector<Vec2> boundaryIn, boundaryOut;
     for (;;) {
         if (rebuildLattice) {
@@ -235,10 +237,13 @@ WarpCache::Entry& WarpCache::update(const Project& project, const ProjectImages&
         }
         e.grid.moved.resize(e.placed.size());
         if (moveAll) {
-            if (!e.cache.matches(layer.pairs) || e.cache.pointCount() != e.placed.size()) {
+            if (e.cache.pointCount() != e.placed.size()) {
                 e.cache = FieldCache(e.placed, layer.pairs);
-                e.sources = layer.pairs;
                 ++m_builds;
+            } else if (!e.cache.matches(layer.pairs)) {
+                // Edited sources: only the changed features' columns and the vertices they dominated.
+                const FieldCache::SourceUpdate u = e.cache.updateSources(layer.pairs);
+                u.full ? ++m_builds : ++m_updates;
             }
             e.cache.evaluate(layer.pairs, e.grid.moved);
         } else {
@@ -252,7 +257,6 @@ WarpCache::Entry& WarpCache::update(const Project& project, const ProjectImages&
             for (std::size_t i = 0; i < e.grid.boundary.size(); ++i) {
                 e.grid.moved[e.grid.boundary[i]] = boundaryOut[i];
             }
-            e.sources = layer.pairs;
         }
         if (options.border == Border::Transparent || e.marginLevel >= kMaxMarginLevel ||
             gridCoversCanvas(e.grid, e.canvasW, e.canvasH)) {

@@ -634,6 +634,7 @@ Expected<void> GlRenderer::Impl::drawFrame(const Project& project, const Project
         if (warpCache.clipWide() != options.clipGrid) {
             warpCache = WarpCache(GridKind::Adaptive, 0.25, options.clipGrid);
         }
+        warpCache.holdLattice(options.holdLattice);
         const bool shader = fieldEval == FieldEval::Shader;
         const ForwardGrid* grid = nullptr;
         std::span<const Vec2> positions;

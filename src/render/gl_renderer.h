@@ -53,6 +53,10 @@ struct GlOptions {
     /// frame the two are even (the CPU lattice build dominates both); on the small animated example they are within
     /// noise. A real GPU may well reverse this: Auto measures on the machine at hand.
     FieldEval fieldEval = FieldEval::Cpu;
+    /// Keep each image's lattice through edits of sources (WarpCache::holdLattice): the field cache is updated
+    /// for the changed features only. The editor sets it while a handle is dragged; the first frame without it
+    /// rebuilds the stale adaptive lattice.
+    bool holdLattice = false;
 };
 
 /// Wall-clock milliseconds of the last render() or draw(), on the calling thread.

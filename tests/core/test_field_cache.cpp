@@ -164,6 +164,113 @@ TEST(FieldCache, ReusedForNewTargetsAndOnePairUpdates)
     EXPECT_FALSE(cache.matches(rekerneled));
 }
 
+namespace {
+
+// Worst distance between the cache's field and (a) a cache built afresh for the same pairs, (b) the double field.
+struct Worst {
+    double fresh = 0.0;
+    double direct = 0.0;
+};
+Worst compareWithFresh(const FieldCache& cache, std::span<const Vec2> pts, const std::vector<SimplexPair>& pairs)
+{
+    std::vector<Vec2> updated(pts.size()), fresh(pts.size());
+    cache.evaluate(pairs, updated);
+    FieldCache(pts, pairs).evaluate(pairs, fresh);
+    const TranslationField field(pairs);
+    Worst w;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+        w.fresh = std::max(w.fresh, glm::length(updated[i] - fresh[i]));
+        w.direct = std::max(w.direct, glm::length(updated[i] - field(pts[i])));
+    }
+    return w;
+}
+
+} // namespace
+
+TEST(FieldCache, SourceEditsTouchOnlyTheChangedFeatures)
+{
+    auto pairs = mixedPairs(40, 5, 900);
+    const auto pts = gridPoints(900, 6.1, 150);
+    FieldCache cache(pts, pairs);
+    const std::size_t n = pts.size();
+    Worst worst;
+    auto check = [&](const char* what, const FieldCache::SourceUpdate& u, std::size_t columns, std::size_t removed) {
+        EXPECT_FALSE(u.full) << what;
+        EXPECT_EQ(u.columns, columns) << what;
+        EXPECT_EQ(u.removed, removed) << what;
+        EXPECT_TRUE(cache.matches(pairs)) << what;
+        const Worst w = compareWithFresh(cache, pts, pairs);
+        std::printf("[ edit     ] %-28s rows rebuilt %6zu of %zu, |updated - fresh| %.2g px, |updated - field| %.2g px\n",
+                    what, u.rows, n, w.fresh, w.direct);
+        EXPECT_LT(w.fresh, 2e-3) << what;  // px: both caches are float columns (~1e-3 px of rounding at 1000 px)
+        EXPECT_LT(w.direct, 0.01) << what; // px: the cache's stated bound
+        worst.fresh = std::max(worst.fresh, w.fresh);
+        worst.direct = std::max(worst.direct, w.direct);
+    };
+    // A drag of one source vertex in small steps: one column each time, few or no rows.
+    for (int step = 0; step < 8; ++step) {
+        pairs[7].source.v[1] += Vec2(3.0, -2.0);
+        const auto u = cache.updateSources(pairs);
+        check("drag a line's source vertex", u, 1, 1);
+        EXPECT_LT(u.rows, n / 20);
+    }
+    pairs[12].weight.mu *= 1.7;
+    check("change a kernel", cache.updateSources(pairs), 1, 1);
+    pairs.erase(pairs.begin() + 20);
+    check("delete a feature", cache.updateSources(pairs), 0, 1);
+    {
+        auto extra = mixedPairs(3, 9, 900);
+        pairs.insert(pairs.begin() + 5, extra[0]);
+        check("insert a feature", cache.updateSources(pairs), 1, 0);
+        pairs.push_back(extra[2]);
+        check("append a feature", cache.updateSources(pairs), 1, 0);
+    }
+    // Most features changed: a full build.
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+        pairs[k].source.v[0] += Vec2(0.5, 0.25);
+    }
+    const auto u = cache.updateSources(pairs);
+    EXPECT_TRUE(u.full);
+    EXPECT_LT(compareWithFresh(cache, pts, pairs).fresh, 1e-9);
+    std::printf("[ edits    ] worst over the edits: %.2g px against a fresh cache, %.2g px against the field\n",
+                worst.fresh, worst.direct);
+}
+
+TEST(FieldCache, SourceEditsRebuildTheRowsAMovedFeatureDominated)
+{
+    // Sharp point features (exp, mu = 6 px) on a 5 x 5 lattice: each one dominates its neighbourhood, so moving
+    // one away leaves the rows around its old place with a tiny fraction of their weight: those rows, and only
+    // those, are rebuilt.
+    std::vector<SimplexPair> pairs;
+    for (int y = 0; y < 5; ++y) {
+        for (int x = 0; x < 5; ++x) {
+            SimplexPair p;
+            p.source.kind = p.target.kind = SimplexKind::Point;
+            p.source.v[0] = Vec2(100.0 + 150.0 * x, 100.0 + 150.0 * y);
+            p.target.v[0] = p.source.v[0] + Vec2(3.0 * x - 6.0, 2.0 * y - 4.0);
+            p.weight = WeightKernel{KernelKind::Exp, 6.0};
+            pairs.push_back(p);
+        }
+    }
+    const auto pts = gridPoints(800, 4.0, 0);
+    FieldCache cache(pts, pairs);
+    const std::size_t n = pts.size();
+    auto check = [&](const char* what, const FieldCache::SourceUpdate& u) {
+        EXPECT_FALSE(u.full) << what;
+        const Worst w = compareWithFresh(cache, pts, pairs);
+        std::printf("[ edit     ] %-28s rows rebuilt %6zu of %zu, |updated - fresh| %.2g px, |updated - field| %.2g px\n",
+                    what, u.rows, n, w.fresh, w.direct);
+        EXPECT_LT(w.fresh, 2e-3) << what;
+        EXPECT_LT(w.direct, 0.01) << what;
+        EXPECT_GT(u.rows, 0u) << what;
+        EXPECT_LT(u.rows, n / 4) << what; // one point's neighbourhood among 25
+    };
+    pairs[12].source.v[0] = Vec2(720.0, 40.0); // the centre point jumps to a corner
+    check("move a sharp point far", cache.updateSources(pairs));
+    pairs.erase(pairs.begin() + 6);
+    check("delete a sharp point", cache.updateSources(pairs));
+}
+
 TEST(FieldCache, FarFromEveryFeatureStaysFinite)
 {
     std::vector<SimplexPair> pairs = {
@@ -234,5 +341,54 @@ TEST(WarpCache, BuildsOncePerClipAndMatchesTheDirectGrid)
             ASSERT_LT(glm::length(cached.moved[i] - direct.moved[i]), 0.01) << "t=" << t << " vertex " << i; // px
         }
     }
-    EXPECT_EQ(cache.builds(), 3); // the new sources' cache
+    EXPECT_EQ(cache.builds(), 2); // the cache was updated for the edited feature, not built again
+    EXPECT_EQ(cache.updates(), 1);
+}
+
+TEST(WarpCache, HeldAdaptiveLatticeSurvivesASourceDragAndIsRebuiltOnRelease)
+{
+    Project p;
+    p.canvas = Canvas{320, 240, {0, 0, 0, 1}};
+    ProjectImage img;
+    img.id = "a";
+    img.path = "unused";
+    p.images = {img};
+    Feature f;
+    f.id = "l";
+    f.kind = SimplexKind::Line;
+    f.source = {{"a", {Vec2(100, 80), Vec2(200, 90)}}};
+    GeometryKey k0;
+    k0.t = 0;
+    k0.points = {Vec2(90, 60), Vec2(215, 110)};
+    f.target = {k0};
+    Feature anchor;
+    anchor.id = "anchor";
+    anchor.kind = SimplexKind::Point;
+    anchor.source = {{"a", {Vec2(20, 20)}}};
+    p.features = {f, anchor};
+    const ProjectImages images{{Image(320, 240, glm::vec4(1.0f))}, *p.canvas};
+    WarpCache cache(GridKind::Adaptive);
+    auto movedMatchesTheField = [&](const char* when) {
+        const auto layers = frameLayers(p, 0.0);
+        const ForwardGrid& g = cache.grid(p, images, layers[0]);
+        const TranslationField field(layers[0].pairs);
+        double worst = 0.0;
+        for (std::size_t i = 0; i < g.rest.size(); ++i) {
+            worst = std::max(worst, glm::length(g.moved[i] - field(g.rest[i])));
+        }
+        EXPECT_LT(worst, 0.01) << when; // px: the cache's bound at the lattice's vertices
+        return g.rest.size();
+    };
+    const std::size_t vertices = movedMatchesTheField("first frame");
+    EXPECT_EQ(cache.builds(), 2); // lattice and cache
+    cache.holdLattice(true);
+    for (int step = 1; step <= 5; ++step) {
+        p.features[0].source[0].second[1] += Vec2(6.0, 4.0);
+        EXPECT_EQ(movedMatchesTheField("while held"), vertices) << "the held lattice is kept";
+    }
+    EXPECT_EQ(cache.builds(), 2);
+    EXPECT_EQ(cache.updates(), 5);
+    cache.holdLattice(false);
+    movedMatchesTheField("after release");
+    EXPECT_EQ(cache.builds(), 4); // the release rebuilt the lattice for the new sources, and its cache
 }
