@@ -7,6 +7,7 @@
 #include "render/window_context.h"
 #include "ui/clipboard_x11.h"
 #include "ui/editor_state.h"
+#include "ui/imgui_util.h"
 #include "ui/recovery.h"
 
 #define GLFW_INCLUDE_NONE
@@ -17,11 +18,16 @@
 #include <imgui_internal.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <exception>
 #include <fstream>
 #include <iterator>
+#include <memory>
 #include <string_view>
 
 #include <unistd.h>
@@ -193,6 +199,19 @@ void computeOverlays(Editor& e)
 }
 
 /// Draws the result (and the source picture) again when the project changed since the last draw.
+/// Triangles of the drag preview's uniform lattice (for the largest image): llvmpipe sets up about 8k triangles in
+/// 6-8 ms on this machine's two cores (bench/README.md), against 20-30 ms for a 1024^2 image's adaptive grid.
+constexpr double kPreviewTriangles = 8192.0;
+
+double previewSpacing(const ProjectImages& images)
+{
+    double area = 0.0;
+    for (const Image& im : images.images) {
+        area = std::max(area, static_cast<double>(im.width) * static_cast<double>(im.height));
+    }
+    return std::sqrt(2.0 * area / kPreviewTriangles);
+}
+
 void refreshPictures(Editor& e)
 {
     refreshImages(e);
@@ -201,15 +220,20 @@ void refreshPictures(Editor& e)
     }
     const Project& p = e.doc.project();
     // While a handle is dragged the result is drawn without multisampling (llvmpipe's triangle setup is the limit);
-    // the release draws it again with MSAA. The grid stays: the renderer's WarpCache keeps the lattice and the
-    // source-only field cache while only targets move, and while a source moves it holds the lattice and updates
-    // the dragged feature's part of the cache; the release rebuilds the adaptive lattice for the new sources.
+    // the release draws it again with MSAA. While dragging, the result is drawn on a uniform preview lattice of
+    // about kPreviewTriangles triangles (GlOptions::previewSpacing) with its own field cache: a target drag is a
+    // weighted sum over it, a source drag recomputes the dragged feature's columns only. The release draws the
+    // project's own grid again (its adaptive lattice is rebuilt if the sources changed).
     const Project& shown = p;
     const bool preview = e.drag.has_value();
     if (!e.renderedProject || *e.renderedProject != shown || e.renderedPreview != preview || e.renderedTime != e.time) {
         GlOptions options = e.resultRenderer->options();
         options.msaaSamples = preview ? 0 : kResultMsaa;
-        options.holdLattice = preview; // a source drag updates the dragged feature's cache columns only
+        options.mipmaps = !preview;
+        options.previewSpacing = preview ? previewSpacing(*e.images) : 0.0;
+        // Drawn at the size it is shown (the canvas texture is shown at e.view.zoom), in steps of 1/8 so that a
+        // zoom during a drag does not reallocate the framebuffers every frame.
+        options.previewScale = std::min(1.0, std::ceil(e.view.zoom * 8.0) / 8.0);
         e.resultRenderer->setOptions(options);
         e.renderedPreview = preview;
         const auto start = Clock::now();
@@ -225,6 +249,7 @@ void refreshPictures(Editor& e)
         }
         computeOverlays(e);
         e.warpMs = msSince(start);
+        ++e.resultDraws;
     }
     e.sourceImage = std::clamp(e.sourceImage, 0, static_cast<int>(p.images.size()) - 1);
     // The source pane: the chosen image alone, unwarped, placed on the canvas.
@@ -813,7 +838,8 @@ void prepareDefaultFramebuffer(int width, int height)
     }
     bind(kFramebuffer, 0);
     viewport(0, 0, width, height);
-    clearColor(0.12f, 0.12f, 0.13f, 1.0f);
+    const ImVec4 bg = panelBackground(ImVec4(0.12f, 0.12f, 0.13f, 1.0f)); // the panels draw no background
+    clearColor(bg.x, bg.y, bg.z, 1.0f);
     clear(kColorBufferBit);
 }
 
@@ -869,10 +895,33 @@ void handleDrops(Editor& e)
     resetEditing(e);
 }
 
+/// SIMPLICIA_FRAME_LOG=PATH: one line per frame, for bench/editor_drag.sh (tab-separated: wall ms since start,
+/// dragging 0/1, frame, pictures (field + upload + draw of the warp), ui, present, field, upload, draw, ImGui's draw
+/// within present (waited for with glFinish, only when logging), in ms; ImGui's vertex and draw-list counts).
+std::FILE* openFrameLog()
+{
+    const char* path = std::getenv("SIMPLICIA_FRAME_LOG");
+    if (path == nullptr || *path == '\0') {
+        return nullptr;
+    }
+    std::FILE* f = std::fopen(path, "w");
+    if (f == nullptr) {
+        std::fprintf(stderr, "simplicia: SIMPLICIA_FRAME_LOG: cannot write %s: %s\n", path, std::strerror(errno));
+        return nullptr;
+    }
+    std::setvbuf(f, nullptr, _IOLBF, 0); // whole lines, even if the process is killed
+    std::fprintf(f, "t\tdrag\tframe\tpictures\tui\tpresent\tfield\tupload\tdraw\timgui\tvertices\tlists\n");
+    return f;
+}
+
 int runLoop(Editor& e, WindowContext& window)
 {
     bool showShortcuts = false;
     bool captured = false;
+    const std::unique_ptr<std::FILE, int (*)(std::FILE*)> frameLog(openFrameLog(), [](std::FILE* f) {
+        return f != nullptr ? std::fclose(f) : 0;
+    });
+    const auto loopStart = Clock::now();
     while (!e.quit) {
         if (e.drag || e.panning || !e.options.captureResult.empty()) {
             glfwPollEvents();
@@ -890,6 +939,8 @@ int runLoop(Editor& e, WindowContext& window)
         updatePlayback(e);
         autosave(e);
         const auto frameStart = Clock::now();
+        const bool dragging = e.drag.has_value();
+        const std::uint64_t drawsBefore = e.resultDraws;
         try {
             refreshPictures(e);
         } catch (const std::exception& ex) {
@@ -917,10 +968,26 @@ int runLoop(Editor& e, WindowContext& window)
         window.framebufferSize(fbWidth, fbHeight);
         prepareDefaultFramebuffer(fbWidth, fbHeight);
         ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+        double imguiMs = 0.0;
+        if (frameLog) { // the log splits present into ImGui's draw (waited for) and the swap
+            static const auto finish = reinterpret_cast<void (*)()>(glfwGetProcAddress("glFinish"));
+            if (finish != nullptr) {
+                finish();
+            }
+            imguiMs = msSince(presentStart);
+        }
         window.swapBuffers();
         releaseHeldKeys(window.window());
         e.presentMs = msSince(presentStart);
         e.frameMs = msSince(frameStart); // the work of one frame, without the wait for events
+        if (frameLog) {
+            const bool drew = e.resultDraws != drawsBefore;
+            const ImDrawData* dd = ImGui::GetDrawData();
+            std::fprintf(frameLog.get(), "%.2f\t%d\t%.2f\t%.2f\t%.2f\t%.2f\t%.2f\t%.2f\t%.2f\t%.2f\t%d\t%d\n",
+                         msSince(loopStart), dragging ? 1 : 0, e.frameMs, drew ? e.warpMs : 0.0, e.uiMs, e.presentMs,
+                         drew ? e.timings.grid : 0.0, drew ? e.timings.upload : 0.0, drew ? e.timings.draw : 0.0, imguiMs,
+                         dd->TotalVtxCount, dd->CmdListsCount);
+        }
         updateTitle(e);
         if (!e.options.captureResult.empty() && !captured && e.images && e.renderedProject) {
             captured = true;

@@ -122,6 +122,7 @@ struct Editor {
     double frameMs = 0.0;   ///< one frame's work: pictures, panels, present (not the wait for input)
     double uiMs = 0.0;      ///< building the panels (includes the commands a drag runs)
     double presentMs = 0.0; ///< ImGui's draw and the buffer swap
+    std::uint64_t resultDraws = 0; ///< how many times the result was drawn (for SIMPLICIA_FRAME_LOG)
 
     // Overlays, computed with the result when they are on.
     bool showHandles = true;

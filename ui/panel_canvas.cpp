@@ -10,6 +10,7 @@
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -23,6 +24,38 @@ constexpr ImU32 kSourceColor = IM_COL32(80, 200, 255, 255);
 constexpr ImU32 kTargetColor = IM_COL32(255, 170, 40, 255);
 constexpr ImU32 kSelectedColor = IM_COL32(255, 255, 255, 255);
 constexpr ImU32 kPendingColor = IM_COL32(120, 255, 120, 255);
+
+constexpr ImU32 kPaneColor = IM_COL32(38, 38, 42, 255);
+
+/// The part of the pane [a, b] outside the picture [c0, c1], in up to four rectangles.
+void fillAround(ImDrawList* dl, ImVec2 a, ImVec2 b, ImVec2 c0, ImVec2 c1, ImU32 color)
+{
+    const float top = std::clamp(c0.y, a.y, b.y);
+    const float bottom = std::clamp(c1.y, a.y, b.y);
+    const float left = std::clamp(c0.x, a.x, b.x);
+    const float right = std::clamp(c1.x, a.x, b.x);
+    auto fill = [&](float x0, float y0, float x1, float y1) {
+        if (x1 > x0 && y1 > y0) {
+            dl->AddRectFilled(ImVec2(x0, y0), ImVec2(x1, y1), color);
+        }
+    };
+    fill(a.x, a.y, b.x, top);
+    fill(a.x, bottom, b.x, b.y);
+    fill(a.x, top, left, bottom);
+    fill(right, top, b.x, bottom);
+}
+
+/// ImGui draw callback: the next commands draw without blending (until ImDrawCallback_ResetRenderState). Looked up
+/// through GLFW, since only src/render includes GL headers (STYLE.md).
+void disableBlending(const ImDrawList*, const ImDrawCmd*)
+{
+    using Disable = void (*)(unsigned cap);
+    constexpr unsigned kBlend = 0x0BE2; // GL_BLEND
+    static const auto disable = reinterpret_cast<Disable>(glfwGetProcAddress("glDisable"));
+    if (disable != nullptr) {
+        disable(kBlend);
+    }
+}
 
 const char* toolName(Tool t)
 {
@@ -109,8 +142,9 @@ void drawHandle(ImDrawList* dl, ImVec2 c, Pane pane, ImU32 color, bool hovered)
 {
     const float r = static_cast<float>(kHandleRadius) * (hovered ? 1.35f : 1.0f);
     if (pane == Pane::Source) {
-        dl->AddCircleFilled(c, r, IM_COL32(0, 0, 0, 160));
-        dl->AddCircle(c, r, color, 16, 2.0f);
+        // 10 segments: round at this radius, and half of ImGui's automatic count (llvmpipe sets up every triangle).
+        dl->AddCircleFilled(c, r, IM_COL32(0, 0, 0, 160), 10);
+        dl->AddCircle(c, r, color, 10, 2.0f);
     } else {
         dl->AddRectFilled(ImVec2(c.x - r, c.y - r), ImVec2(c.x + r, c.y + r), IM_COL32(0, 0, 0, 160));
         dl->AddRect(ImVec2(c.x - r, c.y - r), ImVec2(c.x + r, c.y + r), color, 0.0f, 0, 2.0f);
@@ -380,15 +414,30 @@ void drawPane(Editor& e, Pane pane, Vec2 rectMin, Vec2 rectSize)
     const ImVec2 a = im(rectMin);
     const ImVec2 b = im(rectMin + rectSize);
     dl->PushClipRect(a, b, true);
-    dl->AddRectFilled(a, b, IM_COL32(38, 38, 42, 255));
+    if (!e.images) {
+        dl->AddRectFilled(a, b, kPaneColor);
+    }
     if (e.images) {
         const unsigned tex = pane == Pane::Source ? e.sourceRenderer->canvasTexture() : e.resultRenderer->canvasTexture();
         const Vec2 c0 = e.view.toScreen(rectMin, Vec2(0.0));
         const Vec2 c1 = e.view.toScreen(rectMin, Vec2(canvasWidth(e), canvasHeight(e)));
+        // llvmpipe pays for every pixel ImGui fills (a blended full-window layer costs ~7 ms at 1600x1000 on two
+        // cores), so the pane's grey goes only around the picture, and an opaque picture is drawn unblended.
+        fillAround(dl, a, b, im(c0), im(c1), kPaneColor);
+        if (tex == 0) {
+            dl->AddRectFilled(im(c0), im(c1), kPaneColor);
+        }
         if (tex != 0) {
+            const bool opaque = e.images->canvas.background.a >= 1.0;
+            if (opaque) {
+                dl->AddCallback(disableBlending, nullptr);
+            }
             // GL's row 0 is at the bottom: flip v.
             dl->AddImage(reinterpret_cast<ImTextureID>(static_cast<std::uintptr_t>(tex)), im(c0), im(c1),
                          ImVec2(0.0f, 1.0f), ImVec2(1.0f, 0.0f));
+            if (opaque) {
+                dl->AddCallback(ImDrawCallback_ResetRenderState, nullptr);
+            }
         }
         dl->AddRect(im(c0), im(c1), IM_COL32(90, 90, 90, 255));
         if (pane == Pane::Result) {

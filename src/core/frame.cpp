@@ -198,10 +198,10 @@ WarpCache::Entry& WarpCache::update(const Project& project, const ProjectImages&
     }
     // Every frame goes through the cache, whatever came before it, so that a frame renders to the same pixels
     // whether it is the first of a shard or the hundredth of a clip (--frames shards concatenate exactly).
-    // An adaptive lattice is refined for the field of its sources; a uniform one depends on the image alone. A
-    // held lattice (holdLattice) stays through a change of sources until the hold ends.
+    // An adaptive lattice is refined for the field of its sources; a uniform one depends on the image alone, and
+    // its field cache follows an edit of sources by a partial update (FieldCache::updateSources).
     const bool latticeFits = m_kind == GridKind::Uniform || sameSources(e.sources, layer.pairs);
-    bool rebuildLattice = !sameLattice || e.grid.rest.empty() || (!latticeFits && !m_hold);
+    bool rebuildLattice = !sameLattice || e.grid.rest.empty() || !latticeFits;
     std::vector<Vec2> boundaryIn, boundaryOut;
     for (;;) {
         if (rebuildLattice) {

@@ -78,12 +78,6 @@ public:
     };
     Lattice lattice(const Project& project, const ProjectImages& images, const ImageLayer& layer);
 
-    /// While held, a change of sources or kernels keeps each image's lattice (an adaptive one stays as it was built,
-    /// refined for the field before the edit) and only updates the field cache (FieldCache::updateSources): for
-    /// the editor while a source handle is dragged. The first frame after release rebuilds what the edit made
-    /// stale, so the adaptive lattice's 0.25 px bound holds again from there on.
-    void holdLattice(bool hold) { m_hold = hold; }
-
     /// How many lattices and field caches were built (for tests and statistics).
     int builds() const { return m_builds; }
     /// How many field caches were brought up to new sources by a partial update instead of a build.
@@ -110,7 +104,6 @@ private:
     GridKind m_kind;
     double m_tolerance;
     bool m_clipWide;
-    bool m_hold = false;
     int m_builds = 0;
     int m_updates = 0;
 };

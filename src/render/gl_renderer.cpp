@@ -11,6 +11,7 @@
 #include "render/shader_library.h"
 
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <cstdint>
 #include <cstring>
@@ -211,8 +212,10 @@ struct GlRenderer::Impl {
     int maxViewport[2] = {0, 0};
     int maxSamples = 0;
 
-    int width = 0;
+    int width = 0;  // framebuffer size: the canvas's, or smaller for a preview (GlOptions::previewScale)
     int height = 0;
+    float canvasW = 0.0f; // the canvas size the grid's positions are in
+    float canvasH = 0.0f;
     int samples = 0; // of the multisampled layer target, 0 when there is none
     FramebufferFormat format = FramebufferFormat::Rgba8;
     std::optional<Target> layerMsaa;
@@ -223,6 +226,7 @@ struct GlRenderer::Impl {
     std::vector<std::optional<CachedTexture>> textures; // by image index
     std::vector<LayerMesh> meshes;                       // by layer slot in the frame
     WarpCache warpCache;                                 // grids and source-only field caches across frames
+    WarpCache previewCache{GridKind::Uniform};           // GlOptions::previewSpacing's lattices and caches
     std::vector<float> positionData;
     std::vector<float> uvScratch;
 
@@ -494,7 +498,7 @@ void GlRenderer::Impl::warpPass(const LayerMesh& mesh, const gl::Texture& textur
         // The field pass: rest positions -> moved positions, one shader invocation per vertex, no fragments. Before
         // the clear, which the rasteriser discard would discard too; a complete framebuffer is bound, as a draw needs.
         gridFieldProgram->use();
-        SIMPLICIA_GL_CHECK(glUniform2f(fieldCanvasSize, static_cast<float>(width), static_cast<float>(height)));
+        SIMPLICIA_GL_CHECK(glUniform2f(fieldCanvasSize, canvasW, canvasH));
         SIMPLICIA_GL_CHECK(glUniform1i(fieldPairs, 1));
         SIMPLICIA_GL_CHECK(glUniform1i(fieldPairCount, mesh.pairs.pairCount()));
         mesh.pairs.bind(1);
@@ -511,7 +515,7 @@ void GlRenderer::Impl::warpPass(const LayerMesh& mesh, const gl::Texture& textur
     SIMPLICIA_GL_CHECK(glClear(GL_COLOR_BUFFER_BIT));
 
     gridProgram->use();
-    SIMPLICIA_GL_CHECK(glUniform2f(gridCanvasSize, static_cast<float>(width), static_cast<float>(height)));
+    SIMPLICIA_GL_CHECK(glUniform2f(gridCanvasSize, canvasW, canvasH));
     SIMPLICIA_GL_CHECK(glUniform1i(gridImage, 0));
     texture.bind(0);
     mesh.vao.bind();
@@ -566,15 +570,30 @@ Expected<void> GlRenderer::Impl::drawFrame(const Project& project, const Project
     const SavedState saved;
     const FieldEval fieldEval = frameFieldEval();
     const Canvas& canvasSpec = images.canvas;
-    if (Expected<void> ok = ensureTargets(canvasSpec.width, canvasSpec.height); !ok) {
+    // The preview lattice: the same project on a coarser uniform grid (GlOptions::previewSpacing), drawn at a
+    // fraction of the canvas size.
+    const bool preview = options.previewSpacing > 0.0 && project.defaults.mapping == Mapping::Forward;
+    const double scale = preview ? std::clamp(options.previewScale, 1.0 / 16.0, 1.0) : 1.0;
+    const int fbW = std::max(1, static_cast<int>(std::ceil(canvasSpec.width * scale)));
+    const int fbH = std::max(1, static_cast<int>(std::ceil(canvasSpec.height * scale)));
+    if (Expected<void> ok = ensureTargets(fbW, fbH); !ok) {
         return ok;
     }
+    canvasW = static_cast<float>(canvasSpec.width);
+    canvasH = static_cast<float>(canvasSpec.height);
     canvas->fbo.bind();
     SIMPLICIA_GL_CHECK(glViewport(0, 0, width, height));
     SIMPLICIA_GL_CHECK(glClearColor(0.0f, 0.0f, 0.0f, 0.0f));
     SIMPLICIA_GL_CHECK(glClear(GL_COLOR_BUFFER_BIT));
 
     FrameStats total;
+    Project coarse;
+    if (preview) {
+        coarse = project;
+        coarse.defaults.gridSpacing = std::max(options.previewSpacing, project.defaults.gridSpacing);
+    }
+    const Project& drawn = preview ? coarse : project;
+    WarpCache& cache = preview ? previewCache : warpCache;
     const std::vector<ImageLayer> layers = frameLayers(project, t);
     // One layer at full weight is the canvas itself: skip the layer target and the accumulate pass.
     const bool direct = layers.size() == 1 && layers.front().weight == 1.0;
@@ -634,17 +653,16 @@ Expected<void> GlRenderer::Impl::drawFrame(const Project& project, const Project
         if (warpCache.clipWide() != options.clipGrid) {
             warpCache = WarpCache(GridKind::Adaptive, 0.25, options.clipGrid);
         }
-        warpCache.holdLattice(options.holdLattice);
         const bool shader = fieldEval == FieldEval::Shader;
         const ForwardGrid* grid = nullptr;
         std::span<const Vec2> positions;
         if (shader) {
             // The same lattice; the field is the vertex shader's. Folds are not counted (no moved positions here).
-            const WarpCache::Lattice lattice = warpCache.lattice(project, images, frameLayer);
+            const WarpCache::Lattice lattice = cache.lattice(drawn, images, frameLayer);
             grid = lattice.grid;
             positions = lattice.placed;
         } else {
-            grid = &warpCache.grid(project, images, frameLayer);
+            grid = &cache.grid(drawn, images, frameLayer);
             positions = grid->moved;
             total.folded += countFoldedTriangles(*grid);
         }

@@ -53,10 +53,16 @@ struct GlOptions {
     /// frame the two are even (the CPU lattice build dominates both); on the small animated example they are within
     /// noise. A real GPU may well reverse this: Auto measures on the machine at hand.
     FieldEval fieldEval = FieldEval::Cpu;
-    /// Keep each image's lattice through edits of sources (WarpCache::holdLattice): the field cache is updated
-    /// for the changed features only. The editor sets it while a handle is dragged; the first frame without it
-    /// rebuilds the stale adaptive lattice.
-    bool holdLattice = false;
+    /// > 0: draw on a uniform lattice of this spacing (px of the image, at least the project's) with its own field
+    /// cache instead of the project's grid: the editor's preview while a handle is dragged (fewer triangles:
+    /// llvmpipe's triangle setup is the limit). A uniform lattice does not depend on the sources, so a source drag
+    /// updates only the dragged feature's cache columns (FieldCache::updateSources); the project's own grid and
+    /// cache stay as they were until the next full frame, which rebuilds the adaptive lattice if sources changed.
+    double previewSpacing = 0.0;
+    /// With previewSpacing: the framebuffers at this fraction of the canvas size (clamped to [1/16, 1]), e.g. the
+    /// editor's zoom when it shows the canvas smaller than 1:1; canvasTexture() is then that small. Pixels are
+    /// llvmpipe's other cost (a 1024^2 warp pass samples a million texels).
+    double previewScale = 1.0;
 };
 
 /// Wall-clock milliseconds of the last render() or draw(), on the calling thread.

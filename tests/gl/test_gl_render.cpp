@@ -500,3 +500,48 @@ TEST(GlRender, ExampleWithDefaultOptionsIsCloseToCpu)
         test::writeOutput(defaults, "example.gl");
     }
 }
+
+// The editor's drag preview (GlOptions::previewSpacing / previewScale): a uniform 16 px lattice drawn at half the
+// canvas size, against the full frame box-filtered to the same size; the project's own grid is left as it was.
+TEST(GlRender, DragPreviewIsACoarseSmallVersionOfTheFrame)
+{
+    SIMPLICIA_REQUIRE_GL();
+    auto loaded = loadProject(std::string(SIMPLICIA_SOURCE_DIR) + "/examples/hopper_caricature.simplicia.json");
+    ASSERT_TRUE(loaded) << loaded.error().message;
+    auto images = loadProjectImages(loaded->project);
+    ASSERT_TRUE(images) << images.error().message;
+    Scene s{"example", loaded->project, *images, 0.0};
+    FrameStats fullStats, previewStats;
+    const Image full = renderGl(s, exactOptions(), &fullStats);
+    GlOptions preview = exactOptions();
+    preview.previewSpacing = 16.0;
+    preview.previewScale = 0.5;
+    const Image small = renderGl(s, preview, &previewStats);
+    ASSERT_EQ(small.width, 256);  // ceil(512 * 0.5)
+    ASSERT_EQ(small.height, 300); // ceil(600 * 0.5)
+    Image boxed(small.width, small.height, glm::vec4(0.0f));
+    for (int y = 0; y < small.height; ++y) {
+        for (int x = 0; x < small.width; ++x) {
+            glm::vec4 sum(0.0f);
+            for (int dy = 0; dy < 2; ++dy) {
+                for (int dx = 0; dx < 2; ++dx) {
+                    sum += full.at(std::min(2 * x + dx, full.width - 1), std::min(2 * y + dy, full.height - 1));
+                }
+            }
+            boxed.set(x, y, sum * 0.25f);
+        }
+    }
+    const double p = test::psnr(small, boxed);
+    std::printf("[ preview  ] 16 px uniform lattice at half size: %lld triangles (full grid %lld), %.2f dB against the "
+                "full frame box-filtered\n",
+                static_cast<long long>(previewStats.triangles), static_cast<long long>(fullStats.triangles), p);
+    EXPECT_LT(previewStats.triangles * 2, fullStats.triangles); // the point of the preview
+    EXPECT_GE(p, 32.0); // dB (36.6 measured): a preview (coarser lattice, half the pixels, no box filter)
+    if (keepImages()) {
+        test::writeOutput(small, "example.preview");
+        test::writeOutput(boxed, "example.full_boxed");
+    }
+    // The full frame afterwards is the same as before: the preview has its own lattice and cache.
+    const Image again = renderGl(s, exactOptions());
+    EXPECT_EQ(again.rgba, full.rgba); // tolerance: bit-exact on the same driver
+}
