@@ -199,8 +199,8 @@ void computeOverlays(Editor& e)
 }
 
 /// Draws the result (and the source picture) again when the project changed since the last draw.
-/// Triangles of the drag preview's uniform lattice (for the largest image): llvmpipe sets up about 8k triangles in
-/// 6-8 ms on this machine's two cores (bench/README.md), against 20-30 ms for a 1024^2 image's adaptive grid.
+/// Triangles of the drag preview's uniform lattice (for the largest image): with the preview drawn at the shown
+/// zoom, a 1024^2 image with 50 features draws in about 5.4 ms on llvmpipe on two cores (bench/editor_drag.sh).
 constexpr double kPreviewTriangles = 8192.0;
 
 double previewSpacing(const ProjectImages& images)
