@@ -2,8 +2,36 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+
+#include <sys/mman.h>
 
 namespace simplicia {
+
+void* allocatePixels(std::size_t bytes)
+{
+    constexpr std::size_t kHuge = 2u << 20;
+    constexpr std::size_t kLarge = 4u << 20;
+    if (bytes < kLarge) {
+        void* p = std::malloc(bytes > 0 ? bytes : 1);
+        if (p == nullptr) {
+            throw std::bad_alloc();
+        }
+        return p;
+    }
+    const std::size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
+    void* p = std::aligned_alloc(kHuge, rounded);
+    if (p == nullptr) {
+        throw std::bad_alloc();
+    }
+    ::madvise(p, rounded, MADV_HUGEPAGE); // a hint: without it the block still works, with 4 KiB pages
+    return p;
+}
+
+void freePixels(void* p) noexcept
+{
+    std::free(p);
+}
 
 Image::Image(int w, int h, glm::vec4 fill)
     : width(w)

@@ -4,9 +4,36 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <new>
 #include <vector>
 
 namespace simplicia {
+
+/// Storage of pixel buffers: from 4 MiB up, 2 MiB-aligned blocks with transparent huge pages asked for
+/// (madvise), below that plain malloc. A 2048^2 float canvas is 64 MB: with 4 KiB pages its first touch takes
+/// 16k page faults, which on this project's virtual machine cost more than rendering the frame (bench/README.md);
+/// with huge pages it takes 32.
+void* allocatePixels(std::size_t bytes);
+void freePixels(void* p) noexcept;
+
+template <class T>
+struct PixelAllocator {
+    using value_type = T;
+    PixelAllocator() = default;
+    template <class U>
+    PixelAllocator(const PixelAllocator<U>&) noexcept
+    {
+    }
+    T* allocate(std::size_t n) { return static_cast<T*>(allocatePixels(n * sizeof(T))); }
+    void deallocate(T* p, std::size_t) noexcept { freePixels(p); }
+    template <class U>
+    bool operator==(const PixelAllocator<U>&) const noexcept
+    {
+        return true;
+    }
+};
+
+using PixelBuffer = std::vector<float, PixelAllocator<float>>;
 
 /// The largest image or canvas Simplicia accepts: 16384 x 16384 pixels at most, and 32768 on either side.
 /// Checked against a file's declared size before any pixel buffer is allocated.
@@ -16,7 +43,7 @@ inline constexpr int kMaxSide = 32768;
 struct Image {
     int width = 0;
     int height = 0;
-    std::vector<float> rgba; ///< width * height * 4, row-major from the top
+    PixelBuffer rgba; ///< width * height * 4, row-major from the top
 
     Image() = default;
     Image(int w, int h, glm::vec4 fill = glm::vec4(0.0f));
