@@ -6,9 +6,6 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
-#include <new>
-
-#include <sys/mman.h>
 
 #include <glm/geometric.hpp>
 
@@ -115,6 +112,16 @@ SourceFrame sourceFrame(const SimplexPair& p)
 }
 
 namespace {
+
+std::vector<SourceFrame> sourceFrames(const std::vector<SimplexPair>& pairs)
+{
+    std::vector<SourceFrame> frames;
+    frames.reserve(pairs.size());
+    for (const SimplexPair& p : pairs) {
+        frames.push_back(sourceFrame(p));
+    }
+    return frames;
+}
 
 // One pair over a block of n vertices: log-weights and local coordinates.
 __attribute__((target_clones("avx2", "default"))) void pairBlock(const SourceFrame& f, const double* px,
@@ -241,6 +248,8 @@ __attribute__((target_clones("avx2", "default"))) void accumulateWeight(const fl
     }
 }
 
+} // namespace
+
 bool sameSource(const SimplexPair& a, const SimplexPair& b)
 {
     if (a.source.kind != b.source.kind || !(a.weight == b.weight)) {
@@ -254,7 +263,10 @@ bool sameSource(const SimplexPair& a, const SimplexPair& b)
     return true;
 }
 
-} // namespace
+bool sameSources(const std::vector<SimplexPair>& a, const std::vector<SimplexPair>& b)
+{
+    return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), sameSource);
+}
 
 TargetFrame targetFrame(const SimplexPair& pair)
 {
@@ -291,12 +303,10 @@ void evaluateFieldFast(std::span<const Vec2> points, const std::vector<SimplexPa
         std::copy(points.begin(), points.end(), out.begin());
         return;
     }
-    std::vector<SourceFrame> frames;
+    const std::vector<SourceFrame> frames = sourceFrames(pairs);
     std::vector<TargetFrame> targets;
-    frames.reserve(k);
     targets.reserve(k);
     for (const SimplexPair& p : pairs) {
-        frames.push_back(sourceFrame(p));
         targets.push_back(targetFrame(p));
     }
     std::vector<float> logw(k * kBlock), u(k * kBlock), v(k * kBlock);
@@ -362,15 +372,7 @@ void FieldCache::build(const std::vector<SimplexPair>& pairs)
 {
     const std::size_t n = m_points.size();
     const std::size_t k = pairs.size();
-    m_sources = pairs;
-    for (SimplexPair& p : m_sources) {
-        p.target = Simplex{};
-    }
-    m_kinds.clear();
-    m_kinds.reserve(k);
-    for (const SimplexPair& p : pairs) {
-        m_kinds.push_back(p.source.kind);
-    }
+    setSources(pairs);
     m_columns.clear();
     m_slab.reset();
     m_slabFloats = 3 * n * k;
@@ -382,40 +384,35 @@ void FieldCache::build(const std::vector<SimplexPair>& pairs)
     if (m_slabFloats == 0) {
         return;
     }
-    constexpr std::size_t kHuge = 2u << 20;
-    const std::size_t bytes = (m_slabFloats * sizeof(float) + kHuge - 1) / kHuge * kHuge;
-    void* mem = std::aligned_alloc(kHuge, bytes);
-    if (!mem) {
-        throw std::bad_alloc();
-    }
-    ::madvise(mem, bytes, MADV_HUGEPAGE);
-    m_slab.reset(static_cast<float*>(mem));
+    m_slab.reset(static_cast<float*>(allocateBuffer(m_slabFloats * sizeof(float))));
     for (std::size_t j = 0; j < k; ++j) {
         float* base = m_slab.get() + 3 * n * j;
         m_columns[j].w = base;
         m_columns[j].wu = base + n;
         m_columns[j].wv = base + 2 * n;
     }
-    std::vector<SourceFrame> frames;
-    frames.reserve(k);
-    for (const SimplexPair& p : pairs) {
-        frames.push_back(sourceFrame(p));
-    }
+    const std::vector<SourceFrame> frames = sourceFrames(pairs);
     const std::size_t blocks = (n + kBlock - 1) / kBlock;
     parallelFor(blocks,
                 [&](std::size_t b0, std::size_t b1) { buildRows(frames, nullptr, b0 * kBlock, std::min(n, b1 * kBlock)); });
 }
 
+void FieldCache::setSources(const std::vector<SimplexPair>& pairs)
+{
+    m_sources = pairs;
+    m_kinds.clear();
+    m_kinds.reserve(pairs.size());
+    for (SimplexPair& p : m_sources) {
+        p.target = Simplex{};
+        m_kinds.push_back(p.source.kind);
+    }
+}
+
 FieldCache::Column FieldCache::allocateColumn() const
 {
     const std::size_t n = m_points.size();
-    const std::size_t bytes = (3 * n * sizeof(float) + 63) / 64 * 64;
-    void* mem = std::aligned_alloc(64, std::max<std::size_t>(bytes, 64));
-    if (!mem) {
-        throw std::bad_alloc();
-    }
     Column c;
-    c.own.reset(static_cast<float*>(mem));
+    c.own.reset(static_cast<float*>(allocateBuffer(3 * n * sizeof(float))));
     c.w = c.own.get();
     c.wu = c.w + n;
     c.wv = c.w + 2 * n;
@@ -576,14 +573,7 @@ FieldCache::SourceUpdate FieldCache::updateSources(const std::vector<SimplexPair
         columns.push_back(std::move(m_columns[j]));
     }
     m_columns = std::move(columns); // the removed range's own columns are freed here
-    m_sources = pairs;
-    for (SimplexPair& p : m_sources) {
-        p.target = Simplex{};
-    }
-    m_kinds.clear();
-    for (const SimplexPair& p : pairs) {
-        m_kinds.push_back(p.source.kind);
-    }
+    setSources(pairs);
 
     std::vector<std::uint32_t> rows;
     for (std::size_t i = 0; i < n; ++i) {
@@ -593,11 +583,7 @@ FieldCache::SourceUpdate FieldCache::updateSources(const std::vector<SimplexPair
     }
     report.rows = rows.size();
     if (!rows.empty()) {
-        std::vector<SourceFrame> frames;
-        frames.reserve(kNew);
-        for (const SimplexPair& p : pairs) {
-            frames.push_back(sourceFrame(p));
-        }
+        const std::vector<SourceFrame> frames = sourceFrames(pairs);
         const std::size_t chunks = (rows.size() + kBlock - 1) / kBlock;
         parallelFor(chunks, [&](std::size_t c0, std::size_t c1) {
             buildRows(frames, rows.data(), c0 * kBlock, std::min(rows.size(), c1 * kBlock));
@@ -608,15 +594,7 @@ FieldCache::SourceUpdate FieldCache::updateSources(const std::vector<SimplexPair
 
 bool FieldCache::matches(const std::vector<SimplexPair>& pairs) const
 {
-    if (pairs.size() != m_sources.size()) {
-        return false;
-    }
-    for (std::size_t k = 0; k < pairs.size(); ++k) {
-        if (!sameSource(pairs[k], m_sources[k])) {
-            return false;
-        }
-    }
-    return true;
+    return sameSources(pairs, m_sources);
 }
 
 void FieldCache::evaluate(const std::vector<SimplexPair>& pairs, std::span<Vec2> out) const

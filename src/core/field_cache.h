@@ -9,10 +9,10 @@
 // term, so only that feature's column is visited. The columns hold unnormalised weights w_ki on a per-vertex
 // scale, with the per-vertex sum S_i = sum_k w_ki kept beside them (W_ki = w_ki / S_i), so that editing one
 // source replaces one column and adjusts the sums, and only the vertices that feature dominated are rebuilt.
+#include "core/image.h"
 #include "core/translation_field.h"
 
 #include <cstdint>
-#include <cstdlib>
 #include <memory>
 #include <span>
 #include <vector>
@@ -39,6 +39,11 @@ struct SourceFrame {
     float invMu, oneMinusA, a, b, logConst;
 };
 SourceFrame sourceFrame(const SimplexPair& pair);
+
+/// True when the pairs have the same sources and kernels in the same order (targets do not count): what a field
+/// cache, and an adaptive lattice refined for the field, depend on.
+bool sameSource(const SimplexPair& a, const SimplexPair& b);
+bool sameSources(const std::vector<SimplexPair>& a, const std::vector<SimplexPair>& b);
 
 /// Direct evaluation of the field without keeping a cache: the same vectorised float arithmetic as FieldCache
 /// (so the same 0.01 px bound against TranslationField), block by block, on the calling thread.
@@ -92,8 +97,8 @@ public:
     std::size_t bytes() const;
 
 private:
-    struct FreeDeleter {
-        void operator()(float* p) const { std::free(p); }
+    struct BufferDeleter {
+        void operator()(float* p) const { freeBuffer(p); }
     };
     // One feature's three float columns, m_points.size() entries each: w, w*u, w*v, where w = exp(logw - shift)
     // is the unnormalised weight on the vertex's row scale. A column lives in the slab of the last full build or
@@ -102,11 +107,13 @@ private:
         float* w = nullptr;
         float* wu = nullptr;
         float* wv = nullptr;
-        std::unique_ptr<float[], FreeDeleter> own;
+        std::unique_ptr<float[], BufferDeleter> own;
     };
     struct Scratch;
 
     void build(const std::vector<SimplexPair>& pairs);
+    // m_sources (targets cleared) and m_kinds for `pairs`.
+    void setSources(const std::vector<SimplexPair>& pairs);
     // Rebuilds rows [begin, end) (rows == nullptr) or rows[begin, end) across every pair.
     void buildRows(const std::vector<SourceFrame>& frames, const std::uint32_t* rows, std::size_t begin,
                    std::size_t end);
@@ -122,11 +129,10 @@ private:
     std::vector<double> m_sum;
     std::vector<double> m_invSum;
     std::vector<float> m_floor;
-    // The columns of the last full build, in one allocation that is not zero-filled and asks for transparent huge
-    // pages: at hundreds of MB, page faults otherwise cost more than the arithmetic.
-    std::unique_ptr<float[], FreeDeleter> m_slab;
+    // The columns of the last full build, in one allocation (allocateBuffer: not zero-filled, huge pages): at
+    // hundreds of MB, page faults otherwise cost more than the arithmetic.
+    std::unique_ptr<float[], BufferDeleter> m_slab;
     std::size_t m_slabFloats = 0;
-    std::size_t m_ownFloats = 0;
 };
 
 } // namespace simplicia

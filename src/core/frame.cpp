@@ -149,29 +149,6 @@ std::vector<ImageLayer> frameLayers(const Project& project, double t)
     return layers;
 }
 
-namespace {
-
-// Same sources and kernels, in the same order (targets do not matter to the lattice or the field cache).
-bool sameSources(const std::vector<SimplexPair>& a, const std::vector<SimplexPair>& b)
-{
-    if (a.size() != b.size()) {
-        return false;
-    }
-    for (std::size_t k = 0; k < a.size(); ++k) {
-        if (a[k].source.kind != b[k].source.kind || !(a[k].weight == b[k].weight)) {
-            return false;
-        }
-        for (int v = 0; v < vertexCount(a[k].source.kind); ++v) {
-            if (a[k].source.v[v] != b[k].source.v[v]) {
-                return false;
-            }
-        }
-    }
-    return true;
-}
-
-} // namespace
-
 WarpCache::Entry& WarpCache::update(const Project& project, const ProjectImages& images, const ImageLayer& layer,
                                     bool moveAll)
 {

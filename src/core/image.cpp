@@ -8,7 +8,7 @@
 
 namespace simplicia {
 
-void* allocatePixels(std::size_t bytes)
+void* allocateBuffer(std::size_t bytes)
 {
     constexpr std::size_t kHuge = 2u << 20;
     constexpr std::size_t kLarge = 4u << 20;
@@ -28,7 +28,7 @@ void* allocatePixels(std::size_t bytes)
     return p;
 }
 
-void freePixels(void* p) noexcept
+void freeBuffer(void* p) noexcept
 {
     std::free(p);
 }

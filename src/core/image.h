@@ -9,12 +9,12 @@
 
 namespace simplicia {
 
-/// Storage of pixel buffers: from 4 MiB up, 2 MiB-aligned blocks with transparent huge pages asked for
-/// (madvise), below that plain malloc. A 2048^2 float canvas is 64 MB: with 4 KiB pages its first touch takes
-/// 16k page faults, which on this project's virtual machine cost more than rendering the frame (bench/README.md);
-/// with huge pages it takes 32.
-void* allocatePixels(std::size_t bytes);
-void freePixels(void* p) noexcept;
+/// Storage of large buffers (pixel buffers, the field cache's columns): from 4 MiB up, 2 MiB-aligned blocks with
+/// transparent huge pages asked for (madvise), below that plain malloc; not zero-filled; released by freeBuffer.
+/// A 2048^2 float canvas is 64 MB: with 4 KiB pages its first touch takes 16k page faults, which on this
+/// project's virtual machine cost more than rendering the frame (bench/README.md); with huge pages it takes 32.
+void* allocateBuffer(std::size_t bytes);
+void freeBuffer(void* p) noexcept;
 
 template <class T>
 struct PixelAllocator {
@@ -24,8 +24,8 @@ struct PixelAllocator {
     PixelAllocator(const PixelAllocator<U>&) noexcept
     {
     }
-    T* allocate(std::size_t n) { return static_cast<T*>(allocatePixels(n * sizeof(T))); }
-    void deallocate(T* p, std::size_t) noexcept { freePixels(p); }
+    T* allocate(std::size_t n) { return static_cast<T*>(allocateBuffer(n * sizeof(T))); }
+    void deallocate(T* p, std::size_t) noexcept { freeBuffer(p); }
     template <class U>
     bool operator==(const PixelAllocator<U>&) const noexcept
     {
