@@ -159,7 +159,8 @@ WarpCache::Entry& WarpCache::update(const Project& project, const ProjectImages&
     Entry& e = m_entries[index];
     const Image& tex = images.images[index];
     const Placement placement = project.images[index].placement.value_or(Placement{});
-    const GridOptions options{project.defaults.gridSpacing, project.defaults.border, m_kind, m_tolerance};
+    const GridOptions options{std::max(project.defaults.gridSpacing, m_minSpacing), project.defaults.border, m_kind,
+                              m_tolerance};
     const bool sameLattice = e.valid && e.imageW == tex.width && e.imageH == tex.height && e.options.kind == options.kind &&
                              e.canvasW == images.canvas.width && e.canvasH == images.canvas.height &&
                              e.placement == placement && e.options.spacing == options.spacing &&

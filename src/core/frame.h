@@ -78,6 +78,10 @@ public:
     };
     Lattice lattice(const Project& project, const ProjectImages& images, const ImageLayer& layer);
 
+    /// Lattices at least this coarse (px of the image) whatever the project's grid spacing: the GL renderer's drag
+    /// preview (GlOptions::previewSpacing). 0, the default, uses the project's spacing.
+    void setMinSpacing(double spacing) { m_minSpacing = spacing; }
+
     /// How many lattices and field caches were built (for tests and statistics).
     int builds() const { return m_builds; }
     /// How many field caches were brought up to new sources by a partial update instead of a build.
@@ -104,6 +108,7 @@ private:
     GridKind m_kind;
     double m_tolerance;
     bool m_clipWide;
+    double m_minSpacing = 0.0;
     int m_builds = 0;
     int m_updates = 0;
 };

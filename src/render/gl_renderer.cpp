@@ -587,13 +587,10 @@ Expected<void> GlRenderer::Impl::drawFrame(const Project& project, const Project
     SIMPLICIA_GL_CHECK(glClear(GL_COLOR_BUFFER_BIT));
 
     FrameStats total;
-    Project coarse;
-    if (preview) {
-        coarse = project;
-        coarse.defaults.gridSpacing = std::max(options.previewSpacing, project.defaults.gridSpacing);
-    }
-    const Project& drawn = preview ? coarse : project;
     WarpCache& cache = preview ? previewCache : warpCache;
+    if (preview) {
+        previewCache.setMinSpacing(options.previewSpacing);
+    }
     const std::vector<ImageLayer> layers = frameLayers(project, t);
     // One layer at full weight is the canvas itself: skip the layer target and the accumulate pass.
     const bool direct = layers.size() == 1 && layers.front().weight == 1.0;
@@ -658,11 +655,11 @@ Expected<void> GlRenderer::Impl::drawFrame(const Project& project, const Project
         std::span<const Vec2> positions;
         if (shader) {
             // The same lattice; the field is the vertex shader's. Folds are not counted (no moved positions here).
-            const WarpCache::Lattice lattice = cache.lattice(drawn, images, frameLayer);
+            const WarpCache::Lattice lattice = cache.lattice(project, images, frameLayer);
             grid = lattice.grid;
             positions = lattice.placed;
         } else {
-            grid = &cache.grid(drawn, images, frameLayer);
+            grid = &cache.grid(project, images, frameLayer);
             positions = grid->moved;
             total.folded += countFoldedTriangles(*grid);
         }
