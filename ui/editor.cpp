@@ -198,7 +198,6 @@ void computeOverlays(Editor& e)
     }
 }
 
-/// Draws the result (and the source picture) again when the project changed since the last draw.
 /// Triangles of the drag preview's uniform lattice (for the largest image): with the preview drawn at the shown
 /// zoom, a 1024^2 image with 50 features draws in about 5.4 ms on llvmpipe on two cores (bench/editor_drag.sh).
 constexpr double kPreviewTriangles = 8192.0;
@@ -212,6 +211,7 @@ double previewSpacing(const ProjectImages& images)
     return std::sqrt(2.0 * area / kPreviewTriangles);
 }
 
+/// Draws the result (and the source picture) again when the project changed since the last draw.
 void refreshPictures(Editor& e)
 {
     refreshImages(e);

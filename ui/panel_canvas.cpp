@@ -414,20 +414,19 @@ void drawPane(Editor& e, Pane pane, Vec2 rectMin, Vec2 rectSize)
     const ImVec2 a = im(rectMin);
     const ImVec2 b = im(rectMin + rectSize);
     dl->PushClipRect(a, b, true);
-    if (!e.images) {
-        dl->AddRectFilled(a, b, kPaneColor);
+    const unsigned tex = !e.images                ? 0u
+                         : pane == Pane::Source ? e.sourceRenderer->canvasTexture()
+                                                : e.resultRenderer->canvasTexture();
+    if (tex == 0) {
+        dl->AddRectFilled(a, b, kPaneColor); // no picture (yet): the whole pane
     }
     if (e.images) {
-        const unsigned tex = pane == Pane::Source ? e.sourceRenderer->canvasTexture() : e.resultRenderer->canvasTexture();
         const Vec2 c0 = e.view.toScreen(rectMin, Vec2(0.0));
         const Vec2 c1 = e.view.toScreen(rectMin, Vec2(canvasWidth(e), canvasHeight(e)));
-        // llvmpipe pays for every pixel ImGui fills (a blended full-window layer costs ~7 ms at 1600x1000 on two
-        // cores), so the pane's grey goes only around the picture, and an opaque picture is drawn unblended.
-        fillAround(dl, a, b, im(c0), im(c1), kPaneColor);
-        if (tex == 0) {
-            dl->AddRectFilled(im(c0), im(c1), kPaneColor);
-        }
         if (tex != 0) {
+            // llvmpipe pays for every pixel ImGui fills (a blended full-window layer costs ~7 ms at 1600x1000 on two
+            // cores), so the pane's grey goes only around the picture, and an opaque picture is drawn unblended.
+            fillAround(dl, a, b, im(c0), im(c1), kPaneColor);
             const bool opaque = e.images->canvas.background.a >= 1.0;
             if (opaque) {
                 dl->AddCallback(disableBlending, nullptr);
