@@ -51,7 +51,8 @@ struct Workload {
     ProjectImages images;
 };
 
-Workload workload(int w, int h, double spacing)
+// A w x h canvas with one image "a" (its pixels are the caller's) and no features yet.
+Workload emptyWorkload(int w, int h, double spacing)
 {
     Workload wl;
     wl.project.canvas = Canvas{w, h, {0, 0, 0, 1}};
@@ -60,6 +61,12 @@ Workload workload(int w, int h, double spacing)
     img.path = "synthetic";
     wl.project.images = {img};
     wl.project.defaults.gridSpacing = spacing;
+    return wl;
+}
+
+Workload workload(int w, int h, double spacing)
+{
+    Workload wl = emptyWorkload(w, h, spacing);
     WeightKernel k;
     k.kind = KernelKind::Exp;
     k.mu = 0.09 * h;
@@ -175,13 +182,7 @@ BENCHMARK(BM_CpuFrame)->ArgsProduct({{720, 1080}, {4, 8}})->Unit(benchmark::kMil
 Workload fiftyFeatures(double shift)
 {
     constexpr int size = 1024;
-    Workload wl;
-    wl.project.canvas = Canvas{size, size, {0, 0, 0, 1}};
-    ProjectImage img;
-    img.id = "a";
-    img.path = "synthetic";
-    wl.project.images = {img};
-    wl.project.defaults.gridSpacing = 4.0;
+    Workload wl = emptyWorkload(size, size, 4.0);
     wl.project.defaults.weight = WeightKernel{KernelKind::Exp, size / 16.0};
     std::mt19937 rng(2);
     std::uniform_real_distribution<double> u(0.1 * size, 0.9 * size);

@@ -2,7 +2,9 @@
 // Shared by the GL tests: the one headless renderer, the opt-out, GL error checks, and golden-image comparison
 // with OpenImageIO's idiff thresholds (STYLE.md).
 #include "core/image.h"
+#include "core/frame.h"
 #include "core/image_io.h"
+#include "core/project_io.h"
 #include "render/gl_check.h"
 #include "render/gl_renderer.h"
 #include "test_util.h"
@@ -59,6 +61,24 @@ inline SharedGl& sharedGl()
     }();
     enableGlChecks();
     return shared;
+}
+
+/// The repository's caricature example (examples/hopper_caricature.simplicia.json, 512x600) with its images.
+struct Example {
+    Project project;
+    ProjectImages images;
+};
+inline Expected<Example> caricatureExample()
+{
+    auto loaded = loadProject(std::string(SIMPLICIA_SOURCE_DIR) + "/examples/hopper_caricature.simplicia.json");
+    if (!loaded) {
+        return std::unexpected(loaded.error());
+    }
+    auto images = loadProjectImages(loaded->project);
+    if (!images) {
+        return std::unexpected(images.error());
+    }
+    return Example{std::move(loaded->project), std::move(*images)};
 }
 
 inline std::filesystem::path outputDir()

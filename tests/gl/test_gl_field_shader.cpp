@@ -226,10 +226,8 @@ constexpr double kMinPsnrShaderVsCpu = 45.0;
 TEST(GlFieldShader, ExampleInShaderModeMatchesCpuMode)
 {
     SIMPLICIA_REQUIRE_GL();
-    auto loaded = loadProject(std::string(SIMPLICIA_SOURCE_DIR) + "/examples/hopper_caricature.simplicia.json");
-    ASSERT_TRUE(loaded) << loaded.error().message;
-    auto images = loadProjectImages(loaded->project);
-    ASSERT_TRUE(images) << images.error().message;
+    auto example = test::caricatureExample();
+    ASSERT_TRUE(example) << example.error().message;
     GlRenderer& r = *test::sharedGl().renderer;
     const GlOptions saved = r.options();
     for (const bool exact : {true, false}) {
@@ -241,12 +239,12 @@ TEST(GlFieldShader, ExampleInShaderModeMatchesCpuMode)
         o.fieldEval = FieldEval::Cpu;
         r.setOptions(o);
         FrameStats cpuStats, shaderStats;
-        auto cpu = r.render(loaded->project, *images, 0.0, &cpuStats);
+        auto cpu = r.render(example->project, example->images, 0.0, &cpuStats);
         ASSERT_TRUE(cpu) << cpu.error().message;
         EXPECT_EQ(r.fieldEvalUsed(), FieldEval::Cpu);
         o.fieldEval = FieldEval::Shader;
         r.setOptions(o);
-        auto shader = r.render(loaded->project, *images, 0.0, &shaderStats);
+        auto shader = r.render(example->project, example->images, 0.0, &shaderStats);
         ASSERT_TRUE(shader) << shader.error().message;
         EXPECT_EQ(r.fieldEvalUsed(), FieldEval::Shader);
         EXPECT_EQ(shaderStats.triangles, cpuStats.triangles) << "the same lattice in both modes";
@@ -269,32 +267,30 @@ TEST(GlFieldShader, ExampleInShaderModeMatchesCpuMode)
 TEST(GlFieldShader, AutoTriesBothAndKeepsOne)
 {
     SIMPLICIA_REQUIRE_GL();
-    auto loaded = loadProject(std::string(SIMPLICIA_SOURCE_DIR) + "/examples/hopper_caricature.simplicia.json");
-    ASSERT_TRUE(loaded) << loaded.error().message;
-    auto images = loadProjectImages(loaded->project);
-    ASSERT_TRUE(images) << images.error().message;
+    auto example = test::caricatureExample();
+    ASSERT_TRUE(example) << example.error().message;
     GlRenderer& r = *test::sharedGl().renderer;
     const GlOptions saved = r.options();
     GlOptions o;
     o.fieldEval = FieldEval::Cpu;
     r.setOptions(o);
-    auto reference = r.render(loaded->project, *images, 0.0);
+    auto reference = r.render(example->project, example->images, 0.0);
     ASSERT_TRUE(reference) << reference.error().message;
     o.fieldEval = FieldEval::Auto;
     r.setOptions(o);
     const FieldEval expected[] = {FieldEval::Cpu, FieldEval::Cpu, FieldEval::Shader, FieldEval::Shader};
     for (FieldEval e : expected) {
-        auto img = r.render(loaded->project, *images, 0.0);
+        auto img = r.render(example->project, example->images, 0.0);
         ASSERT_TRUE(img) << img.error().message;
         EXPECT_EQ(r.fieldEvalUsed(), e);
         EXPECT_GE(test::psnr(*img, *reference), kMinPsnrShaderVsCpu);
     }
-    auto chosen = r.render(loaded->project, *images, 0.0);
+    auto chosen = r.render(example->project, example->images, 0.0);
     ASSERT_TRUE(chosen) << chosen.error().message;
     const FieldEval kept = r.fieldEvalUsed();
     std::printf("[ field    ] Auto kept %s on this machine\n", kept == FieldEval::Cpu ? "Cpu" : "Shader");
     for (int i = 0; i < 2; ++i) {
-        auto img = r.render(loaded->project, *images, 0.0);
+        auto img = r.render(example->project, example->images, 0.0);
         ASSERT_TRUE(img) << img.error().message;
         EXPECT_EQ(r.fieldEvalUsed(), kept) << "Auto keeps its choice";
     }

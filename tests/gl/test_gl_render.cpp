@@ -465,11 +465,9 @@ TEST(GlFolds, FoldedProjectMatchesCpuAndReportsFolds)
 TEST(GlRender, ExampleWithDefaultOptionsIsCloseToCpu)
 {
     SIMPLICIA_REQUIRE_GL();
-    auto loaded = loadProject(std::string(SIMPLICIA_SOURCE_DIR) + "/examples/hopper_caricature.simplicia.json");
-    ASSERT_TRUE(loaded) << loaded.error().message;
-    auto images = loadProjectImages(loaded->project);
-    ASSERT_TRUE(images) << images.error().message;
-    Scene s{"example", loaded->project, *images, 0.0};
+    auto example = test::caricatureExample();
+    ASSERT_TRUE(example) << example.error().message;
+    Scene s{"example", example->project, example->images, 0.0};
     const Image cpu = renderFrameCpu(s.project, s.images, 0.0);
     const Image exact = renderGl(s, exactOptions());
     const Image defaults = renderGl(s, GlOptions{});
@@ -506,11 +504,9 @@ TEST(GlRender, ExampleWithDefaultOptionsIsCloseToCpu)
 TEST(GlRender, DragPreviewIsACoarseSmallVersionOfTheFrame)
 {
     SIMPLICIA_REQUIRE_GL();
-    auto loaded = loadProject(std::string(SIMPLICIA_SOURCE_DIR) + "/examples/hopper_caricature.simplicia.json");
-    ASSERT_TRUE(loaded) << loaded.error().message;
-    auto images = loadProjectImages(loaded->project);
-    ASSERT_TRUE(images) << images.error().message;
-    Scene s{"example", loaded->project, *images, 0.0};
+    auto example = test::caricatureExample();
+    ASSERT_TRUE(example) << example.error().message;
+    Scene s{"example", example->project, example->images, 0.0};
     FrameStats fullStats, previewStats;
     const Image full = renderGl(s, exactOptions(), &fullStats);
     GlOptions preview = exactOptions();
