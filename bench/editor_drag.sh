@@ -7,16 +7,15 @@
 #
 #   bash bench/editor_drag.sh [build/src/app/simplicia] [work folder, default /tmp/simplicia-editor-bench]
 #
-# Needs xvfb-run, xauth, xdotool and imagemagick's convert (scripts/setup.sh installs them).
+# Needs what the editor's end-to-end tests need (xvfb-run, xauth, xdotool, imagemagick; scripts/setup.sh installs
+# them): it drives the editor through their harness, tests/cli/editor_lib.sh.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
-bin=$(realpath "${1:-$here/build/src/app/simplicia}")
-work=${2:-/tmp/simplicia-editor-bench}
+source "$here/tests/cli/editor_lib.sh"
 
-if [ "${1:-}" != "--inner" ] && [ "${BENCH_INNER:-0}" != "1" ]; then
-    rm -rf "$work"
-    mkdir -p "$work/config" "$work/state"
-    work=$(realpath "$work")
+if [ "${1:-}" != "--inner" ]; then
+    editor_prepare "${1:-$here/build/src/app/simplicia}" "$here" "${2:-/tmp/simplicia-editor-bench}" convert
+    work=$WORK
     convert "$here/examples/faces/eileen_collins.jpg" -resize 1024x1024 "$work/face1024.png"
     python3 - "$work" <<'EOF'
 import json, random, sys
@@ -27,7 +26,6 @@ kinds = ["point", "line", "triangle"]
 for i in range(50):
     kind = kinds[i % 3]
     cx, cy = rng.uniform(150, 874), rng.uniform(150, 874)
-    n = {"point": 1, "line": 2, "triangle": 3}[kind]
     if kind == "triangle":
         src = [[cx - 25, cy + 15], [cx + 25, cy + 15], [cx, cy - 25]]
     elif kind == "line":
@@ -46,35 +44,27 @@ project = {"format": "simplicia", "version": 1, "fps": 30, "duration": 0,
            "features": features}
 json.dump(project, open(work + "/bench.simplicia.json", "w"), indent=1)
 EOF
-    XDG_CONFIG_HOME="$work/config" XDG_STATE_HOME="$work/state" BENCH_INNER=1 \
-        xvfb-run -a -s "-screen 0 1600x1000x24" bash "$0" "$bin" "$work"
+    editor_run_inner "$0"
     exit $?
 fi
 
+work=$SIMPLICIA_WORK
 log="$work/editor.log"
-SIMPLICIA_FRAME_LOG="$work/frames.tsv" "$bin" edit "$work/bench.simplicia.json" --width 1600 --height 1000 --test-log \
-    >"$log" 2>"$work/editor.err" &
-pid=$!
-trap 'kill $pid 2>/dev/null || true' EXIT
-wid=$(timeout 30 xdotool search --sync --onlyvisible --name "Simplicia" | head -1)
-for _ in $(seq 80); do grep -q "^view result" "$log" && break; sleep 0.25; done
-sleep 2
-xdotool windowfocus --sync "$wid" 2>/dev/null || true
+SIMPLICIA_FRAME_LOG="$work/frames.tsv" editor_start "$log" "$work/bench.simplicia.json"
+editor_wait_log "$log" "^view result" "the editor logged no result view" 20
+trap 'kill $PID 2>/dev/null || true' EXIT
+sleep 1
 
-screen() { # pane x y -> window coordinates, from the last view line
-    grep "^view $1 " "$log" | tail -1 | awk -v x="$2" -v y="$3" \
-        '{ printf "%d %d\n", $3 + (x - $5) * $7 + 0.5, $4 + (y - $6) * $7 + 0.5 }'
-}
 drag() { # pane x y: 60 moves of 2 px, 10 ms apart (faster than the editor draws: the rate measures the editor)
-    read -r sx sy < <(screen "$1" "$2" "$3")
-    xdotool mousemove --window "$wid" "$sx" "$sy"
+    read -r sx sy < <(editor_screen "$log" "$1" "$2" "$3")
+    xdotool mousemove --window "$WID" "$sx" "$sy"
     sleep 0.5
     xdotool mousedown 1
     sleep 0.3
     # One xdotool process for all the moves (a process per move would limit the input to ~15 moves a second).
     local chain=() i
     for i in $(seq 60); do
-        chain+=(mousemove --window "$wid" "$((sx + 2 * i))" "$((sy + i))" sleep 0.01)
+        chain+=(mousemove --window "$WID" "$((sx + 2 * i))" "$((sy + i))" sleep 0.01)
     done
     xdotool "${chain[@]}"
     sleep 0.3
@@ -84,8 +74,8 @@ drag() { # pane x y: 60 moves of 2 px, 10 ms apart (faster than the editor draws
 drag result 520 590
 cut=$(wc -l <"$work/frames.tsv")
 drag source 512 600
-kill $pid 2>/dev/null || true # the project is not saved; nothing to keep
-wait $pid 2>/dev/null || true
+kill $PID 2>/dev/null || true # the project is not saved; nothing to keep
+wait $PID 2>/dev/null || true
 trap - EXIT
 
 python3 - "$work/frames.tsv" "$cut" <<'EOF'
