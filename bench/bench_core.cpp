@@ -108,6 +108,41 @@ void BM_Still1024Lines10(benchmark::State& state)
 }
 BENCHMARK(BM_Still1024Lines10)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The forward still's parts: the moved grid alone (lattice + field, adaptive as by default or uniform), and the
+// CPU rasteriser alone on that grid (into a canvas allocated once).
+void BM_Still1024Parts(benchmark::State& state)
+{
+    const Project p = stillProject(Mapping::Forward);
+    const ProjectImages images{{gradientImage(1024, 1024)}, *p.canvas};
+    const std::vector<ImageLayer> layers = frameLayers(p, 0.0);
+    const GridKind kind = state.range(0) == 1 ? GridKind::Uniform : GridKind::Adaptive;
+    if (state.range(0) < 2) {
+        for (auto _ : state) {
+            WarpCache cache(kind);
+            const ForwardGrid& grid = cache.grid(p, images, layers[0]);
+            benchmark::DoNotOptimize(grid.moved.data());
+        }
+        state.SetLabel(kind == GridKind::Uniform ? "grid only, uniform 4 px" : "grid only, adaptive (default)");
+        return;
+    }
+    WarpCache cache(state.range(0) == 3 ? GridKind::Uniform : GridKind::Adaptive);
+    const ForwardGrid& grid = cache.grid(p, images, layers[0]);
+    Image canvas(1024, 1024);
+    for (auto _ : state) {
+        rasterizeGrid(grid, images.images[0], canvas);
+        benchmark::DoNotOptimize(canvas.rgba.data());
+    }
+    state.counters["triangles"] = static_cast<double>(grid.triangleCount());
+    double area = 0.0; // of the moved triangles, in canvas pixels (over the canvas and the margin)
+    for (std::size_t t = 0; t < grid.triangleCount(); ++t) {
+        area += std::abs(signedArea2(grid.moved[grid.indices[3 * t]], grid.moved[grid.indices[3 * t + 1]],
+                                     grid.moved[grid.indices[3 * t + 2]])) / 2.0;
+    }
+    state.counters["area Mpx"] = area * 1e-6;
+    state.SetLabel(state.range(0) == 3 ? "raster only, uniform 4 px grid" : "raster only, adaptive grid");
+}
+BENCHMARK(BM_Still1024Parts)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 } // namespace
 
 BENCHMARK_MAIN();

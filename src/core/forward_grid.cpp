@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <map>
 
 namespace simplicia {
 
@@ -339,50 +338,82 @@ ForwardGrid makeAdaptiveLattice(int imageW, int imageH, int canvasW, int canvasH
     g.generation = nextGeneration();
     g.cols = static_cast<int>(leaves.size());
     g.rows = 0;
-    std::map<std::pair<double, double>, std::uint32_t> byRow; // (y, x): points along horizontal sides
-    std::map<std::pair<double, double>, std::uint32_t> byCol; // (x, y): points along vertical sides
-    auto vertex = [&](double x, double y) -> std::uint32_t {
-        auto [it, added] = byRow.try_emplace({y, x}, static_cast<std::uint32_t>(g.rest.size()));
-        if (added) {
-            g.rest.emplace_back(x, y);
-            g.uv.emplace_back(std::clamp(x, 0.0, static_cast<double>(imageW)), std::clamp(y, 0.0, static_cast<double>(imageH)));
-            byCol.emplace(std::make_pair(x, y), it->second);
-        }
-        return it->second;
+    // Every leaf corner once. Vertices are numbered in order of first appearance (leaf order; corners top left,
+    // top right, bottom left, bottom right) and found along horizontal sides through byRow (sorted by y, then x)
+    // and along vertical sides through byCol (x, then y). Sorted vectors: a tree of 100k nodes cost a quarter of
+    // a still's time.
+    struct Corner {
+        double major, minor;
+        std::uint32_t index;
     };
+    const auto byKey = [](const Corner& a, const Corner& b) {
+        return a.major != b.major ? a.major < b.major : a.minor != b.minor ? a.minor < b.minor : a.index < b.index;
+    };
+    std::vector<Corner> byRow;
+    byRow.reserve(leaves.size() * 4);
     for (const Cell& c : leaves) {
-        vertex(c.x0, c.y0);
-        vertex(c.x1, c.y0);
-        vertex(c.x0, c.y1);
-        vertex(c.x1, c.y1);
+        const auto next = static_cast<std::uint32_t>(byRow.size());
+        byRow.push_back({c.y0, c.x0, next});
+        byRow.push_back({c.y0, c.x1, next + 1});
+        byRow.push_back({c.y1, c.x0, next + 2});
+        byRow.push_back({c.y1, c.x1, next + 3});
     }
-    std::vector<std::uint32_t> ring;
+    std::sort(byRow.begin(), byRow.end(), byKey);
+    byRow.erase(std::unique(byRow.begin(), byRow.end(),
+                            [](const Corner& a, const Corner& b) { return a.major == b.major && a.minor == b.minor; }),
+                byRow.end()); // keeps each point's first appearance
+    {
+        std::vector<std::uint32_t> order(byRow.size());
+        for (std::uint32_t i = 0; i < order.size(); ++i) {
+            order[i] = i;
+        }
+        std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return byRow[a].index < byRow[b].index; });
+        g.rest.resize(order.size());
+        g.uv.resize(order.size());
+        for (std::uint32_t k = 0; k < order.size(); ++k) {
+            Corner& corner = byRow[order[k]];
+            corner.index = k;
+            const double x = corner.minor, y = corner.major;
+            g.rest[k] = Vec2(x, y);
+            g.uv[k] = Vec2(std::clamp(x, 0.0, static_cast<double>(imageW)), std::clamp(y, 0.0, static_cast<double>(imageH)));
+        }
+    }
+    std::vector<Corner> byCol(byRow.size());
+    for (std::size_t i = 0; i < byRow.size(); ++i) {
+        byCol[i] = {byRow[i].minor, byRow[i].major, byRow[i].index};
+    }
+    std::sort(byCol.begin(), byCol.end(), byKey);
+    // The first corner at or after (major, minor).
+    const auto from = [](const std::vector<Corner>& v, double major, double minor) {
+        return std::lower_bound(v.begin(), v.end(), Corner{major, minor, 0}, [](const Corner& a, const Corner& b) {
+            return a.major != b.major ? a.major < b.major : a.minor < b.minor;
+        });
+    };
+    std::vector<std::uint32_t> ring, side;
     for (const Cell& c : leaves) {
         ring.clear();
         // Around the cell: top left->right, right top->bottom, bottom right->left, left bottom->top, each side
         // with every lattice vertex on it (the corners of finer neighbours), so shared edges match exactly.
-        for (auto it = byRow.lower_bound({c.y0, c.x0}); it != byRow.end() && it->first.first == c.y0 && it->first.second < c.x1; ++it) {
-            ring.push_back(it->second);
+        for (auto it = from(byRow, c.y0, c.x0); it != byRow.end() && it->major == c.y0 && it->minor < c.x1; ++it) {
+            ring.push_back(it->index);
         }
-        for (auto it = byCol.lower_bound({c.x1, c.y0}); it != byCol.end() && it->first.first == c.x1 && it->first.second < c.y1; ++it) {
-            ring.push_back(it->second);
+        for (auto it = from(byCol, c.x1, c.y0); it != byCol.end() && it->major == c.x1 && it->minor < c.y1; ++it) {
+            ring.push_back(it->index);
         }
-        {
-            std::vector<std::uint32_t> side;
-            for (auto it = byRow.lower_bound({c.y1, c.x0}); it != byRow.end() && it->first.first == c.y1 && it->first.second <= c.x1; ++it) {
-                if (it->first.second > c.x0) {
-                    side.push_back(it->second);
-                }
+        side.clear();
+        for (auto it = from(byRow, c.y1, c.x0); it != byRow.end() && it->major == c.y1 && it->minor <= c.x1; ++it) {
+            if (it->minor > c.x0) {
+                side.push_back(it->index);
             }
-            ring.insert(ring.end(), side.rbegin(), side.rend());
-            side.clear();
-            for (auto it = byCol.lower_bound({c.x0, c.y0}); it != byCol.end() && it->first.first == c.x0 && it->first.second <= c.y1; ++it) {
-                if (it->first.second > c.y0) {
-                    side.push_back(it->second);
-                }
-            }
-            ring.insert(ring.end(), side.rbegin(), side.rend());
         }
+        ring.insert(ring.end(), side.rbegin(), side.rend());
+        side.clear();
+        for (auto it = from(byCol, c.x0, c.y0); it != byCol.end() && it->major == c.x0 && it->minor <= c.y1; ++it) {
+            if (it->minor > c.y0) {
+                side.push_back(it->index);
+            }
+        }
+        ring.insert(ring.end(), side.rbegin(), side.rend());
         if (ring.size() == 4) {
             const std::uint32_t a = ring[0], b = ring[1], cc = ring[2], d = ring[3];
             g.indices.insert(g.indices.end(), {a, b, cc, a, cc, d});

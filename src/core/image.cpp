@@ -66,38 +66,45 @@ void Image::set(int x, int y, glm::vec4 c)
 
 glm::vec4 Image::sampleBilinear(double x, double y) const
 {
-    const double fx = x - 0.5;
-    const double fy = y - 0.5;
-    const double x0f = std::floor(fx);
-    const double y0f = std::floor(fy);
+    glm::vec4 out;
+    sampleBilinearInto(x, y, &out[0]);
+    return out;
+}
+
+void Image::sampleClamped(double fx, double fy, float* out) const
+{
+    // Past the last texel (or before the first) both taps are the edge texel, so the coordinate can be clamped
+    // to [-1, size] first, which keeps it small enough for an integer floor without libm.
+    const auto floorSmall = [](double v) {
+        const double t = static_cast<double>(static_cast<int>(v));
+        return t > v ? t - 1.0 : t;
+    };
+    fx = std::clamp(fx, -1.0, static_cast<double>(width));
+    fy = std::clamp(fy, -1.0, static_cast<double>(height));
+    const double x0f = floorSmall(fx);
+    const double y0f = floorSmall(fy);
     const float tx = static_cast<float>(fx - x0f);
     const float ty = static_cast<float>(fy - y0f);
-    int x0, x1, y0, y1;
-    if (x0f >= 0.0 && y0f >= 0.0 && x0f < width - 1 && y0f < height - 1) {
-        x0 = static_cast<int>(x0f);
-        y0 = static_cast<int>(y0f);
-        x1 = x0 + 1;
-        y1 = y0 + 1;
-    } else {
-        // Clamp in double first: coordinates far outside must not overflow an int.
-        const double maxX = width - 1;
-        const double maxY = height - 1;
-        x0 = static_cast<int>(std::clamp(x0f, 0.0, maxX));
-        x1 = static_cast<int>(std::clamp(x0f + 1.0, 0.0, maxX));
-        y0 = static_cast<int>(std::clamp(y0f, 0.0, maxY));
-        y1 = static_cast<int>(std::clamp(y0f + 1.0, 0.0, maxY));
-    }
+    const double maxX = width - 1;
+    const double maxY = height - 1;
+    const int x0 = static_cast<int>(std::clamp(x0f, 0.0, maxX));
+    const int x1 = static_cast<int>(std::clamp(x0f + 1.0, 0.0, maxX));
+    const int y0 = static_cast<int>(std::clamp(y0f, 0.0, maxY));
+    const int y1 = static_cast<int>(std::clamp(y0f + 1.0, 0.0, maxY));
+    sampleTexels(x0, x1, y0, y1, tx, ty, out);
+}
+
+void Image::sampleTexels(int x0, int x1, int y0, int y1, float tx, float ty, float* out) const
+{
     const float* p00 = &rgba[index(x0, y0)];
     const float* p10 = &rgba[index(x1, y0)];
     const float* p01 = &rgba[index(x0, y1)];
     const float* p11 = &rgba[index(x1, y1)];
-    glm::vec4 out;
     for (int c = 0; c < 4; ++c) {
         const float top = p00[c] + (p10[c] - p00[c]) * tx;
         const float bottom = p01[c] + (p11[c] - p01[c]) * tx;
         out[c] = top + (bottom - top) * ty;
     }
-    return out;
 }
 
 } // namespace simplicia

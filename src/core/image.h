@@ -6,6 +6,9 @@
 #include <cstdint>
 #include <new>
 #include <vector>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace simplicia {
 
@@ -56,6 +59,45 @@ struct Image {
     /// Bilinear sample at continuous pixel coordinates (pixel centres at +0.5), clamped to the edge:
     /// the same as GL_LINEAR with GL_CLAMP_TO_EDGE on a texture of this image.
     glm::vec4 sampleBilinear(double x, double y) const;
+    /// The same sample written to out[0..3]; inline for the rasterisers' inner loops (interior texels without
+    /// a libm floor, the clamped border out of line). Bit-identical to sampleBilinear.
+    inline void sampleBilinearInto(double x, double y, float* out) const;
+
+private:
+    void sampleTexels(int x0, int x1, int y0, int y1, float tx, float ty, float* out) const;
+    void sampleClamped(double fx, double fy, float* out) const;
 };
+
+inline void Image::sampleBilinearInto(double x, double y, float* out) const
+{
+    const double fx = x - 0.5;
+    const double fy = y - 0.5;
+    // floor(fx) < width - 1 exactly when fx < width - 1 (an integer); truncation is floor for fx >= 0.
+    if (fx >= 0.0 && fy >= 0.0 && fx < width - 1 && fy < height - 1) {
+        const int x0 = static_cast<int>(fx);
+        const int y0 = static_cast<int>(fy);
+        const float tx = static_cast<float>(fx - x0);
+        const float ty = static_cast<float>(fy - y0);
+        const float* p00 = &rgba[index(x0, y0)];
+        const float* p01 = p00 + static_cast<std::size_t>(width) * 4;
+#if defined(__SSE2__)
+        // The same operations as the loop below, four channels at a time (no FMA: the results are identical).
+        const __m128 a = _mm_loadu_ps(p00), b = _mm_loadu_ps(p00 + 4);
+        const __m128 c = _mm_loadu_ps(p01), d = _mm_loadu_ps(p01 + 4);
+        const __m128 vx = _mm_set1_ps(tx);
+        const __m128 top = _mm_add_ps(a, _mm_mul_ps(_mm_sub_ps(b, a), vx));
+        const __m128 bottom = _mm_add_ps(c, _mm_mul_ps(_mm_sub_ps(d, c), vx));
+        _mm_storeu_ps(out, _mm_add_ps(top, _mm_mul_ps(_mm_sub_ps(bottom, top), _mm_set1_ps(ty))));
+#else
+        for (int c = 0; c < 4; ++c) {
+            const float top = p00[c] + (p00[c + 4] - p00[c]) * tx;
+            const float bottom = p01[c] + (p01[c + 4] - p01[c]) * tx;
+            out[c] = top + (bottom - top) * ty;
+        }
+#endif
+        return;
+    }
+    sampleClamped(fx, fy, out);
+}
 
 } // namespace simplicia

@@ -9,6 +9,8 @@
 #include <glm/geometric.hpp>
 
 #include <cmath>
+#include <optional>
+#include <random>
 
 using namespace simplicia;
 
@@ -285,4 +287,63 @@ TEST(Render, FoldsDrawInRestOrder)
     rasterizeGrid(g, tex, layer);
     // Pixel (10, 4) is covered by rest x = 10.5 and by rest x = 21.5 (mirrored); the later one wins.
     EXPECT_NEAR(layer.at(10, 4).r * w, 21.5, 1e-3);
+}
+
+TEST(Render, RasteriserCoversExactlyThePixelCentresInsideTheTriangles)
+{
+    // A 64x64 grid at 4 px with every vertex jittered by up to 3 px (folds and overlaps), some cells pinched
+    // into slivers, against a plain per-pixel reference: the last triangle in index order whose closed area
+    // holds the pixel centre, and its affine texture coordinate. The covered set must match exactly and the
+    // colours to 1e-5 (float sampling of coordinates that agree to ~1e-12 px).
+    const int w = 64, h = 64;
+    const Image tex = test::coordinateImage(w, h);
+    ForwardGrid g = buildForwardGrid(w, h, w, h, Placement{}, TranslationField{}, GridOptions{4.0, Border::Transparent});
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> jitter(-3.0, 3.0);
+    for (Vec2& v : g.moved) {
+        v += Vec2(jitter(rng), jitter(rng));
+    }
+    for (std::size_t t = 0; t < g.triangleCount(); t += 17) { // slivers: one vertex nearly onto the opposite edge
+        Vec2& c = g.moved[g.indices[3 * t + 2]];
+        const Vec2 a = g.moved[g.indices[3 * t]], b = g.moved[g.indices[3 * t + 1]];
+        c = 0.5 * (a + b) + 1e-3 * Vec2(jitter(rng), jitter(rng));
+    }
+    Image layer(w, h);
+    rasterizeGrid(g, tex, layer);
+    const auto cross = [](Vec2 o, Vec2 p, Vec2 q) { return (p.x - o.x) * (q.y - o.y) - (p.y - o.y) * (q.x - o.x); };
+    int covered = 0, mismatches = 0;
+    double worst = 0.0;
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+            const Vec2 p(x + 0.5, y + 0.5);
+            std::optional<Vec2> uv;
+            for (std::size_t t = 0; t < g.triangleCount(); ++t) {
+                const std::uint32_t i0 = g.indices[3 * t], i1 = g.indices[3 * t + 1], i2 = g.indices[3 * t + 2];
+                const Vec2 a = g.moved[i0], b = g.moved[i1], c = g.moved[i2];
+                const double area = cross(a, b, c);
+                if (area == 0.0) {
+                    continue;
+                }
+                const double s = area > 0.0 ? 1.0 : -1.0;
+                const double wa = s * cross(b, c, p), wb = s * cross(c, a, p), wc = s * cross(a, b, p);
+                if (wa >= 0.0 && wb >= 0.0 && wc >= 0.0) {
+                    uv = (wa * g.uv[i0] + wb * g.uv[i1] + wc * g.uv[i2]) / (wa + wb + wc);
+                }
+            }
+            const glm::vec4 got = layer.at(x, y);
+            if (!uv) {
+                mismatches += got.a != 0.0f ? 1 : 0;
+                continue;
+            }
+            ++covered;
+            const glm::vec4 want = tex.sampleBilinear(uv->x, uv->y);
+            mismatches += got.a == 0.0f ? 1 : 0;
+            for (int c = 0; c < 4; ++c) {
+                worst = std::max(worst, static_cast<double>(std::abs(got[c] - want[c])));
+            }
+        }
+    }
+    EXPECT_GT(covered, w * h * 9 / 10);
+    EXPECT_EQ(mismatches, 0);
+    EXPECT_LT(worst, 1e-5);
 }
