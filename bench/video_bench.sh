@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Video export benchmark (bench/README.md, "Video export"):
 #  1. end-to-end `simplicia render` of a 5 s, 30 fps, 1280x720 clip of examples/hopper_animated (151 frames),
-#  2. the `ffmpeg` CLI encoding the same 151 raw 720p frames (decoded from 1.) at the same preset and CRF,
+#  2. the `ffmpeg` CLI encoding the same 151 raw 720p frames (decoded from 1.) at the same preset and CRF: once with
+#     x264's own settings for the preset, once with the lookahead and threads Simplicia gives x264 (docs/video.md),
 #  3. peak memory (/usr/bin/time -v) of a 1920x1080 export.
 # usage: bash bench/video_bench.sh [SIMPLICIA] [WORK_DIR]   (run from the repository; -j2 machines: nothing else running)
 set -euo pipefail
@@ -50,17 +51,23 @@ t2=$(now)
 ffmpeg -v error -y -f rawvideo -pix_fmt yuv420p -s 1280x720 -r 30 -i raw720.yuv -c:v libx264 -preset $PRESET -crf $CRF \
     -pix_fmt yuv420p ff720.mp4
 t3=$(now)
+# The lookahead Simplicia uses at 720p for this preset, and one thread per core (docs/video.md).
+LOOKAHEAD=${LOOKAHEAD:-22}
+ffmpeg -v error -y -f rawvideo -pix_fmt yuv420p -s 1280x720 -r 30 -i raw720.yuv -c:v libx264 -preset $PRESET -crf $CRF \
+    -x264-params rc-lookahead=$LOOKAHEAD:sync-lookahead=0 -threads "$(nproc)" -pix_fmt yuv420p ff720b.mp4
+t4=$(now)
 rm -f raw720.yuv
 /usr/bin/time -v "$SIMPLICIA" render p1080.simplicia.json -o sim1080.mp4 --frames 0-59 --backend "$BACKEND" -q 2>time1080.txt
 peak=$(awk -F: '/Maximum resident set size/ {gsub(/ /, "", $2); print $2}' time1080.txt)
 
-python3 - "$t0" "$t1" "$t2" "$t3" "$frames" "$peak" <<'PY'
+python3 - "$t0" "$t1" "$t2" "$t3" "$t4" "$frames" "$peak" "$LOOKAHEAD" <<'PY'
 import sys
-t0, t1, t2, t3 = map(float, sys.argv[1:5])
-frames, peak_kb = int(sys.argv[5]), int(sys.argv[6])
-sim, ff = t1 - t0, t3 - t2
+t0, t1, t2, t3, t4 = map(float, sys.argv[1:6])
+frames, peak_kb, la = int(sys.argv[6]), int(sys.argv[7]), sys.argv[8]
+sim, ff, ffb = t1 - t0, t3 - t2, t4 - t3
 print(f"simplicia render, 1280x720, {frames} frames: {sim:.2f} s ({frames / sim:.1f} fps)")
 print(f"ffmpeg -c:v libx264 -preset medium -crf 20, same {frames} raw frames: {ff:.2f} s ({frames / ff:.1f} fps)")
-print(f"ratio (simplicia fps / ffmpeg fps): {ff / sim:.2f}")
+print(f"ffmpeg, the same with rc-lookahead={la}:sync-lookahead=0 and one thread per core: {ffb:.2f} s ({frames / ffb:.1f} fps)")
+print(f"ratio (simplicia fps / ffmpeg fps): {ff / sim:.2f} against the preset's own settings, {ffb / sim:.2f} against the same settings")
 print(f"peak memory, 1920x1080 export (60 frames): {peak_kb / 1024:.0f} MB")
 PY

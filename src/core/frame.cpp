@@ -296,21 +296,31 @@ Image renderFrameCpu(const Project& project, const ProjectImages& images, double
             break;
         }
         const float w = static_cast<float>(layer.weight);
-        for (std::size_t i = 0; i < accum.rgba.size(); ++i) {
-            accum.rgba[i] += w * layerImage.rgba[i];
-        }
+        parallelFor(
+            accum.rgba.size(),
+            [&](std::size_t begin, std::size_t end) {
+                for (std::size_t i = begin; i < end; ++i) {
+                    accum.rgba[i] += w * layerImage.rgba[i];
+                }
+            },
+            1 << 16);
     }
     // Over the background (premultiplied): out = layer + (1 - layer.a) * background.
     const glm::vec4 bg(static_cast<float>(canvas.background.r * canvas.background.a),
                        static_cast<float>(canvas.background.g * canvas.background.a),
                        static_cast<float>(canvas.background.b * canvas.background.a),
                        static_cast<float>(canvas.background.a));
-    for (std::size_t i = 0; i < accum.rgba.size(); i += 4) {
-        const float k = 1.0f - accum.rgba[i + 3];
-        for (int c = 0; c < 4; ++c) {
-            accum.rgba[i + c] += k * bg[c];
-        }
-    }
+    parallelFor(
+        accum.rgba.size() / 4,
+        [&](std::size_t begin, std::size_t end) {
+            for (std::size_t i = 4 * begin; i < 4 * end; i += 4) {
+                const float k = 1.0f - accum.rgba[i + 3];
+                for (int c = 0; c < 4; ++c) {
+                    accum.rgba[i + c] += k * bg[c];
+                }
+            }
+        },
+        1 << 14);
     if (stats) {
         *stats = total;
     }

@@ -3,15 +3,38 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <mutex>
+#include <utility>
 
 #include <sys/mman.h>
 
 namespace simplicia {
 
+namespace {
+
+constexpr std::size_t kHuge = 2u << 20;
+constexpr std::size_t kLarge = 4u << 20;
+
+// Freed large blocks kept for the next allocation of the same rounded size: a clip renders a canvas a frame, and
+// a fresh block costs page faults and the kernel's zeroing every time. At most two blocks of up to 64 MiB (a
+// 2048^2 float canvas) are kept, so the cache never holds more than 128 MiB.
+constexpr std::size_t kMaxCachedBlock = 64u << 20;
+struct FreeBlock {
+    void* p = nullptr;
+    std::size_t bytes = 0;
+};
+std::mutex g_freeMutex;
+FreeBlock g_freeBlocks[2];
+
+std::size_t roundedSize(std::size_t bytes)
+{
+    return (bytes + kHuge - 1) / kHuge * kHuge;
+}
+
+} // namespace
+
 void* allocateBuffer(std::size_t bytes)
 {
-    constexpr std::size_t kHuge = 2u << 20;
-    constexpr std::size_t kLarge = 4u << 20;
     if (bytes < kLarge) {
         void* p = std::malloc(bytes > 0 ? bytes : 1);
         if (p == nullptr) {
@@ -19,7 +42,16 @@ void* allocateBuffer(std::size_t bytes)
         }
         return p;
     }
-    const std::size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
+    const std::size_t rounded = roundedSize(bytes);
+    {
+        const std::lock_guard lock(g_freeMutex);
+        for (FreeBlock& b : g_freeBlocks) {
+            if (b.p != nullptr && b.bytes == rounded) {
+                b.bytes = 0;
+                return std::exchange(b.p, nullptr);
+            }
+        }
+    }
     void* p = std::aligned_alloc(kHuge, rounded);
     if (p == nullptr) {
         throw std::bad_alloc();
@@ -30,6 +62,20 @@ void* allocateBuffer(std::size_t bytes)
 
 void freeBuffer(void* p) noexcept
 {
+    std::free(p);
+}
+
+void freeBuffer(void* p, std::size_t bytes) noexcept
+{
+    if (p != nullptr && bytes >= kLarge && roundedSize(bytes) <= kMaxCachedBlock) {
+        const std::lock_guard lock(g_freeMutex);
+        for (FreeBlock& b : g_freeBlocks) {
+            if (b.p == nullptr) {
+                b = {p, roundedSize(bytes)};
+                return;
+            }
+        }
+    }
     std::free(p);
 }
 
@@ -69,42 +115,6 @@ glm::vec4 Image::sampleBilinear(double x, double y) const
     glm::vec4 out;
     sampleBilinearInto(x, y, &out[0]);
     return out;
-}
-
-void Image::sampleClamped(double fx, double fy, float* out) const
-{
-    // Past the last texel (or before the first) both taps are the edge texel, so the coordinate can be clamped
-    // to [-1, size] first, which keeps it small enough for an integer floor without libm.
-    const auto floorSmall = [](double v) {
-        const double t = static_cast<double>(static_cast<int>(v));
-        return t > v ? t - 1.0 : t;
-    };
-    fx = std::clamp(fx, -1.0, static_cast<double>(width));
-    fy = std::clamp(fy, -1.0, static_cast<double>(height));
-    const double x0f = floorSmall(fx);
-    const double y0f = floorSmall(fy);
-    const float tx = static_cast<float>(fx - x0f);
-    const float ty = static_cast<float>(fy - y0f);
-    const double maxX = width - 1;
-    const double maxY = height - 1;
-    const int x0 = static_cast<int>(std::clamp(x0f, 0.0, maxX));
-    const int x1 = static_cast<int>(std::clamp(x0f + 1.0, 0.0, maxX));
-    const int y0 = static_cast<int>(std::clamp(y0f, 0.0, maxY));
-    const int y1 = static_cast<int>(std::clamp(y0f + 1.0, 0.0, maxY));
-    sampleTexels(x0, x1, y0, y1, tx, ty, out);
-}
-
-void Image::sampleTexels(int x0, int x1, int y0, int y1, float tx, float ty, float* out) const
-{
-    const float* p00 = &rgba[index(x0, y0)];
-    const float* p10 = &rgba[index(x1, y0)];
-    const float* p01 = &rgba[index(x0, y1)];
-    const float* p11 = &rgba[index(x1, y1)];
-    for (int c = 0; c < 4; ++c) {
-        const float top = p00[c] + (p10[c] - p00[c]) * tx;
-        const float bottom = p01[c] + (p11[c] - p01[c]) * tx;
-        out[c] = top + (bottom - top) * ty;
-    }
 }
 
 } // namespace simplicia

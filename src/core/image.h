@@ -18,6 +18,10 @@ namespace simplicia {
 /// project's virtual machine cost more than rendering the frame (bench/README.md); with huge pages it takes 32.
 void* allocateBuffer(std::size_t bytes);
 void freeBuffer(void* p) noexcept;
+/// The same for a block of `bytes` from allocateBuffer; up to two large blocks (of at most 64 MiB) are kept and
+/// handed to the next allocateBuffer of the same size instead of going back to the system, because a clip
+/// allocates a canvas of the same size every frame.
+void freeBuffer(void* p, std::size_t bytes) noexcept;
 
 template <class T>
 struct PixelAllocator {
@@ -28,7 +32,7 @@ struct PixelAllocator {
     {
     }
     T* allocate(std::size_t n) { return static_cast<T*>(allocateBuffer(n * sizeof(T))); }
-    void deallocate(T* p, std::size_t) noexcept { freeBuffer(p); }
+    void deallocate(T* p, std::size_t n) noexcept { freeBuffer(p, n * sizeof(T)); }
     template <class U>
     bool operator==(const PixelAllocator<U>&) const noexcept
     {
@@ -59,45 +63,41 @@ struct Image {
     /// Bilinear sample at continuous pixel coordinates (pixel centres at +0.5), clamped to the edge:
     /// the same as GL_LINEAR with GL_CLAMP_TO_EDGE on a texture of this image.
     glm::vec4 sampleBilinear(double x, double y) const;
-    /// The same sample written to out[0..3]; inline for the rasterisers' inner loops (interior texels without
-    /// a libm floor, the clamped border out of line). Bit-identical to sampleBilinear.
+    /// The same sample written to out[0..3]; inline for the rasterisers' inner loops (no libm floor, no branch
+    /// for the border).
     inline void sampleBilinearInto(double x, double y, float* out) const;
-
-private:
-    void sampleTexels(int x0, int x1, int y0, int y1, float tx, float ty, float* out) const;
-    void sampleClamped(double fx, double fy, float* out) const;
 };
 
 inline void Image::sampleBilinearInto(double x, double y, float* out) const
 {
-    const double fx = x - 0.5;
-    const double fy = y - 0.5;
-    // floor(fx) < width - 1 exactly when fx < width - 1 (an integer); truncation is floor for fx >= 0.
-    if (fx >= 0.0 && fy >= 0.0 && fx < width - 1 && fy < height - 1) {
-        const int x0 = static_cast<int>(fx);
-        const int y0 = static_cast<int>(fy);
-        const float tx = static_cast<float>(fx - x0);
-        const float ty = static_cast<float>(fy - y0);
-        const float* p00 = &rgba[index(x0, y0)];
-        const float* p01 = p00 + static_cast<std::size_t>(width) * 4;
+    // Clamp to edge. A coordinate before the first texel centre or past the last samples that texel alone, which
+    // is the sample at the clamped coordinate: so clamp first (NaN goes to 0) and truncate (floor, as it is >= 0).
+    const double maxX = width - 1, maxY = height - 1;
+    const double fx = x - 0.5 > 0.0 ? (x - 0.5 < maxX ? x - 0.5 : maxX) : 0.0;
+    const double fy = y - 0.5 > 0.0 ? (y - 0.5 < maxY ? y - 0.5 : maxY) : 0.0;
+    const int x0 = static_cast<int>(fx);
+    const int y0 = static_cast<int>(fy);
+    const float tx = static_cast<float>(fx - x0);
+    const float ty = static_cast<float>(fy - y0);
+    const std::size_t dx = x0 + 1 < width ? 4 : 0;
+    const std::size_t dy = y0 + 1 < height ? static_cast<std::size_t>(width) * 4 : 0;
+    const float* p00 = &rgba[index(x0, y0)];
+    const float* p01 = p00 + dy;
 #if defined(__SSE2__)
-        // The same operations as the loop below, four channels at a time (no FMA: the results are identical).
-        const __m128 a = _mm_loadu_ps(p00), b = _mm_loadu_ps(p00 + 4);
-        const __m128 c = _mm_loadu_ps(p01), d = _mm_loadu_ps(p01 + 4);
-        const __m128 vx = _mm_set1_ps(tx);
-        const __m128 top = _mm_add_ps(a, _mm_mul_ps(_mm_sub_ps(b, a), vx));
-        const __m128 bottom = _mm_add_ps(c, _mm_mul_ps(_mm_sub_ps(d, c), vx));
-        _mm_storeu_ps(out, _mm_add_ps(top, _mm_mul_ps(_mm_sub_ps(bottom, top), _mm_set1_ps(ty))));
+    // The same operations as the loop below, four channels at a time (no FMA: the results are identical).
+    const __m128 a = _mm_loadu_ps(p00), b = _mm_loadu_ps(p00 + dx);
+    const __m128 c = _mm_loadu_ps(p01), d = _mm_loadu_ps(p01 + dx);
+    const __m128 vx = _mm_set1_ps(tx);
+    const __m128 top = _mm_add_ps(a, _mm_mul_ps(_mm_sub_ps(b, a), vx));
+    const __m128 bottom = _mm_add_ps(c, _mm_mul_ps(_mm_sub_ps(d, c), vx));
+    _mm_storeu_ps(out, _mm_add_ps(top, _mm_mul_ps(_mm_sub_ps(bottom, top), _mm_set1_ps(ty))));
 #else
-        for (int c = 0; c < 4; ++c) {
-            const float top = p00[c] + (p00[c + 4] - p00[c]) * tx;
-            const float bottom = p01[c] + (p01[c + 4] - p01[c]) * tx;
-            out[c] = top + (bottom - top) * ty;
-        }
-#endif
-        return;
+    for (int k = 0; k < 4; ++k) {
+        const float top = p00[k] + (p00[k + dx] - p00[k]) * tx;
+        const float bottom = p01[k] + (p01[k + dx] - p01[k]) * tx;
+        out[k] = top + (bottom - top) * ty;
     }
-    sampleClamped(fx, fy, out);
+#endif
 }
 
 } // namespace simplicia

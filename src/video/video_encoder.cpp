@@ -1,5 +1,7 @@
 #include "video/video_encoder.h"
 
+#include "core/parallel.h"
+
 #include "video/audio_mux.h"
 #include "video/ffmpeg_ptr.h"
 #include "video/frame_ops.h"
@@ -58,6 +60,24 @@ const char* videoFormatName(VideoFormat format)
 int x264Crf(int quality)
 {
     return static_cast<int>(std::lround(51.0 - 0.41 * std::clamp(quality, 0, 100)));
+}
+
+int x264Lookahead(const std::string& preset, int width, int height)
+{
+    // rc-lookahead of each preset (x264 --fullhelp).
+    static const std::pair<const char*, int> kPresets[] = {
+        {"ultrafast", 0}, {"superfast", 0}, {"veryfast", 10}, {"faster", 20}, {"fast", 30},
+        {"medium", 40},   {"slow", 50},     {"slower", 60},   {"veryslow", 60}, {"placebo", 60},
+    };
+    int own = 40;
+    for (const auto& [name, frames] : kPresets) {
+        if (preset == name) {
+            own = frames;
+        }
+    }
+    const double pixels = std::max(1.0, static_cast<double>(width) * static_cast<double>(height));
+    const int bound = std::max(10, static_cast<int>(std::lround(10.0 * 1920.0 * 1080.0 / pixels)));
+    return std::min(own, bound);
 }
 
 int vp9Crf(int quality)
@@ -210,6 +230,11 @@ Expected<void> LibavEncoder::open(const std::filesystem::path& path, VideoFormat
     if (format == VideoFormat::Mp4) {
         av_dict_set(&opts, "preset", options.preset.c_str(), 0);
         av_dict_set_int(&opts, "crf", x264Crf(options.quality), 0);
+        // Memory: x264 keeps its lookahead's frames and one frame per thread; its own thread default is
+        // 1.5 x the cores. Bounded here, a 1080p export stays under 400 MB (bench/README.md).
+        av_dict_set(&opts, "x264-params",
+                    ("rc-lookahead=" + std::to_string(x264Lookahead(options.preset, m_width, m_height)) + ":sync-lookahead=0").c_str(), 0);
+        enc->thread_count = workerCount();
     } else if (format == VideoFormat::Webm) {
         enc->bit_rate = 0; // constant quality
         av_dict_set_int(&opts, "crf", vp9Crf(options.quality), 0);

@@ -24,6 +24,13 @@ expect_eq "mp4 r_frame_rate" "$(probe clip.mp4 stream=r_frame_rate)" 30/1
 head -c 4096 clip.mp4 | grep -q moov || fail "mp4: moov atom is not at the front (+faststart)"
 ffprobe -v error clip.mp4 2>probe.err >/dev/null
 [[ -s probe.err ]] && fail "ffprobe complains about clip.mp4: $(cat probe.err)"
+# x264's settings as it wrote them into the stream (its SEI): the preset's own lookahead for a small frame, a
+# bounded one and one thread per core at 1920x1080 (docs/video.md, "x264's memory")
+x264opt() { grep -ao "\b$1=[0-9]*" "$2" | head -1; }
+expect_eq "mp4 lookahead at 256x300" "$(x264opt rc_lookahead clip.mp4)" rc_lookahead=40
+"$SIMPLICIA" render "$EX" -o big.mp4 --frames 0-1 --size 1920x1080 -q || fail "render big.mp4 exited $?"
+expect_eq "mp4 lookahead at 1920x1080" "$(x264opt rc_lookahead big.mp4)" rc_lookahead=10
+expect_eq "mp4 x264 threads" "$(x264opt threads big.mp4)" "threads=${SIMPLICIA_THREADS:-$(getconf _NPROCESSORS_ONLN)}"
 
 # --- decoded MP4 frames against still renders at the same times (PSNR >= 35 dB at the default quality), at the
 # canvas size (512x600). PSNR is over 8-bit RGB, so it includes the loss of 4:2:0 chroma subsampling.
