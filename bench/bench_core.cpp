@@ -5,6 +5,8 @@
 #include "core/raster.h"
 #include "core/translation_field.h"
 
+#include "core/image.h"
+
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -145,4 +147,14 @@ BENCHMARK(BM_Still1024Parts)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->U
 
 } // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv)
+{
+    simplicia::configureHeapForRendering(); // as the simplicia executable does
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) {
+        return 1;
+    }
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}

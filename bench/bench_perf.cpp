@@ -4,6 +4,8 @@
 #include "core/forward_grid.h"
 #include "core/frame.h"
 
+#include "core/image.h"
+
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -275,4 +277,14 @@ BENCHMARK(BM_Sequence60)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseReal
 
 } // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv)
+{
+    simplicia::configureHeapForRendering(); // as the simplicia executable does
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) {
+        return 1;
+    }
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}

@@ -6,6 +6,8 @@
 #include "core/project_io.h"
 #include "render/gl_renderer.h"
 
+#include "core/image.h"
+
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -267,4 +269,14 @@ BENCHMARK(BM_GlFieldEval)
 
 } // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv)
+{
+    simplicia::configureHeapForRendering(); // as the simplicia executable does
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) {
+        return 1;
+    }
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}

@@ -1,5 +1,6 @@
 // simplicia: caricatures, animated caricatures and face morphs by simplicial deformation.
 #include "app/commands.h"
+#include "core/image.h"
 
 #include <cstdio>
 #include <exception>
@@ -25,6 +26,7 @@ int badInput(const std::string& message)
 int main(int argc, char** argv)
 {
     using namespace simplicia::app;
+    simplicia::configureHeapForRendering();
     try {
         CLI::App app{"Simplicia: extreme caricatures, animated caricatures and face morphs by simplicial deformation."};
         app.require_subcommand(1);

@@ -7,6 +7,9 @@
 #include <utility>
 
 #include <sys/mman.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 namespace simplicia {
 
@@ -58,6 +61,14 @@ void* allocateBuffer(std::size_t bytes)
     }
     ::madvise(p, rounded, MADV_HUGEPAGE); // a hint: without it the block still works, with 4 KiB pages
     return p;
+}
+
+void configureHeapForRendering()
+{
+#if defined(__GLIBC__)
+    ::mallopt(M_MMAP_THRESHOLD, 64 << 20);
+    ::mallopt(M_TRIM_THRESHOLD, 64 << 20);
+#endif
 }
 
 void freeBuffer(void* p) noexcept
