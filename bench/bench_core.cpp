@@ -5,7 +5,7 @@
 #include "core/raster.h"
 #include "core/translation_field.h"
 
-#include "core/image.h"
+#include "bench_main.h"
 
 #include <benchmark/benchmark.h>
 
@@ -147,14 +147,4 @@ BENCHMARK(BM_Still1024Parts)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->U
 
 } // namespace
 
-int main(int argc, char** argv)
-{
-    simplicia::configureHeapForRendering(); // as the simplicia executable does
-    benchmark::Initialize(&argc, argv);
-    if (benchmark::ReportUnrecognizedArguments(argc, argv)) {
-        return 1;
-    }
-    benchmark::RunSpecifiedBenchmarks();
-    benchmark::Shutdown();
-    return 0;
-}
+SIMPLICIA_BENCHMARK_MAIN()

@@ -4,7 +4,7 @@
 #include "core/forward_grid.h"
 #include "core/frame.h"
 
-#include "core/image.h"
+#include "bench_main.h"
 
 #include <benchmark/benchmark.h>
 
@@ -277,14 +277,4 @@ BENCHMARK(BM_Sequence60)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseReal
 
 } // namespace
 
-int main(int argc, char** argv)
-{
-    simplicia::configureHeapForRendering(); // as the simplicia executable does
-    benchmark::Initialize(&argc, argv);
-    if (benchmark::ReportUnrecognizedArguments(argc, argv)) {
-        return 1;
-    }
-    benchmark::RunSpecifiedBenchmarks();
-    benchmark::Shutdown();
-    return 0;
-}
+SIMPLICIA_BENCHMARK_MAIN()

@@ -6,7 +6,7 @@
 #include "core/project_io.h"
 #include "render/gl_renderer.h"
 
-#include "core/image.h"
+#include "../bench_main.h"
 
 #include <benchmark/benchmark.h>
 
@@ -269,14 +269,4 @@ BENCHMARK(BM_GlFieldEval)
 
 } // namespace
 
-int main(int argc, char** argv)
-{
-    simplicia::configureHeapForRendering(); // as the simplicia executable does
-    benchmark::Initialize(&argc, argv);
-    if (benchmark::ReportUnrecognizedArguments(argc, argv)) {
-        return 1;
-    }
-    benchmark::RunSpecifiedBenchmarks();
-    benchmark::Shutdown();
-    return 0;
-}
+SIMPLICIA_BENCHMARK_MAIN()

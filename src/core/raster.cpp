@@ -42,10 +42,6 @@ inline Edge makeEdge(Vec2 u, Vec2 v)
     return e;
 }
 
-// The pixels x in [x0, x1] of the row at height py where the edge's value is >= 0: an interval, because
-// fl(fl(fl(a x) + fl(b y)) + c) is monotone in x. `lo`/`hi` narrow to it. The boundary's estimate comes
-// from solving the line in double; it is then moved to the exact boundary by evaluating the edge itself, so
-// the covered pixels are exactly those whose three edge values are >= 0, whatever the estimate's error.
 struct EdgeCrossing {
     double k0 = 0.0, k1 = 0.0; ///< the pixel index where the edge's value crosses 0 on row py: k0 + k1 py
     explicit EdgeCrossing(const Edge& e)
@@ -57,6 +53,10 @@ struct EdgeCrossing {
     }
 };
 
+// The pixels x in [x0, x1] of the row at height py where the edge's value is >= 0: an interval, because
+// fl(fl(fl(a x) + fl(b y)) + c) is monotone in x. `lo`/`hi` narrow to it. The boundary's estimate comes
+// from solving the line in double; it is then moved to the exact boundary by evaluating the edge itself, so
+// the covered pixels are exactly those whose three edge values are >= 0, whatever the estimate's error.
 inline void clipSpan(const Edge& e, const EdgeCrossing& cross, double py, int x0, int x1, int& lo, int& hi)
 {
     const auto inside = [&](int x) { return e.at(x + 0.5, py) >= 0.0; };

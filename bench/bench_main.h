@@ -1,0 +1,18 @@
+#pragma once
+// The benchmarks' main: Google Benchmark's, with the heap set up as the simplicia executable sets it.
+#include "core/image.h"
+
+#include <benchmark/benchmark.h>
+
+#define SIMPLICIA_BENCHMARK_MAIN()                                                                                     \
+    int main(int argc, char** argv)                                                                                    \
+    {                                                                                                                  \
+        simplicia::configureHeapForRendering();                                                                        \
+        benchmark::Initialize(&argc, argv);                                                                            \
+        if (benchmark::ReportUnrecognizedArguments(argc, argv)) {                                                      \
+            return 1;                                                                                                  \
+        }                                                                                                              \
+        benchmark::RunSpecifiedBenchmarks();                                                                           \
+        benchmark::Shutdown();                                                                                         \
+        return 0;                                                                                                      \
+    }
