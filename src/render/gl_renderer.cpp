@@ -221,6 +221,7 @@ struct GlRenderer::Impl {
     std::optional<Target> layerMsaa;
     std::optional<Target> layer;
     std::optional<Target> canvas;
+    bool canvasMipmapsFresh = false; // prepareDisplay: the canvas's mipmaps are of the last draw
     std::optional<gl::Texture> cpuLayer; // Mapping::Inverse: the CPU-warped layer, drawn through the grid pass
 
     std::vector<std::optional<CachedTexture>> textures; // by image index
@@ -567,6 +568,7 @@ Expected<void> GlRenderer::Impl::drawFrame(const Project& project, const Project
         return fail("the headless OpenGL context cannot be made current");
     }
     timings = GlTimings{};
+    canvasMipmapsFresh = false;
     const SavedState saved;
     const FieldEval fieldEval = frameFieldEval();
     const Canvas& canvasSpec = images.canvas;
@@ -804,6 +806,25 @@ Image GlRenderer::readback()
 unsigned GlRenderer::canvasTexture() const
 {
     return m_impl->canvas ? m_impl->canvas->texture.id() : 0u;
+}
+
+void GlRenderer::prepareDisplay(double scale)
+{
+    if (!m_impl->canvas) {
+        return;
+    }
+    const SavedState saved;
+    m_impl->canvas->texture.bind(0);
+    const bool mipmapped = scale < 0.5;
+    if (mipmapped && !m_impl->canvasMipmapsFresh) {
+        SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 1000));
+        SIMPLICIA_GL_CHECK(glGenerateMipmap(GL_TEXTURE_2D));
+        m_impl->canvasMipmapsFresh = true;
+    }
+    SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, mipmapped ? 1000 : 0));
+    SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER,
+                                       mipmapped ? GL_LINEAR_MIPMAP_LINEAR : scale < 1.0 ? GL_LINEAR : GL_NEAREST));
+    SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, scale < 1.0 ? GL_LINEAR : GL_NEAREST));
 }
 
 const GlOptions& GlRenderer::options() const

@@ -14,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -540,4 +541,55 @@ TEST(GlRender, DragPreviewIsACoarseSmallVersionOfTheFrame)
     // The full frame afterwards is the same as before: the preview has its own lattice and cache.
     const Image again = renderGl(s, exactOptions());
     EXPECT_EQ(again.rgba, full.rgba); // tolerance: bit-exact on the same driver
+}
+
+TEST(GlRender, PrepareDisplayFiltersForTheZoomAndLeavesTheFrame)
+{
+    // The editor shows canvasTexture() zoomed: nearest from 1:1 up, linear below, trilinear mipmaps below 1/2.
+    // The mipmaps are made from the frame (level 1 is the 2x2 average of level 0, within 1.5/255 of RGBA8 rounding)
+    // and the frame read back afterwards is the same, bit for bit.
+    SIMPLICIA_REQUIRE_GL();
+    auto ex = test::caricatureExample();
+    ASSERT_TRUE(ex) << ex.error().message;
+    GlRenderer& r = *test::sharedGl().renderer;
+    r.setOptions(GlOptions{});
+    ASSERT_TRUE(r.draw(ex->project, ex->images, 0.0));
+    const Image before = r.readback();
+    const auto params = [&] {
+        GLint min = 0, mag = 0, maxLevel = 0;
+        glBindTexture(GL_TEXTURE_2D, r.canvasTexture());
+        glGetTexParameteriv(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, &min);
+        glGetTexParameteriv(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, &mag);
+        glGetTexParameteriv(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, &maxLevel);
+        glBindTexture(GL_TEXTURE_2D, 0);
+        return std::array<GLint, 3>{min, mag, maxLevel};
+    };
+    r.prepareDisplay(2.0);
+    EXPECT_EQ(params(), (std::array<GLint, 3>{GL_NEAREST, GL_NEAREST, 0}));
+    r.prepareDisplay(0.75);
+    EXPECT_EQ(params(), (std::array<GLint, 3>{GL_LINEAR, GL_LINEAR, 0}));
+    r.prepareDisplay(0.25);
+    EXPECT_EQ(params(), (std::array<GLint, 3>{GL_LINEAR_MIPMAP_LINEAR, GL_LINEAR, 1000}));
+
+    const int w = ex->images.canvas.width, h = ex->images.canvas.height;
+    std::vector<float> level0(static_cast<std::size_t>(w) * h * 4), level1(static_cast<std::size_t>(w / 2) * (h / 2) * 4);
+    glBindTexture(GL_TEXTURE_2D, r.canvasTexture());
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    glGetTexImage(GL_TEXTURE_2D, 0, GL_RGBA, GL_FLOAT, level0.data());
+    glGetTexImage(GL_TEXTURE_2D, 1, GL_RGBA, GL_FLOAT, level1.data());
+    glBindTexture(GL_TEXTURE_2D, 0);
+    double worst = 0.0;
+    for (int y = 0; y < h / 2; ++y) {
+        for (int x = 0; x < w / 2; ++x) {
+            for (int c = 0; c < 4; ++c) {
+                const auto at = [&](int xx, int yy) { return level0[(static_cast<std::size_t>(yy) * w + xx) * 4 + c]; };
+                const double box = 0.25 * (at(2 * x, 2 * y) + at(2 * x + 1, 2 * y) + at(2 * x, 2 * y + 1) + at(2 * x + 1, 2 * y + 1));
+                worst = std::max(worst, std::abs(level1[(static_cast<std::size_t>(y) * (w / 2) + x) * 4 + c] - box));
+            }
+        }
+    }
+    EXPECT_LT(worst, 1.5 / 255.0);
+    const Image after = r.readback();
+    EXPECT_EQ(before.rgba, after.rgba);
+    r.prepareDisplay(1.0);
 }
