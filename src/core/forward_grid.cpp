@@ -267,21 +267,38 @@ ForwardGrid makeAdaptiveLattice(int imageW, int imageH, int canvasW, int canvasH
             pending.push_back({xs[i], ys[j], xs[i + 1], ys[j + 1]});
         }
     }
-    constexpr int kS = 5; // samples per side, corners included
+    constexpr int kS = 5;           // samples per side, corners included
+    constexpr int kN = kS * kS;     // samples per cell
+    const std::size_t nFields = fields.size();
+    // A child's samples at even (a, b) are its parent's at (2 qx + a / 2, 2 qy + b / 2): 9 of its 25, taken from
+    // the parent's values (kept while the level's values fit in kKeepBytes) instead of evaluated again.
+    constexpr std::size_t kKeepBytes = 64u << 20;
+    std::vector<std::int32_t> parentOf(pending.size(), -1); // index into the previous level's values, or -1
+    std::vector<Vec2> parentValues, values; // per (cell, field): 25 field values
+    std::vector<std::int32_t> slot;          // per (cell, sample): index into `samples`, or -1 (from the parent)
     std::vector<Vec2> samples, mapped;
     while (!pending.empty()) {
         samples.clear();
-        for (const Cell& c : pending) {
+        slot.assign(pending.size() * kN, -1);
+        for (std::size_t ci = 0; ci < pending.size(); ++ci) {
+            const Cell& c = pending[ci];
             for (int b = 0; b < kS; ++b) {
                 for (int a = 0; a < kS; ++a) {
+                    if (parentOf[ci] >= 0 && a % 2 == 0 && b % 2 == 0) {
+                        continue;
+                    }
                     const double u = a / double(kS - 1), v = b / double(kS - 1);
+                    slot[ci * kN + static_cast<std::size_t>(b * kS + a)] = static_cast<std::int32_t>(samples.size());
                     samples.push_back(toCanvas.apply(Vec2(c.x0 + u * (c.x1 - c.x0), c.y0 + v * (c.y1 - c.y0))));
                 }
             }
         }
+        const bool keep = pending.size() * nFields * kN * sizeof(Vec2) <= kKeepBytes;
+        values.resize(keep ? pending.size() * nFields * kN : 0);
         std::vector<double> error(pending.size(), 0.0);
         mapped.resize(samples.size());
-        for (const TranslationField* field : fields) {
+        for (std::size_t fi = 0; fi < nFields; ++fi) {
+            const TranslationField* field = fields[fi];
             // The vectorised float evaluator: within 0.01 px of the field, far below the refinement threshold.
             parallelFor(
                 samples.size(),
@@ -291,7 +308,23 @@ ForwardGrid makeAdaptiveLattice(int imageW, int imageH, int canvasW, int canvasH
                 },
                 1024);
             for (std::size_t ci = 0; ci < pending.size(); ++ci) {
-                const Vec2* f = &mapped[ci * kS * kS];
+                Vec2 f[kN];
+                for (int k = 0; k < kN; ++k) {
+                    const std::int32_t at = slot[ci * kN + static_cast<std::size_t>(k)];
+                    if (at >= 0) {
+                        f[k] = mapped[static_cast<std::size_t>(at)];
+                        continue;
+                    }
+                    // Inherited: parentOf packs the parent's index and the quadrant (qx, qy) as 4 p + 2 qy + qx.
+                    const std::int32_t packed = parentOf[ci];
+                    const int qx = packed & 1, qy = (packed >> 1) & 1;
+                    const int a = k % kS, b = k / kS;
+                    const std::size_t parent = static_cast<std::size_t>(packed >> 2);
+                    f[k] = parentValues[(parent * nFields + fi) * kN + static_cast<std::size_t>((2 * qy + b / 2) * kS + 2 * qx + a / 2)];
+                }
+                if (keep) {
+                    std::copy(f, f + kN, values.begin() + static_cast<std::ptrdiff_t>((ci * nFields + fi) * kN));
+                }
                 const Vec2 f00 = f[0], f10 = f[kS - 1], f01 = f[(kS - 1) * kS], f11 = f[kS * kS - 1];
                 double worst = 0.0;
                 for (int b = 0; b < kS; ++b) {
@@ -306,6 +339,7 @@ ForwardGrid makeAdaptiveLattice(int imageW, int imageH, int canvasW, int canvasH
             }
         }
         std::vector<Cell> next;
+        std::vector<std::int32_t> nextParent;
         for (std::size_t ci = 0; ci < pending.size(); ++ci) {
             const Cell& c = pending[ci];
             const double size = std::max(c.x1 - c.x0, c.y1 - c.y0);
@@ -324,11 +358,16 @@ ForwardGrid makeAdaptiveLattice(int imageW, int imageH, int canvasW, int canvasH
                 next.push_back({mx, c.y0, c.x1, my});
                 next.push_back({c.x0, my, mx, c.y1});
                 next.push_back({mx, my, c.x1, c.y1});
+                for (std::int32_t q = 0; q < 4; ++q) {
+                    nextParent.push_back(keep ? static_cast<std::int32_t>(4 * ci) + q : -1);
+                }
             } else {
                 leaves.push_back(c);
             }
         }
         pending.swap(next);
+        parentOf.swap(nextParent);
+        parentValues.swap(values);
     }
     std::sort(leaves.begin(), leaves.end(), [](const Cell& a, const Cell& b) {
         return a.y0 != b.y0 ? a.y0 < b.y0 : a.x0 < b.x0;
