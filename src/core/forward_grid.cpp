@@ -273,7 +273,7 @@ ForwardGrid makeAdaptiveLattice(int imageW, int imageH, int canvasW, int canvasH
     // A child's samples at even (a, b) are its parent's at (2 qx + a / 2, 2 qy + b / 2): 9 of its 25, taken from
     // the parent's values (kept while the level's values fit in kKeepBytes) instead of evaluated again.
     constexpr std::size_t kKeepBytes = 64u << 20;
-    std::vector<std::int32_t> parentOf(pending.size(), -1); // index into the previous level's values, or -1
+    std::vector<std::int32_t> parentOf(pending.size(), -1); // parent and quadrant (below), or -1: none kept
     std::vector<Vec2> parentValues, values; // per (cell, field): 25 field values
     std::vector<std::int32_t> slot;          // per (cell, sample): index into `samples`, or -1 (from the parent)
     std::vector<Vec2> samples, mapped;
@@ -308,19 +308,16 @@ ForwardGrid makeAdaptiveLattice(int imageW, int imageH, int canvasW, int canvasH
                 },
                 1024);
             for (std::size_t ci = 0; ci < pending.size(); ++ci) {
+                // parentOf packs the parent's index and the cell's quadrant (qx, qy) in it as 4 p + 2 qy + qx.
+                const std::int32_t packed = parentOf[ci];
+                const Vec2* parent =
+                    packed >= 0 ? &parentValues[(static_cast<std::size_t>(packed >> 2) * nFields + fi) * kN] : nullptr;
+                const int qx = packed & 1, qy = (packed >> 1) & 1;
                 Vec2 f[kN];
                 for (int k = 0; k < kN; ++k) {
                     const std::int32_t at = slot[ci * kN + static_cast<std::size_t>(k)];
-                    if (at >= 0) {
-                        f[k] = mapped[static_cast<std::size_t>(at)];
-                        continue;
-                    }
-                    // Inherited: parentOf packs the parent's index and the quadrant (qx, qy) as 4 p + 2 qy + qx.
-                    const std::int32_t packed = parentOf[ci];
-                    const int qx = packed & 1, qy = (packed >> 1) & 1;
                     const int a = k % kS, b = k / kS;
-                    const std::size_t parent = static_cast<std::size_t>(packed >> 2);
-                    f[k] = parentValues[(parent * nFields + fi) * kN + static_cast<std::size_t>((2 * qy + b / 2) * kS + 2 * qx + a / 2)];
+                    f[k] = at >= 0 ? mapped[static_cast<std::size_t>(at)] : parent[(2 * qy + b / 2) * kS + 2 * qx + a / 2];
                 }
                 if (keep) {
                     std::copy(f, f + kN, values.begin() + static_cast<std::ptrdiff_t>((ci * nFields + fi) * kN));
@@ -379,8 +376,8 @@ ForwardGrid makeAdaptiveLattice(int imageW, int imageH, int canvasW, int canvasH
     g.rows = 0;
     // Every leaf corner once. Vertices are numbered in order of first appearance (leaf order; corners top left,
     // top right, bottom left, bottom right) and found along horizontal sides through byRow (sorted by y, then x)
-    // and along vertical sides through byCol (x, then y). Sorted vectors: a tree of 100k nodes cost a quarter of
-    // a still's time.
+    // and along vertical sides through byCol (x, then y). Sorted vectors: two trees of 100k nodes each cost
+    // about an eighth of a 1024^2 still's time (perf).
     struct Corner {
         double major, minor;
         std::uint32_t index;

@@ -63,14 +63,6 @@ void* allocateBuffer(std::size_t bytes)
     return p;
 }
 
-void configureHeapForRendering()
-{
-#if defined(__GLIBC__)
-    ::mallopt(M_MMAP_THRESHOLD, 64 << 20);
-    ::mallopt(M_TRIM_THRESHOLD, 64 << 20);
-#endif
-}
-
 void freeBuffer(void* p) noexcept
 {
     std::free(p);
@@ -88,6 +80,14 @@ void freeBuffer(void* p, std::size_t bytes) noexcept
         }
     }
     std::free(p);
+}
+
+void configureHeapForRendering()
+{
+#if defined(__GLIBC__)
+    ::mallopt(M_MMAP_THRESHOLD, 64 << 20);
+    ::mallopt(M_TRIM_THRESHOLD, 64 << 20);
+#endif
 }
 
 Image::Image(int w, int h, glm::vec4 fill)

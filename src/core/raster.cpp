@@ -96,15 +96,11 @@ inline void clipSpan(const Edge& e, const EdgeCrossing& cross, double py, int x0
 void rasterizeBand(const ForwardGrid& grid, std::span<const std::uint32_t> triangles, const Image& texture, Image& layer,
                    int bandY0, int bandY1)
 {
-    const double bandTop = bandY0 + 0.5, bandBottom = bandY1 - 0.5;
-    for (const std::uint32_t t : triangles) {
+    for (const std::uint32_t t : triangles) { // binned: each reaches the band
         const std::uint32_t ia = grid.indices[3 * t], ib = grid.indices[3 * t + 1], ic = grid.indices[3 * t + 2];
         Vec2 a = grid.moved[ia], b = grid.moved[ib], c = grid.moved[ic];
         const double minY = std::min({a.y, b.y, c.y});
         const double maxY = std::max({a.y, b.y, c.y});
-        if (maxY < bandTop || minY > bandBottom) {
-            continue;
-        }
         Vec2 ua = grid.uv[ia], ub = grid.uv[ib], uc = grid.uv[ic];
         const double area = signedArea2(a, b, c);
         if (area == 0.0 || !std::isfinite(area)) {
