@@ -424,11 +424,8 @@ void drawPane(Editor& e, Pane pane, Vec2 rectMin, Vec2 rectSize)
         const Vec2 c0 = e.view.toScreen(rectMin, Vec2(0.0));
         const Vec2 c1 = e.view.toScreen(rectMin, Vec2(canvasWidth(e), canvasHeight(e)));
         if (tex != 0) {
-            // Filtered for the zoom it is shown at (screen pixels per texel; a drag's preview is drawn smaller).
-            GlRenderer& renderer = pane == Pane::Source ? *e.sourceRenderer : *e.resultRenderer;
-            const GlOptions& drawn = renderer.options();
-            const double texelScale = drawn.previewSpacing > 0.0 ? std::clamp(drawn.previewScale, 1.0 / 16.0, 1.0) : 1.0;
-            renderer.prepareDisplay(e.view.zoom / texelScale);
+            // Filtered for the zoom it is shown at (mipmaps when zoomed well out).
+            (pane == Pane::Source ? *e.sourceRenderer : *e.resultRenderer).prepareDisplay(e.view.zoom);
             // llvmpipe pays for every pixel ImGui fills (a blended full-window layer costs ~7 ms at 1600x1000 on two
             // cores), so the pane's grey goes only around the picture, and an opaque picture is drawn unblended.
             fillAround(dl, a, b, im(c0), im(c1), kPaneColor);

@@ -808,20 +808,21 @@ unsigned GlRenderer::canvasTexture() const
     return m_impl->canvas ? m_impl->canvas->texture.id() : 0u;
 }
 
-void GlRenderer::prepareDisplay(double scale)
+void GlRenderer::prepareDisplay(double zoom)
 {
     if (!m_impl->canvas) {
         return;
     }
+    // Screen pixels per texel: the canvas texture is smaller than the canvas for a preview (previewScale).
+    const double scale = zoom * m_impl->canvasW / m_impl->width;
     const SavedState saved;
     m_impl->canvas->texture.bind(0);
     const bool mipmapped = scale < 0.5;
+    SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, mipmapped ? 1000 : 0));
     if (mipmapped && !m_impl->canvasMipmapsFresh) {
-        SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 1000));
         SIMPLICIA_GL_CHECK(glGenerateMipmap(GL_TEXTURE_2D));
         m_impl->canvasMipmapsFresh = true;
     }
-    SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, mipmapped ? 1000 : 0));
     SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER,
                                        mipmapped ? GL_LINEAR_MIPMAP_LINEAR : scale < 1.0 ? GL_LINEAR : GL_NEAREST));
     SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, scale < 1.0 ? GL_LINEAR : GL_NEAREST));

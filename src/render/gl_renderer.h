@@ -99,11 +99,12 @@ public:
     /// GL name of the canvas texture (GL_TEXTURE_2D, GL_RGBA32F, premultiplied, row 0 at the bottom); 0 before
     /// the first draw.
     unsigned canvasTexture() const;
-    /// How canvasTexture() is filtered where it is shown at `scale` screen pixels per texel (the editor's zoom,
-    /// over the preview's scale): nearest from 1 up (the pixels as they are), linear below, and from below 1/2 a
-    /// trilinear mipmap chain made from the last draw (once per draw), so a zoomed-out picture does not alias.
-    /// The frame itself is untouched: the passes and readback() read level 0. Puts back the GL state it changes.
-    void prepareDisplay(double scale);
+    /// How canvasTexture() is filtered where the canvas is shown at `zoom` screen pixels per canvas pixel (the
+    /// editor's zoom; a preview's smaller texture is accounted for): at 1 texel per screen pixel and up nearest
+    /// (the pixels as they are), linear below, and below 1/2 a trilinear mipmap chain made from the last draw
+    /// (once per draw), so a zoomed-out picture does not alias. The frame itself is untouched: the passes and
+    /// readback() read level 0. Puts back the GL state it changes.
+    void prepareDisplay(double zoom);
 
     const GlOptions& options() const;
     void setOptions(const GlOptions& options);

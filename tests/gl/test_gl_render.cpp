@@ -552,6 +552,7 @@ TEST(GlRender, PrepareDisplayFiltersForTheZoomAndLeavesTheFrame)
     auto ex = test::caricatureExample();
     ASSERT_TRUE(ex) << ex.error().message;
     GlRenderer& r = *test::sharedGl().renderer;
+    const GlOptions saved = r.options();
     r.setOptions(GlOptions{});
     ASSERT_TRUE(r.draw(ex->project, ex->images, 0.0));
     const Image before = r.readback();
@@ -592,4 +593,5 @@ TEST(GlRender, PrepareDisplayFiltersForTheZoomAndLeavesTheFrame)
     const Image after = r.readback();
     EXPECT_EQ(before.rgba, after.rgba);
     r.prepareDisplay(1.0);
+    r.setOptions(saved);
 }
