@@ -230,10 +230,12 @@ Expected<void> LibavEncoder::open(const std::filesystem::path& path, VideoFormat
     if (format == VideoFormat::Mp4) {
         av_dict_set(&opts, "preset", options.preset.c_str(), 0);
         av_dict_set_int(&opts, "crf", x264Crf(options.quality), 0);
-        // Memory: x264 keeps its lookahead's frames and one frame per thread; its own thread default is
-        // 1.5 x the cores. Bounded here, a 1080p export stays under 400 MB (bench/README.md).
-        av_dict_set(&opts, "x264-params",
-                    ("rc-lookahead=" + std::to_string(x264Lookahead(options.preset, m_width, m_height)) + ":sync-lookahead=0").c_str(), 0);
+        // Memory: x264 keeps its lookahead's frames, the frames queued between lookahead and encoding threads
+        // (sync-lookahead; 0 gives the same stream) and one frame per thread (its own default: 1.5 per core).
+        // Bounded here, a 1080p export stays under 400 MB (docs/video.md, bench/README.md).
+        const std::string params =
+            "rc-lookahead=" + std::to_string(x264Lookahead(options.preset, m_width, m_height)) + ":sync-lookahead=0";
+        av_dict_set(&opts, "x264-params", params.c_str(), 0);
         enc->thread_count = workerCount();
     } else if (format == VideoFormat::Webm) {
         enc->bit_rate = 0; // constant quality
