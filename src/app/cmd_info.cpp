@@ -5,10 +5,44 @@
 #include "core/frame.h"
 #include "core/project_io.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 
 namespace simplicia::app {
+
+namespace {
+
+// Flow mapping: the pairs that drop out (mirrored maps have no real logarithm), over the clip's frames (at most
+// 2000 of them, evenly spaced), each with the first time it happens.
+void printFlowDropped(const Project& p)
+{
+    if (p.defaults.mapping != Mapping::Flow) {
+        return;
+    }
+    const std::int64_t frames = p.frameCount();
+    const std::int64_t checked = std::min<std::int64_t>(frames, 2000);
+    std::vector<std::pair<std::string, double>> first;
+    for (std::int64_t i = 0; i < checked; ++i) {
+        const double t = p.frameTime(checked > 1 ? i * (frames - 1) / (checked - 1) : 0);
+        for (const std::string& id : flowDroppedFeatures(p, t)) {
+            if (std::none_of(first.begin(), first.end(), [&](const auto& e) { return e.first == id; })) {
+                first.emplace_back(id, t);
+            }
+        }
+    }
+    if (first.empty()) {
+        std::printf("mirrored  none: every pair takes part in the flow\n");
+        return;
+    }
+    std::printf("mirrored  %zu pair(s) drop out of the flow where their map mirrors:", first.size());
+    for (const auto& [id, t] : first) {
+        std::printf(" %s (from t=%g)", id.c_str(), t);
+    }
+    std::printf("\n");
+}
+
+} // namespace
 
 Runner addInfoCommand(CLI::App& app)
 {
@@ -49,7 +83,7 @@ Runner addInfoCommand(CLI::App& app)
                     std::string(borderName(p.defaults.border)).c_str(), p.defaults.gridSpacing,
                     std::string(kernelName(p.defaults.weight.kind)).c_str());
         std::printf("time      %g s at %g fps: %lld frames\n", p.duration, p.fps, static_cast<long long>(p.frameCount()));
-        if (p.defaults.mapping == Mapping::Forward) {
+        if (p.defaults.mapping != Mapping::Inverse) {
             // The grid `render` draws for the still at t = 0 (adaptive, as rendered).
             std::int64_t folded = 0;
             std::int64_t triangles = 0;
@@ -61,6 +95,7 @@ Runner addInfoCommand(CLI::App& app)
             }
             std::printf("folds     %lld of %lld grid triangles at t=0\n", static_cast<long long>(folded),
                         static_cast<long long>(triangles));
+            printFlowDropped(p);
         }
         return kExitOk;
     };

@@ -187,9 +187,13 @@ public:
         Image frame = m_backend.render(m_project, m_images, t, &stats);
         const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
         if (m_args.stats) {
-            std::fprintf(stderr, "frame t=%g: %lld triangles, %lld folded, %.1f ms (%s)\n", t,
+            std::string mirrored;
+            for (const std::string& id : flowDroppedFeatures(m_project, t)) {
+                mirrored += (mirrored.empty() ? ", mirrored (not in the flow): " : ", ") + id;
+            }
+            std::fprintf(stderr, "frame t=%g: %lld triangles, %lld folded, %.1f ms (%s)%s\n", t,
                          static_cast<long long>(stats.triangles), static_cast<long long>(stats.folded), ms,
-                         m_backend.name());
+                         m_backend.name(), mirrored.c_str());
         }
         if (frame.width != m_plan.width || frame.height != m_plan.height) {
             const glm::dvec4& bg = m_images.canvas.background;

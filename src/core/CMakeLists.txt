@@ -4,6 +4,7 @@ add_library(simplicia_core STATIC
     simplex.cpp
     translation_field.cpp
     field_cache.cpp
+    flow.cpp
     forward_grid.cpp
     raster.cpp
     image.cpp

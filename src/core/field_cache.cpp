@@ -297,6 +297,17 @@ TargetFrame targetFrame(const SimplexPair& pair)
 
 void evaluateFieldFast(std::span<const Vec2> points, const std::vector<SimplexPair>& pairs, std::span<Vec2> out)
 {
+    std::vector<TargetFrame> targets;
+    targets.reserve(pairs.size());
+    for (const SimplexPair& p : pairs) {
+        targets.push_back(targetFrame(p));
+    }
+    evaluateFieldFast(points, pairs, targets, out);
+}
+
+void evaluateFieldFast(std::span<const Vec2> points, const std::vector<SimplexPair>& pairs,
+                       std::span<const TargetFrame> targets, std::span<Vec2> out)
+{
     const std::size_t n = points.size();
     const std::size_t k = pairs.size();
     if (k == 0) {
@@ -304,11 +315,6 @@ void evaluateFieldFast(std::span<const Vec2> points, const std::vector<SimplexPa
         return;
     }
     const std::vector<SourceFrame> frames = sourceFrames(pairs);
-    std::vector<TargetFrame> targets;
-    targets.reserve(k);
-    for (const SimplexPair& p : pairs) {
-        targets.push_back(targetFrame(p));
-    }
     std::vector<float> logw(k * kBlock), u(k * kBlock), v(k * kBlock);
     double px[kBlock], py[kBlock];
     float maxLog[kBlock], sum[kBlock], ax[kBlock], ay[kBlock], sw[kBlock];
@@ -599,16 +605,21 @@ bool FieldCache::matches(const std::vector<SimplexPair>& pairs) const
 
 void FieldCache::evaluate(const std::vector<SimplexPair>& pairs, std::span<Vec2> out) const
 {
+    std::vector<TargetFrame> frames;
+    frames.reserve(pairs.size());
+    for (const SimplexPair& p : pairs) {
+        frames.push_back(targetFrame(p));
+    }
+    evaluateFrames(frames, out);
+}
+
+void FieldCache::evaluateFrames(std::span<const TargetFrame> frames, std::span<Vec2> out) const
+{
     const std::size_t n = m_points.size();
-    const std::size_t k = pairs.size();
+    const std::size_t k = frames.size();
     if (k == 0) {
         std::copy(m_points.begin(), m_points.end(), out.begin());
         return;
-    }
-    std::vector<TargetFrame> frames;
-    frames.reserve(k);
-    for (const SimplexPair& p : pairs) {
-        frames.push_back(targetFrame(p));
     }
     const std::size_t blocks = (n + 4 * kBlock - 1) / (4 * kBlock);
     parallelFor(blocks, [&](std::size_t b0, std::size_t b1) {

@@ -48,6 +48,10 @@ bool sameSources(const std::vector<SimplexPair>& a, const std::vector<SimplexPai
 /// Direct evaluation of the field without keeping a cache: the same vectorised float arithmetic as FieldCache
 /// (so the same 0.01 px bound against TranslationField), block by block, on the calling thread.
 void evaluateFieldFast(std::span<const Vec2> points, const std::vector<SimplexPair>& pairs, std::span<Vec2> out);
+/// The same with each pair's map given as a target frame (frames[k] for pairs[k]) instead of the pair's targets: any
+/// affine map per pair, such as the flow mapping's x + L_k [x; 1] (flow.h).
+void evaluateFieldFast(std::span<const Vec2> points, const std::vector<SimplexPair>& pairs,
+                       std::span<const TargetFrame> frames, std::span<Vec2> out);
 
 class FieldCache {
 public:
@@ -70,6 +74,8 @@ public:
 
     /// out[i] = x'(points[i]) for the pairs' current targets.
     void evaluate(const std::vector<SimplexPair>& pairs, std::span<Vec2> out) const;
+    /// The same with each pair's map given as a target frame (one per pair the cache was built for).
+    void evaluateFrames(std::span<const TargetFrame> frames, std::span<Vec2> out) const;
 
     /// Updates `out` (the result of evaluate for the old targets) after pair k's target changed: visits only
     /// feature k's column.

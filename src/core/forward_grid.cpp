@@ -57,7 +57,9 @@ std::uint64_t nextGeneration()
     return ++counter;
 }
 
-ForwardGrid makeLattice(const std::vector<double>& xs, const std::vector<double>& ys, int imageW, int imageH)
+} // namespace
+
+ForwardGrid makeRectilinearLattice(const std::vector<double>& xs, const std::vector<double>& ys, int imageW, int imageH)
 {
     ForwardGrid g;
     g.generation = nextGeneration();
@@ -93,6 +95,13 @@ ForwardGrid makeLattice(const std::vector<double>& xs, const std::vector<double>
         g.boundary.push_back(j * stride + stride - 1);
     }
     return g;
+}
+
+namespace {
+
+ForwardGrid makeLattice(const std::vector<double>& xs, const std::vector<double>& ys, int imageW, int imageH)
+{
+    return makeRectilinearLattice(xs, ys, imageW, imageH);
 }
 
 } // namespace

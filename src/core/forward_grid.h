@@ -58,6 +58,10 @@ ForwardGrid makeGridLattice(int imageW, int imageH, int canvasW, int canvasH, co
                             const GridOptions& options, int marginLevel);
 inline constexpr int kMaxMarginLevel = 4;
 
+/// The tensor product of the lines xs and ys (strictly increasing, image pixels): vertex (i, j) at j * xs.size() + i,
+/// uv clamped to the image, cells split along their (i,j)-(i+1,j+1) diagonal, listed row by row (`moved` empty).
+ForwardGrid makeRectilinearLattice(const std::vector<double>& xs, const std::vector<double>& ys, int imageW, int imageH);
+
 /// True when every boundary vertex of the moved grid lies outside the open canvas rectangle, so the moved
 /// margin covers the canvas (used with Border::Clamp).
 bool gridCoversCanvas(const ForwardGrid& grid, int canvasW, int canvasH);

@@ -1,5 +1,6 @@
 #include "core/frame.h"
 
+#include "core/flow.h"
 #include "core/image_io.h"
 #include "core/parallel.h"
 #include "core/raster.h"
@@ -106,9 +107,39 @@ std::vector<SimplexPair> imagePairs(const Project& project, std::size_t imageInd
             pair.target.v[v] = dst[v];
         }
         pair.weight = f.weight.value_or(project.defaults.weight);
+        if (project.defaults.mapping == Mapping::Flow) {
+            pair.turn = targetTurn(project, f, src, t);
+        }
         pairs.push_back(pair);
     }
     return pairs;
+}
+
+std::vector<std::string> flowDroppedFeatures(const Project& project, double t)
+{
+    std::vector<std::string> out;
+    if (project.defaults.mapping != Mapping::Flow) {
+        return out;
+    }
+    std::vector<bool> dropped(project.features.size(), false);
+    for (std::size_t i = 0; i < project.images.size(); ++i) {
+        // imagePairs lists the features with a source on the image, in project order.
+        std::vector<std::size_t> featureOf;
+        for (std::size_t f = 0; f < project.features.size(); ++f) {
+            if (project.features[f].sourceOn(project.images[i].id)) {
+                featureOf.push_back(f);
+            }
+        }
+        for (std::size_t k : flowTerms(imagePairs(project, i, t)).dropped) {
+            dropped[featureOf[k]] = true;
+        }
+    }
+    for (std::size_t f = 0; f < dropped.size(); ++f) {
+        if (dropped[f]) {
+            out.push_back(project.features[f].id);
+        }
+    }
+    return out;
 }
 
 std::vector<double> clipSampleTimes(const Project& project)
@@ -159,7 +190,10 @@ WarpCache::Entry& WarpCache::update(const Project& project, const ProjectImages&
     Entry& e = m_entries[index];
     const Image& tex = images.images[index];
     const Placement placement = project.images[index].placement.value_or(Placement{});
-    const GridOptions options{std::max(project.defaults.gridSpacing, m_minSpacing), project.defaults.border, m_kind,
+    // The flow mapping composes its displacement by bilinear lookups, which need a rectilinear lattice.
+    const bool flow = project.defaults.mapping == Mapping::Flow;
+    const GridKind kind = m_kind;
+    const GridOptions options{std::max(project.defaults.gridSpacing, m_minSpacing), project.defaults.border, kind,
                               m_tolerance};
     const bool sameLattice = e.valid && e.imageW == tex.width && e.imageH == tex.height && e.options.kind == options.kind &&
                              e.canvasW == images.canvas.width && e.canvasH == images.canvas.height &&
@@ -178,12 +212,24 @@ WarpCache::Entry& WarpCache::update(const Project& project, const ProjectImages&
     // whether it is the first of a shard or the hundredth of a clip (--frames shards concatenate exactly).
     // An adaptive lattice is refined for the field of its sources; a uniform one depends on the image alone, and
     // its field cache follows an edit of sources by a partial update (FieldCache::updateSources).
-    const bool latticeFits = m_kind == GridKind::Uniform || sameSources(e.sources, layer.pairs);
+    const bool latticeFits = kind == GridKind::Uniform || sameSources(e.sources, layer.pairs);
     bool rebuildLattice = !sameLattice || e.grid.rest.empty() || !latticeFits;
     std::vector<Vec2> boundaryIn, boundaryOut;
     for (;;) {
         if (rebuildLattice) {
-            if (m_kind == GridKind::Adaptive) {
+            if (kind == GridKind::Adaptive && flow) {
+                // Rectilinear, refined where any sampled frame's flow bends (or this frame's).
+                std::vector<std::vector<SimplexPair>> pairSets;
+                if (m_clipWide) {
+                    for (double time : clipSampleTimes(project)) {
+                        pairSets.push_back(imagePairs(project, index, time));
+                    }
+                } else {
+                    pairSets.push_back(layer.pairs);
+                }
+                e.grid = makeFlowLattice(e.imageW, e.imageH, e.canvasW, e.canvasH, placement, options, e.marginLevel,
+                                         pairSets);
+            } else if (kind == GridKind::Adaptive) {
                 // Clip-wide: refined wherever any sampled frame's field bends; the samples depend on the project
                 // alone, never on which frame asked first. Otherwise: this frame's field.
                 std::vector<TranslationField> fields;
@@ -215,15 +261,33 @@ WarpCache::Entry& WarpCache::update(const Project& project, const ProjectImages&
         }
         e.grid.moved.resize(e.placed.size());
         if (moveAll) {
+            // Flow: the cache blends the velocity maps x + L_k [x; 1] of the pairs that have a logarithm (a
+            // mirrored pair drops out, which the cache sees as a source edit).
+            FlowTerms terms;
+            if (flow) {
+                terms = flowTerms(layer.pairs);
+            }
+            const std::vector<SimplexPair>& cached = flow ? terms.pairs : layer.pairs;
             if (e.cache.pointCount() != e.placed.size()) {
-                e.cache = FieldCache(e.placed, layer.pairs);
+                e.cache = FieldCache(e.placed, cached);
                 ++m_builds;
-            } else if (!e.cache.matches(layer.pairs)) {
+            } else if (!e.cache.matches(cached)) {
                 // Edited sources: only the changed features' columns and the vertices they dominated.
-                const FieldCache::SourceUpdate u = e.cache.updateSources(layer.pairs);
+                const FieldCache::SourceUpdate u = e.cache.updateSources(cached);
                 u.full ? ++m_builds : ++m_updates;
             }
-            e.cache.evaluate(layer.pairs, e.grid.moved);
+            if (flow) {
+                e.cache.evaluateFrames(terms.frames, e.grid.moved);
+                std::vector<Vec2> velocity(e.placed.size());
+                for (std::size_t i = 0; i < velocity.size(); ++i) {
+                    velocity[i] = e.grid.moved[i] - e.placed[i];
+                }
+                std::vector<double> xs, ys;
+                latticeAxes(e.grid, xs, ys);
+                flowOnLattice(xs, ys, placement, e.placed, velocity, e.grid.moved);
+            } else {
+                e.cache.evaluate(layer.pairs, e.grid.moved);
+            }
         } else {
             // Only the boundary decides the margin; the rest of `moved` is left as it was.
             boundaryIn.resize(e.grid.boundary.size());

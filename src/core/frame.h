@@ -36,6 +36,10 @@ std::vector<ImageLayer> frameLayers(const Project& project, double t);
 /// Image `imageIndex`'s pairs at t (sources on the canvas, targets at t), whatever its blend weight.
 std::vector<SimplexPair> imagePairs(const Project& project, std::size_t imageIndex, double t);
 
+/// The features that drop out of the flow mapping at t because their map has no real logarithm (a mirrored
+/// triangle, det <= 0), by id, once each, in project order. Empty unless the project's mapping is flow.
+std::vector<std::string> flowDroppedFeatures(const Project& project, double t);
+
 /// Times a clip-wide grid is built from: every key time of the project and up to 4 evenly spaced frame times.
 std::vector<double> clipSampleTimes(const Project& project);
 

@@ -91,7 +91,15 @@ std::string_view motionName(Motion m)
 
 std::string_view mappingName(Mapping m)
 {
-    return m == Mapping::Inverse ? "inverse" : "forward";
+    switch (m) {
+    case Mapping::Inverse:
+        return "inverse";
+    case Mapping::Flow:
+        return "flow";
+    case Mapping::Forward:
+        break;
+    }
+    return "forward";
 }
 
 std::string_view borderName(Border b)

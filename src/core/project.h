@@ -83,7 +83,9 @@ struct BlendKey {
     bool operator==(const BlendKey&) const = default;
 };
 
-enum class Mapping { Forward, Inverse };
+/// forward: the blended field moves the grid (the paper's); inverse: FBIM per pixel; flow: the grid is moved by
+/// the flow of the blended velocities (log-Euclidean polyaffine, fold-free; core/flow.h).
+enum class Mapping { Forward, Inverse, Flow };
 enum class Border { Clamp, Transparent };
 
 struct Defaults {

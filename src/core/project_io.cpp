@@ -529,8 +529,10 @@ private:
                 d.mapping = Mapping::Forward;
             } else if (s == "inverse") {
                 d.mapping = Mapping::Inverse;
+            } else if (s == "flow") {
+                d.mapping = Mapping::Flow;
             } else {
-                failAt("defaults.mapping", "unknown mapping " + quote(s) + " (expected forward or inverse)");
+                failAt("defaults.mapping", "unknown mapping " + quote(s) + " (expected forward, inverse or flow)");
             }
         }
         if (const Json* g = find(j, "grid_spacing")) {

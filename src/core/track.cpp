@@ -156,7 +156,7 @@ int spinOf(const GeometryKey& key)
 
 // Line parameters: midpoint, log length and the unwrapped angle, chained from key i - 1's own direction.
 std::vector<Vec2> rigidLine(const std::vector<double>& times, const std::vector<std::vector<Vec2>>& geom,
-                            const std::vector<GeometryKey>& keys, std::size_t i, double t)
+                            const std::vector<GeometryKey>& keys, std::size_t i, double t, double* turn = nullptr)
 {
     const std::size_t n = times.size();
     const bool smooth = keys[i].interp == Interp::Smooth;
@@ -184,6 +184,9 @@ std::vector<Vec2> rigidLine(const std::vector<double>& times, const std::vector<
         local.interps.push_back(keys[k].interp);
     }
     const std::vector<double> p = interpolateValues(local.times, local.values, local.interps, t);
+    if (turn) {
+        *turn = p[3] - theta[i - 1];
+    }
     const Vec2 mid(p[0], p[1]);
     const Vec2 half = 0.5 * std::exp(p[2]) * Vec2(std::cos(p[3]), std::sin(p[3]));
     return {mid - half, mid + half};
@@ -195,7 +198,8 @@ std::vector<Vec2> rigidLine(const std::vector<double>& times, const std::vector<
 // out, which makes the tangent there one-sided.
 std::optional<std::vector<Vec2>> rigidTriangle(const std::vector<double>& times,
                                                const std::vector<std::vector<Vec2>>& geom,
-                                               const std::vector<GeometryKey>& keys, std::size_t i, double t)
+                                               const std::vector<GeometryKey>& keys, std::size_t i, double t,
+                                               double* turn = nullptr)
 {
     const std::size_t n = times.size();
     const std::vector<Vec2>& base = geom[i - 1];
@@ -240,6 +244,9 @@ std::optional<std::vector<Vec2>> rigidTriangle(const std::vector<double>& times,
         push(i + 1, after, thetaEnd + rigidTurn(thetaEnd, after.angle, spinOf(keys[i + 1])));
     }
     const std::vector<double> p = interpolateValues(local.times, local.values, local.interps, t);
+    if (turn) {
+        *turn = p[2];
+    }
     const Vec2 c(p[0], p[1]);
     const double cs = std::cos(p[2]);
     const double sn = std::sin(p[2]);
@@ -253,7 +260,79 @@ std::optional<std::vector<Vec2>> rigidTriangle(const std::vector<double>& times,
     return out;
 }
 
+// The principal rotation from geometry a to geometry b (two lines, or two triangles by the polar decomposition of
+// the linear map between their edges), in (-pi, pi]; 0 where it is undefined (a degenerate or mirrored pair).
+double relativeAngle(SimplexKind kind, const std::vector<Vec2>& a, const std::vector<Vec2>& b)
+{
+    if (kind == SimplexKind::Line) {
+        const Vec2 da = a[1] - a[0];
+        const Vec2 db = b[1] - b[0];
+        return rigidTurn(std::atan2(da.y, da.x), std::atan2(db.y, db.x), 0);
+    }
+    const Vec2 e1 = a[1] - a[0], e2 = a[2] - a[0];
+    const Vec2 f1 = b[1] - b[0], f2 = b[2] - b[0];
+    const double det = e1.x * e2.y - e2.x * e1.y;
+    if (!(std::abs(det) > 0.0)) {
+        return 0.0;
+    }
+    const double i00 = e2.y / det, i01 = -e2.x / det, i10 = -e1.y / det, i11 = e1.x / det;
+    PolarParts pp;
+    if (!polarDecompose(f1.x * i00 + f2.x * i10, f1.x * i01 + f2.x * i11, f1.y * i00 + f2.y * i10,
+                        f1.y * i01 + f2.y * i11, pp)) {
+        return 0.0;
+    }
+    return pp.angle;
+}
+
 } // namespace
+
+double targetTurn(const Project& project, const Feature& feature, const std::vector<Vec2>& source, double t)
+{
+    const std::size_t verts = static_cast<std::size_t>(vertexCount(feature.kind));
+    if (feature.kind == SimplexKind::Point || source.size() != verts || feature.target.empty()) {
+        return 0.0;
+    }
+    const std::size_t n = feature.target.size();
+    std::vector<double> times(n);
+    std::vector<std::vector<Vec2>> geom(n);
+    for (std::size_t k = 0; k < n; ++k) {
+        times[k] = feature.target[k].t;
+        geom[k] = keyGeometry(project, feature, feature.target[k]);
+        if (geom[k].size() != verts) {
+            return relativeAngle(feature.kind, source, evaluateTarget(project, feature, t));
+        }
+    }
+    const std::vector<GeometryKey>& keys = feature.target;
+    auto direction = [&](std::size_t k) {
+        const Vec2 d = geom[k][1] - geom[k][0];
+        return std::atan2(d.y, d.x);
+    };
+    double whole = relativeAngle(feature.kind, source, geom[0]);
+    for (std::size_t i = 1; i < n && t > times[i - 1]; ++i) {
+        const bool rigid = keys[i].motion == Motion::Rigid;
+        if (t >= times[i]) {
+            if (rigid && feature.kind == SimplexKind::Line) {
+                whole += rigidTurn(direction(i - 1), direction(i), spinOf(keys[i]));
+            } else if (rigid) {
+                const double principal = relativeAngle(feature.kind, geom[i - 1], geom[i]);
+                whole += rigidTurn(0.0, principal, spinOf(keys[i]));
+            } else {
+                whole += relativeAngle(feature.kind, geom[i - 1], geom[i]);
+            }
+            continue;
+        }
+        // t lies inside segment i: the part of its turn travelled so far.
+        double part = 0.0;
+        if (rigid && feature.kind == SimplexKind::Line) {
+            rigidLine(times, geom, keys, i, t, &part);
+        } else if (!(rigid && rigidTriangle(times, geom, keys, i, t, &part))) {
+            part = relativeAngle(feature.kind, geom[i - 1], evaluateTarget(project, feature, t));
+        }
+        whole += part;
+        break;
+    }
+    return whole;
+}
 
 std::vector<Vec2> evaluateTarget(const Project& project, const Feature& feature, double t)
 {

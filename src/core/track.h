@@ -18,6 +18,12 @@ std::vector<Vec2> keyGeometry(const Project& project, const Feature& feature, co
 /// rigidTriangle); a rigid triangle segment between opposite orientations falls back to vertex motion.
 std::vector<Vec2> evaluateTarget(const Project& project, const Feature& feature, double t);
 
+/// The rotation of the feature's target at t from `source` (its canvas vertices on one image), in radians, whole turns
+/// included: the principal rotation from the source to the first key, then each segment's turn as the track travels
+/// it (a rigid segment's spin included), up to t. Lines by their direction; triangles by the rotation of the polar
+/// decomposition of the map between their edges. 0 for points and anchors.
+double targetTurn(const Project& project, const Feature& feature, const std::vector<Vec2>& source, double t);
+
 /// The interpolation weight profile of one segment: normalised time s in [0, 1] -> eased s.
 double easeProfile(Interp interp, double s);
 

@@ -13,6 +13,10 @@ struct SimplexPair {
     Simplex source;
     Simplex target;
     WeightKernel weight;
+    /// The target's rotation from the source along its track, whole turns included (radians; y down, so positive
+    /// is clockwise on screen). Only the flow mapping reads it, for pairs whose map is a similarity: it picks the
+    /// rotation angle of the pair's logarithm (flow.h). 0 means the principal angle.
+    double turn = 0.0;
 
     bool operator==(const SimplexPair&) const = default;
 };

@@ -570,11 +570,12 @@ Expected<void> GlRenderer::Impl::drawFrame(const Project& project, const Project
     timings = GlTimings{};
     canvasMipmapsFresh = false;
     const SavedState saved;
-    const FieldEval fieldEval = frameFieldEval();
+    // The flow mapping's scaling and squaring runs on the CPU, after the cached velocity.
+    const FieldEval fieldEval = project.defaults.mapping == Mapping::Flow ? FieldEval::Cpu : frameFieldEval();
     const Canvas& canvasSpec = images.canvas;
     // The preview lattice: the same project on a coarser uniform grid (GlOptions::previewSpacing), drawn at a
     // fraction of the canvas size.
-    const bool preview = options.previewSpacing > 0.0 && project.defaults.mapping == Mapping::Forward;
+    const bool preview = options.previewSpacing > 0.0 && project.defaults.mapping != Mapping::Inverse;
     const double scale = preview ? std::clamp(options.previewScale, 1.0 / 16.0, 1.0) : 1.0;
     const int fbW = std::max(1, static_cast<int>(std::ceil(canvasSpec.width * scale)));
     const int fbH = std::max(1, static_cast<int>(std::ceil(canvasSpec.height * scale)));

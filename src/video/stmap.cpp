@@ -40,6 +40,9 @@ Image stmapImage(const Project& project, const ProjectImages& images, double t)
     }
     if (project.defaults.mapping == Mapping::Inverse) {
         inverseWarp(TranslationField::inverseOf(layer.pairs), uv, placement, project.defaults.border, out);
+    } else if (project.defaults.mapping == Mapping::Flow) {
+        WarpCache cache(GridKind::Uniform);
+        rasterizeGrid(cache.grid(first, images, layer), uv, out);
     } else {
         const TranslationField field(layer.pairs);
         const ForwardGrid grid = buildForwardGrid(texture.width, texture.height, canvas.width, canvas.height, placement,
