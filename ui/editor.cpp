@@ -1,6 +1,7 @@
 // The editor's main loop, its actions (open, save, undo, ...), the menu bar, shortcuts and the prompts.
 #include "ui/editor.h"
 
+#include "core/flow.h"
 #include "core/forward_grid.h"
 #include "core/image_io.h"
 #include "core/project_io.h"
@@ -150,7 +151,7 @@ void computeOverlays(Editor& e)
         return;
     }
     const Project& p = e.doc.project();
-    if (p.defaults.mapping != Mapping::Forward) {
+    if (p.defaults.mapping == Mapping::Inverse) {
         return;
     }
     for (const ImageLayer& layer : frameLayers(p, e.time)) {
@@ -160,9 +161,15 @@ void computeOverlays(Editor& e)
         if (e.showGrid) {
             // A coarser lattice for looking at: every line of a 4 px grid would be a grey fog.
             const double spacing = std::max(p.defaults.gridSpacing, 16.0);
-            const ForwardGrid grid = buildForwardGrid(tex.width, tex.height, e.images->canvas.width,
-                                                      e.images->canvas.height, placement, field,
-                                                      GridOptions{spacing, Border::Transparent});
+            ForwardGrid grid;
+            if (p.defaults.mapping == Mapping::Flow) {
+                grid = makeGridLattice(tex.width, tex.height, e.images->canvas.width, e.images->canvas.height, placement,
+                                       GridOptions{spacing, Border::Transparent}, 0);
+                moveGridByFlow(grid, placement, layer.pairs);
+            } else {
+                grid = buildForwardGrid(tex.width, tex.height, e.images->canvas.width, e.images->canvas.height,
+                                        placement, field, GridOptions{spacing, Border::Transparent});
+            }
             const int stride = grid.cols + 1;
             for (int j = 0; j <= grid.rows; ++j) {
                 for (int i = 0; i <= grid.cols; ++i) {
@@ -245,6 +252,7 @@ void refreshPictures(Editor& e)
             showError(e, "Cannot draw the result: " + ok.error().message);
         } else {
             e.stats = stats;
+            e.mirrored = flowDroppedFeatures(shown, e.time);
             e.timings = e.resultRenderer->lastTimings();
         }
         computeOverlays(e);

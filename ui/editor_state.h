@@ -117,6 +117,7 @@ struct Editor {
     bool renderedPreview = false;                  ///< ... drawn as a drag preview (no MSAA)
     std::optional<Project> renderedSourceProject;  ///< what the source texture shows
     FrameStats stats;
+    std::vector<std::string> mirrored; ///< flow mapping: features that drop out of the shown frame (their map mirrors)
     GlTimings timings;
     double warpMs = 0.0;
     double frameMs = 0.0;   ///< one frame's work: pictures, panels, present (not the wait for input)

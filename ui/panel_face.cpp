@@ -319,7 +319,7 @@ void drawFaceSection(Editor& e)
     const auto slider = [&](const char* label, const std::string& group) {
         double k = factors.count(group) ? factors.at(group) : 1.0;
         const double lo = 0.0;
-        const double hi = 6.0;
+        const double hi = 8.0; // the flow mapping stays fold-free up to here
         ImGui::PushID(label);
         const bool changed = ImGui::SliderScalar(label, ImGuiDataType_Double, &k, &lo, &hi, "%.2f");
         if (ImGui::IsItemActivated() || (changed && e.faceDragId == 0)) {

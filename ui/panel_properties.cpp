@@ -178,13 +178,15 @@ void defaultsEditor(Editor& e)
     bool changed = false;
     ImGui::PushID("defaults");
     changed |= kernelEditor(d.weight);
-    const char* mappings[] = {"forward", "inverse"};
+    const char* mappings[] = {"forward", "inverse", "flow"};
     int mapping = static_cast<int>(d.mapping);
-    if (ImGui::Combo("mapping", &mapping, mappings, 2)) {
+    if (ImGui::Combo("mapping", &mapping, mappings, 3)) {
         d.mapping = static_cast<Mapping>(mapping);
         changed = true;
     }
-    tooltip("forward: the paper's moved texture grid (GPU).  inverse: Beier-Neely's per-pixel warp (CPU, slower).");
+    tooltip("forward: the paper's moved texture grid (GPU).  inverse: Beier-Neely's per-pixel warp (CPU, slower).\n"
+            "flow: the grid moved by the flow of the blended velocities: never folds, for extreme caricature\n"
+            "and turns past 360 degrees (a mirrored pair drops out and is named in the status bar).");
     const double lo = 0.25;
     const double hi = 64.0;
     if (ImGui::SliderScalar("grid spacing", ImGuiDataType_Double, &d.gridSpacing, &lo, &hi, "%.2f px",

@@ -14,6 +14,15 @@ void drawStatusBar(Editor& e, Vec2 pos, Vec2 size)
                     e.frameMs, e.uiMs, e.presentMs, e.warpMs, e.timings.grid, e.timings.upload, e.timings.draw, p.features.size(),
                     static_cast<long long>(e.stats.folded), static_cast<long long>(e.stats.triangles),
                     100.0 * e.view.zoom, e.doc.dirty() ? " | modified" : "");
+        if (!e.mirrored.empty()) {
+            // Named as folds are counted: these pairs have no real logarithm, so the flow leaves them out.
+            std::string names;
+            for (const std::string& id : e.mirrored) {
+                names += (names.empty() ? "" : ", ") + id;
+            }
+            ImGui::SameLine();
+            ImGui::TextColored(ImVec4(1.0f, 0.55f, 0.3f, 1.0f), "| mirrored, not in the flow: %s", names.c_str());
+        }
         if (!e.status.empty()) {
             ImGui::SameLine();
             ImGui::TextDisabled("| %s", e.status.c_str());

@@ -27,6 +27,7 @@ struct LandmarksArgs {
     std::string id;
     std::optional<double> factor;
     std::string regions;
+    std::string mapping = "flow";
     bool stats = false;
     bool quiet = false;
 };
@@ -73,6 +74,7 @@ int runLandmarks(const LandmarksArgs& args)
     const std::string id = args.id.empty() ? idFromPath(args.image) : args.id;
     Project project = faces::landmarkProject(pathFrom(args.output, args.image), id, found->width, found->height,
                                              found->face.landmarks);
+    project.defaults.mapping = args.mapping == "forward" ? Mapping::Forward : Mapping::Flow;
     if (args.factor || !exaggeration.regions.empty()) {
         if (auto done = faces::exaggerate(project, detector->meanShape(), exaggeration); !done) {
             return badInput(done.error().message);
@@ -111,6 +113,9 @@ Runner addLandmarksCommand(CLI::App& app)
     cmd->add_option("--factor", args->factor,
                     "Exaggerate from the mean face by K (1 the face, 0 the average, > 1 a caricature; as `exaggerate`)");
     cmd->add_option("--region", args->regions, "Per-group factors, e.g. eyes=2,nose=3,mouth=0.5 (as `exaggerate`)");
+    cmd->add_option("--mapping", args->mapping,
+                    "flow (default: fold-free at any exaggeration) or forward (the paper's blend of translations)")
+        ->check(CLI::IsMember({"flow", "forward"}));
     cmd->add_flag("--stats", args->stats, "Print model load and detection times on stderr");
     cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but errors");
     return [args]() { return runLandmarks(*args); };

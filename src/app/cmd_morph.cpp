@@ -27,6 +27,7 @@ struct MorphArgs {
     std::optional<double> duration;
     double fps = 30.0;
     std::string save;
+    std::string mapping = "flow";
     bool quiet = false;
 };
 
@@ -93,7 +94,8 @@ int runMorph(const MorphArgs& args)
     for (const std::string& img : args.images) {
         paths.push_back(keep ? relativeTo(dir, img) : fs::absolute(img, ec).string());
     }
-    const Project project = faces::morphProject(paths, ids, width, height, landmarks, duration, args.fps);
+    Project project = faces::morphProject(paths, ids, width, height, landmarks, duration, args.fps);
+    project.defaults.mapping = args.mapping == "forward" ? Mapping::Forward : Mapping::Flow;
     if (auto saved = saveProject(project, projectPath); !saved) {
         return badInput(saved.error().message);
     }
@@ -116,6 +118,8 @@ Runner addMorphCommand(CLI::App& app)
     cmd->add_option("--duration", args->duration, "Length of the clip in seconds (default 2 s per transition)");
     cmd->add_option("--fps", args->fps, "Frame rate (default 30)");
     cmd->add_option("--save", args->save, "Also keep the project it builds (editable, renders with `simplicia render`)");
+    cmd->add_option("--mapping", args->mapping, "flow (default) or forward, as for `landmarks`")
+        ->check(CLI::IsMember({"flow", "forward"}));
     cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but errors");
     return [args]() { return runMorph(*args); };
 }

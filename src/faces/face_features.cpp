@@ -225,7 +225,7 @@ Project landmarkProject(const std::string& imagePath, const std::string& imageId
     img.landmarks = landmarks;
     p.images.push_back(img);
     p.defaults.weight = faceKernel(faceWidth(landmarks));
-    p.defaults.mapping = Mapping::Forward;
+    p.defaults.mapping = Mapping::Flow; // fold-free at any exaggeration
     p.defaults.gridSpacing = 4.0;
     p.features = buildFaceFeatures({imageId}, {landmarks});
     for (Feature& f : p.features) {
@@ -260,6 +260,7 @@ Project morphProject(const std::vector<std::string>& imagePaths, const std::vect
         p.images.push_back(img);
     }
     p.defaults.weight = faceKernel(faceWidth(landmarks[0]));
+    p.defaults.mapping = Mapping::Flow;
     p.features = buildFaceFeatures(imageIds, landmarks);
     const auto keyTime = [&](std::size_t i) {
         return n > 1 ? duration * static_cast<double>(i) / static_cast<double>(n - 1) : 0.0;
@@ -436,6 +437,7 @@ Expected<void> addFaceFeatures(Project& project, const std::vector<std::string>&
     const WeightKernel kernel = faceKernel(faceWidth(landmarks[0]) * std::hypot(firstToCanvas.c, firstToCanvas.s));
     if (alone) {
         project.defaults.weight = kernel;
+        project.defaults.mapping = Mapping::Flow;
     }
     const std::size_t n = imageIds.size();
     const bool keyed = n > 1;

@@ -51,13 +51,13 @@ std::vector<Feature> buildFaceFeatures(const std::vector<std::string>& imageIds,
 std::vector<Feature> buildBorderAnchors(const Project& project, int canvasWidth, int canvasHeight);
 
 /// A one-image project from detected landmarks: the image, its landmarks, face features whose targets are
-/// `from` the image (so the picture is unchanged), border anchors, the face kernel.
+/// `from` the image (so the picture is unchanged), border anchors, the face kernel, the flow mapping.
 Project landmarkProject(const std::string& imagePath, const std::string& imageId, int width, int height,
                         const std::vector<Vec2>& landmarks);
 
 /// A morph or chain: image 0 unplaced (its size is the canvas), each later image placed so its landmarks fit the
 /// first face's by least-squares similarity; matching face features on every image, targets keyed `from` each
-/// image in turn at i * duration / (n - 1), the blend likewise (both `ease`); border anchors.
+/// image in turn at i * duration / (n - 1), the blend likewise (both `ease`); border anchors; the flow mapping.
 Project morphProject(const std::vector<std::string>& imagePaths, const std::vector<std::string>& imageIds,
                      int canvasWidth, int canvasHeight, const std::vector<std::vector<Vec2>>& landmarks,
                      double duration, double fps);
@@ -84,8 +84,8 @@ Expected<void> exaggerate(Project& project, const std::vector<Vec2>& mean, const
 /// `morphProject`: targets keyed `from` each image in turn at i * duration / (n - 1) (a project without a duration
 /// gets 3 s per step), and, when the project has no blend keys, a blend keyed the same way (all of image i at its
 /// key, ease). A later listed image without a placement is placed so its face fits the first one's on the canvas. Border anchors are added when the project
-/// has no feature in group "anchors". The face kernel becomes the project's default when it had no other
-/// features, else it is set on each new feature. Ids taken by other features get a suffix ("brow-left-2").
+/// has no feature in group "anchors". The face kernel and the flow mapping become the project's defaults
+/// when it had no other features, else the kernel is set on each new feature. Ids taken by other features get a suffix ("brow-left-2").
 Expected<void> addFaceFeatures(Project& project, const std::vector<std::string>& imageIds,
                                const std::vector<std::vector<Vec2>>& landmarks, int canvasWidth, int canvasHeight);
 
