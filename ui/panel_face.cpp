@@ -260,7 +260,7 @@ void stepExaggeration(Editor& e, double delta)
     // Steps land on multiples of 0.5, so K goes 1, 1.5, 2, ... from wherever it was.
     const double next = std::clamp(delta > 0.0 ? std::floor(now * 2.0 + 1e-6) / 2.0 + 0.5
                                                : std::ceil(now * 2.0 - 1e-6) / 2.0 - 0.5,
-                                   0.0, 10.0);
+                                   0.0, 8.0);
     if (exaggerateFace(e, next, {}, 0)) {
         e.status = "Exaggeration " + std::to_string(next).substr(0, 4);
     }

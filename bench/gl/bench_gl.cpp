@@ -229,6 +229,9 @@ void BM_GlFieldEval(benchmark::State& state)
             state.SkipWithError("examples/hopper_animated.simplicia.json does not load");
             return;
         }
+        // The shader evaluates the forward field (the flow's squaring runs on the CPU): compare in forward mapping,
+        // as the figures in bench/README.md were taken.
+        loaded->project.defaults.mapping = Mapping::Forward;
         workloads.push_back(Workload{loaded->project, *images});
     } else {
         workloads.push_back(fiftyFeatures(0.0));

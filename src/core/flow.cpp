@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 
@@ -280,60 +281,110 @@ int flowSquarings(double maxSpeed)
 
 namespace {
 
-// Lookups of a per-vertex field on a rectilinear lattice, clamped at its edge: bilinear, or tensor-product cubic
-// Lagrange on the 4 x 4 nearest lines (shifted inwards at the lattice's edges), which is exact for cubics and so
-// misses a smooth field by O(h^4) instead of bilinear's O(h^2).
-struct LatticeLookup {
-    std::span<const double> xs, ys;
-    Similarity toImage;
-    bool cubic = true;
-
-    static std::size_t cell(std::span<const double> lines, double& x)
+// Lookups of a per-vertex field on a rectilinear lattice, clamped at its edge, by tensor-product cubic Lagrange
+// interpolation on the 4 x 4 nearest lines (shifted inwards at the lattice's edges): exact for cubics, so it misses a
+// smooth field by O(h^4) where bilinear interpolation misses by O(h^2). Per axis, a bucket table finds the cell in
+// constant time and the Lagrange denominators are kept per stencil.
+class AxisStencils {
+public:
+    explicit AxisStencils(std::span<const double> lines)
+        : m_lines(lines)
     {
-        x = std::clamp(x, lines.front(), lines.back());
-        const auto it = std::upper_bound(lines.begin(), lines.end(), x);
-        std::size_t i = it == lines.begin() ? 0 : static_cast<std::size_t>(it - lines.begin()) - 1;
-        return std::min(i, lines.size() - 2);
-    }
-
-    // The first of the 4 stencil lines and their Lagrange weights at x.
-    static std::size_t stencil(std::span<const double> lines, double x, double w[4])
-    {
-        const std::size_t i = cell(lines, x);
         const std::size_t n = lines.size();
-        const std::size_t i0 = std::min(i > 0 ? i - 1 : 0, n - 4);
-        const double* l = &lines[i0];
-        for (int a = 0; a < 4; ++a) {
-            double num = 1.0, den = 1.0;
-            for (int b = 0; b < 4; ++b) {
-                if (b != a) {
-                    num *= x - l[b];
-                    den *= l[a] - l[b];
+        m_lo = lines.front();
+        m_hi = lines.back();
+        // Buckets no wider than the narrowest cell, at most 8 per line.
+        double narrowest = m_hi - m_lo;
+        for (std::size_t i = 0; i + 1 < n; ++i) {
+            narrowest = std::min(narrowest, lines[i + 1] - lines[i]);
+        }
+        const std::size_t buckets = std::clamp<std::size_t>(
+            static_cast<std::size_t>(std::ceil((m_hi - m_lo) / narrowest)), 1, 8 * n);
+        m_scale = static_cast<double>(buckets) / (m_hi - m_lo);
+        m_bucket.resize(buckets + 1);
+        std::size_t i = 0;
+        for (std::size_t b = 0; b <= buckets; ++b) {
+            const double x = m_lo + static_cast<double>(b) / m_scale;
+            while (i + 2 < n && lines[i + 1] <= x) {
+                ++i;
+            }
+            m_bucket[b] = static_cast<std::uint32_t>(i);
+        }
+        if (n >= 4) {
+            m_invDen.resize(4 * (n - 3));
+            for (std::size_t i0 = 0; i0 + 3 < n; ++i0) {
+                for (int a = 0; a < 4; ++a) {
+                    double den = 1.0;
+                    for (int b = 0; b < 4; ++b) {
+                        if (b != a) {
+                            den *= lines[i0 + a] - lines[i0 + b];
+                        }
+                    }
+                    m_invDen[4 * i0 + a] = 1.0 / den;
                 }
             }
-            w[a] = num / den;
         }
+    }
+
+    // The cell [lines[i], lines[i+1]] holding x (clamped into the lattice).
+    std::size_t cell(double& x) const
+    {
+        x = std::clamp(x, m_lo, m_hi);
+        const auto b = std::min(static_cast<std::size_t>((x - m_lo) * m_scale), m_bucket.size() - 1);
+        std::size_t i = m_bucket[b];
+        while (i + 2 < m_lines.size() && m_lines[i + 1] <= x) {
+            ++i;
+        }
+        return i;
+    }
+
+    // The first of the 4 stencil lines around x and their Lagrange weights there.
+    std::size_t stencil(double x, double w[4]) const
+    {
+        const std::size_t i = cell(x);
+        const std::size_t i0 = std::min(i > 0 ? i - 1 : 0, m_lines.size() - 4);
+        const double* l = &m_lines[i0];
+        const double d0 = x - l[0], d1 = x - l[1], d2 = x - l[2], d3 = x - l[3];
+        const double* inv = &m_invDen[4 * i0];
+        w[0] = d1 * d2 * d3 * inv[0];
+        w[1] = d0 * d2 * d3 * inv[1];
+        w[2] = d0 * d1 * d3 * inv[2];
+        w[3] = d0 * d1 * d2 * inv[3];
         return i0;
     }
+
+    std::span<const double> lines() const { return m_lines; }
+
+private:
+    std::span<const double> m_lines;
+    double m_lo = 0.0, m_hi = 0.0, m_scale = 1.0;
+    std::vector<std::uint32_t> m_bucket;
+    std::vector<double> m_invDen;
+};
+
+struct LatticeLookup {
+    AxisStencils ax, ay;
+    Similarity toImage;
 
     Vec2 operator()(std::span<const Vec2> field, Vec2 canvasPoint) const
     {
         Vec2 p = toImage.apply(canvasPoint);
-        const std::size_t nx = xs.size();
-        if (cubic && nx >= 4 && ys.size() >= 4) {
+        const std::size_t nx = ax.lines().size();
+        if (nx >= 4 && ay.lines().size() >= 4) {
             double wx[4], wy[4];
-            const std::size_t i0 = stencil(xs, p.x, wx);
-            const std::size_t j0 = stencil(ys, p.y, wy);
+            const std::size_t i0 = ax.stencil(p.x, wx);
+            const std::size_t j0 = ay.stencil(p.y, wy);
             Vec2 sum(0.0);
-            for (int b = 0; b < 4; ++b) {
-                const Vec2* row = &field[(j0 + static_cast<std::size_t>(b)) * nx + i0];
-                const Vec2 r = wx[0] * row[0] + wx[1] * row[1] + wx[2] * row[2] + wx[3] * row[3];
-                sum += wy[b] * r;
+            for (std::size_t b = 0; b < 4; ++b) {
+                const Vec2* row = &field[(j0 + b) * nx + i0];
+                sum += wy[b] * (wx[0] * row[0] + wx[1] * row[1] + wx[2] * row[2] + wx[3] * row[3]);
             }
             return sum;
         }
-        const std::size_t i = cell(xs, p.x);
-        const std::size_t j = cell(ys, p.y);
+        // Fewer than 4 lines on an axis: bilinear.
+        const std::size_t i = ax.cell(p.x);
+        const std::size_t j = ay.cell(p.y);
+        const std::span<const double> xs = ax.lines(), ys = ay.lines();
         const double fx = (p.x - xs[i]) / (xs[i + 1] - xs[i]);
         const double fy = (p.y - ys[j]) / (ys[j + 1] - ys[j]);
         const std::size_t a = j * nx + i;
@@ -362,7 +413,7 @@ int flowOnLattice(std::span<const double> xs, std::span<const double> ys, const 
         }
         return 0;
     }
-    const LatticeLookup lookup{xs, ys, placement.inverse(), true};
+    const LatticeLookup lookup{AxisStencils(xs), AxisStencils(ys), placement.inverse()};
     const double h = std::ldexp(1.0, -squarings);
     std::vector<Vec2> d(n), next(n);
     constexpr std::size_t kChunk = 2048;

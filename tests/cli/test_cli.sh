@@ -62,6 +62,25 @@ fi
 "$bin" render "$example" -o "$work/still.exr" --time 0 --quiet --backend cpu && [ -s "$work/still.exr" ] && pass || fail "render exr --time 0"
 "$bin" render "$example" -o "$work/still.tif" --quiet --backend cpu --stats 2>"$work/stats.err" && grep -q "folded" "$work/stats.err" && pass || fail "render --stats"
 
+# Flow mapping: a triangle whose target mirrors drops out of the flow and is named by info and by render --stats.
+mkdir -p "$work/flow"
+cp "$src/examples/faces/grace_hopper.jpg" "$work/flow/face.jpg"
+cat >"$work/flow/mirror.simplicia.json" <<'JSON'
+{"format": "simplicia", "version": 1,
+ "images": [{"id": "a", "path": "face.jpg"}],
+ "defaults": {"mapping": "flow"},
+ "features": [
+  {"id": "nose", "kind": "point", "source": {"a": [[260, 240]]}, "target": [{"t": 0, "points": [[262, 250]]}]},
+  {"id": "flipped-chin", "kind": "triangle", "source": {"a": [[220, 320], [300, 320], [260, 360]]},
+   "target": [{"t": 0, "points": [[220, 320], [300, 320], [260, 280]]}]}]}
+JSON
+"$bin" info "$work/flow/mirror.simplicia.json" >"$work/flow/info.out" 2>&1 &&
+    grep -q "warp      flow" "$work/flow/info.out" && grep -q "mirrored .*flipped-chin" "$work/flow/info.out" &&
+    ! grep -q "nose (from" "$work/flow/info.out" && pass || fail "info names the mirrored pair: $(cat "$work/flow/info.out")"
+"$bin" render "$work/flow/mirror.simplicia.json" -o "$work/flow/out.png" --quiet --backend cpu --stats 2>"$work/flow/stats.err" &&
+    grep -q "mirrored (not in the flow): flipped-chin" "$work/flow/stats.err" && [ -s "$work/flow/out.png" ] && pass ||
+    fail "render --stats names the mirrored pair: $(cat "$work/flow/stats.err")"
+
 # --help on every subcommand
 for sub in info render; do
     "$bin" "$sub" --help | grep -q "Usage\|usage\|Options" && pass || fail "$sub --help"

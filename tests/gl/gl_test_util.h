@@ -63,17 +63,19 @@ inline SharedGl& sharedGl()
     return shared;
 }
 
-/// The repository's caricature example (examples/hopper_caricature.simplicia.json, 512x600) with its images.
+/// The repository's caricature example (examples/hopper_caricature.simplicia.json, 512x600) with its images, in
+/// the given mapping (the forward grid's tests and figures take it with `forward`; the example itself is `flow`).
 struct Example {
     Project project;
     ProjectImages images;
 };
-inline Expected<Example> caricatureExample()
+inline Expected<Example> caricatureExample(Mapping mapping = Mapping::Forward)
 {
     auto loaded = loadProject(std::string(SIMPLICIA_SOURCE_DIR) + "/examples/hopper_caricature.simplicia.json");
     if (!loaded) {
         return std::unexpected(loaded.error());
     }
+    loaded->project.defaults.mapping = mapping;
     auto images = loadProjectImages(loaded->project);
     if (!images) {
         return std::unexpected(images.error());

@@ -500,6 +500,34 @@ TEST(GlRender, ExampleWithDefaultOptionsIsCloseToCpu)
     }
 }
 
+// The flow mapping draws the same moved lattice on both backends (its squaring runs on the CPU for both): the
+// example in flow, GL against the CPU twin with the same bars as forward, and the same fold and triangle counts.
+TEST(GlRender, FlowExampleIsCloseToCpu)
+{
+    SIMPLICIA_REQUIRE_GL();
+    auto example = test::caricatureExample(Mapping::Flow);
+    ASSERT_TRUE(example) << example.error().message;
+    Scene s{"example-flow", example->project, example->images, 0.0};
+    FrameStats cpuStats, glStats;
+    const Image cpu = renderFrameCpu(s.project, s.images, 0.0, &cpuStats);
+    const Image exact = renderGl(s, exactOptions(), &glStats);
+    const Image defaults = renderGl(s, GlOptions{});
+    const double pExact = test::psnr(exact, cpu);
+    const double pDefaults = test::psnr(defaults, cpu);
+    std::printf("[ psnr     ] example in flow, GL vs CPU: exact %.2f dB, defaults %.2f dB\n", pExact, pDefaults);
+    RecordProperty("psnr_exact_db", std::to_string(pExact));
+    EXPECT_GE(pExact, kMinPsnrExact);
+    EXPECT_GE(pDefaults, kMinPsnrDefaults);
+    EXPECT_EQ(glStats.triangles, cpuStats.triangles);
+    EXPECT_EQ(glStats.folded, 0);
+    EXPECT_EQ(cpuStats.folded, 0);
+    // The flow is not the forward picture (the comparison would pass trivially if the mapping were ignored).
+    auto forward = test::caricatureExample(Mapping::Forward);
+    ASSERT_TRUE(forward);
+    const Image cpuForward = renderFrameCpu(forward->project, forward->images, 0.0);
+    EXPECT_LT(test::psnr(cpuForward, cpu), 60.0);
+}
+
 // The editor's drag preview (GlOptions::previewSpacing / previewScale): a uniform 16 px lattice drawn at half the
 // canvas size, against the full frame box-filtered to the same size; the project's own grid is left as it was.
 TEST(GlRender, DragPreviewIsACoarseSmallVersionOfTheFrame)
