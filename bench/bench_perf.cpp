@@ -247,22 +247,32 @@ Image noiseImage(int size)
     return img;
 }
 
+// Arg: 0 forward, 1 inverse, 2 flow.
+Mapping benchMapping(std::int64_t arg)
+{
+    return arg == 0 ? Mapping::Forward : (arg == 1 ? Mapping::Inverse : Mapping::Flow);
+}
+
 void BM_Still2048(benchmark::State& state)
 {
-    const Project p = bigProject(state.range(0) == 0 ? Mapping::Forward : Mapping::Inverse);
+    const Project p = bigProject(benchMapping(state.range(0)));
     const ProjectImages images{{noiseImage(2048)}, *p.canvas};
+    FrameStats stats;
     for (auto _ : state) {
-        Image out = renderFrameCpu(p, images, 1.0);
+        Image out = renderFrameCpu(p, images, 1.0, &stats);
         benchmark::DoNotOptimize(out.rgba.data());
     }
-    state.SetLabel(state.range(0) == 0 ? "forward" : "inverse");
+    state.counters["triangles"] = static_cast<double>(stats.triangles);
+    state.counters["folded"] = static_cast<double>(stats.folded);
+    state.SetLabel(std::string(mappingName(p.defaults.mapping)));
 }
-BENCHMARK(BM_Still2048)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+BENCHMARK(BM_Still2048)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
 
+// Args: cached (0 fresh stills, 1 WarpCache), mapping (0 forward, 2 flow).
 void BM_Sequence60(benchmark::State& state)
 {
     const bool cached = state.range(0) == 1;
-    const Project p = bigProject(Mapping::Forward);
+    const Project p = bigProject(benchMapping(state.range(1)));
     const ProjectImages images{{noiseImage(2048)}, *p.canvas};
     for (auto _ : state) {
         WarpCache cache(GridKind::Adaptive, 0.25, true);
@@ -271,9 +281,16 @@ void BM_Sequence60(benchmark::State& state)
             benchmark::DoNotOptimize(out.rgba.data());
         }
     }
-    state.SetLabel(cached ? "60 frames, WarpCache" : "60 fresh stills");
+    state.SetLabel(std::string(cached ? "60 frames, WarpCache, " : "60 fresh stills, ") +
+                   std::string(mappingName(p.defaults.mapping)));
 }
-BENCHMARK(BM_Sequence60)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_Sequence60)
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({1, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
 
 } // namespace
 
