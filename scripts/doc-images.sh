@@ -28,7 +28,7 @@ cd examples
 "$bin" render hopper_exaggerated.simplicia.json -o "$out/faces_caricature.png" --time 2.5 "${size[@]}"
 "$bin" render chain_hopper_collins_mona.simplicia.json -o "$out/faces_chain_36.png" --frame 36 "${size[@]}"
 "$bin" render chain_hopper_collins_mona.simplicia.json -o "$out/faces_chain_72.png" --frame 72 "${size[@]}"
-for t in 1 2 3; do
-    "$bin" render twirl.simplicia.json -o "$out/twirl_$t.png" --time $t "${size[@]}"
+for t in 0.8 1.7 2.5; do
+    "$bin" render twirl.simplicia.json -o "$out/twirl_${t/./_}.png" --time $t "${size[@]}"
 done
 echo "doc-images: wrote $out"
