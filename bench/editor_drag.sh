@@ -7,6 +7,8 @@
 #
 #   bash bench/editor_drag.sh [build/src/app/simplicia] [work folder, default /tmp/simplicia-editor-bench]
 #
+# SIMPLICIA_BENCH_MAPPING=flow draws the same project in the flow mapping (default: forward).
+#
 # Needs what the editor's end-to-end tests need (xvfb-run, xauth, xdotool, imagemagick; scripts/setup.sh installs
 # them): it drives the editor through their harness, tests/cli/editor_lib.sh.
 set -euo pipefail
@@ -17,9 +19,10 @@ if [ "${1:-}" != "--inner" ]; then
     editor_prepare "${1:-$here/build/src/app/simplicia}" "$here" "${2:-/tmp/simplicia-editor-bench}" convert
     work=$WORK
     convert "$here/examples/faces/eileen_collins.jpg" -resize 1024x1024 "$work/face1024.png"
-    python3 - "$work" <<'EOF'
+    python3 - "$work" "${SIMPLICIA_BENCH_MAPPING:-forward}" <<'EOF'
 import json, random, sys
 work = sys.argv[1]
+mapping = sys.argv[2]
 rng = random.Random(7)
 features = []
 kinds = ["point", "line", "triangle"]
@@ -39,7 +42,7 @@ features[0] = {"id": "drag", "kind": "point", "source": {"face": [[512, 600]]},
                "target": [{"t": 0, "points": [[520, 590]]}]}
 project = {"format": "simplicia", "version": 1, "fps": 30, "duration": 0,
            "images": [{"id": "face", "path": "face1024.png"}],
-           "defaults": {"weight": {"kind": "exp", "mu": 60}, "mapping": "forward", "grid_spacing": 4,
+           "defaults": {"weight": {"kind": "exp", "mu": 60}, "mapping": mapping, "grid_spacing": 4,
                         "border": "clamp"},
            "features": features}
 json.dump(project, open(work + "/bench.simplicia.json", "w"), indent=1)

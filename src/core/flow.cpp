@@ -416,7 +416,8 @@ int flowOnLattice(std::span<const double> xs, std::span<const double> ys, const 
     const LatticeLookup lookup{AxisStencils(xs), AxisStencils(ys), placement.inverse()};
     const double h = std::ldexp(1.0, -squarings);
     std::vector<Vec2> d(n), next(n);
-    constexpr std::size_t kChunk = 2048;
+    // Small lattices (the editor's drag preview) stay on the calling thread: a hand-off per squaring costs more there.
+    constexpr std::size_t kChunk = 16384;
     // d_0 = h v(x + h v(x) / 2): one midpoint step of the flow for time h.
     parallelFor(
         n,
