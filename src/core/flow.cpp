@@ -529,6 +529,32 @@ void markBends(std::span<const double> lines, std::size_t others, const std::vec
     }
 }
 
+// Where the flow shears a cell so hard that one of its straight-edged triangles flips (the exact flow keeps its
+// orientation; a bent sliver's three corners need not), both of the cell's intervals are split, down to
+// minSpacing: smaller cells bend less.
+void markFolds(std::span<const double> xs, std::span<const double> ys, std::span<const Vec2> placed,
+               const std::vector<Vec2>& d, double minSpacing, std::vector<char>& splitX, std::vector<char>& splitY)
+{
+    const std::size_t nx = xs.size();
+    for (std::size_t j = 0; j + 1 < ys.size(); ++j) {
+        for (std::size_t i = 0; i + 1 < nx; ++i) {
+            const std::size_t a = j * nx + i, b = a + 1, c = a + nx + 1, e = a + nx;
+            const Vec2 ma = placed[a] + d[a], mb = placed[b] + d[b], mc = placed[c] + d[c], me = placed[e] + d[e];
+            const double r1 = signedArea2(placed[a], placed[b], placed[c]);
+            const double r2 = signedArea2(placed[a], placed[c], placed[e]);
+            if (r1 * signedArea2(ma, mb, mc) > 0.0 && r2 * signedArea2(ma, mc, me) > 0.0) {
+                continue;
+            }
+            if (xs[i + 1] - xs[i] > 2.0 * minSpacing) {
+                splitX[i] = 1;
+            }
+            if (ys[j + 1] - ys[j] > 2.0 * minSpacing) {
+                splitY[j] = 1;
+            }
+        }
+    }
+}
+
 std::vector<double> splitLines(std::span<const double> lines, const std::vector<char>& split)
 {
     std::vector<double> out;
@@ -582,6 +608,7 @@ ForwardGrid makeFlowLattice(int imageW, int imageH, int canvasW, int canvasH, co
                       maxX + pad, tol, minSpacing, splitX);
             markBends(ys, nx, d, [nx](std::size_t j, std::size_t i) { return j * nx + i; }, minY - pad, maxY + pad, tol,
                       minSpacing, splitY);
+            markFolds(xs, ys, placed, d, minSpacing / 4.0, splitX, splitY);
         }
         const bool any = std::any_of(splitX.begin(), splitX.end(), [](char c) { return c != 0; }) ||
                          std::any_of(splitY.begin(), splitY.end(), [](char c) { return c != 0; });

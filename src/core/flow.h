@@ -90,8 +90,10 @@ FlowTerms moveGridByFlow(ForwardGrid& grid, const Placement& placement, const st
 /// flow bends: every round, for each of `pairSets` (the pairs of one sampled frame each), the displacement is
 /// computed on the lattice (flowOnLattice) and each interval between two lines whose second difference of the
 /// displacement says that a bilinear lookup across it misses by more than options.tolerance / 4 is halved, down to
-/// options.spacing / 8. Only intervals over the canvas's preimage count. At most kFlowRefineRounds rounds.
-inline constexpr int kFlowRefineRounds = 4;
+/// options.spacing / 8; a cell one of whose triangles the flow flips (a sliver bent by extreme shear) has both its
+/// intervals halved, down to options.spacing / 32. Only intervals over the canvas's preimage count for the
+/// bends. At most kFlowRefineRounds rounds.
+inline constexpr int kFlowRefineRounds = 7;
 ForwardGrid makeFlowLattice(int imageW, int imageH, int canvasW, int canvasH, const Placement& placement,
                             const GridOptions& options, int marginLevel,
                             const std::vector<std::vector<SimplexPair>>& pairSets);
