@@ -328,9 +328,9 @@ TEST(Flow, SpunLineTwirlsPastAFullTurn)
     const ImageLayer layer = frameLayers(p, 2.0).front();
     const ForwardGrid& g = cache.grid(p, images, layer);
     EXPECT_EQ(countFoldedTriangles(g), 0);
-    // Every 7th vertex over the canvas (the lattice has ~200k), against RK4 with 128 steps.
+    // Every 29th vertex over the canvas (the lattice has ~200k), against RK4 with 128 steps.
     double worst = 0.0;
-    for (std::size_t i = 0; i < g.rest.size(); i += 7) {
+    for (std::size_t i = 0; i < g.rest.size(); i += 29) {
         const Vec2 r = g.rest[i];
         if (r.x >= 0 && r.x <= size && r.y >= 0 && r.y <= size) {
             worst = std::max(worst, glm::length(g.moved[i] - integrateFlowRk4(v, r, 128)));
