@@ -1,10 +1,11 @@
 #include "ui/settings.h"
 
+#include "core/file_io.h"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cstdlib>
-#include <fstream>
 #include <system_error>
 
 namespace simplicia::ui {
@@ -35,11 +36,11 @@ std::filesystem::path settingsFolder()
 Settings loadSettings()
 {
     Settings s;
-    std::ifstream in(settingsFolder() / "settings.json");
-    if (!in) {
+    const auto text = readInputFile(settingsFolder() / "settings.json", kSettingsInput);
+    if (!text) {
         return s;
     }
-    const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+    const nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
     if (!j.is_object()) {
         return s;
     }
@@ -66,18 +67,11 @@ void saveSettings(const Settings& settings)
     nlohmann::json j;
     j["window"] = {settings.windowWidth, settings.windowHeight};
     j["recent"] = settings.recentFiles;
-    const std::filesystem::path tmp = folder / "settings.json.tmp";
-    {
-        std::ofstream out(tmp);
-        if (!out) {
-            return;
-        }
-        out << j.dump(2) << '\n';
-        if (!out) {
-            return;
-        }
+    // Failures are ignored: the settings are a convenience, and the old file stays whole.
+    auto file = AtomicFile::create(folder / "settings.json");
+    if (file && file->write(j.dump(2) + '\n')) {
+        (void)file->commit();
     }
-    std::filesystem::rename(tmp, folder / "settings.json", ec);
 }
 
 } // namespace simplicia::ui

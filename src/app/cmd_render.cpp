@@ -3,8 +3,8 @@
 #include "app/commands.h"
 
 #include "app/frame_renderer.h"
-#include "app/stale_temp.h"
 #include "app/progress.h"
+#include "core/file_io.h"
 #include "core/frame.h"
 #include "core/image_io.h"
 #include "core/project_io.h"
@@ -166,12 +166,6 @@ struct Plan {
     std::optional<FramePattern> stmapPattern;
 };
 
-void removeQuietly(const fs::path& p)
-{
-    std::error_code ec;
-    fs::remove(p, ec);
-}
-
 class Renderer {
 public:
     Renderer(const RenderArgs& args, Project& project, ProjectImages& images, FrameRenderer& backend, const Plan& plan)
@@ -262,8 +256,10 @@ int renderSequence(const RenderArgs& args, Renderer& renderer, const Project& pr
 
 int renderVideo(const RenderArgs& args, Renderer& renderer, const Project& project, const Plan& plan, bool alpha)
 {
-    const fs::path out(args.output);
-    const fs::path tmp = tempPathFor(out);
+    auto file = AtomicFile::create(args.output);
+    if (!file) {
+        return badInput(args.output + ": cannot write (" + file.error().message + ")");
+    }
     video::VideoOptions options;
     options.width = plan.width;
     options.height = plan.height;
@@ -276,9 +272,8 @@ int renderVideo(const RenderArgs& args, Renderer& renderer, const Project& proje
         options.audioStart = project.frameTime(plan.first);
         options.audioDuration = static_cast<double>(plan.last - plan.first + 1) / project.fps;
     }
-    auto encoder = video::openVideoEncoder(tmp, plan.videoFormat, options);
+    auto encoder = video::openVideoEncoder(file->temporary(), plan.videoFormat, options);
     if (!encoder) {
-        removeQuietly(tmp);
         return badInput(args.output + ": " + encoder.error().message);
     }
     video::VideoEncoder& enc = **encoder;
@@ -292,7 +287,7 @@ int renderVideo(const RenderArgs& args, Renderer& renderer, const Project& proje
     Progress progress(args.output, count + samples, args.quiet);
     auto abandon = [&](int status, const std::string& message) {
         encoder->reset(); // closes the partial file before it is deleted
-        removeQuietly(tmp);
+        file->abandon();
         if (status == kExitCancelled) {
             return cancelled(progress);
         }
@@ -328,10 +323,8 @@ int renderVideo(const RenderArgs& args, Renderer& renderer, const Project& proje
         return abandon(kExitInternal, args.output + ": " + e.error().message);
     }
     encoder->reset();
-    std::error_code ec;
-    fs::rename(tmp, out, ec);
-    if (ec) {
-        return abandon(kExitInternal, args.output + ": cannot rename into place (" + ec.message() + ")");
+    if (auto committed = file->commit(); !committed) {
+        return abandon(kExitInternal, args.output + ": cannot write (" + committed.error().message + ")");
     }
     progress.finish();
     return kExitOk;

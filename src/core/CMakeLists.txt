@@ -7,8 +7,10 @@ add_library(simplicia_core STATIC
     flow.cpp
     forward_grid.cpp
     raster.cpp
+    file_io.cpp
     image.cpp
     image_io.cpp
+    image_signature.cpp
     project.cpp
     project_io.cpp
     track.cpp

@@ -1,18 +1,20 @@
 #include "core/image_io.h"
 
+#include "core/file_io.h"
+#include "core/image_signature.h"
+
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdint>
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
-#include <system_error>
-#include <fcntl.h>
-#include <unistd.h>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
 
 namespace simplicia {
 
@@ -33,89 +35,90 @@ std::string firstLine(std::string s)
     return s;
 }
 
+/// The decoder's error and what its library printed on stderr meanwhile (libpng's "libpng error: ..."), one line.
+std::string decoderReason(const std::string& error, const std::string& printed)
+{
+    std::string why = firstLine(error);
+    if (!printed.empty() && why.find(printed) == std::string::npos) {
+        why += (why.empty() ? "" : "; ") + printed;
+    }
+    return why;
+}
+
+std::string inParentheses(const std::string& why)
+{
+    return why.empty() ? std::string() : " (" + why + ")";
+}
+
 // libjpeg decodes a truncated JPEG without an error (it pads the missing rows with grey and warns), so check for
 // the end-of-image marker ourselves. Entropy-coded data stuffs every 0xFF with 0x00 and restart markers are
 // 0xFFD0-0xFFD7, so 0xFFD9 in the last kilobyte means the file ends where a JPEG should.
-bool jpegLooksTruncated(const std::filesystem::path& path)
+bool jpegLooksTruncated(const InputFile& file)
 {
-    std::FILE* f = std::fopen(path.c_str(), "rb");
-    if (!f) {
-        return false;
+    const std::uintmax_t tail = std::min<std::uintmax_t>(file.size(), 1024);
+    auto bytes = file.readAt(file.size() - tail, static_cast<std::size_t>(tail));
+    if (!bytes) {
+        return false; // the decoder reports an unreadable file itself
     }
-    unsigned char head[2] = {0, 0};
-    const bool isJpeg = std::fread(head, 1, 2, f) == 2 && head[0] == 0xFF && head[1] == 0xD8;
-    bool truncated = false;
-    if (isJpeg) {
-        std::fseek(f, 0, SEEK_END);
-        const long size = std::ftell(f);
-        const long tail = std::min<long>(size, 1024);
-        std::fseek(f, size - tail, SEEK_SET);
-        std::vector<unsigned char> buf(static_cast<std::size_t>(tail));
-        const std::size_t got = std::fread(buf.data(), 1, buf.size(), f);
-        truncated = true;
-        for (std::size_t i = 0; i + 1 < got; ++i) {
-            if (buf[i] == 0xFF && buf[i + 1] == 0xD9) {
-                truncated = false;
-                break;
-            }
+    for (std::size_t i = 0; i + 1 < bytes->size(); ++i) {
+        if (static_cast<unsigned char>((*bytes)[i]) == 0xFF && static_cast<unsigned char>((*bytes)[i + 1]) == 0xD9) {
+            return false;
         }
     }
-    std::fclose(f);
-    return truncated;
+    return true;
 }
-
-// libpng (inside OpenImageIO) prints its own "libpng error: ..." line to stderr before OpenImageIO reports the
-// same error to us; we report it once, in our words. Silence fd 2 while a decoder runs.
-class ScopedStderrSilence {
-public:
-    ScopedStderrSilence()
-    {
-        std::fflush(stderr);
-        m_saved = ::dup(2);
-        const int devNull = ::open("/dev/null", O_WRONLY);
-        if (m_saved >= 0 && devNull >= 0) {
-            ::dup2(devNull, 2);
-        }
-        if (devNull >= 0) {
-            ::close(devNull);
-        }
-    }
-    ~ScopedStderrSilence()
-    {
-        std::fflush(stderr);
-        if (m_saved >= 0) {
-            ::dup2(m_saved, 2);
-            ::close(m_saved);
-        }
-    }
-    ScopedStderrSilence(const ScopedStderrSilence&) = delete;
-    ScopedStderrSilence& operator=(const ScopedStderrSilence&) = delete;
-
-private:
-    int m_saved = -1;
-};
 
 bool orientationSwapsAxes(int orientation)
 {
     return orientation >= 5 && orientation <= 8;
 }
 
-Expected<OIIO::ImageSpec> openSpec(const std::filesystem::path& path)
+/// An image file opened by the one OpenImageIO reader its signature names (never the search through every
+/// reader that OpenImageIO makes when the extension's one fails), with its declared size checked.
+struct OpenedImage {
+    InputFile file;
+    ImageFormat format;
+    std::unique_ptr<OIIO::ImageInput> input;
+    OIIO::ImageSpec spec;
+};
+
+Expected<OpenedImage> openImage(const std::filesystem::path& path)
 {
-    std::error_code ec;
-    if (!std::filesystem::exists(path, ec)) {
-        return fail(quoted(path) + ": image file not found");
+    auto file = InputFile::open(path, kImageInput);
+    if (!file) {
+        return std::unexpected(file.error());
     }
-    if (std::filesystem::is_directory(path, ec)) {
-        return fail(quoted(path) + ": is a folder, not an image file");
+    auto head = file->head(kImageSignatureBytes);
+    if (!head) {
+        return std::unexpected(head.error());
     }
-    auto in = OIIO::ImageInput::open(path.string());
-    if (!in) {
-        std::string why = firstLine(OIIO::geterror());
-        return fail(quoted(path) + ": cannot read image" + (why.empty() ? "" : " (" + why + ")"));
+    if (head->empty()) {
+        return std::unexpected(file->error("the file is empty"));
     }
-    OIIO::ImageSpec spec = in->spec();
-    in->close();
+    const std::string extension = path.extension().string();
+    const std::optional<ImageFormat> format = detectImageFormat(*head, extension);
+    if (!format) {
+        if (const auto named = imageFormatForExtension(extension)) {
+            const std::string name(named->name);
+            return std::unexpected(
+                file->error("not a " + name + " file: it does not start with the " + name + " signature"));
+        }
+        return std::unexpected(
+            file->error("not an image in a format Simplicia reads (" + supportedImageFormats() + ")"));
+    }
+    auto input = OIIO::ImageInput::create(format->plugin);
+    if (!input) {
+        (void)OIIO::geterror();
+        return std::unexpected(
+            file->error("this build of OpenImageIO has no " + std::string(format->name) + " reader"));
+    }
+    OIIO::ImageSpec spec;
+    StderrCapture capture;
+    const bool opened = input->open(path.string(), spec);
+    const std::string printed = capture.finish();
+    if (!opened) {
+        return std::unexpected(file->error(decoderReason(input->geterror(), printed)));
+    }
     if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) {
         return fail(quoted(path) + ": image has zero size");
     }
@@ -125,19 +128,20 @@ Expected<OIIO::ImageSpec> openSpec(const std::filesystem::path& path)
                     ", larger than the limit of " + std::to_string(kMaxPixels) + " pixels (" + std::to_string(kMaxSide) +
                     " per side); scale it down first");
     }
-    return spec;
+    return OpenedImage{std::move(*file), *format, std::move(input), std::move(spec)};
 }
 
 } // namespace
 
 Expected<ImageInfo> readImageInfo(const std::filesystem::path& path)
 {
-    auto spec = openSpec(path);
-    if (!spec) {
-        return std::unexpected(spec.error());
+    auto opened = openImage(path);
+    if (!opened) {
+        return std::unexpected(opened.error());
     }
-    ImageInfo info{spec->width, spec->height, spec->nchannels};
-    if (orientationSwapsAxes(spec->get_int_attribute("Orientation", 1))) {
+    const OIIO::ImageSpec& spec = opened->spec;
+    ImageInfo info{spec.width, spec.height, spec.nchannels};
+    if (orientationSwapsAxes(spec.get_int_attribute("Orientation", 1))) {
         std::swap(info.width, info.height);
     }
     return info;
@@ -145,39 +149,43 @@ Expected<ImageInfo> readImageInfo(const std::filesystem::path& path)
 
 Expected<Image> readImage(const std::filesystem::path& path)
 {
-    auto spec = openSpec(path);
-    if (!spec) {
-        return std::unexpected(spec.error());
+    auto opened = openImage(path);
+    if (!opened) {
+        return std::unexpected(opened.error());
     }
-    if (jpegLooksTruncated(path)) {
+    if (opened->format.plugin == "jpeg" && jpegLooksTruncated(opened->file)) {
         return fail(quoted(path) + ": cannot decode image (the JPEG data ends early); the file is truncated");
     }
-    OIIO::ImageBuf buf(path.string());
-    bool decoded;
-    {
-        ScopedStderrSilence quiet;
-        decoded = buf.read(0, 0, true, OIIO::TypeDesc::FLOAT) && !buf.has_error();
-    }
-    if (!decoded) {
-        std::string why = firstLine(buf.geterror());
-        return fail(quoted(path) + ": cannot decode image" + (why.empty() ? "" : " (" + why + ")") +
+    OIIO::ImageSpec& spec = opened->spec;
+    const int nc = spec.nchannels;
+    std::vector<float> src(static_cast<std::size_t>(spec.width) * spec.height * nc);
+    StderrCapture capture;
+    const bool decoded = opened->input->read_image(0, 0, 0, nc, OIIO::TypeDesc::FLOAT, src.data());
+    const std::string printed = capture.finish();
+    if (!decoded || opened->input->has_error()) {
+        return fail(quoted(path) + ": cannot decode image" +
+                    inParentheses(decoderReason(opened->input->geterror(), printed)) +
                     "; the file may be truncated or corrupt");
     }
-    const int orientation = buf.spec().get_int_attribute("Orientation", 1);
+    opened->input->close();
+    const int orientation = spec.get_int_attribute("Orientation", 1);
     if (orientation != 1) {
-        OIIO::ImageBuf upright = OIIO::ImageBufAlgo::reorient(buf);
+        spec.set_format(OIIO::TypeDesc::FLOAT);
+        const OIIO::ImageBuf read(spec, src.data());
+        OIIO::ImageBuf upright = OIIO::ImageBufAlgo::reorient(read);
         if (upright.has_error()) {
             return fail(quoted(path) + ": cannot apply EXIF orientation (" + firstLine(upright.geterror()) + ")");
         }
-        buf = std::move(upright);
+        const OIIO::ImageSpec& u = upright.spec();
+        spec.width = u.width;
+        spec.height = u.height;
+        src.assign(static_cast<std::size_t>(u.width) * u.height * nc, 0.0f);
+        if (!upright.get_pixels(OIIO::ROI(u.x, u.x + u.width, u.y, u.y + u.height, 0, 1, 0, nc), OIIO::TypeDesc::FLOAT,
+                                src.data())) {
+            return fail(quoted(path) + ": cannot decode image (" + firstLine(upright.geterror()) + ")");
+        }
     }
-    const OIIO::ImageSpec& s = buf.spec();
-    const int nc = s.nchannels;
-    std::vector<float> src(static_cast<std::size_t>(s.width) * s.height * nc);
-    if (!buf.get_pixels(OIIO::ROI(s.x, s.x + s.width, s.y, s.y + s.height, 0, 1, 0, nc), OIIO::TypeDesc::FLOAT,
-                        src.data())) {
-        return fail(quoted(path) + ": cannot decode image (" + firstLine(buf.geterror()) + ")");
-    }
+    const OIIO::ImageSpec& s = spec;
     Image img(s.width, s.height);
     const int alphaChannel = s.alpha_channel >= 0 ? s.alpha_channel : (nc == 2 ? 1 : (nc >= 4 ? 3 : -1));
     const std::size_t n = static_cast<std::size_t>(s.width) * s.height;
@@ -206,48 +214,6 @@ bool canWriteImageFormat(const std::filesystem::path& path)
     return out != nullptr;
 }
 
-std::filesystem::path tempPathFor(const std::filesystem::path& target)
-{
-    const std::string stem = target.stem().string();
-    const std::string ext = target.extension().string();
-    return target.parent_path() / ("." + stem + ".simplicia-tmp-" + std::to_string(::getpid()) + ext);
-}
-
-namespace {
-
-/// Writes bytes to a new file, checking every write, the fsync and the close (a full disk shows up in one of them).
-Expected<void> writeFileChecked(const std::filesystem::path& file, const std::vector<unsigned char>& bytes)
-{
-    const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd < 0) {
-        return fail(std::string("cannot create file (") + std::strerror(errno) + ")");
-    }
-    std::size_t done = 0;
-    while (done < bytes.size()) {
-        const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-        if (n < 0 && errno == EINTR) {
-            continue;
-        }
-        if (n <= 0) {
-            const int err = n < 0 ? errno : ENOSPC;
-            ::close(fd);
-            return fail(std::string("writing failed (") + std::strerror(err) + ")");
-        }
-        done += static_cast<std::size_t>(n);
-    }
-    if (::fsync(fd) != 0) {
-        const int err = errno;
-        ::close(fd);
-        return fail(std::string("writing failed (") + std::strerror(err) + ")");
-    }
-    if (::close(fd) != 0) {
-        return fail(std::string("writing failed (") + std::strerror(errno) + ")");
-    }
-    return {};
-}
-
-} // namespace
-
 Expected<void> writeImage(const std::filesystem::path& path, const Image& image)
 {
     if (image.empty()) {
@@ -255,8 +221,8 @@ Expected<void> writeImage(const std::filesystem::path& path, const Image& image)
     }
     std::string ext = path.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    const std::filesystem::path tmp = tempPathFor(path);
-    auto out = OIIO::ImageOutput::create(tmp.string());
+    // The writer is chosen by the temporary's name, which keeps the extension.
+    auto out = OIIO::ImageOutput::create(tempPathFor(path).string());
     if (!out) {
         return fail(quoted(path) + ": cannot write images with extension '" + ext +
                     "' (use .png, .jpg, .tif or .exr)");
@@ -289,39 +255,32 @@ Expected<void> writeImage(const std::filesystem::path& path, const Image& image)
         }
         data = pixels.data();
     }
-    auto cleanup = [&] {
-        std::error_code ec;
-        std::filesystem::remove(tmp, ec);
-    };
     // Encode into memory where the format's writer takes an I/O proxy (PNG, JPEG, TIFF, EXR do), then write the
     // bytes ourselves: some writers do not report a failed write (libpng's on a full disk left a truncated PNG and
-    // said nothing), and here every write() and the fsync() are checked.
+    // said nothing), and AtomicFile checks every write() and the fsync(). Other writers fill the temporary by name.
     std::vector<unsigned char> encoded;
     OIIO::Filesystem::IOVecOutput memory(encoded);
     const bool inMemory = out->supports("ioproxy") && out->set_ioproxy(&memory);
-    if (!out->open(tmp.string(), spec)) {
-        std::string why = firstLine(out->geterror());
-        cleanup();
-        return fail(quoted(path) + ": cannot create file" + (why.empty() ? "" : " (" + why + ")"));
+    auto file = AtomicFile::create(path);
+    if (!file) {
+        return fail(quoted(path) + ": cannot write image (" + file.error().message + ")");
+    }
+    if (!out->open(file->temporary().string(), spec)) {
+        return fail(quoted(path) + ": cannot create file" + inParentheses(firstLine(out->geterror())));
     }
     if (!out->write_image(OIIO::TypeDesc::FLOAT, data) || !out->close()) {
         std::string why = firstLine(out->geterror());
         out.reset();
-        cleanup();
-        return fail(quoted(path) + ": writing failed" + (why.empty() ? "" : " (" + why + ")"));
+        return fail(quoted(path) + ": writing failed" + inParentheses(why));
     }
     out.reset();
     if (inMemory) {
-        if (auto written = writeFileChecked(tmp, encoded); !written) {
-            cleanup();
-            return fail(quoted(path) + ": " + written.error().message);
+        if (auto written = file->write(encoded.data(), encoded.size()); !written) {
+            return fail(quoted(path) + ": writing failed (" + written.error().message + ")");
         }
     }
-    std::error_code ec;
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) {
-        cleanup();
-        return fail(quoted(path) + ": cannot move the finished file into place (" + ec.message() + ")");
+    if (auto committed = file->commit(); !committed) {
+        return fail(quoted(path) + ": writing failed (" + committed.error().message + ")");
     }
     return {};
 }

@@ -1,22 +1,15 @@
 #include "core/project_io.h"
 
+#include "core/file_io.h"
 #include "core/image.h"
-#include "core/image_io.h"
 
 #include <nlohmann/json.hpp>
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
 #include <climits>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <initializer_list>
-#include <memory>
 #include <optional>
 #include <system_error>
 #include <unordered_set>
@@ -33,7 +26,6 @@ constexpr double kMaxCoordinate = 1e9;  // |x|, |y| of any coordinate, translate
 constexpr double kMaxBlendWeight = 1e9; // keeps the sum of a key's weights finite
 constexpr double kMinGridSpacing = 0.25;
 constexpr std::int64_t kMaxSpin = 1000000;
-constexpr std::uintmax_t kMaxProjectFileBytes = 256u << 20;
 constexpr double kMaxExactInteger = 9007199254740992.0; // 2^53
 constexpr std::size_t kLineWidth = 100;                 // serializer: containers that fit stay on one line
 // Arrays/objects nested deeper than this are refused before parsing: a version-1 project nests 5 deep, and the
@@ -1126,29 +1118,6 @@ void writePretty(std::string& out, const Json& j, std::size_t indent, std::size_
     out += j.is_object() ? '}' : ']';
 }
 
-std::string errnoText(int err)
-{
-    return std::error_code(err, std::generic_category()).message();
-}
-
-bool writeAll(int fd, const std::string& text)
-{
-    const char* p = text.data();
-    std::size_t left = text.size();
-    while (left > 0) {
-        const ssize_t n = ::write(fd, p, left);
-        if (n < 0) {
-            if (errno == EINTR) {
-                continue;
-            }
-            return false;
-        }
-        p += n;
-        left -= static_cast<std::size_t>(n);
-    }
-    return true;
-}
-
 } // namespace
 
 Expected<LoadResult> parseProject(std::string_view json, const std::string& fileName)
@@ -1209,32 +1178,14 @@ Expected<LoadResult> parseProject(std::string_view json, const std::string& file
 
 Expected<LoadResult> loadProject(const std::filesystem::path& path)
 {
+    auto text = readInputFile(path, kProjectInput);
+    if (!text) {
+        return std::unexpected(text.error());
+    }
     const std::string name = path.string();
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec)) {
-        return fail(name + ": cannot read project file (it is a folder)");
-    }
-    const std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"), &std::fclose);
-    if (!file) {
-        return fail(name + ": cannot read project file (" + errnoText(errno) + ")");
-    }
-    std::string text;
-    char buffer[65536];
-    for (;;) {
-        const std::size_t n = std::fread(buffer, 1, sizeof buffer, file.get());
-        text.append(buffer, n);
-        if (text.size() > kMaxProjectFileBytes) {
-            return fail(name + ": cannot read project file (larger than the limit of 256 MiB)");
-        }
-        if (n < sizeof buffer) {
-            break;
-        }
-    }
-    if (std::ferror(file.get())) {
-        return fail(name + ": cannot read project file (" + errnoText(errno) + ")");
-    }
-    Expected<LoadResult> result = parseProject(text, name);
+    Expected<LoadResult> result = parseProject(*text, name);
     if (result) {
+        std::error_code ec;
         std::filesystem::path absolute = std::filesystem::absolute(path, ec);
         if (ec) {
             absolute = path;
@@ -1255,44 +1206,18 @@ std::string serializeProject(const Project& project)
 Expected<void> saveProject(const Project& project, const std::filesystem::path& path)
 {
     const std::string text = serializeProject(project);
-    const std::string name = path.string();
-    const std::filesystem::path tmp = tempPathFor(path);
-
-    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
-    if (fd < 0) {
-        return fail(name + ": cannot write project file (" + errnoText(errno) + ")");
-    }
-    auto abandon = [&](const char* step, int err) {
-        ::unlink(tmp.c_str());
-        return fail(name + ": cannot write project file (" + step + ": " + errnoText(err) + ")");
+    const auto failed = [&](const Error& e) {
+        return fail(path.string() + ": cannot write project file (" + e.message + ")");
     };
-    // Keep the permissions of the file being replaced.
-    struct stat st {};
-    if (::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode)) {
-        ::fchmod(fd, st.st_mode & 07777);
+    auto file = AtomicFile::create(path);
+    if (!file) {
+        return failed(file.error());
     }
-    if (!writeAll(fd, text)) {
-        const int err = errno;
-        ::close(fd);
-        return abandon("write", err);
+    if (auto written = file->write(text); !written) {
+        return failed(written.error());
     }
-    if (::fsync(fd) != 0) {
-        const int err = errno;
-        ::close(fd);
-        return abandon("fsync", err);
-    }
-    if (::close(fd) != 0) {
-        return abandon("close", errno);
-    }
-    if (::rename(tmp.c_str(), path.c_str()) != 0) {
-        return abandon("rename", errno);
-    }
-    // Make the rename itself durable; a failure here loses nothing, so it is not reported.
-    const std::filesystem::path dir = path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path();
-    const int dirFd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-    if (dirFd >= 0) {
-        ::fsync(dirFd);
-        ::close(dirFd);
+    if (auto committed = file->commit(); !committed) {
+        return failed(committed.error());
     }
     return {};
 }

@@ -2,6 +2,8 @@
 // continuous coordinates put pixel centres at +0.5 (ARCHITECTURE.md §1), so points gain 0.5 on the way out.
 #include "faces/landmarks.h"
 
+#include "core/file_io.h"
+
 #include <dlib/image_processing.h>
 #include <dlib/image_processing/frontal_face_detector.h>
 #include <dlib/image_transforms.h>
@@ -10,6 +12,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
+#include <system_error>
 
 namespace simplicia::faces {
 
@@ -24,9 +27,14 @@ std::string missingModel(const std::filesystem::path& model)
            "shape_predictor_68_face_landmarks.dat file)";
 }
 
-/// Opens the model file, or the one-line error naming the package.
+/// Opens the model file (checked as an InputFile first: a regular file within kModelInput's bound), or the one-line
+/// error naming the package when it is missing.
 Expected<void> openModel(const std::filesystem::path& model, std::ifstream& in)
 {
+    if (auto checked = InputFile::open(model, kModelInput); !checked) {
+        std::error_code ec;
+        return fail(std::filesystem::exists(model, ec) ? checked.error().message : missingModel(model));
+    }
     in.open(model, std::ios::binary);
     if (!in) {
         return fail(missingModel(model));

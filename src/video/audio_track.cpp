@@ -1,4 +1,6 @@
 #include "video/audio_mux.h"
+
+#include "core/file_io.h"
 #include "video/video_encoder.h"
 
 extern "C" {
@@ -26,6 +28,10 @@ Expected<Opened> openAudioInput(const std::filesystem::path& path)
 {
     quietFfmpegLogs();
     const std::string name = path.string();
+    // FFmpeg would read a device or a pipe for ever: only a regular file within the bound goes to it.
+    if (auto checked = InputFile::open(path, kAudioInput); !checked) {
+        return fail("--audio " + checked.error().message);
+    }
     AVFormatContext* raw = nullptr;
     if (int r = avformat_open_input(&raw, name.c_str(), nullptr, nullptr); r < 0) {
         return fail("--audio " + name + ": cannot open (" + avError(r) + ")");

@@ -1,14 +1,11 @@
 #include "video/stmap.h"
 
 #include "core/forward_grid.h"
-#include "core/image_io.h"
+#include "core/file_io.h"
 #include "core/raster.h"
 #include "core/translation_field.h"
 #include "video/ffmpeg_ptr.h"
 
-#include <cstdio>
-#include <cstring>
-#include <system_error>
 
 namespace simplicia::video {
 
@@ -101,23 +98,15 @@ Expected<void> writeExrFloat(const std::filesystem::path& path, const Image& ima
     if (avcodec_send_frame(enc.get(), frame.get()) < 0 || avcodec_receive_packet(enc.get(), packet.get()) < 0) {
         return fail(path.string() + ": the EXR encoder failed");
     }
-    const std::filesystem::path tmp = tempPathFor(path);
-    std::FILE* f = std::fopen(tmp.c_str(), "wb");
-    if (!f) {
-        return fail(path.string() + ": cannot write (" + std::strerror(errno) + ")");
+    auto file = AtomicFile::create(path);
+    if (!file) {
+        return fail(path.string() + ": cannot write (" + file.error().message + ")");
     }
-    const bool ok = std::fwrite(packet->data, 1, static_cast<std::size_t>(packet->size), f) ==
-                    static_cast<std::size_t>(packet->size);
-    const bool closed = std::fclose(f) == 0;
-    std::error_code ec;
-    if (!ok || !closed) {
-        std::filesystem::remove(tmp, ec);
-        return fail(path.string() + ": cannot write (disk full?)");
+    if (auto written = file->write(packet->data, static_cast<std::size_t>(packet->size)); !written) {
+        return fail(path.string() + ": cannot write (" + written.error().message + ")");
     }
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) {
-        std::filesystem::remove(tmp, ec);
-        return fail(path.string() + ": cannot rename into place (" + ec.message() + ")");
+    if (auto committed = file->commit(); !committed) {
+        return fail(path.string() + ": cannot write (" + committed.error().message + ")");
     }
     return {};
 }

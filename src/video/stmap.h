@@ -17,7 +17,7 @@ namespace simplicia::video {
 Image stmapImage(const Project& project, const ProjectImages& images, double t);
 
 /// Writes RGBA as a 32-bit float OpenEXR file (channels R, G, B, A; ZIP compression) through FFmpeg's EXR
-/// encoder, atomically (a temporary name beside it, renamed when complete).
+/// encoder, atomically (an AtomicFile, core/file_io.h).
 Expected<void> writeExrFloat(const std::filesystem::path& path, const Image& image);
 
 } // namespace simplicia::video

@@ -2,7 +2,9 @@
 # Hostile and broken files (tests/hostile/): every project of expected.tsv, given to `simplicia info` and to
 # `simplicia render`, exits 2 with exactly one line on stderr containing the expected text, prints nothing on
 # stdout, and changes nothing on disk (a listing with checksums of the corpus folder is compared before and
-# after, render's output path included). Also: out-of-range --time/--frame on a valid project.
+# after, render's output path included), within 15 s. Inputs that are not regular files or are too big (a device,
+# a named pipe, 3 GB sparse files in special/, made here and never committed) are among the corpus's images, and
+# are given as project files too. Also: out-of-range --time/--frame on a valid project.
 # Usage: test_hostile.sh SIMPLICIA SOURCE_DIR WORK_DIR
 set -u
 bin=$1
@@ -19,9 +21,19 @@ fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 cp -a "$src/tests/hostile/files" "$work/files"
 corpus="$work/files"
 mkdir -p "$corpus/out dir" # an existing output folder with a space in its name
-# Per check: every path with its size, mode and modification time (cheap); at the end, SHA-256 of every file too.
+# special/: a named pipe and 3 GB sparse files (no disk space used) of zeros, and of zeros after a PNG or JPEG
+# signature, as images and as project files.
+special="$corpus/special"
+mkdir -p "$special"
+mkfifo "$special/fifo.png" "$special/fifo.simplicia.json"
+truncate -s 3G "$special/zeros.png" "$special/zeros.simplicia.json"
+printf '\x89PNG\r\n\x1a\n' >"$special/png_then_zeros.png"
+printf '\xff\xd8\xff' >"$special/jpeg_then_zeros.jpg"
+truncate -s 3G "$special/png_then_zeros.png" "$special/jpeg_then_zeros.jpg"
+# Per check: every path with its size, mode and modification time (cheap); at the end, SHA-256 of every file too
+# (but special/'s, 3 GB each: their listing is enough).
 snapshot() { (cd "$corpus" && find . -printf '%p %s %m %T@\n' | LC_ALL=C sort); }
-checksums() { (cd "$corpus" && find . -type f -print0 | LC_ALL=C sort -z | xargs -0 sha256sum); }
+checksums() { (cd "$corpus" && find . -path ./special -prune -o -type f -print0 | LC_ALL=C sort -z | xargs -0 sha256sum); }
 sums_before=$(checksums)
 
 # check NAME WANT -- ARGS...: exit 2, one line on stderr containing WANT, nothing on stdout, corpus unchanged.
@@ -30,11 +42,13 @@ check() {
     shift 3
     local before after rc lines
     before=$(snapshot)
-    (cd "$corpus" && timeout 120 "$bin" "$@") >"$work/stdout" 2>"$work/stderr"
+    (cd "$corpus" && timeout 15 "$bin" "$@") </dev/null >"$work/stdout" 2>"$work/stderr"
     rc=$?
     after=$(snapshot)
     lines=$(wc -l <"$work/stderr")
-    if [ "$rc" -ne 2 ]; then
+    if [ "$rc" -eq 124 ]; then
+        fail "$name: no answer within 15 s"
+    elif [ "$rc" -ne 2 ]; then
         fail "$name: exit $rc, expected 2 (stderr: $(head -c 600 "$work/stderr"))"
     elif [ "$lines" -ne 1 ]; then
         fail "$name: $lines lines on stderr, expected 1: $(head -c 600 "$work/stderr")"
@@ -66,9 +80,20 @@ done <"$src/tests/hostile/expected.tsv"
 while IFS= read -r -d '' f; do
     rel=${f#"$corpus/"}
     grep -qF -- "$rel"$'\t' "$src/tests/hostile/expected.tsv" || fail "$rel has no line in expected.tsv"
-done < <(find "$corpus" -name '*.simplicia.json' -print0)
+done < <(find "$corpus" -path "$special" -prune -o -name '*.simplicia.json' -print0)
 
 [ "$(checksums)" = "$sums_before" ] && pass || fail "the corpus's contents changed: $(diff <(echo "$sums_before") <(checksums) | head -5)"
+
+# Project files that are not regular files, or are too big.
+for cmd in info render; do
+    out=()
+    [ "$cmd" = render ] && out=(-o out.png --backend cpu)
+    check "$cmd /dev/zero" "/dev/zero: cannot read project file (it is a device, not a regular file)" -- "$cmd" /dev/zero "${out[@]}"
+    check "$cmd fifo" "special/fifo.simplicia.json: cannot read project file (it is a named pipe, not a regular file)" \
+        -- "$cmd" special/fifo.simplicia.json "${out[@]}"
+    check "$cmd 3 GB" "special/zeros.simplicia.json: cannot read project file (it is 3 GiB, over the limit of 256 MiB)" \
+        -- "$cmd" special/zeros.simplicia.json "${out[@]}"
+done
 
 # Out-of-range times on a valid project (ok.png is a valid 16x16 image).
 printf '{"format": "simplicia", "version": 1, "duration": 2, "images": [{"id": "me", "path": "ok.png"}]}\n' \
@@ -81,6 +106,9 @@ check "render --time nan" "--time" -- render valid.simplicia.json -o out.png --t
 # An output path in a folder that does not exist, with odd characters, and an unwritable format.
 check "render into missing folder" "" -- render valid.simplicia.json -o "no such dir/ü 'q'.png"
 check "render unknown format" "" -- render valid.simplicia.json -o out.unknownext
+# An audio track that is a device (FFmpeg would read it for ever).
+check "render --audio /dev/zero" "--audio /dev/zero: cannot read audio file (it is a device, not a regular file)" \
+    -- render valid.simplicia.json -o "out dir/clip.mp4" --backend cpu --audio /dev/zero
 [ "$(checksums)" = "$sums_before" ] && pass || fail "the corpus's contents changed: $(diff <(echo "$sums_before") <(checksums) | head -5)"
 rm -f "$corpus/valid.simplicia.json"
 

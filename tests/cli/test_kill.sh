@@ -148,7 +148,7 @@ else
 fi
 
 # A stale temporary of a process that is gone is cleared by the next render into that folder (once render calls
-# removeStaleTemporaries, src/app/stale_temp.h); a live process's temporary is kept.
+# removeStaleTemporaries, src/core/file_io.h); a live process's temporary is kept.
 if grep -q removeStaleTemporaries "$src/src/app/cmd_render.cpp" 2>/dev/null; then
     sleep 30 &
     live=$!

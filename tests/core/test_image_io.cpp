@@ -1,4 +1,5 @@
 // Image I/O: channel expansion, bit depths, EXIF orientation, atomic writes, refusal of huge declared sizes.
+#include "core/file_io.h"
 #include "core/image_io.h"
 
 #include <OpenImageIO/imageio.h>
@@ -111,5 +112,6 @@ TEST(ImageIo, RefusesDeclaredSizeAboveTheLimitBeforeDecoding)
     EXPECT_NE(r.error().message.find("larger than the limit"), std::string::npos) << r.error().message;
     auto missing = readImage(outDir() / "does-not-exist.png");
     ASSERT_FALSE(missing);
-    EXPECT_NE(missing.error().message.find("not found"), std::string::npos) << missing.error().message;
+    EXPECT_NE(missing.error().message.find("cannot read image (No such file or directory)"), std::string::npos)
+        << missing.error().message;
 }

@@ -1,4 +1,5 @@
 // Project files (project-format.md, version 1): parsing, validation messages, saving.
+#include "core/file_io.h"
 #include "core/image_io.h"
 #include "core/project_io.h"
 

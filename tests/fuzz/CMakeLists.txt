@@ -9,5 +9,3 @@ foreach(target project field)
         COMMAND simplicia_fuzz_${target} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target})
     set_tests_properties(fuzz.${target}_corpus PROPERTIES TIMEOUT 300)
 endforeach()
-# See temp_path.cpp: keeps OpenImageIO out of the loader's fuzz target.
-target_sources(simplicia_fuzz_project PRIVATE temp_path.cpp)

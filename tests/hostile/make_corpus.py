@@ -138,6 +138,14 @@ def main():
     os.makedirs(os.path.join(out, "subdir"), exist_ok=True)
     write("subdir/README", "a folder that a project names as its image\n")
 
+    # --- images that are not files, or files too big to read: test_hostile.sh makes special/ at test time (a
+    # named pipe, 3 GB sparse files: never committed) ---
+    write("device_image.simplicia.json", dump(project("/dev/zero")))
+    write("fifo_image.simplicia.json", dump(project("special/fifo.png")))
+    write("zeros_3gb_png.simplicia.json", dump(project("special/zeros.png")))
+    write("png_then_zeros_3gb.simplicia.json", dump(project("special/png_then_zeros.png")))
+    write("jpeg_then_zeros_3gb.simplicia.json", dump(project("special/jpeg_then_zeros.jpg")))
+
     # --- odd paths: spaces, unicode, quotes, a newline (the message must still be one line) ---
     write("odd path/with space ünï 'q' \"dq\".simplicia.json", dump(project("my face ü 'q' \"dq\".png")))
     write("newline_in_path.simplicia.json", dump(project("line1\nline2.png")))
