@@ -12,7 +12,10 @@ add_library(simplicia_core STATIC
     image_io.cpp
     image_signature.cpp
     project.cpp
-    project_io.cpp
+    project_json.cpp
+    project_diagnostics.cpp
+    project_reader.cpp
+    project_writer.cpp
     track.cpp
     frame.cpp
     parallel.cpp
