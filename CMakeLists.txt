@@ -52,6 +52,7 @@ endif()
 if(EXISTS ${PROJECT_SOURCE_DIR}/src/video/CMakeLists.txt)
     add_subdirectory(src/video)
 endif()
+add_subdirectory(src/export) # after render and video, before ui/: the editor's export uses it
 if(EXISTS ${PROJECT_SOURCE_DIR}/src/faces/CMakeLists.txt)
     add_subdirectory(src/faces)
 endif() # before ui/: the editor's Face section uses it

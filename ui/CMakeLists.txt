@@ -1,11 +1,11 @@
 # The editor (ARCHITECTURE.md §3: app -> ui -> render -> core).
 
-# The command layer (model changes with undo/redo) and the canvas view transform. No GL, no ImGui, so their tests
-# need no display.
+# The command layer (model changes with undo/redo), the canvas view transform, recovery and the export job. No
+# ImGui, and no GL of their own (the export job's library renders headless), so their tests need no display.
 add_library(simplicia_commands STATIC commands.cpp curves.cpp export_job.cpp recovery.cpp view.cpp)
 target_include_directories(simplicia_commands PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(Threads REQUIRED)
-target_link_libraries(simplicia_commands PUBLIC simplicia_core Threads::Threads PRIVATE simplicia_warnings)
+target_link_libraries(simplicia_commands PUBLIC simplicia_export simplicia_core Threads::Threads PRIVATE simplicia_warnings)
 
 # The face commands (Detect face, Exaggerate), when simplicia_faces is built (dlib). Their tests are in tests/faces.
 if(TARGET simplicia_faces)

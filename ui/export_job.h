@@ -1,11 +1,10 @@
 #pragma once
-// Export by running `simplicia render` itself (this executable, /proc/self/exe) on a snapshot of the project, as a
-// child process: its frames are those of `simplicia render` of the same project by construction. The child's
-// stderr is a pseudo-terminal, so it reports progress every 0.1 s ("N/M frames"), which a worker thread parses.
-// Cancel sends SIGTERM, which `simplicia render` handles between frames (removing a partial output). No GL, no ImGui.
+// The editor's export: the export library call (src/export/export.h), the one behind `simplicia render`, run on a
+// worker thread on a copy of the project, so its bytes are those of `simplicia render` of the same project with
+// the same options. Progress comes from the export's callback, Cancel sets the flag it checks between frames.
+// No GL, no ImGui here (the export makes its own headless GL context on the worker thread).
 #include "core/project.h"
-
-#include <sys/types.h>
+#include "export/export.h"
 
 #include <atomic>
 #include <cstdint>
@@ -13,7 +12,6 @@
 #include <mutex>
 #include <string>
 #include <thread>
-#include <vector>
 
 namespace simplicia::ui {
 
@@ -27,8 +25,9 @@ struct ExportRequest {
     double time = 0.0;
 };
 
-/// The `simplicia render` arguments (after the executable) for a request on a snapshot file.
-std::vector<std::string> renderArguments(const std::filesystem::path& snapshot, const ExportRequest& request);
+/// The export options of a request: those `simplicia render` would be given for it (--size, --fps, --quality for
+/// a clip; --time for a still), and quiet (the editor shows no notices).
+ExportOptions exportOptions(const ExportRequest& request);
 
 class ExportJob {
 public:
@@ -37,21 +36,21 @@ public:
     ExportJob(const ExportJob&) = delete;
     ExportJob& operator=(const ExportJob&) = delete;
 
-    /// Starts an export of `project` (a copy is written to a snapshot file first). False with `error` set when it
-    /// cannot start.
+    /// Starts an export of a copy of `project` on the worker thread. False with `error` set when it cannot start
+    /// (one is running); a project or request the export refuses is reported by result().
     bool start(const Project& project, const ExportRequest& request, std::string& error);
     void cancel();
     bool running() const { return m_running.load(); }
-    /// Frames done and in all (0 / 0 until the child reports), seconds since the start.
+    /// Frames done and in all (0 / 0 until the export's first frame, and for a still), seconds since the start.
     std::int64_t done() const { return m_done.load(); }
     std::int64_t total() const { return m_total.load(); }
     double elapsed() const;
-    /// After the job: empty on success, else what went wrong ("cancelled", the child's last error line).
+    /// After the job: empty on success, else what went wrong ("cancelled", or the export's one-line error).
     std::string result() const;
     bool finished() const { return m_finished.load(); }
 
 private:
-    void run(int master);
+    void run(Project project, ExportOptions options);
 
     std::thread m_thread;
     std::atomic<bool> m_running{false};
@@ -59,11 +58,9 @@ private:
     std::atomic<bool> m_cancel{false};
     std::atomic<std::int64_t> m_done{0};
     std::atomic<std::int64_t> m_total{0};
-    std::atomic<pid_t> m_pid{0};
     double m_start = 0.0;
     mutable std::mutex m_mutex;
     std::string m_result;
-    std::filesystem::path m_snapshot;
 };
 
 } // namespace simplicia::ui

@@ -1,9 +1,9 @@
-add_executable(simplicia main.cpp cmd_info.cpp cmd_render.cpp frame_renderer.cpp)
+add_executable(simplicia main.cpp cmd_info.cpp cmd_render.cpp)
 target_link_libraries(simplicia PRIVATE simplicia_core simplicia_warnings CLI11::CLI11)
 target_include_directories(simplicia PRIVATE ${PROJECT_SOURCE_DIR}/src)
 # Video export (issue 4): progress display, and the FFmpeg encoders of simplicia_video.
 target_sources(simplicia PRIVATE progress.cpp)
-target_link_libraries(simplicia PRIVATE simplicia_video)
+target_link_libraries(simplicia PRIVATE simplicia_export simplicia_video)
 # The editor (issue 6): `simplicia edit`, when simplicia_ui is built (ImGui, GLFW, the GL renderer).
 if(TARGET simplicia_ui)
     target_sources(simplicia PRIVATE cmd_edit.cpp)

@@ -1,8 +1,9 @@
 # End-to-end test of the editor's export dialog under Xvfb, driven by xdotool: open a copy of
 # examples/hopper_animated, Ctrl+E (export video; the default is PROJECT.mp4 at the project's size, fps and
-# quality 75), Enter (export); the editor runs `simplicia render` on a snapshot in a child process. Checks the MP4
-# with ffprobe (91 frames, 30 fps) and that its decoded frames are identical (framemd5) to those of
-# `simplicia render` of the same project. Then Ctrl+Shift+C (copy the frame): the X clipboard offers image/png
+# quality 75), Enter (export); the editor runs the export library call (src/export/export.h) on a worker thread,
+# the same call as `simplicia render`. Checks the MP4 with ffprobe (91 frames, 30 fps), that the dialog showed
+# progress, and that the file is byte for byte (cmp) the one `simplicia render` writes for the same project, its
+# decoded frames too (framemd5). Then Ctrl+Shift+C (copy the frame): the X clipboard offers image/png
 # (xclip reads it while the editor runs), and that PNG equals `simplicia render --time 0` of the project.
 # Usage: bash test_editor_export.sh SIMPLICIA_BIN SOURCE_DIR WORK_DIR
 set -euo pipefail
@@ -25,7 +26,7 @@ if [ "${1:-}" = "--inner" ]; then
     done
     grep "^export done" "$LOG" || { echo "FAIL: the export did not finish" >&2; cat "$WORK/editor.err" >&2; exit 1; }
     grep -q "^export done ok" "$LOG" || { echo "FAIL: the export failed" >&2; exit 1; }
-    # The dialog showed the child's progress while it ran.
+    # The dialog showed the export's progress while it ran.
     grep -Eq "^export progress [1-9][0-9]*/91$" "$LOG" || { echo "FAIL: no progress was shown" >&2; grep "^export" "$LOG" >&2; exit 1; }
     # Copy the frame at the playhead (0 s) to the clipboard; read it back with xclip.
     xdotool key --clearmodifiers ctrl+shift+c
@@ -55,6 +56,11 @@ echo "exported: $frames frames at $rate"
 [ "$frames" = 91 ] || { echo "FAIL: expected 91 frames, got $frames" >&2; exit 1; }
 [ "$rate" = "30/1" ] || { echo "FAIL: expected 30 fps, got $rate" >&2; exit 1; }
 "$BIN" render "$WORK/hopper.simplicia.json" -o "$WORK/reference.mp4" --quiet
+if ! cmp "$WORK/hopper.mp4" "$WORK/reference.mp4"; then
+    echo "FAIL: the exported file differs from simplicia render's" >&2
+    exit 1
+fi
+echo "PASS: the editor's export is byte for byte simplicia render's"
 ffmpeg -v error -i "$WORK/hopper.mp4" -f framemd5 "$WORK/export.md5"
 ffmpeg -v error -i "$WORK/reference.mp4" -f framemd5 "$WORK/reference.md5"
 if ! diff <(grep -v '^#' "$WORK/export.md5") <(grep -v '^#' "$WORK/reference.md5") >/dev/null; then

@@ -147,26 +147,24 @@ else
     fail "a full render after the kills failed or left a temporary"
 fi
 
-# A stale temporary of a process that is gone is cleared by the next render into that folder (once render calls
-# removeStaleTemporaries, src/core/file_io.h); a live process's temporary is kept.
-if grep -q removeStaleTemporaries "$src/src/app/cmd_render.cpp" 2>/dev/null; then
-    sleep 30 &
-    live=$!
-    dead=$(sh -c 'echo $$')
-    : >"$work/mp4/.old.simplicia-tmp-$dead.mp4"
-    : >"$work/mp4/.busy.simplicia-tmp-$live.mp4"
-    "$bin" render "$src/examples/hopper_caricature.simplicia.json" -o "$work/mp4/still.png" --backend cpu --quiet
-    if [ -e "$work/mp4/.old.simplicia-tmp-$dead.mp4" ]; then
-        fail "a stale temporary (dead process $dead) was not cleared"
-    elif [ ! -e "$work/mp4/.busy.simplicia-tmp-$live.mp4" ]; then
-        fail "a live process's temporary was removed"
-    else
-        pass
-    fi
-    kill "$live" 2>/dev/null
-    wait "$live" 2>/dev/null
-    rm -f "$work/mp4/.busy.simplicia-tmp-$live.mp4"
+# A stale temporary of a process that is gone is cleared by the next render into that folder (render's planning
+# calls removeStaleTemporaries, src/core/file_io.h); a live process's temporary is kept.
+sleep 30 &
+live=$!
+dead=$(sh -c 'echo $$')
+: >"$work/mp4/.old.simplicia-tmp-$dead.mp4"
+: >"$work/mp4/.busy.simplicia-tmp-$live.mp4"
+"$bin" render "$src/examples/hopper_caricature.simplicia.json" -o "$work/mp4/still.png" --backend cpu --quiet
+if [ -e "$work/mp4/.old.simplicia-tmp-$dead.mp4" ]; then
+    fail "a stale temporary (dead process $dead) was not cleared"
+elif [ ! -e "$work/mp4/.busy.simplicia-tmp-$live.mp4" ]; then
+    fail "a live process's temporary was removed"
+else
+    pass
 fi
+kill "$live" 2>/dev/null
+wait "$live" 2>/dev/null
+rm -f "$work/mp4/.busy.simplicia-tmp-$live.mp4"
 
 # --- unwritable folder and full disk -------------------------------------------------------------------------
 # expect_refused NAME DIR -- CMD...: exit 2 (or 1 when $allow_internal is set: a write that fails midway is

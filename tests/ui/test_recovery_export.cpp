@@ -1,4 +1,4 @@
-// Autosave / recovery files and the export job's `simplicia render` arguments, without a window.
+// Autosave / recovery files and the export job (in process, through the export library), without a window.
 #include "ui/export_job.h"
 #include "ui/recovery.h"
 
@@ -8,6 +8,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -95,25 +96,111 @@ TEST(Recovery, RoundTripKeepsTheProjectAndItsImagePaths)
     fs::remove_all(dir);
 }
 
-TEST(Export, RenderArguments)
+TEST(Export, OptionsAreThoseOfSimpliciaRender)
 {
     ExportRequest video;
     video.output = "/out/clip.mp4";
     video.quality = 90;
-    EXPECT_EQ(renderArguments("/s/p.json", video),
-              (std::vector<std::string>{"render", "/s/p.json", "-o", "/out/clip.mp4", "--quality", "90"}));
+    ExportOptions o = exportOptions(video);
+    EXPECT_EQ(o.output, "/out/clip.mp4");
+    EXPECT_EQ(o.quality, 90);
+    EXPECT_EQ(o.size, "");
+    EXPECT_FALSE(o.fps);
+    EXPECT_FALSE(o.time);
+    EXPECT_EQ(o.backend, "auto");
+    EXPECT_TRUE(o.quiet);
     video.width = 640;
     video.height = 360;
     video.fps = 24.0;
-    EXPECT_EQ(renderArguments("/s/p.json", video),
-              (std::vector<std::string>{"render", "/s/p.json", "-o", "/out/clip.mp4", "--size", "640x360", "--fps",
-                                        "24", "--quality", "90"}));
+    o = exportOptions(video);
+    EXPECT_EQ(o.size, "640x360");
+    EXPECT_EQ(o.fps, 24.0);
     ExportRequest still;
     still.output = "/out/f.exr";
     still.still = true;
-    still.time = 0.5;
-    EXPECT_EQ(renderArguments("/s/p.json", still),
-              (std::vector<std::string>{"render", "/s/p.json", "-o", "/out/f.exr", "--time", "0.5"}));
+    still.time = 0.1; // not a binary fraction: passed as the double itself, not as text
+    still.quality = 10;
+    o = exportOptions(still);
+    EXPECT_EQ(o.time, 0.1);
+    EXPECT_EQ(o.quality, video::kDefaultQuality); // a still takes no --quality
+    EXPECT_FALSE(o.fps);
+}
+
+/// Waits for the job (at most `seconds`); true when it finished.
+bool waitFor(const ExportJob& job, double seconds)
+{
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    while (!job.finished() && std::chrono::steady_clock::now() < end) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return job.finished();
+}
+
+std::vector<std::string> filesIn(const fs::path& dir)
+{
+    std::vector<std::string> names;
+    for (const auto& entry : fs::directory_iterator(dir)) {
+        names.push_back(entry.path().filename().string());
+    }
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+class ExportJobTest : public ::testing::Test {
+protected:
+    void SetUp() override
+    {
+        m_dir = fs::temp_directory_path() / ("simplicia-export-job-test-" + std::to_string(::getpid()));
+        fs::remove_all(m_dir);
+        fs::create_directories(m_dir);
+        auto loaded = loadProject(fs::path(SIMPLICIA_SOURCE_DIR) / "examples/hopper_animated.simplicia.json");
+        ASSERT_TRUE(loaded) << loaded.error().message;
+        m_project = loaded->project;
+    }
+    void TearDown() override { fs::remove_all(m_dir); }
+
+    fs::path m_dir;
+    Project m_project;
+};
+
+TEST_F(ExportJobTest, ExportsInProcessReportingEveryFrame)
+{
+    ExportRequest request;
+    request.output = m_dir / "frame_%04d.png";
+    request.width = 64;
+    request.height = 75;
+    request.fps = 5.0; // 3 s: frames 0..15
+    ExportJob job;
+    std::string error;
+    ASSERT_TRUE(job.start(m_project, request, error)) << error;
+    ASSERT_TRUE(waitFor(job, 120.0));
+    EXPECT_EQ(job.result(), "");
+    EXPECT_EQ(job.total(), 16);
+    EXPECT_EQ(job.done(), 16);
+    const std::vector<std::string> files = filesIn(m_dir);
+    ASSERT_EQ(files.size(), 16u); // the frames and nothing else (no temporary)
+    EXPECT_EQ(files.front(), "frame_0000.png");
+    EXPECT_EQ(files.back(), "frame_0015.png");
+}
+
+TEST_F(ExportJobTest, CancelLeavesNoVideoAndRefusalsComeBackAsResults)
+{
+    ExportRequest request;
+    request.output = m_dir / "clip.mp4";
+    ExportJob job;
+    std::string error;
+    ASSERT_TRUE(job.start(m_project, request, error)) << error;
+    job.cancel();
+    ASSERT_TRUE(waitFor(job, 120.0));
+    EXPECT_EQ(job.result(), "cancelled");
+    EXPECT_TRUE(filesIn(m_dir).empty()); // neither the clip nor its temporary
+
+    request.output = m_dir / "clip.unknownext";
+    ASSERT_TRUE(job.start(m_project, request, error)) << error;
+    ASSERT_TRUE(waitFor(job, 60.0));
+    EXPECT_EQ(job.result(), (m_dir / "clip.unknownext").string() +
+                                ": unknown output format '.unknownext' (use .png, .jpg, .tif or .exr, "
+                                "DIR/frame_%04d.png for a sequence, or .mp4, .webm, .gif)");
 }
 
 } // namespace

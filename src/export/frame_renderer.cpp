@@ -1,4 +1,4 @@
-#include "app/frame_renderer.h"
+#include "export/frame_renderer.h"
 
 #ifdef SIMPLICIA_HAVE_GL
 #include "render/gl_renderer.h"
@@ -6,7 +6,7 @@
 
 #include <cstdio>
 
-namespace simplicia::app {
+namespace simplicia {
 
 namespace {
 
@@ -97,4 +97,4 @@ Expected<std::unique_ptr<FrameRenderer>> makeFrameRenderer(const std::string& ba
     return std::unique_ptr<FrameRenderer>(std::make_unique<CpuFrameRenderer>(clip));
 }
 
-} // namespace simplicia::app
+} // namespace simplicia

@@ -1,12 +1,13 @@
 #pragma once
-// The renderer behind `simplicia render`: the GL one when a context can be had, or the CPU twin.
+// The renderer behind every export (`simplicia render`, the editor): the GL one when a context can be had, or the CPU
+// twin.
 #include "core/expected.h"
 #include "core/frame.h"
 
 #include <memory>
 #include <string>
 
-namespace simplicia::app {
+namespace simplicia {
 
 class FrameRenderer {
 public:
@@ -23,4 +24,4 @@ public:
 Expected<std::unique_ptr<FrameRenderer>> makeFrameRenderer(const std::string& backend, bool quiet,
                                                            bool floatOutput = false, bool clip = false);
 
-} // namespace simplicia::app
+} // namespace simplicia

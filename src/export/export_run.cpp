@@ -1,0 +1,255 @@
+// Running an export: frames rendered one by one and handed to the image writer or the video encoder.
+#include "export/export.h"
+
+#include "core/file_io.h"
+#include "core/frame.h"
+#include "core/image_io.h"
+#include "export/frame_renderer.h"
+#include "video/frame_ops.h"
+#include "video/stmap.h"
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+
+namespace simplicia {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+using Result = std::expected<ExportOutcome, ExportError>;
+
+std::unexpected<ExportError> refused(std::string message)
+{
+    return std::unexpected(ExportError{std::move(message), false});
+}
+
+std::unexpected<ExportError> failedMidway(std::string message)
+{
+    return std::unexpected(ExportError{std::move(message), true});
+}
+
+/// The frames of one export: rendered by the backend, fitted to the output size; and the UV maps beside them.
+class FrameSource {
+public:
+    FrameSource(const ExportPlan& plan, const ProjectImages& images, FrameRenderer& backend,
+                const ExportCallbacks& callbacks)
+        : m_plan(plan)
+        , m_images(images)
+        , m_backend(backend)
+        , m_callbacks(callbacks)
+    {
+    }
+
+    bool cancelled() const { return m_callbacks.cancel != nullptr && m_callbacks.cancel->load(); }
+
+    void log(const std::string& line) const
+    {
+        if (m_callbacks.log) {
+            m_callbacks.log(line);
+        }
+    }
+
+    void progress(std::int64_t done, std::int64_t total) const
+    {
+        if (m_callbacks.progress) {
+            m_callbacks.progress(done, total);
+        }
+    }
+
+    /// The frame at t, fitted to the output size.
+    Image frameAt(double t)
+    {
+        const auto start = std::chrono::steady_clock::now();
+        FrameStats stats;
+        Image frame = m_backend.render(m_plan.project, m_images, t, &stats);
+        const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+        if (m_plan.options.stats) {
+            std::string mirrored;
+            for (const std::string& id : flowDroppedFeatures(m_plan.project, t)) {
+                mirrored += (mirrored.empty() ? ", mirrored (not in the flow): " : ", ") + id;
+            }
+            char line[160];
+            std::snprintf(line, sizeof line, "frame t=%g: %lld triangles, %lld folded, %.1f ms (%s)", t,
+                          static_cast<long long>(stats.triangles), static_cast<long long>(stats.folded), ms,
+                          m_backend.name());
+            log(line + mirrored);
+        }
+        if (frame.width != m_plan.width || frame.height != m_plan.height) {
+            const glm::dvec4& bg = m_images.canvas.background;
+            const glm::vec4 pad(static_cast<float>(bg.r * bg.a), static_cast<float>(bg.g * bg.a),
+                                static_cast<float>(bg.b * bg.a), static_cast<float>(bg.a));
+            frame = video::fitImage(frame, m_plan.width, m_plan.height, pad);
+        }
+        return frame;
+    }
+
+    Expected<void> writeStmap(std::int64_t k, double t)
+    {
+        if (!m_plan.stmapPattern && m_plan.options.stmap.empty()) {
+            return {};
+        }
+        const std::string path = m_plan.stmapPattern ? m_plan.stmapPattern->format(k) : m_plan.options.stmap;
+        return video::writeExrFloat(path, video::stmapImage(m_plan.project, m_images, t));
+    }
+
+private:
+    const ExportPlan& m_plan;
+    const ProjectImages& m_images;
+    FrameRenderer& m_backend;
+    const ExportCallbacks& m_callbacks;
+};
+
+Result exportStill(const ExportPlan& plan, FrameSource& frames)
+{
+    const Image frame = frames.frameAt(plan.stillTime);
+    if (frames.cancelled()) {
+        return ExportOutcome::Cancelled;
+    }
+    if (auto written = writeImage(plan.options.output, frame); !written) {
+        return refused(written.error().message);
+    }
+    if (auto s = frames.writeStmap(0, plan.stillTime); !s) {
+        return refused(s.error().message);
+    }
+    return ExportOutcome::Done;
+}
+
+Result exportSequence(const ExportPlan& plan, FrameSource& frames)
+{
+    const std::int64_t total = plan.last - plan.first + 1;
+    frames.progress(0, total);
+    for (std::int64_t k = plan.first; k <= plan.last; ++k) {
+        if (frames.cancelled()) {
+            return ExportOutcome::Cancelled;
+        }
+        const double t = plan.project.frameTime(k);
+        const Image frame = frames.frameAt(t);
+        if (frames.cancelled()) {
+            return ExportOutcome::Cancelled; // the frame in progress is not written
+        }
+        // writeImage is atomic: a frame file is either complete or absent.
+        if (auto w = writeImage(plan.pattern->format(k), frame); !w) {
+            return failedMidway(w.error().message);
+        }
+        if (auto s = frames.writeStmap(k, t); !s) {
+            return failedMidway(s.error().message);
+        }
+        frames.progress(k - plan.first + 1, total);
+    }
+    return ExportOutcome::Done;
+}
+
+Result exportVideo(const ExportPlan& plan, FrameSource& frames, bool alpha)
+{
+    const std::string& output = plan.options.output;
+    auto file = AtomicFile::create(output);
+    if (!file) {
+        return refused(output + ": cannot write (" + file.error().message + ")");
+    }
+    video::VideoOptions options;
+    options.width = plan.width;
+    options.height = plan.height;
+    options.fps = plan.project.fps;
+    options.quality = plan.options.quality;
+    options.preset = plan.options.preset;
+    options.alpha = alpha;
+    if (!plan.options.audio.empty()) {
+        options.audio = plan.options.audio;
+        options.audioStart = plan.project.frameTime(plan.first);
+        options.audioDuration = static_cast<double>(plan.last - plan.first + 1) / plan.project.fps;
+    }
+    auto encoder = video::openVideoEncoder(file->temporary(), plan.videoFormat, options);
+    if (!encoder) {
+        return refused(output + ": " + encoder.error().message);
+    }
+    video::VideoEncoder& enc = **encoder;
+    if (!plan.options.quiet && (enc.paddedWidth() != plan.width || enc.paddedHeight() != plan.height)) {
+        char line[160];
+        std::snprintf(line, sizeof line, "simplicia: note: %dx%d padded to %dx%d (yuv420p needs even sizes)",
+                      plan.width, plan.height, enc.paddedWidth(), enc.paddedHeight());
+        frames.log(line);
+    }
+    const std::int64_t count = plan.last - plan.first + 1;
+    // A GIF's one palette comes from frames sampled evenly across the clip, rendered before the clip itself.
+    const std::int64_t samples = enc.wantsPaletteSamples() ? std::min<std::int64_t>(count, 12) : 0;
+    const std::int64_t total = count + samples;
+    // Leaving early closes the partial file (the encoder) and removes it (the AtomicFile), in that order.
+    const auto stop = [&](Result result) {
+        encoder->reset();
+        file->abandon();
+        return result;
+    };
+    frames.progress(0, total);
+    for (std::int64_t s = 0; s < samples; ++s) {
+        if (frames.cancelled()) {
+            return stop(ExportOutcome::Cancelled);
+        }
+        const std::int64_t k = plan.first + (samples > 1 ? s * (count - 1) / (samples - 1) : 0);
+        if (auto e = enc.addPaletteSample(frames.frameAt(plan.project.frameTime(k))); !e) {
+            return stop(failedMidway(output + ": " + e.error().message));
+        }
+        frames.progress(s + 1, total);
+    }
+    for (std::int64_t k = plan.first; k <= plan.last; ++k) {
+        if (frames.cancelled()) {
+            return stop(ExportOutcome::Cancelled);
+        }
+        const double t = plan.project.frameTime(k);
+        if (auto e = enc.addFrame(frames.frameAt(t)); !e) {
+            return stop(failedMidway(output + ": " + e.error().message));
+        }
+        if (auto s = frames.writeStmap(k, t); !s) {
+            return stop(failedMidway(s.error().message));
+        }
+        frames.progress(samples + k - plan.first + 1, total);
+    }
+    if (frames.cancelled()) {
+        return stop(ExportOutcome::Cancelled);
+    }
+    if (auto e = enc.finish(); !e) {
+        return stop(failedMidway(output + ": " + e.error().message));
+    }
+    encoder->reset();
+    if (auto committed = file->commit(); !committed) {
+        return failedMidway(output + ": cannot write (" + committed.error().message + ")");
+    }
+    return ExportOutcome::Done;
+}
+
+} // namespace
+
+Result runExport(const ExportPlan& plan, const ExportCallbacks& callbacks)
+{
+    // Float framebuffers for outputs that keep more than 8 bits (EXR, TIFF written at 16 bits).
+    std::string ext = fs::path(plan.options.output).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    const bool floatOutput = plan.kind != OutputKind::Video && (ext == ".exr" || ext == ".tif" || ext == ".tiff");
+    auto renderer =
+        makeFrameRenderer(plan.options.backend, plan.options.quiet, floatOutput, plan.kind != OutputKind::Still);
+    if (!renderer) {
+        return refused(renderer.error().message);
+    }
+    auto images = loadProjectImages(plan.project);
+    if (!images) {
+        return refused(plan.source + ": " + images.error().message);
+    }
+    FrameSource frames(plan, *images, **renderer, callbacks);
+    switch (plan.kind) {
+    case OutputKind::Still:
+        return exportStill(plan, frames);
+    case OutputKind::Sequence:
+        return exportSequence(plan, frames);
+    case OutputKind::Video:
+        break;
+    }
+    const bool alpha = plan.videoFormat == video::VideoFormat::Webm &&
+                       (images->canvas.background.a < 1.0 || plan.project.defaults.border == Border::Transparent);
+    return exportVideo(plan, frames, alpha);
+}
+
+} // namespace simplicia
