@@ -28,21 +28,11 @@ std::string defaultBackend()
     return "auto";
 }
 
-struct RenderArgs {
+/// The command's arguments: the export's options (bound to the options below by name) and the project file.
+struct RenderArgs : ExportOptions {
     std::string project;
-    std::string output;
-    std::optional<double> time;
-    std::optional<long long> frame;
-    std::string frames;
-    std::string size;
-    std::optional<double> fps;
-    int quality = video::kDefaultQuality;
-    std::string preset = "medium";
-    std::string audio;
-    std::string stmap;
-    std::string backend = defaultBackend();
-    bool stats = false;
-    bool quiet = false;
+
+    RenderArgs() { backend = defaultBackend(); }
 };
 
 // Set by SIGINT / SIGTERM; the export checks it between frames.
@@ -79,25 +69,6 @@ private:
     struct sigaction m_oldTerm{};
 };
 
-ExportOptions exportOptions(const RenderArgs& args)
-{
-    ExportOptions o;
-    o.output = args.output;
-    o.time = args.time;
-    o.frame = args.frame;
-    o.frames = args.frames;
-    o.size = args.size;
-    o.fps = args.fps;
-    o.quality = args.quality;
-    o.preset = args.preset;
-    o.audio = args.audio;
-    o.stmap = args.stmap;
-    o.backend = args.backend;
-    o.stats = args.stats;
-    o.quiet = args.quiet;
-    return o;
-}
-
 int runRender(const RenderArgs& args)
 {
     auto loaded = loadProject(args.project);
@@ -109,7 +80,7 @@ int runRender(const RenderArgs& args)
             std::fprintf(stderr, "simplicia: warning: %s\n", w.c_str());
         }
     }
-    auto plan = planExport(std::move(loaded->project), args.project, exportOptions(args));
+    auto plan = planExport(std::move(loaded->project), args.project, static_cast<const ExportOptions&>(args));
     if (!plan) {
         return badInput(plan.error().message);
     }
