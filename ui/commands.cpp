@@ -132,20 +132,6 @@ int featureIndex(const Project& project, const std::string& id)
     return -1;
 }
 
-std::string uniqueFeatureId(const Project& project, const std::string& base)
-{
-    const std::string stem = base.empty() ? std::string("feature") : base;
-    if (featureIndex(project, stem) < 0) {
-        return stem;
-    }
-    for (int n = 2;; ++n) {
-        std::string candidate = stem + "-" + std::to_string(n);
-        if (featureIndex(project, candidate) < 0) {
-            return candidate;
-        }
-    }
-}
-
 // --- AddFeature ---
 
 AddFeature::AddFeature(Feature feature, std::optional<std::size_t> index)
@@ -786,8 +772,8 @@ Expected<void> SetKeyMotion::apply(Project& project) const
     if (m_motion == Motion::Rigid && f->kind == SimplexKind::Point) {
         return fail("feature \"" + m_featureId + "\": rigid motion needs a line or a triangle");
     }
-    if (m_spin < -1000000 || m_spin > 1000000) {
-        return fail("spin must be at most 1000000 turns either way");
+    if (m_spin < -kMaxSpin || m_spin > kMaxSpin) {
+        return fail("spin must be at most " + std::to_string(kMaxSpin) + " turns either way");
     }
     f->target[*i].motion = m_motion;
     f->target[*i].spin = m_spin;
@@ -812,7 +798,7 @@ Expected<void> SetBlendWeights::apply(Project& project) const
         if (project.image(id) == nullptr) {
             return fail("no image \"" + id + "\"");
         }
-        if (!std::isfinite(w) || w < 0.0 || w > 1e9) {
+        if (!std::isfinite(w) || w < 0.0 || w > kMaxBlendWeight) {
             return fail("a blend weight must be in [0, 1e9]");
         }
         any = any || w > 0.0;

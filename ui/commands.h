@@ -49,8 +49,6 @@ private:
 /// Empty when the project would load; otherwise the loader's message ("JSON.PATH: what is wrong").
 Expected<void> validateProject(const Project& project);
 
-/// `base` if no feature has that id, else `base-2`, `base-3`, ...
-std::string uniqueFeatureId(const Project& project, const std::string& base);
 /// Index of the feature with this id, or -1.
 int featureIndex(const Project& project, const std::string& id);
 

@@ -189,16 +189,10 @@ void computeOverlays(Editor& e)
             // The renderer's own lattice (WarpCache, as GlRenderer builds it), so the outline matches the count.
             const ForwardGrid& grid = e.overlayCache.grid(p, *e.images, layer);
             for (std::size_t t = 0; t + 2 < grid.indices.size(); t += 3) {
-                const Vec2 r0 = grid.rest[grid.indices[t]];
-                const Vec2 r1 = grid.rest[grid.indices[t + 1]];
-                const Vec2 r2 = grid.rest[grid.indices[t + 2]];
-                const Vec2 m0 = grid.moved[grid.indices[t]];
-                const Vec2 m1 = grid.moved[grid.indices[t + 1]];
-                const Vec2 m2 = grid.moved[grid.indices[t + 2]];
-                const double rest = signedArea2(r0, r1, r2);
-                const double moved = signedArea2(m0, m1, m2);
-                if (rest * moved <= 0.0 && e.foldTriangles.size() < 3 * 200000) {
-                    e.foldTriangles.insert(e.foldTriangles.end(), {m0, m1, m2});
+                if (isFolded(grid, t) && e.foldTriangles.size() < 3 * 200000) {
+                    e.foldTriangles.insert(e.foldTriangles.end(), {grid.moved[grid.indices[t]],
+                                                                   grid.moved[grid.indices[t + 1]],
+                                                                   grid.moved[grid.indices[t + 2]]});
                 }
             }
         }

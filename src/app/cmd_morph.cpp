@@ -77,10 +77,7 @@ int runMorph(const MorphArgs& args)
         if (id.empty()) {
             id = "face";
         }
-        std::string unique = id;
-        for (int n = 2; used.count(unique) != 0; ++n) {
-            unique = id + "-" + std::to_string(n);
-        }
+        const std::string unique = uniqueId(id, [&](const std::string& s) { return used.count(s) != 0; });
         used.insert(unique);
         ids.push_back(unique);
     }

@@ -104,6 +104,28 @@ ForwardGrid makeLattice(const std::vector<double>& xs, const std::vector<double>
     return makeRectilinearLattice(xs, ys, imageW, imageH);
 }
 
+/// How far a clamped rest lattice reaches beyond each edge of the image, in image pixels: past the canvas's
+/// preimage under the placement (the rest grid must at least cover what the canvas sees of the image), by the
+/// margin of `marginLevel` (the margin doubles per level).
+struct LatticeReach {
+    double left = 0.0, right = 0.0, top = 0.0, bottom = 0.0;
+};
+
+LatticeReach clampedReach(int imageW, int imageH, int canvasW, int canvasH, const Placement& placement, double spacing,
+                          int marginLevel)
+{
+    double minX = 0.0, minY = 0.0, maxX = imageW, maxY = imageH;
+    for (Vec2 c : {Vec2(0, 0), Vec2(canvasW, 0), Vec2(0, canvasH), Vec2(canvasW, canvasH)}) {
+        const Vec2 p = placement.applyInverse(c);
+        minX = std::min(minX, p.x);
+        minY = std::min(minY, p.y);
+        maxX = std::max(maxX, p.x);
+        maxY = std::max(maxY, p.y);
+    }
+    const double margin = std::max(16.0 * spacing, 0.25 * std::max(imageW, imageH)) * std::ldexp(1.0, marginLevel);
+    return {margin - minX, margin + maxX - imageW, margin - minY, margin + maxY - imageH};
+}
+
 } // namespace
 
 void moveGrid(ForwardGrid& grid, const Placement& placement, const TranslationField& field)
@@ -134,18 +156,9 @@ ForwardGrid makeGridLattice(int imageW, int imageH, int canvasW, int canvasH, co
     if (options.border == Border::Transparent) {
         return makeLattice(latticeLines(imageW, s, 0, 0), latticeLines(imageH, s, 0, 0), imageW, imageH);
     }
-    // The canvas seen from the image: the rest grid must at least cover the canvas's preimage.
-    double minX = 0.0, minY = 0.0, maxX = imageW, maxY = imageH;
-    for (Vec2 c : {Vec2(0, 0), Vec2(canvasW, 0), Vec2(0, canvasH), Vec2(canvasW, canvasH)}) {
-        const Vec2 p = placement.applyInverse(c);
-        minX = std::min(minX, p.x);
-        minY = std::min(minY, p.y);
-        maxX = std::max(maxX, p.x);
-        maxY = std::max(maxY, p.y);
-    }
-    const double margin = std::max(16.0 * s, 0.25 * std::max(imageW, imageH)) * std::ldexp(1.0, marginLevel);
-    return makeLattice(latticeLines(imageW, s, margin - minX, margin + maxX - imageW),
-                       latticeLines(imageH, s, margin - minY, margin + maxY - imageH), imageW, imageH);
+    const LatticeReach r = clampedReach(imageW, imageH, canvasW, canvasH, placement, s, marginLevel);
+    return makeLattice(latticeLines(imageW, s, r.left, r.right), latticeLines(imageH, s, r.top, r.bottom), imageW,
+                       imageH);
 }
 
 ForwardGrid buildForwardGrid(int imageW, int imageH, int canvasW, int canvasH, const Placement& placement,
@@ -162,16 +175,19 @@ ForwardGrid buildForwardGrid(int imageW, int imageH, int canvasW, int canvasH, c
     return g;
 }
 
+bool isFolded(const ForwardGrid& grid, std::size_t first)
+{
+    const auto a = grid.indices[first], b = grid.indices[first + 1], c = grid.indices[first + 2];
+    const double restArea = signedArea2(grid.rest[a], grid.rest[b], grid.rest[c]);
+    const double movedArea = signedArea2(grid.moved[a], grid.moved[b], grid.moved[c]);
+    return restArea * movedArea <= 0.0;
+}
+
 std::int64_t countFoldedTriangles(const ForwardGrid& grid)
 {
     std::int64_t folded = 0;
     for (std::size_t t = 0; t + 2 < grid.indices.size(); t += 3) {
-        const auto a = grid.indices[t], b = grid.indices[t + 1], c = grid.indices[t + 2];
-        const double restArea = signedArea2(grid.rest[a], grid.rest[b], grid.rest[c]);
-        const double movedArea = signedArea2(grid.moved[a], grid.moved[b], grid.moved[c]);
-        if (restArea * movedArea <= 0.0) {
-            ++folded;
-        }
+        folded += isFolded(grid, t) ? 1 : 0;
     }
     return folded;
 }
@@ -240,17 +256,9 @@ ForwardGrid makeAdaptiveLattice(int imageW, int imageH, int canvasW, int canvasH
         xs = adaptiveRootLines(imageW, s, coarse, 0, 0);
         ys = adaptiveRootLines(imageH, s, coarse, 0, 0);
     } else {
-        double minX = 0.0, minY = 0.0, maxX = imageW, maxY = imageH;
-        for (Vec2 c : {Vec2(0, 0), Vec2(canvasW, 0), Vec2(0, canvasH), Vec2(canvasW, canvasH)}) {
-            const Vec2 p = placement.applyInverse(c);
-            minX = std::min(minX, p.x);
-            minY = std::min(minY, p.y);
-            maxX = std::max(maxX, p.x);
-            maxY = std::max(maxY, p.y);
-        }
-        const double margin = std::max(16.0 * s, 0.25 * std::max(imageW, imageH)) * std::ldexp(1.0, marginLevel);
-        xs = adaptiveRootLines(imageW, s, coarse, margin - minX, margin + maxX - imageW);
-        ys = adaptiveRootLines(imageH, s, coarse, margin - minY, margin + maxY - imageH);
+        const LatticeReach r = clampedReach(imageW, imageH, canvasW, canvasH, placement, s, marginLevel);
+        xs = adaptiveRootLines(imageW, s, coarse, r.left, r.right);
+        ys = adaptiveRootLines(imageH, s, coarse, r.top, r.bottom);
     }
     // Source vertices in the image's pixels, to keep cells near features fine.
     const Similarity toImage = placement.inverse();

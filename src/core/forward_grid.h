@@ -69,7 +69,10 @@ bool gridCoversCanvas(const ForwardGrid& grid, int canvasW, int canvasH);
 /// Re-evaluates `moved` for a new field over the same rest lattice.
 void moveGrid(ForwardGrid& grid, const Placement& placement, const TranslationField& field);
 
-/// Number of triangles whose moved orientation is opposite to (or collapsed from) their rest orientation.
+/// True when the triangle at indices[first..first+2] is folded: its moved orientation is opposite to (or collapsed
+/// from) its rest orientation.
+bool isFolded(const ForwardGrid& grid, std::size_t first);
+/// Number of folded triangles (isFolded).
 std::int64_t countFoldedTriangles(const ForwardGrid& grid);
 
 } // namespace simplicia

@@ -1,5 +1,7 @@
 #include "core/project.h"
 
+#include <algorithm>
+
 #include <cmath>
 #include <numbers>
 
@@ -48,6 +50,27 @@ int Project::imageIndex(const std::string& id) const
         }
     }
     return -1;
+}
+
+std::string uniqueId(const std::string& base, const std::function<bool(const std::string&)>& taken)
+{
+    if (!taken(base)) {
+        return base;
+    }
+    for (int n = 2;; ++n) {
+        std::string candidate = base + "-" + std::to_string(n);
+        if (!taken(candidate)) {
+            return candidate;
+        }
+    }
+}
+
+std::string uniqueFeatureId(const Project& project, const std::string& base)
+{
+    return uniqueId(base.empty() ? std::string("feature") : base, [&](const std::string& id) {
+        return std::any_of(project.features.begin(), project.features.end(),
+                           [&](const Feature& f) { return f.id == id; });
+    });
 }
 
 std::filesystem::path Project::resolvedImagePath(const ProjectImage& img) const

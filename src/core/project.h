@@ -6,6 +6,7 @@
 #include <glm/vec4.hpp>
 
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
@@ -15,6 +16,13 @@ namespace simplicia {
 
 /// Longest clip a project may describe, in frames (just under 2 hours at 30 fps).
 inline constexpr std::int64_t kMaxFrames = 216000;
+
+// Limits of a project's values beyond the sizes of image.h, checked by the loader and by the editor's commands
+// (docs/project-format.md lists them).
+inline constexpr double kMaxCoordinate = 1e9;   ///< |x|, |y| of any coordinate and translate, px; scale, |rotate|
+inline constexpr double kMaxBlendWeight = 1e9;  ///< a blend weight: keeps the sum of a key's weights finite
+inline constexpr double kMinGridSpacing = 0.25; ///< px
+inline constexpr int kMaxSpin = 1000000;        ///< whole turns of a rigid key, either way
 
 /// A similarity with its rotation precomputed: p -> (c p.x - s p.y, s p.x + c p.y) + t, c = scale cos, s = scale sin.
 struct Similarity {
@@ -131,6 +139,11 @@ struct Project {
                defaults == o.defaults && features == o.features && blend == o.blend;
     }
 };
+
+/// `base` when `taken(base)` is false, else the first of base-2, base-3, ... that is not taken.
+std::string uniqueId(const std::string& base, const std::function<bool(const std::string&)>& taken);
+/// An id no feature of `project` has: uniqueId of `base` ("feature" when empty).
+std::string uniqueFeatureId(const Project& project, const std::string& base);
 
 std::string_view interpName(Interp i);
 std::string_view motionName(Motion m);

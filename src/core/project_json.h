@@ -18,7 +18,6 @@ namespace simplicia::project_json {
 // makes saved files follow the format's order.
 using Json = nlohmann::ordered_json;
 
-constexpr double kMaxCoordinate = 1e9;                  // |x|, |y| of any coordinate, translate; also scale, |rotate|
 constexpr double kMaxExactInteger = 9007199254740992.0; // 2^53
 
 /// A validation failure: where (JSON path, empty for the top level) and what. Thrown by the checks below and by
@@ -59,7 +58,7 @@ double numberAt(const Json& j, const std::string& path);
 std::int64_t integerAt(const Json& j, const std::string& path);
 const std::string& stringAt(const Json& j, const std::string& path);
 const std::string& nonEmptyStringAt(const Json& j, const std::string& path);
-/// [x, y] with |x|, |y| <= kMaxCoordinate.
+/// [x, y] with |x|, |y| <= kMaxCoordinate (project.h).
 Vec2 coordinateAt(const Json& j, const std::string& path);
 /// The vertex list of a simplex of `kind`.
 std::vector<Vec2> verticesAt(const Json& j, const std::string& path, SimplexKind kind);

@@ -18,11 +18,6 @@ namespace {
 
 using namespace project_json;
 
-// Limits beyond those of project.h / image.h (documented in docs/project-format.md).
-constexpr double kMaxBlendWeight = 1e9; // keeps the sum of a key's weights finite
-constexpr double kMinGridSpacing = 0.25;
-constexpr std::int64_t kMaxSpin = 1000000;
-
 double timeAt(const Json& key, const std::string& path, std::size_t index, double previous)
 {
     const std::string p = childPath(path, "t");

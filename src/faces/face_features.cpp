@@ -419,21 +419,6 @@ Expected<void> addFaceFeatures(Project& project, const std::vector<std::string>&
     const bool alone = project.features.empty();
     const bool haveAnchors = std::any_of(project.features.begin(), project.features.end(),
                                          [](const Feature& f) { return f.group == "anchors"; });
-    const auto unique = [&](const std::string& base) {
-        const auto taken = [&](const std::string& id) {
-            return std::any_of(project.features.begin(), project.features.end(),
-                               [&](const Feature& f) { return f.id == id; });
-        };
-        if (!taken(base)) {
-            return base;
-        }
-        for (int k = 2;; ++k) {
-            const std::string id = base + "-" + std::to_string(k);
-            if (!taken(id)) {
-                return id;
-            }
-        }
-    };
     const WeightKernel kernel = faceKernel(faceWidth(landmarks[0]) * std::hypot(firstToCanvas.c, firstToCanvas.s));
     if (alone) {
         project.defaults.weight = kernel;
@@ -457,7 +442,7 @@ Expected<void> addFaceFeatures(Project& project, const std::vector<std::string>&
         }
     }
     for (Feature& f : buildFaceFeatures(imageIds, landmarks)) {
-        f.id = unique(f.id);
+        f.id = uniqueFeatureId(project, f.id);
         if (!alone) {
             f.weight = kernel;
         }
@@ -472,7 +457,7 @@ Expected<void> addFaceFeatures(Project& project, const std::vector<std::string>&
     }
     if (!haveAnchors) {
         for (Feature& a : buildBorderAnchors(project, canvasWidth, canvasHeight)) {
-            a.id = unique(a.id);
+            a.id = uniqueFeatureId(project, a.id);
             project.features.push_back(std::move(a));
         }
     }
