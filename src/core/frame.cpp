@@ -198,7 +198,7 @@ WarpCache::Entry& WarpCache::update(const Project& project, const ProjectImages&
     const bool sameLattice = e.valid && e.imageW == tex.width && e.imageH == tex.height && e.options.kind == options.kind &&
                              e.canvasW == images.canvas.width && e.canvasH == images.canvas.height &&
                              e.placement == placement && e.options.spacing == options.spacing &&
-                             e.options.border == options.border;
+                             e.options.border == options.border && e.flow == flow;
     if (!sameLattice) {
         e = Entry{};
         e.imageW = tex.width;
@@ -207,6 +207,7 @@ WarpCache::Entry& WarpCache::update(const Project& project, const ProjectImages&
         e.canvasH = images.canvas.height;
         e.placement = placement;
         e.options = options;
+        e.flow = flow; // a flow lattice is rectilinear and refined for the flow: never the forward one
     }
     // Every frame goes through the cache, whatever came before it, so that a frame renders to the same pixels
     // whether it is the first of a shard or the hundredth of a clip (--frames shards concatenate exactly).

@@ -100,6 +100,7 @@ private:
         GridOptions options;
         int marginLevel = 0;
         bool valid = false;
+        bool flow = false; ///< built for the flow mapping
         ForwardGrid grid;
         std::vector<Vec2> placed; ///< rest positions carried onto the canvas
         std::vector<SimplexPair> sources; ///< the pairs the lattice was built for (sources and kernels count)

@@ -180,9 +180,17 @@ TEST(Flow, WarpCacheMatchesTheReferenceFlow)
     ProjectImages images;
     images.canvas = *p.canvas;
     images.images = {Image(96, 96, glm::vec4(1.0f))};
+    // One cache, first asked for the forward grid, then for the flow (the editor switching its mapping): the flow
+    // must get its own lattice.
     WarpCache cache;
+    Project forward = p;
+    forward.defaults.mapping = Mapping::Forward;
+    const std::size_t forwardTriangles = cache.grid(forward, images, frameLayers(forward, 0.0).front()).triangleCount();
     const ImageLayer layer = frameLayers(p, 0.0).front();
     const ForwardGrid& g = cache.grid(p, images, layer);
+    WarpCache fresh;
+    EXPECT_EQ(g.triangleCount(), fresh.grid(p, images, layer).triangleCount());
+    EXPECT_NE(g.triangleCount(), forwardTriangles);
     const VelocityField v(layer.pairs);
     double worst = 0.0;
     for (std::size_t i = 0; i < g.rest.size(); ++i) {
