@@ -18,6 +18,7 @@ add_library(simplicia_core STATIC
     project_writer.cpp
     track.cpp
     frame.cpp
+    warp_point.cpp
     parallel.cpp
 )
 target_include_directories(simplicia_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
