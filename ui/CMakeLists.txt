@@ -60,6 +60,8 @@ endif()
 
 add_library(simplicia_ui STATIC
     editor.cpp
+    input_queue.cpp
+    numeric_field.cpp
     file_browser.cpp
     panel_canvas.cpp
     clipboard_x11.cpp

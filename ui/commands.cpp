@@ -132,6 +132,46 @@ int featureIndex(const Project& project, const std::string& id)
     return -1;
 }
 
+Project withImagePathsFor(const Project& project, const std::filesystem::path& folder, int* rewritten)
+{
+    Project out = project;
+    std::error_code ec;
+    const std::filesystem::path to = std::filesystem::absolute(folder, ec).lexically_normal();
+    int count = 0;
+    for (ProjectImage& img : out.images) {
+        const std::filesystem::path path(img.path);
+        if (path.is_absolute()) {
+            continue;
+        }
+        const std::filesystem::path abs =
+            std::filesystem::absolute(project.resolvedImagePath(img), ec).lexically_normal();
+        const std::filesystem::path rel = abs.lexically_relative(to);
+        const std::string next = rel.empty() ? abs.string() : rel.string();
+        if (next != img.path) {
+            img.path = next;
+            ++count;
+        }
+    }
+    out.baseDir = to;
+    if (rewritten != nullptr) {
+        *rewritten = count;
+    }
+    return out;
+}
+
+std::string imageIdForFile(const std::filesystem::path& file)
+{
+    std::string id = file.stem().string();
+    for (char& c : id) {
+        const bool keep = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' ||
+                          c == '_';
+        if (!keep) {
+            c = '_';
+        }
+    }
+    return id.empty() ? std::string("image") : id;
+}
+
 // --- AddFeature ---
 
 AddFeature::AddFeature(Feature feature, std::optional<std::size_t> index)
@@ -166,8 +206,8 @@ AddImage::AddImage(ProjectImage image)
 
 std::string AddImage::resolvedId(const Project& project) const
 {
-    if (!m_image.id.empty() && project.image(m_image.id) == nullptr) {
-        return m_image.id;
+    if (!m_image.id.empty()) { // a second photo of the same name: "hopper-2"
+        return uniqueId(m_image.id, [&](const std::string& id) { return project.image(id) != nullptr; });
     }
     for (int n = 0;; ++n) {
         std::string id(1, static_cast<char>('a' + n % 26));

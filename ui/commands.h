@@ -49,6 +49,15 @@ private:
 /// Empty when the project would load; otherwise the loader's message ("JSON.PATH: what is wrong").
 Expected<void> validateProject(const Project& project);
 
+/// The project as a file in `folder` would hold it: each relative image path rewritten relative to `folder` (or
+/// made absolute where no relative path leads there), absolute paths kept, baseDir = `folder`. `rewritten`, when
+/// given, counts the paths that changed.
+Project withImagePathsFor(const Project& project, const std::filesystem::path& folder, int* rewritten = nullptr);
+
+/// An image id for a file: its name without extension, letters, digits, '-' and '_' kept, other characters as '_'
+/// ("grace hopper.jpg" -> "grace_hopper"); "image" when nothing is left. Not made unique.
+std::string imageIdForFile(const std::filesystem::path& file);
+
 /// Index of the feature with this id, or -1.
 int featureIndex(const Project& project, const std::string& id);
 
@@ -91,7 +100,8 @@ private:
     std::vector<std::string> m_ids;
 };
 
-/// Adds an image to the project (a morph's next face). An empty or taken id is made unique ("a", "b", ...).
+/// Adds an image to the project (a morph's next face). A taken id gets a suffix ("hopper-2"); an empty one is
+/// "a", "b", ... whichever is free.
 class AddImage : public Command {
 public:
     explicit AddImage(ProjectImage image);

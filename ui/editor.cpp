@@ -9,6 +9,7 @@
 #include "ui/clipboard_x11.h"
 #include "ui/editor_state.h"
 #include "ui/imgui_util.h"
+#include "ui/input_queue.h"
 #include "ui/recovery.h"
 
 #define GLFW_INCLUDE_NONE
@@ -29,7 +30,9 @@
 #include <fstream>
 #include <iterator>
 #include <memory>
+#include <set>
 #include <string_view>
+#include <thread>
 
 #include <unistd.h>
 
@@ -62,6 +65,12 @@ std::string lower(std::string s)
     return s;
 }
 
+/// "PATH: message", unless the message names the path already.
+std::string withPath(const std::filesystem::path& path, const std::string& message)
+{
+    return message.find(path.string()) != std::string::npos ? message : path.string() + ": " + message;
+}
+
 bool isProjectFile(const std::filesystem::path& p)
 {
     return endsWith(lower(p.filename().string()), ".json");
@@ -79,6 +88,7 @@ void resetEditing(Editor& e)
     e.renderedSourceProject.reset();
     e.sourceImage = 0;
     e.fitPending = true;
+    e.fitWholeCanvas = false;
     e.time = 0.0;
     e.playing = false;
     e.selectedKey.reset();
@@ -88,20 +98,18 @@ void resetEditing(Editor& e)
     e.lockedGroups.clear();
 }
 
-/// A new project of the given images (ids a, b, c, ...), relative to the first image's folder.
+/// A new project of the given images (ids named after their files), relative to the first image's folder.
 Project projectFromImages(const std::vector<std::filesystem::path>& paths)
 {
     Project p;
     std::error_code ec;
     const std::filesystem::path first = std::filesystem::absolute(paths.front(), ec);
     p.baseDir = first.parent_path();
-    for (std::size_t i = 0; i < paths.size(); ++i) {
+    for (const std::filesystem::path& path : paths) {
         ProjectImage img;
-        img.id = std::string(1, static_cast<char>('a' + static_cast<int>(i % 26)));
-        if (i >= 26) {
-            img.id += std::to_string(i / 26);
-        }
-        const std::filesystem::path abs = std::filesystem::absolute(paths[i], ec);
+        AddImage add(ProjectImage{imageIdForFile(path), "-", std::nullopt, {}});
+        img.id = add.resolvedId(p);
+        const std::filesystem::path abs = std::filesystem::absolute(path, ec);
         const std::filesystem::path rel = abs.lexically_relative(p.baseDir);
         img.path = (rel.empty() || rel.string().starts_with("..")) ? abs.string() : rel.string();
         p.images.push_back(std::move(img));
@@ -146,6 +154,7 @@ void computeOverlays(Editor& e)
 {
     e.gridLines.clear();
     e.foldTriangles.clear();
+    e.foldMarks.clear();
     // Folds are outlined only when the renderer counted some: the CPU grid costs a full field evaluation.
     if (!e.images || (!e.showGrid && !(e.showFolds && e.stats.folded > 0))) {
         return;
@@ -195,6 +204,20 @@ void computeOverlays(Editor& e)
                                                                    grid.moved[grid.indices[t + 2]]});
                 }
             }
+        }
+    }
+    // Folded triangles are often slivers a pixel wide: a ring marks each 24 px cell that has some.
+    constexpr double kCell = 24.0;
+    std::set<std::pair<long, long>> cells;
+    for (std::size_t i = 0; i + 2 < e.foldTriangles.size(); i += 3) {
+        const Vec2 c = (e.foldTriangles[i] + e.foldTriangles[i + 1] + e.foldTriangles[i + 2]) / 3.0;
+        if (!std::isfinite(c.x) || !std::isfinite(c.y)) {
+            continue;
+        }
+        const std::pair<long, long> cell(std::lround(std::floor(c.x / kCell)), std::lround(std::floor(c.y / kCell)));
+        if (cells.insert(cell).second) {
+            e.foldMarks.push_back((Vec2(static_cast<double>(cell.first), static_cast<double>(cell.second)) + 0.5) *
+                                  kCell);
         }
     }
 }
@@ -364,6 +387,37 @@ void autosave(Editor& e)
     }
 }
 
+/// --test-log: the undo steps, the folds of the shown frame, the selection and whether handles are shown, each
+/// printed when it changes.
+void logState(Editor& e)
+{
+    if (!e.options.testLog) {
+        return;
+    }
+    std::string selection;
+    for (const std::string& id : e.selection) {
+        selection += (selection.empty() ? "" : ",") + id;
+    }
+    char line[1024];
+    std::snprintf(line, sizeof line, "history undo %zu redo %zu\nfolds %lld\nselection %s\nhandles %s\n",
+                  e.history.undoCount(), e.history.redoCount(), static_cast<long long>(e.stats.folded),
+                  selection.empty() ? "-" : selection.c_str(), e.showHandles ? "on" : "off");
+    // Line by line, so that a test sees only what changed.
+    std::size_t start = 0;
+    for (std::size_t i = 0; i < 4; ++i) {
+        const std::string text(line);
+        const std::size_t end = text.find('\n', start);
+        const std::string one = text.substr(start, end - start + 1);
+        std::string& last = e.widgetLog["state" + std::to_string(i)];
+        if (last != one) {
+            last = one;
+            std::fputs(one.c_str(), stdout);
+        }
+        start = end + 1;
+    }
+    std::fflush(stdout);
+}
+
 void logViews(Editor& e, Vec2 sourceMin, Vec2 resultMin)
 {
     if (!e.options.testLog) {
@@ -377,54 +431,6 @@ void logViews(Editor& e, Vec2 sourceMin, Vec2 resultMin)
         e.lastViewLog = line;
         std::fputs(line, stdout);
         std::fflush(stdout);
-    }
-}
-
-/// Key presses since the last frame, from our own GLFW callback: ImGui 1.86 polls key state once per frame, so a
-/// press and release within one frame (a fast typist, or xdotool) would be lost.
-struct KeyPress {
-    int key = 0;
-    int mods = 0;
-};
-std::vector<KeyPress> g_keyPresses;
-GLFWkeyfun g_imguiKeyCallback = nullptr;
-/// Keys pressed since the last frame, and releases of those keys held back until ImGui has seen them down for one
-/// frame (so that ImGui's own Enter, Escape and Ctrl work for quick presses too).
-struct HeldRelease {
-    int key = 0;
-    int scancode = 0;
-    int mods = 0;
-};
-std::vector<int> g_pressedThisFrame;
-std::vector<HeldRelease> g_heldReleases;
-
-void onKey(GLFWwindow* window, int key, int scancode, int action, int mods)
-{
-    if (action == GLFW_PRESS) {
-        g_pressedThisFrame.push_back(key);
-    }
-    const bool hold = action == GLFW_RELEASE &&
-                      std::find(g_pressedThisFrame.begin(), g_pressedThisFrame.end(), key) != g_pressedThisFrame.end();
-    if (hold) {
-        g_heldReleases.push_back({key, scancode, mods});
-    } else if (g_imguiKeyCallback != nullptr) {
-        g_imguiKeyCallback(window, key, scancode, action, mods);
-    }
-    if (action == GLFW_PRESS || (action == GLFW_REPEAT && (key == GLFW_KEY_Z || key == GLFW_KEY_Y))) {
-        g_keyPresses.push_back({key, mods});
-    }
-}
-
-/// After a frame: hand ImGui the releases it has not seen yet.
-void releaseHeldKeys(GLFWwindow* window)
-{
-    g_pressedThisFrame.clear();
-    std::vector<HeldRelease> held;
-    held.swap(g_heldReleases);
-    for (const HeldRelease& r : held) {
-        if (g_imguiKeyCallback != nullptr) {
-            g_imguiKeyCallback(window, r.key, r.scancode, GLFW_RELEASE, r.mods);
-        }
     }
 }
 
@@ -494,8 +500,12 @@ void handleShortcut(Editor& e, const KeyPress& press)
     case GLFW_KEY_P: e.tool = Tool::Point; e.pending.clear(); break;
     case GLFW_KEY_L: e.tool = Tool::Line; e.pending.clear(); break;
     case GLFW_KEY_T: e.tool = Tool::Triangle; e.pending.clear(); break;
-    case GLFW_KEY_F: e.fitPending = true; break;
-    case GLFW_KEY_1: e.view = actualSizeView(e.view, e.paneSize); break;
+    case GLFW_KEY_F: shift ? fitCanvas(e) : fitFace(e); break;
+    case GLFW_KEY_H:
+        e.showHandles = !e.showHandles;
+        e.status = e.showHandles ? "handles shown (H hides them)" : "handles hidden (H shows them)";
+        break;
+    case GLFW_KEY_1: actualSize(e); break;
     case GLFW_KEY_TAB:
         e.viewMode = e.viewMode == ViewMode::SideBySide ? ViewMode::Source
                      : e.viewMode == ViewMode::Source    ? ViewMode::Result
@@ -511,13 +521,23 @@ void handleShortcut(Editor& e, const KeyPress& press)
 
 void handleShortcuts(Editor& e)
 {
-    std::vector<KeyPress> presses;
-    presses.swap(g_keyPresses);
+    const std::vector<KeyPress> presses = takeKeyPresses();
     const ImGuiIO& io = ImGui::GetIO();
-    if (io.WantTextInput || ImGui::IsPopupOpen(nullptr, ImGuiPopupFlags_AnyPopupId)) {
-        return;
+    if (io.WantTextInput || ImGui::GetTopMostPopupModal() != nullptr) {
+        return; // a text field or a modal dialog has the keyboard
     }
     for (const KeyPress& press : presses) {
+        // An open menu (or combo, or context menu) closes on a key: Esc only closes it, a shortcut then acts.
+        if (ImGui::IsPopupOpen(nullptr, ImGuiPopupFlags_AnyPopupId)) {
+            ImGui::ClosePopupToLevel(0, true);
+            if (e.options.testLog) {
+                std::printf("closed menus\n");
+                std::fflush(stdout);
+            }
+            if (press.key == GLFW_KEY_ESCAPE) {
+                continue;
+            }
+        }
         handleShortcut(e, press);
     }
 }
@@ -534,8 +554,8 @@ void drawMenuBar(Editor& e, bool& showShortcuts)
         if (ImGui::BeginMenu("Open recent", !e.settings.recentFiles.empty())) {
             for (const std::string& r : e.settings.recentFiles) {
                 if (ImGui::MenuItem(r.c_str())) {
-                    const std::string path = r; // openPath edits the list
-                    openPath(e, path);
+                    const std::filesystem::path path = r; // opening edits the list
+                    requestOpen(e, {path});
                     break;
                 }
             }
@@ -607,14 +627,17 @@ void drawMenuBar(Editor& e, bool& showShortcuts)
             e.viewMode = ViewMode::Result;
         }
         ImGui::Separator();
-        if (ImGui::MenuItem("Fit", "F")) {
-            e.fitPending = true;
+        if (ImGui::MenuItem("Fit (the face when there is one)", "F")) {
+            fitFace(e);
+        }
+        if (ImGui::MenuItem("Fit the whole canvas", "Shift+F")) {
+            fitCanvas(e);
         }
         if (ImGui::MenuItem("1:1", "1")) {
-            e.view = actualSizeView(e.view, e.paneSize);
+            actualSize(e);
         }
         ImGui::Separator();
-        ImGui::MenuItem("Handles", nullptr, &e.showHandles);
+        ImGui::MenuItem("Handles", "H", &e.showHandles);
         if (ImGui::MenuItem("Grid", "G", &e.showGrid) || ImGui::MenuItem("Folded triangles", nullptr, &e.showFolds)) {
             e.renderedProject.reset();
         }
@@ -693,6 +716,13 @@ void drawShortcutsWindow(bool& open)
     ImGui::End();
 }
 
+/// A key press answering the popup being drawn; not on the frame the popup appears, whose keys were meant for
+/// what opened it (an Enter in a dialog's name field must not dismiss the error it raised).
+bool promptKey(int key)
+{
+    return !ImGui::IsWindowAppearing() && ImGui::IsKeyPressed(key, false);
+}
+
 void drawPrompts(Editor& e)
 {
     if (e.recoveryPromptPending) {
@@ -713,11 +743,10 @@ void drawPrompts(Editor& e)
                         e.doc.path().filename().string().c_str(), recoveryPath(e.doc.path()).string().c_str());
             ImGui::Text("Recover them? The project opens with them, unsaved; undo starts there.");
         }
-        const bool recover = ImGui::Button("Recover (Enter)", ImVec2(150.0f, 0.0f)) ||
-                             ImGui::IsKeyPressed(GLFW_KEY_ENTER, false) || ImGui::IsKeyPressed(GLFW_KEY_R, false);
+        const bool recover = ImGui::Button("Recover (Enter)", ImVec2(150.0f, 0.0f)) || promptKey(GLFW_KEY_ENTER) ||
+                             promptKey(GLFW_KEY_R);
         ImGui::SameLine();
-        const bool discard = ImGui::Button("Discard (Esc)", ImVec2(150.0f, 0.0f)) ||
-                             ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false);
+        const bool discard = ImGui::Button("Discard (Esc)", ImVec2(150.0f, 0.0f)) || promptKey(GLFW_KEY_ESCAPE);
         if (recover && e.recoveryOffer) {
             if (e.doc.path().empty()) {
                 // Whatever this start opened (nothing, or images) gives way to the recovered project.
@@ -749,12 +778,25 @@ void drawPrompts(Editor& e)
         e.errorPopupPending = false;
     }
     if (ImGui::BeginPopupModal("Error", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+        if (e.options.testLog && e.loggedError != e.error) {
+            e.loggedError = e.error;
+            std::string oneLine = e.error;
+            std::replace(oneLine.begin(), oneLine.end(), '\n', ' ');
+            std::printf("error shown %s\n", oneLine.c_str());
+            std::fflush(stdout);
+        }
         ImGui::PushTextWrapPos(ImGui::GetFontSize() * 40.0f);
         ImGui::TextUnformatted(e.error.c_str());
         ImGui::PopTextWrapPos();
-        if (ImGui::Button("OK", ImVec2(120.0f, 0.0f)) || ImGui::IsKeyPressed(GLFW_KEY_ENTER, false)) {
+        if (ImGui::Button("OK (Enter)", ImVec2(120.0f, 0.0f)) || promptKey(GLFW_KEY_ENTER) ||
+            promptKey(GLFW_KEY_ESCAPE)) {
             e.error.clear();
             ImGui::CloseCurrentPopup();
+            if (e.options.testLog) {
+                e.loggedError.clear();
+                std::printf("error dismissed\n");
+                std::fflush(stdout);
+            }
         }
         ImGui::EndPopup();
     }
@@ -763,25 +805,46 @@ void drawPrompts(Editor& e)
         e.closePrompt = false;
     }
     if (ImGui::BeginPopupModal("Unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
-        ImGui::Text("Save the changes to %s before closing?",
-                    e.doc.path().empty() ? "the new project" : e.doc.path().filename().string().c_str());
-        if (ImGui::Button("Save", ImVec2(110.0f, 0.0f))) {
+        const std::string name = e.doc.path().empty() ? "the new project" : e.doc.path().filename().string();
+        const bool opening = e.afterPrompt == AfterPrompt::Open && !e.pendingOpen.empty();
+        if (opening) {
+            ImGui::Text("Save the changes to %s before opening %s?", name.c_str(),
+                        e.pendingOpen.front().filename().string().c_str());
+        } else {
+            ImGui::Text("Save the changes to %s before closing?", name.c_str());
+        }
+        if (e.options.testLog && ImGui::IsWindowAppearing()) {
+            std::printf("prompt unsaved %s\n", opening ? "open" : "quit");
+            std::fflush(stdout);
+        }
+        const auto goOn = [&] { // what the prompt was asked for
+            const AfterPrompt after = std::exchange(e.afterPrompt, AfterPrompt::None);
+            if (after == AfterPrompt::Open) {
+                openFiles(e, std::exchange(e.pendingOpen, {}));
+            } else {
+                e.quit = true;
+            }
+        };
+        if (ImGui::Button("Save (Enter)", ImVec2(130.0f, 0.0f)) || promptKey(GLFW_KEY_ENTER) ||
+            promptKey(GLFW_KEY_S)) {
             ImGui::CloseCurrentPopup();
             if (e.doc.path().empty()) {
-                saveAs(e);
-            } else if (saveTo(e, e.doc.path())) {
-                e.quit = true;
+                saveAs(e); // the action goes on once the project is saved (trySave)
+            } else {
+                saveTo(e, e.doc.path());
             }
         }
         ImGui::SameLine();
-        if (ImGui::Button("Discard", ImVec2(110.0f, 0.0f))) {
+        if (ImGui::Button("Discard (D)", ImVec2(130.0f, 0.0f)) || promptKey(GLFW_KEY_D)) {
             ImGui::CloseCurrentPopup();
             removeRecovery(recoveryPath(e.doc.path()));
-            e.quit = true;
+            goOn();
         }
         ImGui::SameLine();
-        if (ImGui::Button("Cancel", ImVec2(110.0f, 0.0f)) || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) {
+        if (ImGui::Button("Cancel (Esc)", ImVec2(130.0f, 0.0f)) || promptKey(GLFW_KEY_ESCAPE)) {
             ImGui::CloseCurrentPopup();
+            e.afterPrompt = AfterPrompt::None;
+            e.pendingOpen.clear();
         }
         ImGui::EndPopup();
     }
@@ -791,6 +854,7 @@ void drawFrame(Editor& e, bool& showShortcuts)
 {
     // Undo can take an image away: keep the shown one valid before any panel indexes with it.
     e.sourceImage = std::clamp(e.sourceImage, 0, std::max(static_cast<int>(e.doc.project().images.size()) - 1, 0));
+    settleNumericFields(e); // before a shortcut (Ctrl+Z) acts on the history
     handleShortcuts(e);
     drawMenuBar(e, showShortcuts);
     const ImGuiViewport* vp = ImGui::GetMainViewport();
@@ -812,6 +876,7 @@ void drawFrame(Editor& e, bool& showShortcuts)
     drawPrompts(e);
     // The panes' screen rectangles, for tests that click on canvas points.
     logViews(e, e.sourcePaneMin, e.resultPaneMin);
+    logState(e);
     if (e.options.testLog && e.time != e.loggedTime) {
         e.loggedTime = e.time;
         std::printf("time %.6f frame %lld%s\n", e.time, static_cast<long long>(currentFrame(e)),
@@ -873,28 +938,14 @@ void handleDrops(Editor& e)
     }
     std::vector<std::string> dropped;
     dropped.swap(g_dropped);
-    const bool replaces = isProjectFile(dropped.front()) || e.doc.project().images.empty();
-    if (replaces && e.doc.dirty()) {
-        showError(e, "Save or undo the changes before opening another file (dropped: " + dropped.front() + ")");
-        return;
-    }
-    if (isProjectFile(dropped.front())) {
-        openPath(e, dropped.front());
-        return;
-    }
-    if (!e.doc.project().images.empty()) {
+    // Images dropped on a project join it (a morph); a project file, or images on an empty editor, open instead.
+    if (!isProjectFile(dropped.front()) && !e.doc.project().images.empty()) {
         for (const std::string& path : dropped) {
             addImageFile(e, path);
         }
         return;
     }
-    if (dropped.size() == 1) {
-        openPath(e, dropped.front());
-        return;
-    }
-    std::vector<std::filesystem::path> paths(dropped.begin(), dropped.end());
-    e.doc = Document(projectFromImages(paths), {});
-    resetEditing(e);
+    requestOpen(e, std::vector<std::filesystem::path>(dropped.begin(), dropped.end()));
 }
 
 /// SIMPLICIA_FRAME_LOG=PATH: one line per frame, for bench/editor_drag.sh (tab-separated: wall ms since start,
@@ -924,8 +975,12 @@ int runLoop(Editor& e, WindowContext& window)
         return f != nullptr ? std::fclose(f) : 0;
     });
     const auto loopStart = Clock::now();
+    // SIMPLICIA_TEST_FRAME_MS: every frame takes at least this long (a test of input at slow frame rates).
+    const char* slowFrames = std::getenv("SIMPLICIA_TEST_FRAME_MS");
+    const double minFrameMs = slowFrames != nullptr ? std::max(std::atof(slowFrames), 0.0) : 0.0;
     while (!e.quit) {
-        if (e.drag || e.panning || !e.options.captureResult.empty()) {
+        const auto loopFrameStart = Clock::now();
+        if (e.drag || e.panning || !e.options.captureResult.empty() || inputPending()) {
             glfwPollEvents();
         } else if (e.playing) {
             glfwWaitEventsTimeout(0.25 / std::max(e.doc.project().fps, 4.0)); // wake for the next frame
@@ -948,10 +1003,10 @@ int runLoop(Editor& e, WindowContext& window)
         } catch (const std::exception& ex) {
             showError(e, std::string("Internal error while drawing: ") + ex.what());
         }
+        deliverInput(window.window(), ImGui::GetIO().WantTextInput);
         ImGui_ImplOpenGL3_NewFrame();
         ImGui_ImplGlfw_NewFrame();
         ImGui::NewFrame();
-        g_pressedThisFrame.clear(); // a release from now on is after ImGui saw the key down
         const auto uiStart = Clock::now();
         try {
             drawFrame(e, showShortcuts);
@@ -979,7 +1034,12 @@ int runLoop(Editor& e, WindowContext& window)
             imguiMs = msSince(presentStart);
         }
         window.swapBuffers();
-        releaseHeldKeys(window.window());
+        if (minFrameMs > 0.0) {
+            const double left = minFrameMs - msSince(loopFrameStart);
+            if (left > 0.0) {
+                std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(left));
+            }
+        }
         e.presentMs = msSince(presentStart);
         e.frameMs = msSince(frameStart); // the work of one frame, without the wait for events
         if (frameLog) {
@@ -1023,7 +1083,12 @@ int runLoop(Editor& e, WindowContext& window)
 void showError(Editor& e, std::string message)
 {
     std::fprintf(stderr, "simplicia: %s\n", message.c_str());
-    e.error = std::move(message);
+    // A second error before the first was read is shown with it: none goes unseen.
+    if (!e.error.empty() && e.error != message) {
+        e.error += "\n\n" + message;
+    } else {
+        e.error = std::move(message);
+    }
     e.errorPopupPending = true;
 }
 
@@ -1042,13 +1107,12 @@ bool runCommand(Editor& e, const Command& command)
     return true;
 }
 
-bool openPath(Editor& e, const std::filesystem::path& path)
+Expected<void> tryOpen(Editor& e, const std::filesystem::path& path)
 {
     if (isProjectFile(path)) {
         auto loaded = loadProject(path);
         if (!loaded) {
-            showError(e, loaded.error().message);
-            return false;
+            return fail(loaded.error().message);
         }
         for (const std::string& w : loaded->warnings) {
             e.status = "warning: " + w;
@@ -1063,8 +1127,7 @@ bool openPath(Editor& e, const std::filesystem::path& path)
     } else {
         auto info = readImageInfo(path);
         if (!info) {
-            showError(e, path.string() + ": " + info.error().message);
-            return false;
+            return fail(withPath(path, info.error().message));
         }
         e.doc = Document(projectFromImages({path}), {});
     }
@@ -1072,34 +1135,87 @@ bool openPath(Editor& e, const std::filesystem::path& path)
     e.loadedImageList.clear();
     e.images.reset();
     e.status = "opened " + path.string();
+    if (e.options.testLog) {
+        std::printf("opened %s\n", path.string().c_str());
+        std::fflush(stdout);
+    }
+    return {};
+}
+
+bool openPath(Editor& e, const std::filesystem::path& path)
+{
+    auto ok = tryOpen(e, path);
+    if (!ok) {
+        showError(e, ok.error().message);
+        return false;
+    }
     return true;
 }
 
-bool saveTo(Editor& e, const std::filesystem::path& path)
+bool openFiles(Editor& e, const std::vector<std::filesystem::path>& paths)
 {
-    Project p = e.doc.project();
-    std::error_code ec;
-    const std::filesystem::path folder = std::filesystem::absolute(path, ec).parent_path();
-    if (!p.baseDir.empty() && folder != std::filesystem::absolute(p.baseDir, ec)) {
-        showError(e, "Saving into another folder would break the relative image paths; save into " +
-                         p.baseDir.string());
+    if (paths.empty()) {
         return false;
     }
+    if (paths.size() == 1 || isProjectFile(paths.front())) {
+        return openPath(e, paths.front());
+    }
+    for (const std::filesystem::path& path : paths) {
+        if (auto info = readImageInfo(path); !info) {
+            showError(e, withPath(path, info.error().message));
+            return false;
+        }
+    }
+    e.doc = Document(projectFromImages(paths), {});
+    resetEditing(e);
+    e.loadedImageList.clear();
+    e.images.reset();
+    e.status = "opened " + std::to_string(paths.size()) + " images as a new project";
+    return true;
+}
+
+void requestOpen(Editor& e, std::vector<std::filesystem::path> paths)
+{
+    if (paths.empty()) {
+        return;
+    }
+    if (!e.doc.dirty()) {
+        openFiles(e, paths);
+        return;
+    }
+    e.afterPrompt = AfterPrompt::Open;
+    e.pendingOpen = std::move(paths);
+    e.closePrompt = true;
+}
+
+Expected<void> trySave(Editor& e, const std::filesystem::path& path)
+{
+    // A project saved into another folder keeps its images: relative paths are rewritten for the new folder.
+    std::error_code ec;
+    const std::filesystem::path folder = std::filesystem::absolute(path, ec).parent_path();
+    int rewritten = 0;
+    Project p = withImagePathsFor(e.doc.project(), folder, &rewritten);
     auto ok = saveProject(p, path);
     if (!ok) {
-        showError(e, "Cannot save: " + ok.error().message);
-        return false;
+        return fail("Cannot save: " + ok.error().message);
     }
     removeRecovery(recoveryPath(e.doc.path()));
     removeRecovery(recoveryPath(path));
     e.autosaved.reset();
+    if (p.images != e.doc.project().images || p.baseDir != e.doc.project().baseDir) {
+        e.doc.setProject(std::move(p)); // the same pictures, named from the new folder
+    }
     e.doc.setPath(path);
     e.doc.markSaved();
     e.settings.addRecent(path);
     saveSettings(e.settings);
     e.status = "saved " + path.string();
+    if (rewritten > 0) {
+        e.status += " (" + std::to_string(rewritten) + " image path" + (rewritten == 1 ? "" : "s") +
+                    " rewritten relative to " + folder.string() + ")";
+    }
     if (e.options.testLog) {
-        std::printf("saved %s\n", path.string().c_str());
+        std::printf("saved %s rewritten %d\n", path.string().c_str(), rewritten);
         std::fflush(stdout);
     }
     if (!e.options.captureOnSave.empty()) {
@@ -1107,34 +1223,63 @@ bool saveTo(Editor& e, const std::filesystem::path& path)
             showError(e, "Cannot write the capture: " + cap.error().message);
         }
     }
+    // Saving from the unsaved-changes prompt goes on with what the prompt was asked for.
+    const AfterPrompt after = e.afterPrompt;
+    e.afterPrompt = AfterPrompt::None;
+    if (after == AfterPrompt::Quit) {
+        e.quit = true;
+    } else if (after == AfterPrompt::Open) {
+        openFiles(e, std::exchange(e.pendingOpen, {}));
+    }
+    return {};
+}
+
+bool saveTo(Editor& e, const std::filesystem::path& path)
+{
+    auto ok = trySave(e, path);
+    if (!ok) {
+        e.afterPrompt = AfterPrompt::None; // the prompt's action waits for a save that did not happen
+        showError(e, ok.error().message);
+        return false;
+    }
     return true;
 }
 
-bool addImageFile(Editor& e, const std::filesystem::path& path)
+Expected<void> tryAddImageFile(Editor& e, const std::filesystem::path& path)
 {
     auto info = readImageInfo(path);
     if (!info) {
-        showError(e, path.string() + ": " + info.error().message);
-        return false;
+        return fail(withPath(path, info.error().message));
     }
     const Project& p = e.doc.project();
     if (p.images.empty()) {
         e.doc = Document(projectFromImages({path}), {});
         resetEditing(e);
-        return true;
+        return {};
     }
     std::error_code ec;
     const std::filesystem::path abs = std::filesystem::absolute(path, ec);
     const std::filesystem::path rel = abs.lexically_relative(std::filesystem::absolute(p.baseDir, ec));
     ProjectImage img;
+    img.id = imageIdForFile(path);
     img.path = (rel.empty() || rel.string().starts_with("..")) ? abs.string() : rel.string();
     AddImage add(img);
     const std::string id = add.resolvedId(p);
-    if (!runCommand(e, add)) {
-        return false;
+    if (auto ok = e.history.execute(e.doc, add); !ok) {
+        return fail(add.name() + ": " + ok.error().message);
     }
     e.sourceImage = static_cast<int>(e.doc.project().images.size()) - 1;
     e.status = "added image " + id + " (" + img.path + ")";
+    return {};
+}
+
+bool addImageFile(Editor& e, const std::filesystem::path& path)
+{
+    auto ok = tryAddImageFile(e, path);
+    if (!ok) {
+        showError(e, ok.error().message);
+        return false;
+    }
     return true;
 }
 
@@ -1157,6 +1302,7 @@ void openBrowser(Editor& e, BrowserMode mode)
     e.browser.open = true;
     e.browser.mode = mode;
     e.browser.error.clear();
+    e.browser.confirmReplace.clear();
     std::error_code ec;
     if (!e.doc.path().empty()) {
         e.browser.folder = std::filesystem::absolute(e.doc.path(), ec).parent_path();
@@ -1172,12 +1318,48 @@ void openBrowser(Editor& e, BrowserMode mode)
     std::snprintf(e.browser.fileName, sizeof e.browser.fileName, "%s", name.c_str());
 }
 
+void logWidget(Editor& e, const std::string& name, float xFraction)
+{
+    if (!e.options.testLog) {
+        return;
+    }
+    const ImVec2 a = ImGui::GetItemRectMin();
+    const ImVec2 b = ImGui::GetItemRectMax();
+    char line[256];
+    std::snprintf(line, sizeof line, "widget %s %.0f %.0f\n", name.c_str(), a.x + xFraction * (b.x - a.x),
+                  0.5 * (a.y + b.y));
+    std::string& last = e.widgetLog[name];
+    if (last != line) {
+        last = line;
+        std::fputs(line, stdout);
+        std::fflush(stdout);
+    }
+}
+
 void requestQuit(Editor& e)
 {
     if (e.doc.dirty()) {
+        e.afterPrompt = AfterPrompt::Quit;
+        e.pendingOpen.clear();
         e.closePrompt = true;
     } else {
         e.quit = true;
+    }
+}
+
+/// The status after an undo or redo: what was undone, and, for an exaggeration, the factor the face has now (a
+/// notice of the factor before would be stale).
+void undoStatus(Editor& e, const char* verb, const std::string& step)
+{
+    e.status = std::string(verb) + " " + step;
+    if (const std::optional<double> k = currentExaggeration(e); k && step == "Exaggerate") {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, ": exaggeration %.2f", *k);
+        e.status += buf;
+    }
+    if (e.options.testLog) {
+        std::printf("status %s\n", e.status.c_str());
+        std::fflush(stdout);
     }
 }
 
@@ -1185,8 +1367,11 @@ void undo(Editor& e)
 {
     e.drag.reset();
     e.pending.clear();
+    const std::string step = e.history.undoName();
     if (!e.history.undo(e.doc)) {
         e.status = "nothing to undo";
+    } else {
+        undoStatus(e, "undid", step);
     }
     std::erase_if(e.selection, [&](const std::string& id) { return featureIndex(e.doc.project(), id) < 0; });
 }
@@ -1194,8 +1379,11 @@ void undo(Editor& e)
 void redo(Editor& e)
 {
     e.drag.reset();
+    const std::string step = e.history.redoName();
     if (!e.history.redo(e.doc)) {
         e.status = "nothing to redo";
+    } else {
+        undoStatus(e, "redid", step);
     }
     std::erase_if(e.selection, [&](const std::string& id) { return featureIndex(e.doc.project(), id) < 0; });
 }
@@ -1286,7 +1474,7 @@ int runEditor(const EditorOptions& options)
         ImGui_ImplGlfw_InitForOpenGL(e.window, true);
         ImGui_ImplOpenGL3_Init("#version 330 core");
         glfwSetDropCallback(e.window, &onDrop);
-        g_imguiKeyCallback = glfwSetKeyCallback(e.window, &onKey); // chains to ImGui's
+        installInputQueue(e.window); // in front of ImGui's key and character callbacks
 
         if (options.inputs.size() == 1) {
             if (!openPath(e, options.inputs.front()) && !options.captureResult.empty()) {

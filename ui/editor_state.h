@@ -12,6 +12,8 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <set>
@@ -22,6 +24,8 @@
 struct GLFWwindow;
 
 namespace simplicia::ui {
+
+struct Editor;
 
 enum class Tool { Select, Point, Line, Triangle };
 enum class ViewMode { SideBySide, Source, Result };
@@ -35,7 +39,24 @@ struct FileBrowserState {
     BrowserMode mode = BrowserMode::Open;
     std::filesystem::path folder;
     char fileName[512] = {};
-    std::string error;
+    std::string error;          ///< why the last Open / Save did not happen, shown in the browser
+    std::string loggedError;    ///< --test-log: the error last printed
+    bool shown = false;         ///< --test-log: the browser was drawn last frame
+    std::filesystem::path confirmReplace; ///< Save as: the existing file a second Save replaces
+};
+
+/// What the export dialog asks before it starts: a project without duration (a one-frame video, or a still?),
+/// an output that exists (replace it?).
+enum class ExportQuestion { None, NoDuration, Replace };
+
+/// What the unsaved-changes prompt was asked for, done once the changes are saved or discarded.
+enum class AfterPrompt { None, Quit, Open };
+
+/// A typed value of a numeric field (Ctrl+click or double-click to type), applied as one command when the field
+/// is left (Enter, Tab, a click elsewhere); Esc drops it (numeric_field.cpp).
+struct HeldField {
+    unsigned id = 0;                      ///< the ImGui item being typed into
+    std::function<void(Editor&)> apply;   ///< runs the command with the typed value
 };
 
 /// A vertex handle under the mouse or being dragged.
@@ -95,6 +116,13 @@ struct Editor {
     std::unique_ptr<ExportJob> exportJob;
     bool exportReported = false;          ///< the finished job's result went to the status bar
     std::int64_t exportLogged = -1;       ///< --test-log: the progress last printed
+    ExportQuestion exportQuestion = ExportQuestion::None; ///< asked in place of the Export button
+    int exportQuestionFrame = 0;          ///< the ImGui frame it was asked in (its keys answer from the next one)
+    bool exportConfirmedNoDuration = false; ///< a one-frame video of a project without duration was asked for
+    std::filesystem::path exportConfirmedReplace; ///< the existing output the user chose to replace
+    std::string exportNoticeLogged;       ///< --test-log: the size notice last printed
+    std::shared_ptr<struct FoldScan> foldScan; ///< the clip's folded triangles per frame (panel_export.cpp)
+    bool foldScanLogged = false;
 
     // The clipboard (clipboard_x11.h): the frame Ctrl+Shift+C copied, offered until another client takes it.
     std::shared_ptr<class ImageClipboard> clipboard;
@@ -105,7 +133,6 @@ struct Editor {
     std::string meanFaceError;                     ///< why it could not be read (names libdlib-data)
     bool faceSectionOpen = false;                  ///< the Properties panel's Face section is unfolded
     bool faceKeyAtPlayhead = true;                 ///< the sliders key at the playhead (animated projects)
-    std::uint64_t faceDragId = 0;                  ///< the exaggeration slider being dragged
 
     // Pictures. The result renderer draws the live warp; the source renderer draws the chosen image unwarped.
     std::unique_ptr<GlRenderer> resultRenderer;
@@ -131,13 +158,17 @@ struct Editor {
     bool showFolds = true;
     std::vector<Vec2> gridLines;      ///< pairs of canvas points
     std::vector<Vec2> foldTriangles;  ///< triples of canvas points
+    std::vector<Vec2> foldMarks;      ///< centres of the 24 px canvas cells with folded triangles (ringed)
     WarpCache overlayCache;           ///< the renderer's lattice, for outlining folded triangles
 
     // Canvas interaction.
     Tool tool = Tool::Select;
     ViewMode viewMode = ViewMode::SideBySide;
     View view;
-    bool fitPending = true;
+    bool fitPending = true;           ///< fit the view at the next draw ...
+    bool fitWholeCanvas = false;      ///< ... to the whole canvas (Shift+F), else to the face when there is one (F)
+    bool viewFitted = false;          ///< the view is a fit (a new pane size, as Tab gives, fits it again) ...
+    Vec2 fittedPaneSize{0.0};         ///< ... of a pane this size; zoom, pan and 1:1 end it
     Vec2 paneSize{0.0};
     Vec2 sourcePaneMin{-1.0}; ///< screen top-left of each pane this frame (-1: not shown)
     Vec2 resultPaneMin{-1.0};
@@ -157,7 +188,9 @@ struct Editor {
     std::vector<Vec2> dragStartVertices; ///< the simplex's vertices then (image pixels for a source)
     std::optional<Vec2> boxStart;     ///< canvas point where a box selection started
     Pane boxPane = Pane::Source;
-    std::uint64_t widgetDragId = 0;   ///< the numeric field being dragged in the properties panel
+    std::uint64_t widgetDragId = 0;   ///< the undo step of the numeric field being dragged (0: none)
+    unsigned widgetActiveId = 0;      ///< ... and its ImGui item: another item starts another step
+    std::optional<HeldField> heldField; ///< a value being typed into a numeric field
     char idField[256] = {};           ///< the properties panel's id and group fields
     char groupField[256] = {};
     std::string fieldsShow;           ///< the feature id and group the fields were filled from
@@ -169,7 +202,11 @@ struct Editor {
     bool errorPopupPending = false;
     std::string status;               ///< last notice in the status bar
     FileBrowserState browser;
-    bool closePrompt = false;         ///< the unsaved-changes prompt is asked for
+    bool closePrompt = false;         ///< the unsaved-changes prompt is asked for ...
+    AfterPrompt afterPrompt = AfterPrompt::None;     ///< ... for quitting or opening these files
+    std::vector<std::filesystem::path> pendingOpen;
+    std::string loggedError;          ///< --test-log: the error popup's text last printed
+    std::map<std::string, std::string> widgetLog; ///< --test-log: widget positions last printed
     bool quit = false;                ///< leave the main loop
     std::string lastViewLog;
     std::string title;                ///< the window title last set
@@ -179,10 +216,23 @@ struct Editor {
 /// Runs a command through the history; a failure becomes the editor's error. True on success.
 bool runCommand(Editor& e, const Command& command);
 void showError(Editor& e, std::string message);
+/// Opens a project file, or an image as a new project. try*: the reason on failure (the browser shows it);
+/// the others show it in the error popup.
+Expected<void> tryOpen(Editor& e, const std::filesystem::path& path);
 bool openPath(Editor& e, const std::filesystem::path& path);
+/// One file as openPath; several images as a new project (a morph).
+bool openFiles(Editor& e, const std::vector<std::filesystem::path>& paths);
+/// openFiles, after the unsaved-changes prompt (Save / Discard / Cancel) when there are unsaved changes.
+void requestOpen(Editor& e, std::vector<std::filesystem::path> paths);
+/// Saves to `path`; into another folder, relative image paths are rewritten for it (and the status says so).
+Expected<void> trySave(Editor& e, const std::filesystem::path& path);
 bool saveTo(Editor& e, const std::filesystem::path& path);
-/// Adds an image file to the project (a new project when there is none).
+/// Adds an image file to the project (a new project when there is none), its id named after the file.
+Expected<void> tryAddImageFile(Editor& e, const std::filesystem::path& path);
 bool addImageFile(Editor& e, const std::filesystem::path& path);
+/// --test-log: prints "widget NAME X Y" (a point of the last ImGui item, window pixels: xFraction of the way across,
+/// half way down) when it moves, so that a test can click it.
+void logWidget(Editor& e, const std::string& name, float xFraction = 0.5f);
 void save(Editor& e);
 void saveAs(Editor& e);
 void openBrowser(Editor& e, BrowserMode mode);
@@ -215,6 +265,22 @@ inline bool featureLocked(const Editor& e, const Feature& f)
 int canvasWidth(const Editor& e);
 int canvasHeight(const Editor& e);
 
+/// Fits the view (at the next draw) to the shown image's face when it has landmarks, else to the canvas; or to
+/// the whole canvas.
+void fitFace(Editor& e);
+void fitCanvas(Editor& e);
+/// 1:1 at the pane's centre (the view is no longer a fit).
+void actualSize(Editor& e);
+
+/// After a numeric ImGui field (drag or slider; `changed` is what it returned): a drag applies at once, all of one
+/// activation being one undo step; a typed value (Ctrl+click, double-click) is held until the field is left and
+/// then applied once, Esc dropping it. apply(e, dragId) runs the command (dragId 0: a step of its own). Capture
+/// values, not references: a held apply runs in a later frame (numeric_field.cpp).
+void numericField(Editor& e, bool changed, const std::function<void(Editor&, std::uint64_t)>& apply);
+/// At the start of a frame: applies a held value whose field is no longer typed into, and ends the undo step of a
+/// field that is no longer dragged.
+void settleNumericFields(Editor& e);
+
 // Panels, one file each.
 void drawCanvasPanel(Editor& e, Vec2 pos, Vec2 size);     // panel_canvas.cpp
 void drawFeaturesPanel(Editor& e, Vec2 pos, Vec2 size);   // panel_features.cpp
@@ -234,6 +300,9 @@ bool faceDetectionRunning(const Editor& e);
 /// Raises (delta > 0) or lowers the exaggeration of every face feature to the next multiple of 0.5.
 void stepExaggeration(Editor& e, double delta);
 void resetExaggeration(Editor& e);
+/// The whole face's exaggeration at the playhead (as the "all" slider shows it); none without face features, or
+/// when the targets are not an exaggeration of the face (a morph's).
+std::optional<double> currentExaggeration(Editor& e);
 /// The Face section of the Properties panel: Detect face and the exaggeration sliders.
 void drawFaceSection(Editor& e);
 

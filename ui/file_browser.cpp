@@ -62,6 +62,8 @@ std::vector<Entry> listFolder(const std::filesystem::path& folder, BrowserMode m
     return out;
 }
 
+/// The browser's Open / Save: done, and the browser closed; or the reason, shown in the browser, which stays open
+/// so that another name can be tried.
 void accept(Editor& e)
 {
     FileBrowserState& b = e.browser;
@@ -70,31 +72,50 @@ void accept(Editor& e)
         b.error = "type or pick a file name";
         return;
     }
-    std::filesystem::path path = std::filesystem::path(name).is_absolute() ? std::filesystem::path(name) : b.folder / name;
+    std::filesystem::path path =
+        (std::filesystem::path(name).is_absolute() ? std::filesystem::path(name) : b.folder / name).lexically_normal();
+    std::error_code ec;
     if (b.mode == BrowserMode::SaveAs) {
         if (!path.string().ends_with(".json")) {
             path += ".simplicia.json";
         }
+        if (std::filesystem::exists(path, ec) && path != e.doc.path() && path != b.confirmReplace) {
+            b.confirmReplace = path;
+            b.error = path.filename().string() + " exists: Save again to replace it";
+            return;
+        }
+        if (auto ok = trySave(e, path); !ok) {
+            std::fprintf(stderr, "simplicia: %s\n", ok.error().message.c_str());
+            b.error = ok.error().message;
+            return;
+        }
         ImGui::CloseCurrentPopup();
-        saveTo(e, path);
         return;
     }
-    std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) {
         b.error = path.string() + ": no such file";
         return;
     }
     if (b.mode == BrowserMode::AddImage) {
+        if (auto ok = tryAddImageFile(e, path); !ok) {
+            std::fprintf(stderr, "simplicia: %s\n", ok.error().message.c_str());
+            b.error = ok.error().message;
+            return;
+        }
         ImGui::CloseCurrentPopup();
-        addImageFile(e, path);
         return;
     }
     if (e.doc.dirty()) {
-        b.error = "the project has unsaved changes: save it first (Ctrl+S) or undo them";
+        ImGui::CloseCurrentPopup();
+        requestOpen(e, {path}); // asks Save / Discard / Cancel first
+        return;
+    }
+    if (auto ok = tryOpen(e, path); !ok) {
+        std::fprintf(stderr, "simplicia: %s\n", ok.error().message.c_str());
+        b.error = ok.error().message;
         return;
     }
     ImGui::CloseCurrentPopup();
-    openPath(e, path);
 }
 
 } // namespace
@@ -110,12 +131,19 @@ void drawFileBrowser(Editor& e)
         b.open = false;
     }
     ImGui::SetNextWindowSize(ImVec2(640.0f, 460.0f), ImGuiCond_Appearing);
-    if (!ImGui::BeginPopupModal(title, nullptr)) {
+    const bool shown = ImGui::BeginPopupModal(title, nullptr);
+    if (e.options.testLog && shown != b.shown) {
+        std::printf("browser %s\n", shown ? "opened" : "closed");
+        std::fflush(stdout);
+    }
+    b.shown = shown;
+    if (!shown) {
         return;
     }
     if (ImGui::Button("Up")) {
         b.folder = b.folder.parent_path();
     }
+    logWidget(e, "browser-up");
     ImGui::SameLine();
     ImGui::TextUnformatted(b.folder.string().c_str());
     std::string error;
@@ -143,6 +171,10 @@ void drawFileBrowser(Editor& e)
         ImGui::SetKeyboardFocusHere();
     }
     const bool enter = ImGui::InputText("##name", b.fileName, sizeof b.fileName, ImGuiInputTextFlags_EnterReturnsTrue);
+    if (ImGui::IsItemEdited()) {
+        b.error.clear();
+        b.confirmReplace.clear();
+    }
     ImGui::SameLine();
     if (ImGui::Button(b.mode == BrowserMode::SaveAs ? "Save" : "Open", ImVec2(90.0f, 0.0f)) || enter) {
         accept(e);
@@ -150,13 +182,23 @@ void drawFileBrowser(Editor& e)
     ImGui::SameLine();
     if (ImGui::Button("Cancel", ImVec2(90.0f, 0.0f)) || ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape))) {
         ImGui::CloseCurrentPopup();
+        e.afterPrompt = AfterPrompt::None; // a Save as asked for by the unsaved-changes prompt: nothing goes on
+        e.pendingOpen.clear();
     }
-    const std::string& shown = !b.error.empty() ? b.error : error;
-    if (!shown.empty()) {
-        ImGui::TextColored(ImVec4(1.0f, 0.4f, 0.4f, 1.0f), "%s", shown.c_str());
+    const std::string& message = !b.error.empty() ? b.error : error;
+    if (!message.empty()) {
+        ImGui::PushTextWrapPos(ImGui::GetContentRegionMax().x);
+        ImGui::TextColored(ImVec4(1.0f, 0.4f, 0.4f, 1.0f), "%s", message.c_str());
+        ImGui::PopTextWrapPos();
     } else {
-        ImGui::TextDisabled(b.mode == BrowserMode::SaveAs ? "Projects are saved next to their images."
-                                                          : "A project (.json) or an image (a new project).");
+        ImGui::TextDisabled(b.mode == BrowserMode::SaveAs
+                                ? "Image paths are written relative to the folder the project is saved in."
+                                : "A project (.json) or an image (a new project).");
+    }
+    if (e.options.testLog && message != b.loggedError) {
+        b.loggedError = message;
+        std::printf("browser error %s\n", message.c_str());
+        std::fflush(stdout);
     }
     ImGui::EndPopup();
 }

@@ -1,6 +1,7 @@
 // The canvas: the source image with its source simplices and the live result with its target simplices, side by
 // side or one at a time; pan, zoom, tools, handle drags.
 #include "core/track.h"
+#include "core/warp_point.h"
 #include "ui/editor_state.h"
 #include "ui/imgui_util.h"
 
@@ -13,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 
 namespace simplicia::ui {
 
@@ -81,6 +83,31 @@ const std::string& shownImageId(const Editor& e)
 Placement shownPlacement(const Editor& e)
 {
     return e.doc.project().images[static_cast<std::size_t>(shownImageIndex(e))].placement.value_or(Placement{});
+}
+
+/// The view fitFace / fitCanvas ask for: the shown image's face (its landmarks' box with room for the forehead and
+/// the hair, carried onto the canvas), else the whole canvas; the canvas too when the face fills it anyway.
+View fittedView(const Editor& e, Vec2 paneSize)
+{
+    const View canvas = fitView(paneSize, canvasWidth(e), canvasHeight(e));
+    const ProjectImage& img = e.doc.project().images[static_cast<std::size_t>(shownImageIndex(e))];
+    if (e.fitWholeCanvas || img.landmarks.size() != 68) {
+        return canvas;
+    }
+    const Placement placement = img.placement.value_or(Placement{});
+    Vec2 lo(1e300);
+    Vec2 hi(-1e300);
+    for (const Vec2& l : img.landmarks) {
+        const Vec2 c = placement.apply(l);
+        lo = glm::min(lo, c);
+        hi = glm::max(hi, c);
+    }
+    // The 68 points run from the brows to the chin: the forehead and hair above are about half as tall again.
+    const Vec2 size = hi - lo;
+    const double side = std::max(size.x, size.y) * 1.7;
+    const Vec2 centre(0.5 * (lo.x + hi.x), 0.5 * (lo.y + hi.y) - 0.12 * size.y);
+    const View face = fitRectView(paneSize, centre - Vec2(0.5 * side), centre + Vec2(0.5 * side));
+    return face.zoom > canvas.zoom ? face : canvas;
 }
 
 /// The vertices a pane shows for a feature: its source on the shown image, or its target at the editor's time.
@@ -268,16 +295,34 @@ void placeVertex(Editor& e, Vec2 canvasPoint)
         source.push_back(placement.applyInverse(c));
     }
     f.source = {{shownImageId(e), source}};
-    GeometryKey key;
-    key.t = e.time;
-    key.points = e.pending; // the target starts equal to the source
-    f.target = {key};
+    // The target starts where the warp already shows the source, so that the new pair changes the picture as
+    // little as a pair can (a target equal to the source would pin that part of the face back to the photo). On an
+    // animated project it does so at the playhead and at every key time of the clip, following the warp.
+    const Project& p = e.doc.project();
+    std::vector<double> times = {e.time};
+    for (const Feature& other : p.features) {
+        for (const GeometryKey& k : other.target) {
+            times.push_back(k.t);
+        }
+    }
+    std::sort(times.begin(), times.end());
+    times.erase(std::unique(times.begin(), times.end(),
+                            [](double a, double b) { return std::abs(a - b) <= kKeyTimeTolerance; }),
+                times.end());
+    for (double t : times) {
+        GeometryKey key;
+        key.t = std::abs(t - e.time) <= kKeyTimeTolerance ? e.time : t;
+        key.points = warpPoints(p, static_cast<std::size_t>(shownImageIndex(e)), key.t, e.pending);
+        f.target.push_back(key);
+    }
     AddFeature add(f);
-    const std::string id = add.resolvedId(e.doc.project());
+    const std::string id = add.resolvedId(p);
     e.pending.clear();
     if (runCommand(e, add)) {
         selectOnly(e, id);
-        e.status = "added " + id;
+        e.status = "added " + id + (times.size() > 1 ? " (keyed at " + std::to_string(times.size()) +
+                                                           " times: its target follows the warp)"
+                                                     : std::string());
     }
 }
 
@@ -290,6 +335,7 @@ void handlePaneInput(Editor& e, Pane pane, Vec2 rectMin, bool hovered)
 
     if (hovered && io.MouseWheel != 0.0f) {
         e.view = zoomAbout(e.view, mouse - rectMin, std::pow(1.15, static_cast<double>(io.MouseWheel)));
+        e.viewFitted = false;
     }
     if (hovered && !e.drag &&
         (ImGui::IsMouseClicked(ImGuiMouseButton_Middle) || (space && ImGui::IsMouseClicked(ImGuiMouseButton_Left)))) {
@@ -449,7 +495,24 @@ void drawPane(Editor& e, Pane pane, Vec2 rectMin, Vec2 rectSize)
             for (std::size_t i = 0; i + 2 < e.foldTriangles.size(); i += 3) {
                 dl->AddTriangleFilled(im(e.view.toScreen(rectMin, e.foldTriangles[i])),
                                       im(e.view.toScreen(rectMin, e.foldTriangles[i + 1])),
-                                      im(e.view.toScreen(rectMin, e.foldTriangles[i + 2])), IM_COL32(255, 0, 0, 110));
+                                      im(e.view.toScreen(rectMin, e.foldTriangles[i + 2])), IM_COL32(255, 0, 0, 170));
+            }
+            // Rings around where folds are, and a note in the corner: a fold of slivers is easy to miss.
+            const float ring = std::max(9.0f, static_cast<float>(12.0 * e.view.zoom));
+            for (const Vec2& m : e.foldMarks) {
+                const ImVec2 c = im(e.view.toScreen(rectMin, m));
+                dl->AddCircle(c, ring, IM_COL32(0, 0, 0, 200), 16, 4.0f);
+                dl->AddCircle(c, ring, IM_COL32(255, 40, 40, 255), 16, 2.0f);
+            }
+            if (e.stats.folded > 0 && e.showFolds) {
+                char note[96];
+                std::snprintf(note, sizeof note, "%lld folded triangles (ringed in red)",
+                              static_cast<long long>(e.stats.folded));
+                const ImVec2 at(a.x + 8.0f, a.y + 8.0f);
+                const ImVec2 size = ImGui::CalcTextSize(note);
+                dl->AddRectFilled(ImVec2(at.x - 4.0f, at.y - 2.0f), ImVec2(at.x + size.x + 4.0f, at.y + size.y + 2.0f),
+                                  IM_COL32(120, 0, 0, 230));
+                dl->AddText(at, IM_COL32(255, 255, 255, 255), note);
             }
         }
         if (pane == Pane::Source && e.mirrorAxis >= 0.0) {
@@ -504,12 +567,12 @@ void drawToolbar(Editor& e)
     }
     ImGui::SameLine(0.0f, 24.0f);
     if (ImGui::Button("Fit")) {
-        e.fitPending = true;
+        fitFace(e);
     }
-    tooltip("Fit the canvas into the view (F)");
+    tooltip("Fit the face into the view when there is one, else the canvas (F; Shift+F: the whole canvas)");
     ImGui::SameLine();
     if (ImGui::Button("1:1")) {
-        e.view = actualSizeView(e.view, e.paneSize);
+        actualSize(e);
     }
     tooltip("One canvas pixel per screen pixel (1)");
     ImGui::SameLine();
@@ -545,6 +608,24 @@ void drawToolbar(Editor& e)
 
 } // namespace
 
+void fitFace(Editor& e)
+{
+    e.fitPending = true;
+    e.fitWholeCanvas = false;
+}
+
+void fitCanvas(Editor& e)
+{
+    e.fitPending = true;
+    e.fitWholeCanvas = true;
+}
+
+void actualSize(Editor& e)
+{
+    e.view = actualSizeView(e.view, e.paneSize);
+    e.viewFitted = false;
+}
+
 void drawCanvasPanel(Editor& e, Vec2 pos, Vec2 size)
 {
     ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(8.0f, 8.0f));
@@ -557,9 +638,14 @@ void drawCanvasPanel(Editor& e, Vec2 pos, Vec2 size)
         const bool both = e.viewMode == ViewMode::SideBySide;
         const Vec2 paneSize(both ? std::floor((avail.x - gap) / 2.0) : avail.x, std::max(avail.y, 50.0));
         e.paneSize = paneSize;
+        if (e.viewFitted && paneSize != e.fittedPaneSize) {
+            e.fitPending = true; // another view mode, or a resized window: the fit follows the pane
+        }
         if (e.fitPending && e.images) {
-            e.view = fitView(paneSize, canvasWidth(e), canvasHeight(e));
+            e.view = fittedView(e, paneSize);
             e.fitPending = false;
+            e.viewFitted = true;
+            e.fittedPaneSize = paneSize;
         }
         e.sourcePaneMin = Vec2(-1.0);
         e.resultPaneMin = Vec2(-1.0);
@@ -574,6 +660,7 @@ void drawCanvasPanel(Editor& e, Vec2 pos, Vec2 size)
         if (e.panning) {
             if (ImGui::IsMouseDown(ImGuiMouseButton_Middle) || ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
                 e.view.offset -= vec(ImGui::GetIO().MouseDelta) / e.view.zoom;
+                e.viewFitted = false;
                 ImGui::SetMouseCursor(ImGuiMouseCursor_ResizeAll);
             } else {
                 e.panning = false;

@@ -8,9 +8,12 @@
 #include "ui/imgui_util.h"
 
 #ifdef SIMPLICIA_HAVE_FACES
+#include "core/track.h"
 #include "faces/face_features.h"
 #include "faces/landmarks.h"
 #include "ui/face_commands.h"
+
+#include <glm/geometric.hpp>
 
 #include <GLFW/glfw3.h>
 #endif
@@ -22,6 +25,8 @@
 #include <cstdio>
 #include <map>
 #include <mutex>
+#include <optional>
+#include <set>
 #include <thread>
 
 namespace simplicia::ui {
@@ -143,6 +148,60 @@ bool exaggerateFace(Editor& e, double factor, std::map<std::string, double> regi
 
 constexpr const char* kGroups[] = {"brows", "eyes", "nose", "mouth", "jaw", "cheeks", "forehead"};
 
+/// The largest factor of the sliders (the flow mapping stays fold-free up to here); Ctrl+] stops there too.
+constexpr double kSliderMax = 8.0;
+
+/// A group's factor means something when its targets are nearly an exaggeration of the face: target = mean +
+/// K (source - mean) up to this fraction of the group's spread about the mean (RMS). A morph's targets, on their way
+/// to another face, are far from any K (0.29 for every group halfway from Grace Hopper to Eileen Collins, with
+/// 40-90 % residual), and a hand-dragged vertex or two stay well within it.
+constexpr double kMeaningfulResidual = 0.2;
+
+/// The groups (and "" for the whole face) whose factor at t is an exaggeration of image `imageId`'s face, by the
+/// residual of estimateFactors' fit.
+std::set<std::string> meaningfulGroups(const Project& p, const std::vector<Vec2>& mean, const std::string& imageId,
+                                       double t, const std::map<std::string, double>& factors)
+{
+    std::set<std::string> out;
+    const ProjectImage* img = p.image(imageId);
+    if (img == nullptr || img->landmarks.size() != 68) {
+        return out;
+    }
+    const std::vector<Vec2> aligned = faces::alignMean(mean, img->landmarks);
+    const Similarity toCanvas = img->placement.value_or(Placement{}).forward();
+    std::map<std::string, std::pair<double, double>> sums; // group -> (sum |e - K d|^2, sum |d|^2)
+    for (const Feature& f : p.features) {
+        const std::vector<Vec2>* src = f.sourceOn(imageId);
+        if (f.landmarkIds.empty() || src == nullptr || f.target.empty()) {
+            continue;
+        }
+        const std::vector<Vec2> target = evaluateTarget(p, f, t);
+        for (std::size_t v = 0; v < src->size() && v < target.size() && v < f.landmarkIds.size(); ++v) {
+            const int id = f.landmarkIds[v];
+            if (id < 0 || id >= faces::kLandmarkIdCount) {
+                continue;
+            }
+            const Vec2 m = toCanvas.apply(faces::landmarkPoint(aligned, id));
+            const Vec2 d = toCanvas.apply((*src)[v]) - m;
+            for (const std::string& g : {f.group, std::string()}) {
+                const auto k = factors.find(g);
+                if (k == factors.end()) {
+                    continue;
+                }
+                const Vec2 r = target[v] - m - k->second * d;
+                sums[g].first += glm::dot(r, r);
+                sums[g].second += glm::dot(d, d);
+            }
+        }
+    }
+    for (const auto& [group, s] : sums) {
+        if (s.second > 1e-9 && std::sqrt(s.first / s.second) <= kMeaningfulResidual) {
+            out.insert(group);
+        }
+    }
+    return out;
+}
+
 /// The whole face's factor as the sliders move it: the mean over the groups that are not locked (they all have one
 /// factor unless a group slider set its own); 1 when every group is locked.
 double overallFactor(const Editor& e, const std::map<std::string, double>& factors)
@@ -234,6 +293,9 @@ void pollFaceDetection(Editor& e)
                   missing.empty() ? "" : "; no face on ", missing.c_str());
     e.status = buf;
     e.faceSectionOpen = true;
+    if (e.viewFitted && !e.fitWholeCanvas) {
+        e.fitPending = true; // the fit was the canvas for want of a face: now there is one
+    }
     if (e.options.testLog) {
         std::printf("face detected %zu images features %lld (was %zu features)\n", ids.size(),
                     static_cast<long long>(faceFeatures), before);
@@ -255,15 +317,42 @@ void stepExaggeration(Editor& e, double delta)
                                      : std::string("Exaggerate: no face features; use Face > Detect face first"));
         return;
     }
-    const auto factors = faces::estimateFactors(e.doc.project(), *mean, image->id, e.time);
-    const double now = overallFactor(e, factors);
-    // Steps land on multiples of 0.5, so K goes 1, 1.5, 2, ... from wherever it was.
+    // From the face's factor; from 1 (the face itself) when the targets are no exaggeration of it (a morph's).
+    const double now = currentExaggeration(e).value_or(1.0);
+    // Steps land on multiples of 0.5, so K goes 1, 1.5, 2, ... from wherever it was, within the sliders' range.
     const double next = std::clamp(delta > 0.0 ? std::floor(now * 2.0 + 1e-6) / 2.0 + 0.5
                                                : std::ceil(now * 2.0 - 1e-6) / 2.0 - 0.5,
-                                   0.0, 8.0);
-    if (exaggerateFace(e, next, {}, 0)) {
-        e.status = "Exaggeration " + std::to_string(next).substr(0, 4);
+                                   0.0, kSliderMax);
+    if (std::abs(next - now) < 1e-9) {
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "Exaggeration %.2f: the %s of the sliders", now, delta > 0.0 ? "top" : "bottom");
+        e.status = buf;
+        return;
     }
+    if (exaggerateFace(e, next, {}, 0)) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "Exaggeration %.2f", next);
+        e.status = buf;
+    }
+}
+
+std::optional<double> currentExaggeration(Editor& e)
+{
+    const std::vector<Vec2>* mean = meanFace(e);
+    const ProjectImage* image = faceImage(e);
+    if (mean == nullptr || image == nullptr || !hasFaceFeatures(e.doc.project(), image->id)) {
+        return std::nullopt;
+    }
+    std::map<std::string, double> factors = faces::estimateFactors(e.doc.project(), *mean, image->id, e.time);
+    if (factors.empty()) {
+        return std::nullopt;
+    }
+    const double all = overallFactor(e, factors);
+    factors[""] = all;
+    if (meaningfulGroups(e.doc.project(), *mean, image->id, e.time, factors).count("") == 0) {
+        return std::nullopt;
+    }
+    return all;
 }
 
 void resetExaggeration(Editor& e)
@@ -311,39 +400,62 @@ void drawFaceSection(Editor& e)
     if (!factors.empty()) {
         factors[""] = overallFactor(e, factors);
     }
+    const std::set<std::string> meaningful = meaningfulGroups(p, *mean, imageId, e.time, factors);
+    if (e.options.testLog) { // the sliders' values, "-" for a group without a factor
+        std::string line = "face sliders";
+        for (const auto& [group, k] : factors) {
+            char item[64];
+            std::snprintf(item, sizeof item, " %s=", group.empty() ? "all" : group.c_str());
+            line += item;
+            if (meaningful.count(group) > 0) {
+                std::snprintf(item, sizeof item, "%.2f", k);
+                line += item;
+            } else {
+                line += '-';
+            }
+        }
+        if (line != e.widgetLog["face sliders"]) {
+            e.widgetLog["face sliders"] = line;
+            std::printf("%s\n", line.c_str());
+            std::fflush(stdout);
+        }
+    }
     ImGui::Text("Exaggeration of '%s'%s", imageId.c_str(),
                 animated && e.faceKeyAtPlayhead ? (" at " + std::to_string(e.time).substr(0, 5) + " s").c_str() : "");
     tooltip("K = 1 is the face itself, 0 the average face, above 1 a caricature (target = mean + K (source - mean)).\n"
             "Ctrl+] and Ctrl+[ step it by 0.5. The sliders replace hand-made target edits of the face features;\n"
             "groups locked in the Features panel keep theirs.");
+    if (meaningful.count("") == 0) {
+        ImGui::PushTextWrapPos(0.0f);
+        ImGui::TextDisabled("The face features' targets here are no exaggeration of '%s' (in a morph they move "
+                            "towards another face), so the sliders show no factor. Moving one sets its targets to "
+                            "an exaggeration of this face%s.",
+                            imageId.c_str(), animated && e.faceKeyAtPlayhead ? ", keyed at the playhead" : "");
+        ImGui::PopTextWrapPos();
+    }
     const auto slider = [&](const char* label, const std::string& group) {
-        double k = factors.count(group) ? factors.at(group) : 1.0;
+        const bool shown = meaningful.count(group) > 0;
+        double k = shown && factors.count(group) ? factors.at(group) : 1.0;
         const double lo = 0.0;
-        const double hi = 8.0; // the flow mapping stays fold-free up to here
+        const double hi = kSliderMax;
         ImGui::PushID(label);
-        const bool changed = ImGui::SliderScalar(label, ImGuiDataType_Double, &k, &lo, &hi, "%.2f");
-        if (ImGui::IsItemActivated() || (changed && e.faceDragId == 0)) {
-            e.faceDragId = e.history.newDragId(); // the whole drag is one undo step
-        }
-        if (changed) {
-            if (group.empty()) {
-                exaggerateFace(e, k, {}, e.faceDragId);
-            } else {
-                // Keep the other groups where they are.
-                std::map<std::string, double> regions;
-                for (const auto& [g, v] : factors) {
-                    if (!g.empty()) {
-                        regions[g] = v;
-                    }
+        const bool changed =
+            ImGui::SliderScalar(label, ImGuiDataType_Double, &k, &lo, &hi, shown ? "%.2f" : "(no factor)");
+        logWidget(e, std::string("face-") + label);
+        std::map<std::string, double> regions; // a group's slider keeps the other groups where they are
+        double all = k;
+        if (!group.empty()) {
+            for (const auto& [g, v] : factors) {
+                if (!g.empty()) {
+                    regions[g] = meaningful.count(g) > 0 ? v : 1.0;
                 }
-                regions[group] = k;
-                exaggerateFace(e, factors.count("") ? factors.at("") : 1.0, regions, e.faceDragId);
             }
+            regions[group] = k;
+            all = meaningful.count("") > 0 && factors.count("") ? factors.at("") : 1.0;
         }
-        if (ImGui::IsItemDeactivated()) {
-            e.history.endDrag();
-            e.faceDragId = 0;
-        }
+        numericField(e, changed, [all, regions](Editor& editor, std::uint64_t step) {
+            exaggerateFace(editor, all, regions, step);
+        });
         ImGui::PopID();
     };
     slider("all", "");
@@ -393,6 +505,11 @@ void stepExaggeration(Editor& e, double)
 void resetExaggeration(Editor& e)
 {
     startFaceDetection(e);
+}
+
+std::optional<double> currentExaggeration(Editor&)
+{
+    return std::nullopt;
 }
 
 void drawFaceSection(Editor& e)

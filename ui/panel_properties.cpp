@@ -4,29 +4,15 @@
 #include "ui/editor_state.h"
 #include "ui/imgui_util.h"
 
+#include <algorithm>
 #include <cstdio>
+#include <functional>
+#include <optional>
 #include <string>
 
 namespace simplicia::ui {
 
 namespace {
-
-/// The drag id of the numeric field just activated (so that its whole drag is one undo step); ends it on release.
-std::uint64_t fieldDrag(Editor& e)
-{
-    if (ImGui::IsItemActivated() || e.widgetDragId == 0) {
-        e.widgetDragId = e.history.newDragId();
-    }
-    return e.widgetDragId;
-}
-
-void endFieldDrag(Editor& e)
-{
-    if (ImGui::IsItemDeactivated()) {
-        e.history.endDrag();
-        e.widgetDragId = 0;
-    }
-}
 
 bool sliderDouble(const char* label, double& v, double lo, double hi, bool logarithmic, const char* tip)
 {
@@ -36,33 +22,57 @@ bool sliderDouble(const char* label, double& v, double lo, double hi, bool logar
     return changed;
 }
 
-/// Kind combo and the kind's parameter sliders. True when `k` changed.
-bool kernelEditor(WeightKernel& k)
+/// Where a vertex is at time t (image pixels for a source, canvas pixels for a target); none when it is gone.
+std::optional<Vec2> vertexPosition(const Project& p, const VertexRef& ref, double t)
 {
-    bool changed = false;
+    const int index = featureIndex(p, ref.featureId);
+    if (index < 0) {
+        return std::nullopt;
+    }
+    const Feature& f = p.features[static_cast<std::size_t>(index)];
+    const std::vector<Vec2> verts = ref.role == Role::Source
+                                        ? (f.sourceOn(ref.imageId) ? *f.sourceOn(ref.imageId) : std::vector<Vec2>{})
+                                        : evaluateTarget(p, f, t);
+    if (ref.vertex < 0 || ref.vertex >= static_cast<int>(verts.size())) {
+        return std::nullopt;
+    }
+    return verts[static_cast<std::size_t>(ref.vertex)];
+}
+
+using KernelCommit = std::function<void(Editor&, const WeightKernel&, std::uint64_t)>;
+
+/// Kind combo and the kind's parameter sliders; each change goes to `commit` (numericField: one undo step per
+/// drag, a typed value once).
+void kernelEditor(Editor& e, const WeightKernel& current, const KernelCommit& commit)
+{
     const char* kinds[] = {"exp", "hermite", "beier-neely"};
-    int kind = static_cast<int>(k.kind);
+    int kind = static_cast<int>(current.kind);
     if (ImGui::Combo("kernel", &kind, kinds, 3)) {
-        k = defaultKernel(static_cast<KernelKind>(kind));
-        changed = true;
+        commit(e, defaultKernel(static_cast<KernelKind>(kind)), 0);
+        return;
     }
     tooltip("exp: exp(-d/mu).  hermite: smooth falloff to a at d >= mu.  beier-neely: (l L^p / (a + d))^b.");
-    switch (k.kind) {
+    const auto param = [&](const char* label, double WeightKernel::*member, double lo, double hi, bool logarithmic,
+                           const char* tip) {
+        WeightKernel k = current;
+        const bool changed = sliderDouble(label, k.*member, lo, hi, logarithmic, tip);
+        numericField(e, changed, [commit, k](Editor& editor, std::uint64_t step) { commit(editor, k, step); });
+    };
+    switch (current.kind) {
     case KernelKind::Exp:
-        changed |= sliderDouble("mu", k.mu, 1.0, 500.0, true, "Falloff distance in canvas pixels");
+        param("mu", &WeightKernel::mu, 1.0, 500.0, true, "Falloff distance in canvas pixels");
         break;
     case KernelKind::Hermite:
-        changed |= sliderDouble("mu", k.mu, 1.0, 500.0, true, "Distance in pixels where the weight reaches a");
-        changed |= sliderDouble("a", k.a, 0.001, 0.999, false, "Weight beyond mu (0 < a < 1)");
+        param("mu", &WeightKernel::mu, 1.0, 500.0, true, "Distance in pixels where the weight reaches a");
+        param("a", &WeightKernel::a, 0.001, 0.999, false, "Weight beyond mu (0 < a < 1)");
         break;
     case KernelKind::BeierNeely:
-        changed |= sliderDouble("a", k.a, 0.01, 200.0, true, "Softening distance in pixels (> 0)");
-        changed |= sliderDouble("b", k.b, 0.05, 4.0, false, "Exponent: how fast the weight falls with distance");
-        changed |= sliderDouble("p", k.p, 0.0, 2.0, false, "Emphasis on long simplices (0: the paper's form)");
-        changed |= sliderDouble("l", k.l, 0.01, 100.0, true, "Per-pair importance");
+        param("a", &WeightKernel::a, 0.01, 200.0, true, "Softening distance in pixels (> 0)");
+        param("b", &WeightKernel::b, 0.05, 4.0, false, "Exponent: how fast the weight falls with distance");
+        param("p", &WeightKernel::p, 0.0, 2.0, false, "Emphasis on long simplices (0: the paper's form)");
+        param("l", &WeightKernel::l, 0.01, 100.0, true, "Per-pair importance");
         break;
     }
-    return changed;
 }
 
 void vertexEditor(Editor& e, const Feature& f, Role role, const std::string& imageId, const std::vector<Vec2>& verts)
@@ -73,14 +83,18 @@ void vertexEditor(Editor& e, const Feature& f, Role role, const std::string& ima
         char label[32];
         std::snprintf(label, sizeof label, "%s %zu", role == Role::Source ? "src" : "dst", v);
         const bool changed = ImGui::DragScalarN(label, ImGuiDataType_Double, xy, 2, 0.25f, nullptr, nullptr, "%.2f");
-        tooltip(role == Role::Source ? "Source vertex in the image's pixels (drag or Ctrl+click to type)"
-                                     : "Target vertex on the canvas (drag or Ctrl+click to type)");
-        const std::uint64_t drag = fieldDrag(e);
-        if (changed) {
-            VertexMove move{VertexRef{f.id, role, imageId, static_cast<int>(v)}, Vec2(xy[0], xy[1])};
-            runCommand(e, MoveVertices({move}, e.time, drag, e.autoKey));
-        }
-        endFieldDrag(e);
+        tooltip(role == Role::Source ? "Source vertex in the image's pixels (drag, or Ctrl+click to type: Enter applies)"
+                                     : "Target vertex on the canvas (drag, or Ctrl+click to type: Enter applies)");
+        logWidget(e, std::string(label) + "-x", 0.1f); // inside the x field, left of the y field
+        const VertexMove move{VertexRef{f.id, role, imageId, static_cast<int>(v)}, Vec2(xy[0], xy[1])};
+        const double t = e.time;
+        const bool autoKey = e.autoKey;
+        numericField(e, changed, [move, t, autoKey](Editor& editor, std::uint64_t step) {
+            // A value typed back to where the vertex is: no command (with auto-key it would add a key).
+            if (vertexPosition(editor.doc.project(), move.ref, t) != std::optional<Vec2>(move.position)) {
+                runCommand(editor, MoveVertices({move}, t, step, autoKey));
+            }
+        });
         ImGui::PopID();
     }
 }
@@ -101,15 +115,15 @@ void featureEditor(Editor& e, const Feature& f)
     if (ImGui::InputText("id", idBuf, sizeof e.idField, ImGuiInputTextFlags_EnterReturnsTrue)) {
         const std::string old = f.id;
         const std::string id = idBuf;
-        if (runCommand(e, Rename(old, id))) {
-            for (std::string& s : e.selection) {
-                if (s == old) {
-                    s = id;
-                }
-            }
+        const std::vector<std::string> selected = e.selection; // runCommand drops ids that are gone
+        if (id != old && runCommand(e, Rename(old, id))) {
+            e.selection = selected;
+            std::replace(e.selection.begin(), e.selection.end(), old, id); // the renamed feature stays selected
+            e.status = "renamed " + old + " to " + id;
         }
         return; // `f` may be gone
     }
+    logWidget(e, "feature-id");
     tooltip("Rename: type and press Enter");
     if (ImGui::InputText("group", groupBuf, sizeof e.groupField, ImGuiInputTextFlags_EnterReturnsTrue)) {
         runCommand(e, SetGroup({f.id}, groupBuf));
@@ -160,54 +174,50 @@ void featureEditor(Editor& e, const Feature& f)
     tooltip("Off: this feature uses the project's kernel");
     if (f.weight) {
         ImGui::PushID("own");
-        WeightKernel k = *f.weight;
-        const bool changed = kernelEditor(k);
-        if (changed) {
-            runCommand(e, SetFeatureWeight(f.id, k, fieldDrag(e)));
-        }
-        if (!ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
-            e.history.endDrag();
-        }
+        const std::string id = f.id;
+        kernelEditor(e, *f.weight, [id](Editor& editor, const WeightKernel& k, std::uint64_t step) {
+            runCommand(editor, SetFeatureWeight(id, k, step));
+        });
         ImGui::PopID();
     }
 }
 
 void defaultsEditor(Editor& e)
 {
-    Defaults d = e.doc.project().defaults;
-    bool changed = false;
+    const Defaults d = e.doc.project().defaults;
     ImGui::PushID("defaults");
-    changed |= kernelEditor(d.weight);
+    // Each change applies to the defaults as they are then (a typed value is applied a frame or more later).
+    const auto setDefaults = [](Editor& editor, const std::function<void(Defaults&)>& change, std::uint64_t step) {
+        Defaults next = editor.doc.project().defaults;
+        change(next);
+        runCommand(editor, SetDefaults(next, step));
+    };
+    kernelEditor(e, d.weight, [setDefaults](Editor& editor, const WeightKernel& k, std::uint64_t step) {
+        setDefaults(editor, [k](Defaults& next) { next.weight = k; }, step);
+    });
     const char* mappings[] = {"forward", "inverse", "flow"};
     int mapping = static_cast<int>(d.mapping);
     if (ImGui::Combo("mapping", &mapping, mappings, 3)) {
-        d.mapping = static_cast<Mapping>(mapping);
-        changed = true;
+        setDefaults(e, [mapping](Defaults& next) { next.mapping = static_cast<Mapping>(mapping); }, 0);
     }
     tooltip("forward: the paper's moved texture grid (GPU).  inverse: Beier-Neely's per-pixel warp (CPU, slower).\n"
             "flow: the grid moved by the flow of the blended velocities: never folds, for extreme caricature\n"
             "and turns past 360 degrees (a mirrored pair drops out and is named in the status bar).");
     const double lo = 0.25;
     const double hi = 64.0;
-    if (ImGui::SliderScalar("grid spacing", ImGuiDataType_Double, &d.gridSpacing, &lo, &hi, "%.2f px",
-                            ImGuiSliderFlags_Logarithmic)) {
-        changed = true;
-    }
+    double spacing = d.gridSpacing;
+    const bool spaced = ImGui::SliderScalar("grid spacing", ImGuiDataType_Double, &spacing, &lo, &hi, "%.2f px",
+                                            ImGuiSliderFlags_Logarithmic);
+    numericField(e, spaced, [setDefaults, spacing](Editor& editor, std::uint64_t step) {
+        setDefaults(editor, [spacing](Defaults& next) { next.gridSpacing = spacing; }, step);
+    });
     tooltip("Vertex spacing of the forward grid in image pixels (finer: smoother, slower)");
     const char* borders[] = {"clamp", "transparent"};
     int border = static_cast<int>(d.border);
     if (ImGui::Combo("border", &border, borders, 2)) {
-        d.border = static_cast<Border>(border);
-        changed = true;
+        setDefaults(e, [border](Defaults& next) { next.border = static_cast<Border>(border); }, 0);
     }
     tooltip("clamp: pulled-in edges repeat the image's edge.  transparent: outside the image is transparent.");
-    if (changed) {
-        runCommand(e, SetDefaults(d, fieldDrag(e)));
-    }
-    if (!ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
-        e.history.endDrag();
-        e.widgetDragId = 0;
-    }
     ImGui::PopID();
 }
 

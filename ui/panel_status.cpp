@@ -10,10 +10,21 @@ void drawStatusBar(Editor& e, Vec2 pos, Vec2 size)
     if (beginPanel("##status", pos, size, ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoScrollbar)) {
         const Project& p = e.doc.project();
         ImGui::Text("frame %5.1f ms (ui %.1f, present %.1f) | warp %5.1f ms (field %.1f, upload %.1f, draw %.1f) | "
-                    "%zu features | %lld folds of %lld | zoom %.0f%%%s",
-                    e.frameMs, e.uiMs, e.presentMs, e.warpMs, e.timings.grid, e.timings.upload, e.timings.draw, p.features.size(),
-                    static_cast<long long>(e.stats.folded), static_cast<long long>(e.stats.triangles),
-                    100.0 * e.view.zoom, e.doc.dirty() ? " | modified" : "");
+                    "%zu features |",
+                    e.frameMs, e.uiMs, e.presentMs, e.warpMs, e.timings.grid, e.timings.upload, e.timings.draw,
+                    p.features.size());
+        ImGui::SameLine();
+        if (e.stats.folded > 0) {
+            // A fold is a flaw in the picture: it is not said in the grey of the timings.
+            ImGui::TextColored(ImVec4(1.0f, 0.35f, 0.3f, 1.0f), "FOLDED: %lld of %lld triangles",
+                               static_cast<long long>(e.stats.folded), static_cast<long long>(e.stats.triangles));
+            tooltip("Parts of the picture are folded over (ringed in red in the result pane): lower the exaggeration "
+                    "there, widen the kernel (mu), or add a pair that holds the region");
+        } else {
+            ImGui::Text("no folds (%lld triangles)", static_cast<long long>(e.stats.triangles));
+        }
+        ImGui::SameLine();
+        ImGui::Text("| zoom %.0f%%%s", 100.0 * e.view.zoom, e.doc.dirty() ? " | modified" : "");
         if (!e.mirrored.empty()) {
             // Named as folds are counted: these pairs have no real logarithm, so the flow leaves them out.
             std::string names;

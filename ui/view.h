@@ -17,6 +17,9 @@ inline constexpr double kMaxZoom = 64.0;
 
 /// The whole canvas (w x h) centred in a rectangle of `rectSize` screen pixels, with a small margin.
 View fitView(Vec2 rectSize, int canvasW, int canvasH);
+/// The canvas rectangle [lo, hi] centred in a rectangle of `rectSize` screen pixels, filling it but for the same
+/// small margin (a face, say).
+View fitRectView(Vec2 rectSize, Vec2 lo, Vec2 hi);
 /// 1:1 (zoom 1), keeping the canvas point at the rectangle's centre where it is.
 View actualSizeView(const View& view, Vec2 rectSize);
 /// Zooms by `factor` (clamped to [kMinZoom, kMaxZoom]) keeping the canvas point under `cursor` (relative to the

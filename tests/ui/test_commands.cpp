@@ -122,9 +122,42 @@ TEST(Commands, AddImageMakesIdsUnique)
     ASSERT_TRUE(history.execute(doc, AddImage(img)));
     ASSERT_EQ(doc.project().images.size(), 3u);
     EXPECT_EQ(doc.project().images[1].id, "a");
-    EXPECT_EQ(doc.project().images[2].id, "b");
+    EXPECT_EQ(doc.project().images[2].id, "hopper-2"); // a second photo of the same name
     img.path.clear();
     EXPECT_FALSE(history.execute(doc, AddImage(img)));
+}
+
+TEST(Commands, ImageIdsAreNamedAfterTheirFiles)
+{
+    EXPECT_EQ(imageIdForFile("/photos/grace hopper.jpg"), "grace_hopper");
+    EXPECT_EQ(imageIdForFile("faces/eileen_collins.JPG"), "eileen_collins");
+    EXPECT_EQ(imageIdForFile("a-b.c.png"), "a-b_c");
+    EXPECT_EQ(imageIdForFile(".png"), "_png"); // a dot file has no extension
+    EXPECT_EQ(imageIdForFile(""), "image");
+}
+
+TEST(Commands, ImagePathsAreRewrittenForAnotherFolder)
+{
+    Project p = exampleProject();
+    p.baseDir = "/work/projects/hopper";
+    p.images[0].path = "faces/grace_hopper.jpg";
+    ProjectImage elsewhere;
+    elsewhere.id = "b";
+    elsewhere.path = "/data/collins.jpg";
+    p.images.push_back(elsewhere);
+    int rewritten = -1;
+    const Project up = withImagePathsFor(p, "/work/projects", &rewritten);
+    EXPECT_EQ(rewritten, 1);
+    EXPECT_EQ(up.images[0].path, "hopper/faces/grace_hopper.jpg");
+    EXPECT_EQ(up.images[1].path, "/data/collins.jpg") << "absolute paths are kept";
+    EXPECT_EQ(up.baseDir, std::filesystem::path("/work/projects"));
+    EXPECT_EQ(up.resolvedImagePath(up.images[0]), p.resolvedImagePath(p.images[0]).lexically_normal());
+    const Project side = withImagePathsFor(p, "/work/other/", &rewritten);
+    EXPECT_EQ(side.images[0].path, "../projects/hopper/faces/grace_hopper.jpg");
+    EXPECT_EQ(rewritten, 1);
+    const Project same = withImagePathsFor(p, "/work/projects/hopper", &rewritten);
+    EXPECT_EQ(same.images, p.images);
+    EXPECT_EQ(rewritten, 0);
 }
 
 TEST(Commands, DragCoalescesIntoOneStep)

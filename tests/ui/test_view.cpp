@@ -50,5 +50,16 @@ TEST(View, FitCentresTheCanvasAndActualSizeIsOneToOne)
     EXPECT_NEAR(c1.y, 300.0, kTol);
 }
 
+TEST(View, FitRectCentresAndFillsTheRectangle)
+{
+    const Vec2 rect(800.0, 600.0);
+    const View v = fitRectView(rect, Vec2(100.0, 50.0), Vec2(300.0, 350.0)); // 200 x 300: the height binds
+    EXPECT_NEAR(v.zoom, 0.96 * 2.0, kTol);
+    const Vec2 centre = v.toScreen(Vec2(0.0), Vec2(200.0, 200.0));
+    EXPECT_NEAR(centre.x, 400.0, kTol);
+    EXPECT_NEAR(centre.y, 300.0, kTol);
+    EXPECT_EQ(fitRectView(rect, Vec2(5.0), Vec2(5.0)).zoom, 1.0) << "an empty rectangle keeps the identity view";
+}
+
 } // namespace
 } // namespace simplicia::ui

@@ -1,0 +1,42 @@
+#pragma once
+// The editor's keyboard input, queued so that no key or character is lost at any frame rate. Dear ImGui 1.86
+// reads key state once per frame and drops the characters no text field took that frame, so a press and release
+// within one frame, two presses of a key, or characters typed while a dialog's field is still taking the keyboard
+// would be lost. GLFW's key and character callbacks go into a queue instead; each frame hands ImGui the events up
+// to the first that would change what an earlier one of the same frame meant (deliverInput).
+#include <vector>
+
+struct GLFWwindow;
+
+namespace simplicia::ui {
+
+/// One key press of a frame (GLFW key and modifier bits), for the editor's shortcuts.
+struct KeyPress {
+    int key = 0;
+    int mods = 0;
+};
+
+/// Puts the queue in front of ImGui's GLFW key and character callbacks. Call after ImGui_ImplGlfw_InitForOpenGL.
+void installInputQueue(GLFWwindow* window);
+
+/// Before ImGui's new frame: hands ImGui this frame's share of the queue. A frame takes events in order and stops
+///  - at a second change of a key already changed this frame (a release of a key pressed this frame is set aside
+///    for the start of the next frame instead, so that ImGui sees the key down for one frame);
+///  - at a character after a command key (not a printable key, or one with Ctrl, Alt or Super) was pressed, and at
+///    a command key after a character: a shortcut that opens a text field, and Backspace or Enter after typed
+///    text, act in the order they were typed;
+///  - at a character while no text field has the keyboard (`textInput`, ImGui's WantTextInput of the frame
+///    before), for up to kCharacterWaitFrames frames: a dialog's field takes the keyboard a frame or two after
+///    the dialog opens. After that the character goes to ImGui, which ignores it.
+void deliverInput(GLFWwindow* window, bool textInput);
+
+/// The frames a character waits at the head of the queue for a text field to take the keyboard.
+inline constexpr int kCharacterWaitFrames = 3;
+
+/// The key presses (and Z / Y repeats, for held Ctrl+Z) delivered since the last call, in order.
+std::vector<KeyPress> takeKeyPresses();
+
+/// True while events wait in the queue: the main loop polls instead of sleeping until they are delivered.
+bool inputPending();
+
+} // namespace simplicia::ui
