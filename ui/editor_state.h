@@ -42,6 +42,8 @@ struct FileBrowserState {
     std::string error;          ///< why the last Open / Save did not happen, shown in the browser
     std::string loggedError;    ///< --test-log: the error last printed
     bool shown = false;         ///< --test-log: the browser was drawn last frame
+    bool focusName = false;     ///< give the name field the keyboard (after a change of folder) ...
+    bool selectName = false;    ///< ... with its text selected
     std::filesystem::path confirmReplace; ///< Save as: the existing file a second Save replaces
 };
 

@@ -142,6 +142,7 @@ void drawFileBrowser(Editor& e)
     }
     if (ImGui::Button("Up")) {
         b.folder = b.folder.parent_path();
+        b.focusName = true;
     }
     logWidget(e, "browser-up");
     ImGui::SameLine();
@@ -156,6 +157,7 @@ void drawFileBrowser(Editor& e)
             if (ImGui::Selectable(label.c_str(), selected, ImGuiSelectableFlags_AllowDoubleClick)) {
                 if (en.folder) {
                     b.folder /= en.name;
+                    b.focusName = true;
                     break;
                 }
                 std::snprintf(b.fileName, sizeof b.fileName, "%s", en.name.c_str());
@@ -167,10 +169,19 @@ void drawFileBrowser(Editor& e)
     }
     ImGui::EndChild();
     ImGui::SetNextItemWidth(-200.0f);
-    if (ImGui::IsWindowAppearing()) {
+    // The keyboard is in the name field when the browser opens and after a change of folder, its text selected so
+    // that typing replaces it.
+    if (ImGui::IsWindowAppearing() || b.focusName) {
         ImGui::SetKeyboardFocusHere();
+        b.focusName = false;
+        b.selectName = true;
     }
-    const bool enter = ImGui::InputText("##name", b.fileName, sizeof b.fileName, ImGuiInputTextFlags_EnterReturnsTrue);
+    const ImGuiInputTextFlags flags =
+        ImGuiInputTextFlags_EnterReturnsTrue | (b.selectName ? ImGuiInputTextFlags_AutoSelectAll : 0);
+    const bool enter = ImGui::InputText("##name", b.fileName, sizeof b.fileName, flags);
+    if (ImGui::IsItemActive()) {
+        b.selectName = false;
+    }
     if (ImGui::IsItemEdited()) {
         b.error.clear();
         b.confirmReplace.clear();

@@ -4,6 +4,8 @@
 #include <GLFW/glfw3.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <deque>
 #include <set>
 
@@ -59,6 +61,11 @@ bool isCommandPress(const InputEvent& ev)
 
 void toImGui(GLFWwindow* window, const InputEvent& ev)
 {
+    static const bool debug = std::getenv("SIMPLICIA_DEBUG_INPUT") != nullptr;
+    if (debug) {
+        std::fprintf(stderr, "input %s key %d action %d mods %d char %u\n", ev.character ? "char" : "key", ev.key,
+                     ev.action, ev.mods, ev.codepoint);
+    }
     if (ev.character) {
         if (g_imguiChar != nullptr) {
             g_imguiChar(window, ev.codepoint);
@@ -89,6 +96,10 @@ void deliverInput(GLFWwindow* window, bool textInput)
     for (const InputEvent& ev : setAside) {
         toImGui(window, ev);
         changed.insert(ev.key);
+    }
+    static const bool debugFrames = std::getenv("SIMPLICIA_DEBUG_INPUT") != nullptr;
+    if (debugFrames && !g_queue.empty()) {
+        std::fprintf(stderr, "frame: %zu queued, text input %d\n", g_queue.size(), textInput ? 1 : 0);
     }
     bool typed = false;   // a character went to ImGui this frame
     bool command = false; // a command key was pressed this frame

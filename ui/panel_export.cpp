@@ -286,6 +286,7 @@ bool drawQuestion(Editor& e)
                            answerKey(e, GLFW_KEY_ENTER);
         ImGui::SameLine();
         const bool video = ImGui::Button("A one-frame video", ImVec2(150.0f, 0.0f));
+        logWidget(e, "export-one-frame-video");
         ImGui::SameLine();
         const bool cancel = ImGui::Button("Cancel (Esc)", ImVec2(110.0f, 0.0f)) || answerKey(e, GLFW_KEY_ESCAPE);
         if (still) {

@@ -36,12 +36,21 @@ move source 300 560
 key l
 click source 90 140
 click source 150 130
-# 2. Drag the new line's second target vertex in the result pane by (30, 25) canvas pixels, in steps.
-move result 150 130
+# 2. Save, to read where the new line's target starts (where the caricature's warp shows its source), then drag
+#    its second target vertex in the result pane by (30, 25) canvas pixels, in steps.
+key ctrl+s
+sleep 0.5
+cp "$WORK/hopper.simplicia.json" "$WORK/placed.json"
+read -r tx ty < <(python3 -c "
+import json
+f = json.load(open('$WORK/placed.json'))['features'][-1]
+print(*f['target'][0]['points'][1])")
+move result "$tx" "$ty"
 xdotool mousedown 1
 sleep 0.3
 for i in 1 2 3 4 5 6; do
-    read -r sx sy < <(screen result "$((150 + 5 * i))" "$(awk -v i="$i" 'BEGIN { print 130 + 25 * i / 6 }')")
+    read -r sx sy < <(screen result "$(awk -v x="$tx" -v i="$i" 'BEGIN { print x + 5 * i }')" \
+        "$(awk -v y="$ty" -v i="$i" 'BEGIN { print y + 25 * i / 6 }')")
     xdotool mousemove --window "$WID" "$sx" "$sy"
     sleep 0.15
 done

@@ -1,5 +1,6 @@
 # End-to-end test of `simplicia edit` in a real window under Xvfb, driven by real input (xdotool):
-# open an example, add a line pair by two clicks, drag its target, undo, redo, save (Ctrl+S), quit (Ctrl+Q).
+# open an example, add a line pair by two clicks (its target starts where the warp shows its source), save, drag
+# its target, undo, redo, save (Ctrl+S), quit (Ctrl+Q).
 # Asserts the saved JSON, and that the editor's own capture of the result (1:1, overlays off, written on save by
 # --test-capture-on-save) matches `simplicia render` of the saved project at PSNR >= 35 dB.
 # Usage: bash test_editor.sh SIMPLICIA_BIN SOURCE_DIR WORK_DIR
@@ -14,7 +15,7 @@ cp "$WORK/hopper.simplicia.json" "$WORK/original.json"
 editor_run_inner "$SRC/tests/cli/editor_session.sh"
 
 # The saved project gained one line feature, placed where we clicked, whose target was dragged away.
-python3 - "$WORK/original.json" "$WORK/hopper.simplicia.json" "$WORK/undone.json" <<'EOF'
+python3 - "$WORK/original.json" "$WORK/hopper.simplicia.json" "$WORK/undone.json" "$WORK/placed.json" <<'EOF'
 import json, math, sys
 before = json.load(open(sys.argv[1]))
 after = json.load(open(sys.argv[2]))
@@ -31,13 +32,17 @@ def near(a, b, tol):
     return math.hypot(a[0] - b[0], a[1] - b[1]) <= tol
 # Clicked at canvas (90, 140) and (150, 130); screen pixels are whole, so allow the pixel size at the fitted zoom.
 assert near(src[0], (90, 140), 2.5) and near(src[1], (150, 130), 2.5), src
-assert near(tgt[0], src[0], 1e-9), (tgt, src)
-assert not near(tgt[1], src[1], 5.0), f"target {tgt[1]} should differ from source {src[1]}"
-moved = (tgt[1][0] - src[1][0], tgt[1][1] - src[1][1])
-assert near(moved, (30, 25), 4.0), f"the target moved by {moved}, expected about (30, 25)"
-# Saved after Ctrl+Z: the line is there (the click that placed it is another step) and its target is its source.
+# Saved after Ctrl+Z: the line is there (the click that placed it is another step) with the target it started
+# with (saved right after the clicks): where the caricature's warp shows its source, not the source itself, which
+# would pin the face back where the photo has it.
+placed = json.load(open(sys.argv[4]))["features"][-1]
 u = [g for g in undone["features"] if g["id"] == f["id"]]
-assert len(u) == 1 and u[0]["target"][0]["points"] == u[0]["source"]["hopper"], f"after undo: {u}"
+assert len(u) == 1 and u[0] == placed, f"after undo: {u}, placed: {placed}"
+start = placed["target"][0]["points"]
+assert not near(start[0], src[0], 1.0), f"the target {start[0]} starts at the source {src[0]}, not at the warp"
+assert near(tgt[0], start[0], 1e-9), (tgt, start)
+moved = (tgt[1][0] - start[1][0], tgt[1][1] - start[1][1])
+assert near(moved, (30, 25), 4.0), f"the target moved by {moved}, expected about (30, 25)"
 # Everything else is as it was.
 assert [g for g in after["features"] if g["id"] in old_ids] == before["features"]
 print("saved JSON ok: new line", f["id"], "source", src, "target", tgt)
