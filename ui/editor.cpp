@@ -196,6 +196,9 @@ void computeOverlays(Editor& e)
         }
         if (e.showFolds && e.stats.folded > 0) {
             // The renderer's own lattice (WarpCache, as GlRenderer builds it), so the outline matches the count.
+            if (e.overlayCache.clipWide() != (p.duration > 0.0)) {
+                e.overlayCache = WarpCache(GridKind::Adaptive, 0.25, p.duration > 0.0);
+            }
             const ForwardGrid& grid = e.overlayCache.grid(p, *e.images, layer);
             for (std::size_t t = 0; t + 2 < grid.indices.size(); t += 3) {
                 if (isFolded(grid, t) && e.foldTriangles.size() < 3 * 200000) {
@@ -255,6 +258,10 @@ void refreshPictures(Editor& e)
         options.msaaSamples = preview ? 0 : kResultMsaa;
         options.mipmaps = !preview;
         options.previewSpacing = preview ? previewSpacing(*e.images) : 0.0;
+        // An animated project is drawn on the clip-wide lattice its export uses, so that a frame and its folds are
+        // those of the exported clip (a lattice refined for the first frame drawn, often the unwarped start, is
+        // too coarse for the caricature at the end).
+        options.clipGrid = p.duration > 0.0;
         // Drawn at the size it is shown (the canvas texture is shown at e.view.zoom), in steps of 1/8 so that a
         // zoom during a drag does not reallocate the framebuffers every frame.
         options.previewScale = std::min(1.0, std::ceil(e.view.zoom * 8.0) / 8.0);
@@ -547,7 +554,9 @@ void drawMenuBar(Editor& e, bool& showShortcuts)
     if (!ImGui::BeginMainMenuBar()) {
         return;
     }
-    if (ImGui::BeginMenu("File")) {
+    const bool fileMenu = ImGui::BeginMenu("File");
+    logWidget(e, "menu-file");
+    if (fileMenu) {
         if (ImGui::MenuItem("Open...", "Ctrl+O")) {
             openBrowser(e, BrowserMode::Open);
         }
@@ -1006,6 +1015,7 @@ int runLoop(Editor& e, WindowContext& window)
         deliverInput(window.window(), ImGui::GetIO().WantTextInput);
         ImGui_ImplOpenGL3_NewFrame();
         ImGui_ImplGlfw_NewFrame();
+        placeMouseForPress();
         ImGui::NewFrame();
         const auto uiStart = Clock::now();
         try {
@@ -1474,7 +1484,7 @@ int runEditor(const EditorOptions& options)
         ImGui_ImplGlfw_InitForOpenGL(e.window, true);
         ImGui_ImplOpenGL3_Init("#version 330 core");
         glfwSetDropCallback(e.window, &onDrop);
-        installInputQueue(e.window); // in front of ImGui's key and character callbacks
+        installInputQueue(e.window); // in front of ImGui's key, character and mouse-button callbacks
 
         if (options.inputs.size() == 1) {
             if (!openPath(e, options.inputs.front()) && !options.captureResult.empty()) {

@@ -2,6 +2,7 @@
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
+#include <imgui.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -15,6 +16,9 @@ namespace {
 
 struct InputEvent {
     bool character = false;
+    bool mouse = false;  ///< a mouse button: `key` is the button
+    double x = 0.0;      ///< the cursor when it was pressed
+    double y = 0.0;
     int key = 0;
     int scancode = 0;
     int action = 0;
@@ -28,10 +32,23 @@ std::vector<KeyPress> g_presses;
 int g_characterWait = 0;            ///< frames the character at the head has waited for a text field
 GLFWkeyfun g_imguiKey = nullptr;
 GLFWcharfun g_imguiChar = nullptr;
+GLFWmousebuttonfun g_imguiMouse = nullptr;
+GLFWcursorposfun g_imguiCursor = nullptr;
+double g_cursorX = 0.0;             ///< the cursor as the last motion event put it
+double g_cursorY = 0.0;
+bool g_cursorKnown = false;
+bool g_pressAt = false;             ///< this frame delivered a mouse press: ImGui sees the cursor where it was
+double g_pressX = 0.0;
+double g_pressY = 0.0;
 
 void onKey(GLFWwindow*, int key, int scancode, int action, int mods)
 {
-    g_queue.push_back({false, key, scancode, action, mods, 0});
+    InputEvent ev;
+    ev.key = key;
+    ev.scancode = scancode;
+    ev.action = action;
+    ev.mods = mods;
+    g_queue.push_back(ev);
 }
 
 void onChar(GLFWwindow*, unsigned codepoint)
@@ -40,6 +57,30 @@ void onChar(GLFWwindow*, unsigned codepoint)
     ev.character = true;
     ev.codepoint = codepoint;
     g_queue.push_back(ev);
+}
+
+void onMouseButton(GLFWwindow* window, int button, int action, int mods)
+{
+    InputEvent ev;
+    ev.mouse = true;
+    ev.key = button;
+    ev.action = action;
+    ev.mods = mods;
+    (void)window;
+    ev.x = g_cursorX; // where the motion events say the cursor was at the press (XQueryPointer, behind
+    ev.y = g_cursorY; // glfwGetCursorPos, can answer for another moment)
+    g_queue.push_back(ev);
+}
+
+void onCursor(GLFWwindow* window, double x, double y)
+{
+    g_cursorX = x;
+    g_cursorY = y;
+    g_cursorKnown = true;
+
+    if (g_imguiCursor != nullptr) {
+        g_imguiCursor(window, x, y);
+    }
 }
 
 bool isModifier(int key)
@@ -61,14 +102,19 @@ bool isCommandPress(const InputEvent& ev)
 
 void toImGui(GLFWwindow* window, const InputEvent& ev)
 {
-    static const bool debug = std::getenv("SIMPLICIA_DEBUG_INPUT") != nullptr;
-    if (debug) {
-        std::fprintf(stderr, "input %s key %d action %d mods %d char %u\n", ev.character ? "char" : "key", ev.key,
-                     ev.action, ev.mods, ev.codepoint);
+    if (std::getenv("SIMPLICIA_DEBUG_INPUT") != nullptr) { // TEMP
+        std::fprintf(stderr, "input %s key %d action %d mods %d char %u ctrl %d\n", ev.character ? "char" : ev.mouse ? "mouse" : "key", ev.key,
+                     ev.action, ev.mods, ev.codepoint, ImGui::GetIO().KeyCtrl ? 1 : 0);
     }
     if (ev.character) {
         if (g_imguiChar != nullptr) {
             g_imguiChar(window, ev.codepoint);
+        }
+        return;
+    }
+    if (ev.mouse) {
+        if (g_imguiMouse != nullptr) {
+            g_imguiMouse(window, ev.key, ev.action, ev.mods);
         }
         return;
     }
@@ -86,6 +132,8 @@ void installInputQueue(GLFWwindow* window)
 {
     g_imguiKey = glfwSetKeyCallback(window, &onKey);
     g_imguiChar = glfwSetCharCallback(window, &onChar);
+    g_imguiMouse = glfwSetMouseButtonCallback(window, &onMouseButton);
+    g_imguiCursor = glfwSetCursorPosCallback(window, &onCursor);
 }
 
 void deliverInput(GLFWwindow* window, bool textInput)
@@ -97,17 +145,35 @@ void deliverInput(GLFWwindow* window, bool textInput)
         toImGui(window, ev);
         changed.insert(ev.key);
     }
-    static const bool debugFrames = std::getenv("SIMPLICIA_DEBUG_INPUT") != nullptr;
-    if (debugFrames && !g_queue.empty()) {
-        std::fprintf(stderr, "frame: %zu queued, text input %d\n", g_queue.size(), textInput ? 1 : 0);
-    }
     bool typed = false;   // a character went to ImGui this frame
     bool command = false; // a command key was pressed this frame
+    bool modifierAside = false; // a modifier's release waits for the next frame
+    bool pressed = false;       // a key was pressed this frame
+    if (std::getenv("SIMPLICIA_DEBUG_INPUT") != nullptr && (!g_queue.empty() || !setAside.empty())) { // TEMP
+        std::fprintf(stderr, "frame %d: %zu queued, text input %d\n", ImGui::GetFrameCount(), g_queue.size(), textInput ? 1 : 0);
+    }
+    g_pressAt = false;
     while (!g_queue.empty()) {
         const InputEvent ev = g_queue.front();
-        if (ev.character) {
-            if (command) {
+        if (ev.mouse) {
+            if (ev.action == GLFW_PRESS && modifierAside) {
+                break; // not a Ctrl+click when Ctrl was let go before it
+            }
+            // A press ends the frame's share: the modifiers held for a Ctrl+click stay down for it, and what was
+            // typed after the click goes to what the click activated.
+            toImGui(window, ev);
+            g_queue.pop_front();
+            if (ev.action == GLFW_PRESS) {
+                g_pressAt = g_cursorKnown;
+                g_pressX = ev.x;
+                g_pressY = ev.y;
                 break;
+            }
+            continue;
+        }
+        if (ev.character) {
+            if (command || modifierAside) {
+                break; // after a shortcut; or ImGui, seeing Ctrl held, would drop it
             }
             if (!textInput && g_characterWait < kCharacterWaitFrames) {
                 ++g_characterWait;
@@ -116,7 +182,10 @@ void deliverInput(GLFWwindow* window, bool textInput)
             g_characterWait = 0;
             typed = true;
         } else if (ev.action != GLFW_REPEAT) {
-            if (changed.count(ev.key) > 0) {
+            // A modifier let go after a key was pressed this frame waits too: ImGui reads the modifiers' state,
+            // and Ctrl+A must reach it with Ctrl down.
+            const bool releaseAfterPress = ev.action == GLFW_RELEASE && isModifier(ev.key) && pressed;
+            if (changed.count(ev.key) > 0 || releaseAfterPress) {
                 const bool alreadyAside = std::any_of(g_setAside.begin(), g_setAside.end(),
                                                       [&](const InputEvent& a) { return a.key == ev.key; });
                 if (ev.action != GLFW_RELEASE || alreadyAside) {
@@ -124,7 +193,11 @@ void deliverInput(GLFWwindow* window, bool textInput)
                 }
                 g_setAside.push_back(ev);
                 g_queue.pop_front();
+                modifierAside = modifierAside || isModifier(ev.key);
                 continue;
+            }
+            if (ev.action == GLFW_PRESS && modifierAside) {
+                break; // ImGui would see it with the modifier still held
             }
             if (isCommandPress(ev)) {
                 if (typed) {
@@ -133,9 +206,17 @@ void deliverInput(GLFWwindow* window, bool textInput)
                 command = true;
             }
             changed.insert(ev.key);
+            pressed = pressed || ev.action == GLFW_PRESS;
         }
         toImGui(window, ev);
         g_queue.pop_front();
+    }
+}
+
+void placeMouseForPress()
+{
+    if (g_pressAt) {
+        ImGui::GetIO().MousePos = ImVec2(static_cast<float>(g_pressX), static_cast<float>(g_pressY));
     }
 }
 

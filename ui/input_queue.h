@@ -1,5 +1,6 @@
 #pragma once
-// The editor's keyboard input, queued so that no key or character is lost at any frame rate. Dear ImGui 1.86
+// The editor's keyboard and mouse-button input, queued so that no key, character or click is lost or reordered
+// at any frame rate. Dear ImGui 1.86
 // reads key state once per frame and drops the characters no text field took that frame, so a press and release
 // within one frame, two presses of a key, or characters typed while a dialog's field is still taking the keyboard
 // would be lost. GLFW's key and character callbacks go into a queue instead; each frame hands ImGui the events up
@@ -16,12 +17,16 @@ struct KeyPress {
     int mods = 0;
 };
 
-/// Puts the queue in front of ImGui's GLFW key and character callbacks. Call after ImGui_ImplGlfw_InitForOpenGL.
+/// Puts the queue in front of ImGui's GLFW key, character and mouse-button callbacks. Call after ImGui_ImplGlfw_InitForOpenGL.
 void installInputQueue(GLFWwindow* window);
 
 /// Before ImGui's new frame: hands ImGui this frame's share of the queue. A frame takes events in order and stops
+///  - after a mouse-button press (a Ctrl+click keeps its Ctrl; typing after a click goes to what it activated);
 ///  - at a second change of a key already changed this frame (a release of a key pressed this frame is set aside
-///    for the start of the next frame instead, so that ImGui sees the key down for one frame);
+///    for the start of the next frame instead, so that ImGui sees the key down for one frame; so is a modifier's
+///    release after any key press of the frame, so that ImGui sees Ctrl+A with Ctrl down);
+///  - at a press or a character after a modifier's release was set aside (ImGui would see the modifier held:
+///    Ctrl+A then "c" must not be Ctrl+C, nor the "c" dropped);
 ///  - at a character after a command key (not a printable key, or one with Ctrl, Alt or Super) was pressed, and at
 ///    a command key after a character: a shortcut that opens a text field, and Backspace or Enter after typed
 ///    text, act in the order they were typed;
@@ -29,6 +34,10 @@ void installInputQueue(GLFWwindow* window);
 ///    before), for up to kCharacterWaitFrames frames: a dialog's field takes the keyboard a frame or two after
 ///    the dialog opens. After that the character goes to ImGui, which ignores it.
 void deliverInput(GLFWwindow* window, bool textInput);
+
+/// After ImGui_ImplGlfw_NewFrame (which reads the cursor now): when this frame delivered a mouse press, the cursor
+/// where the press was, so that a press handed on a frame late still lands where it was made.
+void placeMouseForPress();
 
 /// The frames a character waits at the head of the queue for a text field to take the keyboard.
 inline constexpr int kCharacterWaitFrames = 3;

@@ -317,6 +317,7 @@ void stepExaggeration(Editor& e, double delta)
                                      : std::string("Exaggerate: no face features; use Face > Detect face first"));
         return;
     }
+    e.faceSectionOpen = true; // the sliders show where the step went
     // From the face's factor; from 1 (the face itself) when the targets are no exaggeration of it (a morph's).
     const double now = currentExaggeration(e).value_or(1.0);
     // Steps land on multiples of 0.5, so K goes 1, 1.5, 2, ... from wherever it was, within the sliders' range.
@@ -327,6 +328,10 @@ void stepExaggeration(Editor& e, double delta)
         char buf[96];
         std::snprintf(buf, sizeof buf, "Exaggeration %.2f: the %s of the sliders", now, delta > 0.0 ? "top" : "bottom");
         e.status = buf;
+        if (e.options.testLog) {
+            std::printf("status %s\n", buf);
+            std::fflush(stdout);
+        }
         return;
     }
     if (exaggerateFace(e, next, {}, 0)) {

@@ -14,12 +14,10 @@ namespace simplicia::ui {
 
 namespace {
 
-bool sliderDouble(const char* label, double& v, double lo, double hi, bool logarithmic, const char* tip)
+bool sliderDouble(const char* label, double& v, double lo, double hi, bool logarithmic)
 {
-    const bool changed = ImGui::SliderScalar(label, ImGuiDataType_Double, &v, &lo, &hi, "%.3g",
-                                             logarithmic ? ImGuiSliderFlags_Logarithmic : ImGuiSliderFlags_None);
-    tooltip(tip);
-    return changed;
+    return ImGui::SliderScalar(label, ImGuiDataType_Double, &v, &lo, &hi, "%.3g",
+                               logarithmic ? ImGuiSliderFlags_Logarithmic : ImGuiSliderFlags_None);
 }
 
 /// Where a vertex is at time t (image pixels for a source, canvas pixels for a target); none when it is gone.
@@ -55,8 +53,10 @@ void kernelEditor(Editor& e, const WeightKernel& current, const KernelCommit& co
     const auto param = [&](const char* label, double WeightKernel::*member, double lo, double hi, bool logarithmic,
                            const char* tip) {
         WeightKernel k = current;
-        const bool changed = sliderDouble(label, k.*member, lo, hi, logarithmic, tip);
+        const bool changed = sliderDouble(label, k.*member, lo, hi, logarithmic);
+        // Before the tooltip, which is an item of its own.
         numericField(e, changed, [commit, k](Editor& editor, std::uint64_t step) { commit(editor, k, step); });
+        tooltip(tip);
     };
     switch (current.kind) {
     case KernelKind::Exp:
@@ -83,9 +83,6 @@ void vertexEditor(Editor& e, const Feature& f, Role role, const std::string& ima
         char label[32];
         std::snprintf(label, sizeof label, "%s %zu", role == Role::Source ? "src" : "dst", v);
         const bool changed = ImGui::DragScalarN(label, ImGuiDataType_Double, xy, 2, 0.25f, nullptr, nullptr, "%.2f");
-        tooltip(role == Role::Source ? "Source vertex in the image's pixels (drag, or Ctrl+click to type: Enter applies)"
-                                     : "Target vertex on the canvas (drag, or Ctrl+click to type: Enter applies)");
-        logWidget(e, std::string(label) + "-x", 0.1f); // inside the x field, left of the y field
         const VertexMove move{VertexRef{f.id, role, imageId, static_cast<int>(v)}, Vec2(xy[0], xy[1])};
         const double t = e.time;
         const bool autoKey = e.autoKey;
@@ -95,6 +92,10 @@ void vertexEditor(Editor& e, const Feature& f, Role role, const std::string& ima
                 runCommand(editor, MoveVertices({move}, t, step, autoKey));
             }
         });
+        std::snprintf(label, sizeof label, "%s%zu-x", role == Role::Source ? "src" : "dst", v); // "dst0-x"
+        logWidget(e, label, 0.1f); // inside the x field, left of the y field
+        tooltip(role == Role::Source ? "Source vertex in the image's pixels (drag, or Ctrl+click to type: Enter applies)"
+                                     : "Target vertex on the canvas (drag, or Ctrl+click to type: Enter applies)");
         ImGui::PopID();
     }
 }
