@@ -573,6 +573,7 @@ void drawMenuBar(Editor& e, bool& showShortcuts)
         if (ImGui::MenuItem("Add image...", nullptr, false, !e.doc.project().images.empty())) {
             openBrowser(e, BrowserMode::AddImage);
         }
+        logWidget(e, "menu-add-image");
         ImGui::Separator();
         if (ImGui::MenuItem("Save", "Ctrl+S")) {
             save(e);

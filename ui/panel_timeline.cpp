@@ -472,6 +472,7 @@ void drawTimelinePanel(Editor& e, Vec2 pos, Vec2 size)
         if (ImGui::InputDouble("fps", &fps, 0.0, 0.0, "%.3g", ImGuiInputTextFlags_EnterReturnsTrue) && fps != p.fps) {
             runCommand(e, SetFps(fps));
         }
+        logWidget(e, "fps");
         ImGui::SameLine();
         double duration = p.duration;
         ImGui::SetNextItemWidth(90.0f);
@@ -479,6 +480,7 @@ void drawTimelinePanel(Editor& e, Vec2 pos, Vec2 size)
             duration != p.duration) {
             runCommand(e, SetDuration(duration));
         }
+        logWidget(e, "duration");
 
         const Project& q = e.doc.project(); // the commands above may have changed it
         ImDrawList* dl = ImGui::GetWindowDrawList();
