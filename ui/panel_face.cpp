@@ -157,10 +157,11 @@ constexpr double kSliderMax = 8.0;
 /// 40-90 % residual), and a hand-dragged vertex or two stay well within it.
 constexpr double kMeaningfulResidual = 0.2;
 
-/// The groups (and "" for the whole face) whose factor at t is an exaggeration of image `imageId`'s face, by the
-/// residual of estimateFactors' fit.
+/// The groups whose factor at t is an exaggeration of image `imageId`'s face, by the residual of estimateFactors'
+/// fit; and "" (the whole face) when every group not in `locked` is one (each may have a factor of its own).
 std::set<std::string> meaningfulGroups(const Project& p, const std::vector<Vec2>& mean, const std::string& imageId,
-                                       double t, const std::map<std::string, double>& factors)
+                                       double t, const std::map<std::string, double>& factors,
+                                       const std::set<std::string>& locked)
 {
     std::set<std::string> out;
     const ProjectImage* img = p.image(imageId);
@@ -183,21 +184,25 @@ std::set<std::string> meaningfulGroups(const Project& p, const std::vector<Vec2>
             }
             const Vec2 m = toCanvas.apply(faces::landmarkPoint(aligned, id));
             const Vec2 d = toCanvas.apply((*src)[v]) - m;
-            for (const std::string& g : {f.group, std::string()}) {
-                const auto k = factors.find(g);
-                if (k == factors.end()) {
-                    continue;
-                }
-                const Vec2 r = target[v] - m - k->second * d;
-                sums[g].first += glm::dot(r, r);
-                sums[g].second += glm::dot(d, d);
+            const auto k = factors.find(f.group);
+            if (f.group.empty() || k == factors.end()) {
+                continue;
             }
+            const Vec2 r = target[v] - m - k->second * d;
+            sums[f.group].first += glm::dot(r, r);
+            sums[f.group].second += glm::dot(d, d);
         }
     }
+    bool all = !sums.empty();
     for (const auto& [group, s] : sums) {
         if (s.second > 1e-9 && std::sqrt(s.first / s.second) <= kMeaningfulResidual) {
             out.insert(group);
+        } else if (locked.count(group) == 0) {
+            all = false;
         }
+    }
+    if (all) {
+        out.insert("");
     }
     return out;
 }
@@ -354,7 +359,7 @@ std::optional<double> currentExaggeration(Editor& e)
     }
     const double all = overallFactor(e, factors);
     factors[""] = all;
-    if (meaningfulGroups(e.doc.project(), *mean, image->id, e.time, factors).count("") == 0) {
+    if (meaningfulGroups(e.doc.project(), *mean, image->id, e.time, factors, e.lockedGroups).count("") == 0) {
         return std::nullopt;
     }
     return all;
@@ -405,7 +410,7 @@ void drawFaceSection(Editor& e)
     if (!factors.empty()) {
         factors[""] = overallFactor(e, factors);
     }
-    const std::set<std::string> meaningful = meaningfulGroups(p, *mean, imageId, e.time, factors);
+    const std::set<std::string> meaningful = meaningfulGroups(p, *mean, imageId, e.time, factors, e.lockedGroups);
     if (e.options.testLog) { // the sliders' values, "-" for a group without a factor
         std::string line = "face sliders";
         for (const auto& [group, k] : factors) {
