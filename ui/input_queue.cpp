@@ -5,8 +5,6 @@
 #include <imgui.h>
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <deque>
 #include <set>
 
@@ -30,6 +28,7 @@ std::deque<InputEvent> g_queue;
 std::vector<InputEvent> g_setAside; ///< releases of keys pressed in the last frame, delivered first in the next
 std::vector<KeyPress> g_presses;
 int g_characterWait = 0;            ///< frames the character at the head has waited for a text field
+bool g_charactersIgnored = false;   ///< the last character went to ImGui with no text field to take it
 GLFWkeyfun g_imguiKey = nullptr;
 GLFWcharfun g_imguiChar = nullptr;
 GLFWmousebuttonfun g_imguiMouse = nullptr;
@@ -102,10 +101,6 @@ bool isCommandPress(const InputEvent& ev)
 
 void toImGui(GLFWwindow* window, const InputEvent& ev)
 {
-    if (std::getenv("SIMPLICIA_DEBUG_INPUT") != nullptr) { // TEMP
-        std::fprintf(stderr, "input %s key %d action %d mods %d char %u ctrl %d\n", ev.character ? "char" : ev.mouse ? "mouse" : "key", ev.key,
-                     ev.action, ev.mods, ev.codepoint, ImGui::GetIO().KeyCtrl ? 1 : 0);
-    }
     if (ev.character) {
         if (g_imguiChar != nullptr) {
             g_imguiChar(window, ev.codepoint);
@@ -149,9 +144,6 @@ void deliverInput(GLFWwindow* window, bool textInput)
     bool command = false; // a command key was pressed this frame
     bool modifierAside = false; // a modifier's release waits for the next frame
     bool pressed = false;       // a key was pressed this frame
-    if (std::getenv("SIMPLICIA_DEBUG_INPUT") != nullptr && (!g_queue.empty() || !setAside.empty())) { // TEMP
-        std::fprintf(stderr, "frame %d: %zu queued, text input %d\n", ImGui::GetFrameCount(), g_queue.size(), textInput ? 1 : 0);
-    }
     g_pressAt = false;
     while (!g_queue.empty()) {
         const InputEvent ev = g_queue.front();
@@ -164,6 +156,7 @@ void deliverInput(GLFWwindow* window, bool textInput)
             toImGui(window, ev);
             g_queue.pop_front();
             if (ev.action == GLFW_PRESS) {
+                g_charactersIgnored = false;
                 g_pressAt = g_cursorKnown;
                 g_pressX = ev.x;
                 g_pressY = ev.y;
@@ -175,10 +168,13 @@ void deliverInput(GLFWwindow* window, bool textInput)
             if (command || modifierAside) {
                 break; // after a shortcut; or ImGui, seeing Ctrl held, would drop it
             }
-            if (!textInput && g_characterWait < kCharacterWaitFrames) {
+            if (!textInput && !g_charactersIgnored && g_characterWait < kCharacterWaitFrames) {
                 ++g_characterWait;
                 break;
             }
+            // Once a character went where no field took it, the next ones do not wait (a letter key held down
+            // outside a text field must not pile up), until a shortcut or a click may open a field again.
+            g_charactersIgnored = !textInput;
             g_characterWait = 0;
             typed = true;
         } else if (ev.action != GLFW_REPEAT) {
@@ -204,6 +200,7 @@ void deliverInput(GLFWwindow* window, bool textInput)
                     break;
                 }
                 command = true;
+                g_charactersIgnored = false;
             }
             changed.insert(ev.key);
             pressed = pressed || ev.action == GLFW_PRESS;

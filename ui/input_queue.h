@@ -32,7 +32,8 @@ void installInputQueue(GLFWwindow* window);
 ///    text, act in the order they were typed;
 ///  - at a character while no text field has the keyboard (`textInput`, ImGui's WantTextInput of the frame
 ///    before), for up to kCharacterWaitFrames frames: a dialog's field takes the keyboard a frame or two after
-///    the dialog opens. After that the character goes to ImGui, which ignores it.
+///    the dialog opens. After that the character goes to ImGui, which ignores it, and the characters after it do
+///    not wait (a letter held down outside a text field) until a command key or a click.
 void deliverInput(GLFWwindow* window, bool textInput);
 
 /// After ImGui_ImplGlfw_NewFrame (which reads the cursor now): when this frame delivered a mouse press, the cursor

@@ -108,7 +108,8 @@ void logExport(const Editor& e, const std::string& line)
 } // namespace
 
 /// The folded triangles of every frame the export would write, counted on the lattice the export builds (the
-/// clip-wide adaptive grid of `simplicia render`), a few frames per editor frame while the dialog is open.
+/// clip-wide adaptive grid of `simplicia render`, moved by the forward field or the flow), a few frames per editor
+/// frame while the dialog is open.
 struct FoldScan {
     Project project;                 ///< what was scanned, with the export's fps
     std::int64_t next = 0;           ///< the next frame to count
@@ -124,7 +125,7 @@ void advanceFoldScan(Editor& e, double budgetMs)
 {
     Project wanted = e.doc.project();
     wanted.fps = e.exportFps > 0.0 ? e.exportFps : wanted.fps;
-    if (!e.images || wanted.defaults.mapping != Mapping::Forward) {
+    if (!e.images || wanted.defaults.mapping == Mapping::Inverse) {
         e.foldScan.reset(); // no grid to fold (the inverse mapping draws per pixel)
         return;
     }

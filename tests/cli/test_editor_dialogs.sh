@@ -70,7 +70,7 @@ if [ "${1:-}" = "--inner" ]; then
     type_name bad.jpg
     xdotool key --clearmodifiers Return
     wait_log "^browser error .*bad.jpg.*cannot read image" "the browser did not say why bad.jpg does not open"
-    still_up 1 "^browser closed" "the Open browser closed on the error"
+    still_up 0.6 "^browser closed" "the Open browser closed on the error"
     key Escape
     wait_log "^browser closed" "Esc did not close the browser"
     key ctrl+shift+s
@@ -78,7 +78,7 @@ if [ "${1:-}" = "--inner" ]; then
     type_name bad.jpg/x.simplicia.json
     xdotool key --clearmodifiers Return
     wait_log "^browser error Cannot save" "the browser did not say why the project cannot be saved there"
-    sleep 1
+    sleep 0.6
     [ "$(count "^browser closed")" = 1 ] || { echo "FAIL: the Save browser closed on the error" >&2; exit 1; }
     key Escape
     wait_count "^browser closed" 2 "Esc did not close the Save browser"
@@ -89,7 +89,7 @@ if [ "${1:-}" = "--inner" ]; then
     type_name mouth
     xdotool key --clearmodifiers Return
     wait_log "^error shown Rename: " "renaming to a taken id showed no error"
-    still_up 1 "^error dismissed" "the error popup closed by the Enter that raised it"
+    still_up 0.6 "^error dismissed" "the error popup closed by the Enter that raised it"
     import -window root "$WORK/error-popup.png"
     key Return
     wait_log "^error dismissed" "Enter did not dismiss the error popup"
@@ -143,8 +143,7 @@ if [ "${1:-}" = "--inner" ]; then
     key Return
     wait_log "^export started still $WORK/up-frame0000.png" "Enter on the question did not export a still"
     wait_count "^export done ok" 1 "the still export did not finish"
-    stamp=$(stat -c %Y.%s "$WORK/up-frame0000.png")
-    sleep 1.1 # a replaced file gets a later mtime
+    inode=$(stat -c %i "$WORK/up-frame0000.png") # a replaced file is a new one (written aside, then renamed)
     key Return
     wait_log "^export question replace $WORK/up-frame0000.png" "exporting over the PNG did not ask"
     key Escape
@@ -154,7 +153,7 @@ if [ "${1:-}" = "--inner" ]; then
     wait_count "^export question replace" 2 "the second export over the PNG did not ask"
     key Return
     wait_count "^export done ok" 2 "Replace did not export"
-    [ "$(stat -c %Y.%s "$WORK/up-frame0000.png")" != "$stamp" ] || { echo "FAIL: the PNG was not replaced" >&2; exit 1; }
+    [ "$(stat -c %i "$WORK/up-frame0000.png")" != "$inode" ] || { echo "FAIL: the PNG was not replaced" >&2; exit 1; }
     key Escape
     wait_log "^export dialog closed" "Esc did not close the export dialog"
     key ctrl+e

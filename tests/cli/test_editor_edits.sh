@@ -8,7 +8,7 @@
 #     status bar and the result pane mark them (screenshot).
 #  4. Lost and stale input: at 120 ms frames, "morph_tesx", BackSpace, "t" typed fast into Save as comes out
 #     morph_test.simplicia.json, and five quick Right presses step five frames. Ctrl+] twice then Ctrl+Z says the
-#     exaggeration it went back to; Ctrl+] stops at the sliders' maximum; in a morph half way between two faces the
+#     exaggeration it went back to; Ctrl+] stops at the sliders' maximum (8); in a morph half way between two faces the
 #     Face sliders show no factor, at a key they do.
 #  5. Smaller things: the view fits the face when there is one (Shift+F the canvas), result only re-fits, H hides
 #     the handles, Esc and Ctrl+E act while a menu is open.
@@ -196,10 +196,10 @@ if [ "${1:-}" = "--inner" ]; then
     said=$(last "^status undid " | sed 's/.*exaggeration //')
     awk -v a="$said" -v b="$before" 'BEGIN { exit !(a - b < 0.006 && b - a < 0.006) }' ||
         { echo "FAIL: after Ctrl+Z the status says $said, the face is at $before" >&2; exit 1; }
-    xdotool key --clearmodifiers --delay 100 $(printf 'ctrl+bracketright %.0s' $(seq 14))
-    wait_log "^status Exaggeration 6.00: the top of the sliders" "Ctrl+] did not stop at the top of the sliders"
+    xdotool key --clearmodifiers --delay 100 $(printf 'ctrl+bracketright %.0s' $(seq 16))
+    wait_log "^status Exaggeration 8.00: the top of the sliders" "Ctrl+] did not stop at the top of the sliders"
     top=$(grep "^face exaggerated " "$LOG" | sed 's/.*factor \([0-9.]*\).*/\1/' | sort -g | tail -1)
-    [ "$top" = 6.0000 ] || { echo "FAIL: Ctrl+] reached $top, the sliders end at 6" >&2; exit 1; }
+    [ "$top" = 8.0000 ] || { echo "FAIL: Ctrl+] reached $top, the sliders end at 8" >&2; exit 1; }
 
     # 4. A morph's Face sliders: factors at a key, none half way (opened over the unsaved face: Discard).
     xdotool key --clearmodifiers ctrl+o
@@ -228,16 +228,20 @@ editor_prepare "$1" "$2" "$3" convert compare
 cp "$SRC/examples/faces/grace_hopper.jpg" "$SRC/examples/faces/eileen_collins.jpg" "$SRC/examples/faces/mona_lisa.jpg" \
     "$WORK/faces/"
 cp "$SRC/examples/hopper_caricature.simplicia.json" "$WORK/caricature.simplicia.json"
-cp "$SRC/examples/hopper_exaggerated.simplicia.json" "$WORK/exaggerated.simplicia.json"
-cp "$WORK/exaggerated.simplicia.json" "$WORK/exaggerated-original.json"
 cp "$SRC/examples/chain_hopper_collins_mona.simplicia.json" "$WORK/chain.simplicia.json"
-# The animated example at 10 fps: 31 frames to look through for folds.
-python3 - "$SRC/examples/hopper_animated.simplicia.json" "$WORK/animated.simplicia.json" <<'PY'
+# In the forward mapping: the animated example at 10 fps (31 frames to look through), where it folds; the
+# exaggerated one, whose forward field is where a new pair's target starts (warpPoints).
+python3 - "$SRC/examples" "$WORK" <<'PY'
 import json, sys
-p = json.load(open(sys.argv[1]))
-p["fps"] = 10
-json.dump(p, open(sys.argv[2], "w"), indent=1)
+src, work = sys.argv[1], sys.argv[2]
+for name, out, fps in (("hopper_animated", "animated", 10), ("hopper_exaggerated", "exaggerated", None)):
+    p = json.load(open(f"{src}/{name}.simplicia.json"))
+    p.setdefault("defaults", {})["mapping"] = "forward"
+    if fps:
+        p["fps"] = fps
+    json.dump(p, open(f"{work}/{out}.simplicia.json", "w"), indent=1)
 PY
+cp "$WORK/exaggerated.simplicia.json" "$WORK/exaggerated-original.json"
 editor_run_inner "$0"
 
 # 1. How far the new line moved the picture, against the line pinned at its source (what a new pair used to start
