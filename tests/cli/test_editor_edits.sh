@@ -141,13 +141,18 @@ if [ "${1:-}" = "--inner" ]; then
     wait_count "^closed menus" 2 "Ctrl+E did not close the File menu"
     wait_log "^export dialog opened video" "Ctrl+E did nothing while the menu was open"
     key Escape
-    editor_quit "after the caricature"
 
-    # 3. The folds of the animated example's clip.
-    start "$WORK/animated.log" "$WORK/animated.simplicia.json"
+    # 3. The folds of the animated example's clip (opened in the same window: nothing is unsaved).
+    key ctrl+o
+    wait_log "^browser opened" "Ctrl+O opened no browser"
+    xdotool type --delay 20 animated.simplicia.json
+    xdotool key --clearmodifiers Return
+    wait_log "^opened $WORK/animated.simplicia.json" "the animated example did not open"
+    sleep 0.5
     at_canvas result 256 300
+    scans=$(count "^export folds ")
     key ctrl+e
-    wait_log "^export folds " "the export dialog did not look for folds"
+    wait_count "^export folds " $((scans + 1)) "the export dialog did not look for folds"
     last "^export folds " >"$WORK/dialog-folds.txt"
     key Escape
     xdotool key --clearmodifiers --delay 30 $(printf 'Right %.0s' $(seq 21))
@@ -272,13 +277,15 @@ PY
 # is the 512x600 image's, as for the photo) in ramp-NAME-T.folds.
 for t in 1.2 2.5; do
     for name in before line pinned; do
-        "$BIN" render "$WORK/ramp-$name.json" -o "$WORK/ramp-$name-$t.tif" --time "$t" --size 256x300 --stats 2>&1 \
+        "$BIN" render "$WORK/ramp-$name.json" -o "$WORK/ramp-$name-$t.tif" --time "$t" --size 256x300 --backend cpu \
+            --stats 2>&1 \
             >/dev/null | sed -n 's/.* \([0-9]*\) folded.*/\1/p' >"$WORK/ramp-$name-$t.folds"
         convert "$WORK/ramp-$name-$t.tif" -depth 16 "$WORK/ramp-$name-$t.ppm"
     done
 done
 # 3. The frames `simplicia render --stats` finds folding, for the export dialog's list.
-"$BIN" render "$WORK/animated.simplicia.json" -o "$WORK/stats-%04d.png" --size 32x38 --stats >/dev/null 2>"$WORK/stats.txt"
+"$BIN" render "$WORK/animated.simplicia.json" -o "$WORK/stats-%04d.png" --size 32x38 --backend cpu --stats >/dev/null \
+    2>"$WORK/stats.txt"
 
 python3 - "$WORK" <<'PY'
 import array, json, math, re, sys
