@@ -1,5 +1,6 @@
 #include "core/warp_point.h"
 
+#include "core/flow.h"
 #include "core/frame.h"
 #include "core/translation_field.h"
 
@@ -11,7 +12,16 @@ std::vector<Vec2> warpPoints(const Project& project, std::size_t imageIndex, dou
     if (imageIndex >= project.images.size()) {
         return out;
     }
-    const TranslationField field(imagePairs(project, imageIndex, t));
+    const std::vector<SimplexPair> pairs = imagePairs(project, imageIndex, t);
+    if (project.defaults.mapping == Mapping::Flow) {
+        // The flow at these points alone: RK4 along the velocity (what the lattice's squaring approximates).
+        const VelocityField velocity(pairs);
+        for (Vec2& p : out) {
+            p = integrateFlowRk4(velocity, p, 64);
+        }
+        return out;
+    }
+    const TranslationField field(pairs);
     for (Vec2& p : out) {
         p = field(p);
     }

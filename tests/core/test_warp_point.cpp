@@ -1,4 +1,5 @@
 // warpPoints: where a frame's warp carries canvas points, and why the editor starts a new pair's target there.
+#include "core/flow.h"
 #include "core/frame.h"
 #include "core/track.h"
 #include "core/translation_field.h"
@@ -94,4 +95,22 @@ TEST(WarpPoint, OutOfRangeImageIsTheIdentity)
     const Project p = twoImageProject();
     const std::vector<Vec2> in = {Vec2(1, 2)};
     EXPECT_EQ(warpPoints(p, 5, 0.0, in)[0], Vec2(1, 2));
+}
+
+TEST(WarpPoint, FollowsTheFlowInFlowMapping)
+{
+    Project p = twoImageProject();
+    p.defaults.mapping = Mapping::Flow;
+    const std::vector<Vec2> in = {Vec2(10, 10), Vec2(40, 50), Vec2(90, 70)};
+    const std::vector<SimplexPair> pairs = imagePairs(p, 0, 2.0);
+    const VelocityField velocity(pairs);
+    const TranslationField forward(pairs);
+    const std::vector<Vec2> out = warpPoints(p, 0, 2.0, in);
+    for (std::size_t k = 0; k < in.size(); ++k) {
+        const Vec2 rk4 = integrateFlowRk4(velocity, in[k], 256);
+        EXPECT_NEAR(out[k].x, rk4.x, 1e-3); // px: RK4 with 64 steps against 256
+        EXPECT_NEAR(out[k].y, rk4.y, 1e-3);
+    }
+    // Not the forward field: the two differ at second order, here by more than rounding.
+    EXPECT_GT(std::abs(out[1].x - forward(in[1]).x) + std::abs(out[1].y - forward(in[1]).y), 1e-4);
 }
