@@ -481,8 +481,8 @@ FlowTerms moveGridByFlow(ForwardGrid& grid, const Placement& placement, const st
 namespace {
 
 // The displacement phi(x) - x at the lattice's vertices for one frame's pairs.
-void flowDisplacement(const ForwardGrid& grid, std::span<const double> xs, std::span<const double> ys,
-                      const Placement& placement, std::span<const Vec2> placed, const std::vector<SimplexPair>& pairs,
+void flowDisplacement(std::span<const double> xs, std::span<const double> ys, const Placement& placement,
+                      std::span<const Vec2> placed, const std::vector<SimplexPair>& pairs,
                       std::vector<Vec2>& d)
 {
     const FlowTerms terms = flowTerms(pairs);
@@ -496,7 +496,6 @@ void flowDisplacement(const ForwardGrid& grid, std::span<const double> xs, std::
     for (std::size_t i = 0; i < d.size(); ++i) {
         d[i] -= placed[i];
     }
-    (void)grid;
 }
 
 // Marks the intervals of one axis where bilinear lookups of d would miss by more than tol: the second divided
@@ -603,7 +602,7 @@ ForwardGrid makeFlowLattice(int imageW, int imageH, int canvasW, int canvasH, co
         std::vector<char> splitX(xs.size() - 1, 0), splitY(ys.size() - 1, 0);
         const std::size_t nx = xs.size();
         for (const std::vector<SimplexPair>& pairs : pairSets) {
-            flowDisplacement(grid, xs, ys, placement, placed, pairs, d);
+            flowDisplacement(xs, ys, placement, placed, pairs, d);
             markBends(xs, ys.size(), d, [nx](std::size_t i, std::size_t j) { return j * nx + i; }, minX - pad,
                       maxX + pad, tol, minSpacing, splitX);
             markBends(ys, nx, d, [nx](std::size_t j, std::size_t i) { return j * nx + i; }, minY - pad, maxY + pad, tol,
