@@ -30,8 +30,8 @@ if [ "${1:-}" = "--inner" ]; then
         xdotool key --clearmodifiers Right
         sleep 0.1
     done
-    sleep 0.5
-    grep -q "^time 0.500000 frame 15" "$LOG" || { echo "FAIL: the playhead is not at frame 15" >&2; tail -3 "$LOG" >&2; exit 1; }
+    # Each step warps a new frame: a slow build (the sanitizers) takes seconds to work through the queued keys.
+    editor_wait_log "$LOG" "^time 0.500000 frame 15" "the playhead is not at frame 15 after 15 Right presses" 120
     # 2. Drag the anchor's target: auto-key adds a key at 0.5 s.
     moveto result 40 250
     xdotool mousedown 1
