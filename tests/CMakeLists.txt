@@ -41,6 +41,9 @@ if(TARGET simplicia_faces)
     add_subdirectory(faces)
 endif()
 
+# Video tests (tests/video/): reading footage.
+add_subdirectory(video)
+
 # End-to-end tests of the `simplicia` executable (tests/cli/*.sh), run by ctest.
 file(GLOB SIMPLICIA_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_*.sh)
 foreach(script ${SIMPLICIA_CLI_TESTS})

@@ -1,7 +1,9 @@
-# simplicia_video: FFmpeg (libav*) export of frames: MP4/H.264, WebM/VP9, GIF, and EXR UV maps. Links core only.
+# simplicia_video: FFmpeg (libav*) export of frames (MP4/H.264, WebM/VP9, GIF, EXR UV maps) and reading of footage
+# (VideoReader). Links core only.
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libswscale libavutil libavfilter)
 add_library(simplicia_video STATIC
     video_encoder.cpp
+    video_reader.cpp
     audio_track.cpp
     frame_ops.cpp
     stmap.cpp

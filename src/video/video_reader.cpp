@@ -1,0 +1,613 @@
+#include "video/video_reader.h"
+
+#include "core/image_signature.h"
+#include "video/ffmpeg_ptr.h"
+
+extern "C" {
+#include <libavutil/display.h>
+#include <libavutil/imgutils.h>
+#include <libavutil/pixdesc.h>
+}
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <thread>
+#include <vector>
+
+namespace simplicia::video {
+
+namespace {
+
+/// The demuxers the reader lets FFmpeg pick: containers that hold their own media. Playlists and concatenations
+/// (hls, concat) would open other files, which may be devices; image demuxers would read a still as a clip.
+constexpr const char* kDemuxers = "mov,matroska,webm,avi,mpegts,mpeg,flv,ogg,asf,mxf";
+constexpr const char* kDemuxerNames = "MP4/MOV, WebM/MKV, AVI, MPEG-TS/PS, FLV, Ogg, WMV, MXF";
+
+/// A read of frame k whose keyframe is at most this many pictures past the current one decodes forward: a seek
+/// flushes the decoder and its threads, which costs about as much as decoding that many pictures.
+constexpr std::int64_t kForwardSlack = 8;
+
+std::string quoted(const std::filesystem::path& path)
+{
+    return path.string();
+}
+
+/// FFmpeg's log lines without their "[mov,mp4,m4a,3gp,3g2,mj2 @ 0x55e1...] " context prefixes.
+std::string withoutLogContexts(const std::string& printed)
+{
+    std::string out;
+    std::size_t i = 0;
+    while (i < printed.size()) {
+        if (printed[i] == '[') {
+            const std::size_t close = printed.find("] ", i);
+            if (close != std::string::npos && printed.find(" @ ", i) < close) {
+                i = close + 2;
+                continue;
+            }
+        }
+        out += printed[i++];
+    }
+    return out;
+}
+
+struct AvFree {
+    void operator()(std::uint8_t* p) const { av_free(p); }
+};
+
+} // namespace
+
+struct VideoReader::State {
+    std::filesystem::path path;
+    InputPtr format;
+    int streamIndex = -1;
+    AVStream* stream = nullptr;
+    CodecContextPtr decoder;
+    PacketPtr packet;
+    AVRational timeBase{1, 1};
+
+    // The index: every picture's presentation time (sorted), and the keyframes' (sorted), in timeBase ticks.
+    std::vector<std::int64_t> pictures;
+    std::vector<std::int64_t> keyframes;
+    std::int64_t startTicks = 0;
+    std::int64_t toleranceTicks = 0;
+
+    int width = 0;
+    int height = 0;
+    FrameRate rate;
+    std::int64_t frameCount = 0;
+    double duration = 0.0;
+    bool variable = false;
+    bool audio = false;
+    int rotation = 0;
+
+    // Decoding: `current` is the picture read() last settled on; `ahead` a picture decoded past it (when a read
+    // overshot, at a gap of variable-rate footage). Their times are in ticks.
+    FramePtr current;
+    FramePtr ahead;
+    bool haveCurrent = false;
+    bool haveAhead = false;
+    std::int64_t currentTicks = 0;
+    std::int64_t aheadTicks = 0;
+    bool flushed = false; // the demuxer ended and the decoder was told
+
+    // Colour conversion.
+    SwsPtr sws;
+    int swsWidth = 0, swsHeight = 0, swsFormat = -1, swsSpace = -1, swsRange = -1;
+    std::unique_ptr<std::uint8_t, AvFree> rgba;
+    int rgbaStride = 0;
+    std::array<float, 256> toFloat{};
+
+    Stats stats;
+
+    Error error(const std::string& what) const { return Error{quoted(path) + ": " + what}; }
+
+    std::int64_t pictureIndex(std::int64_t ticks) const
+    {
+        const auto it = std::upper_bound(pictures.begin(), pictures.end(), ticks);
+        return static_cast<std::int64_t>(it - pictures.begin()) - 1;
+    }
+    /// The grid time k / fps in ticks from the start, rounded down.
+    std::int64_t gridTicks(std::int64_t k) const
+    {
+        return av_rescale_rnd(k, static_cast<std::int64_t>(rate.den) * timeBase.den,
+                              static_cast<std::int64_t>(rate.num) * timeBase.num, AV_ROUND_DOWN);
+    }
+
+    Expected<bool> decodeNext(AVFrame* into);
+    Expected<void> decodeForward(std::int64_t want);
+    Expected<void> seekTo(std::int64_t want);
+    Expected<void> settleOn(std::int64_t want);
+    Expected<void> convert(const AVFrame* frame, Image& out);
+    Expected<void> open();
+};
+
+// The next picture in presentation order; false once the stream has ended.
+Expected<bool> VideoReader::State::decodeNext(AVFrame* into)
+{
+    for (;;) {
+        int r = avcodec_receive_frame(decoder.get(), into);
+        if (r >= 0) {
+            ++stats.picturesDecoded;
+            return true;
+        }
+        if (r == AVERROR_EOF) {
+            return false;
+        }
+        if (r != AVERROR(EAGAIN)) {
+            return std::unexpected(error("cannot decode the video (" + avError(r) + "); the file may be corrupt"));
+        }
+        r = av_read_frame(format.get(), packet.get());
+        if (r == AVERROR_EOF) {
+            if (flushed) {
+                return false;
+            }
+            flushed = true;
+            if (int s = avcodec_send_packet(decoder.get(), nullptr); s < 0 && s != AVERROR_EOF) {
+                return std::unexpected(error("cannot decode the video (" + avError(s) + ")"));
+            }
+            continue;
+        }
+        if (r < 0) {
+            return std::unexpected(error("cannot read the video (" + avError(r) + "); the file may be truncated"));
+        }
+        if (packet->stream_index != streamIndex) {
+            av_packet_unref(packet.get());
+            continue;
+        }
+        r = avcodec_send_packet(decoder.get(), packet.get());
+        av_packet_unref(packet.get());
+        if (r < 0 && r != AVERROR(EAGAIN)) {
+            return std::unexpected(error("cannot decode the video (" + avError(r) + "); the file may be corrupt"));
+        }
+    }
+}
+
+// Decodes until `current` is the last picture at or before `want` ticks (or the stream ends).
+Expected<void> VideoReader::State::decodeForward(std::int64_t want)
+{
+    for (;;) {
+        if (haveCurrent && currentTicks == want) {
+            return {};
+        }
+        if (!haveAhead) {
+            auto got = decodeNext(ahead.get());
+            if (!got) {
+                return std::unexpected(got.error());
+            }
+            if (!*got) {
+                return {};
+            }
+            aheadTicks = ahead->best_effort_timestamp;
+            if (aheadTicks == AV_NOPTS_VALUE) {
+                aheadTicks = ahead->pts;
+            }
+            haveAhead = true;
+            if (aheadTicks == AV_NOPTS_VALUE) {
+                return std::unexpected(error("a decoded picture has no timestamp; remux the file (ffmpeg -i IN -c copy "
+                                             "OUT.mp4)"));
+            }
+        }
+        if (aheadTicks > want) {
+            return {};
+        }
+        std::swap(current, ahead);
+        av_frame_unref(ahead.get());
+        currentTicks = aheadTicks;
+        haveCurrent = true;
+        haveAhead = false;
+    }
+}
+
+// Seeks to the keyframe at or before `want` and decodes forward. The container's seek may land after the picture
+// (it searches by decode time, or its keyframe index is coarse): then the keyframe before is tried, then the start.
+Expected<void> VideoReader::State::seekTo(std::int64_t want)
+{
+    auto key = std::upper_bound(keyframes.begin(), keyframes.end(), want);
+    for (int attempt = 0;; ++attempt) {
+        const bool fromStart = key == keyframes.begin() || attempt >= 3;
+        const std::int64_t target = fromStart ? startTicks : *std::prev(key);
+        ++stats.seeks;
+        int r = fromStart ? avformat_seek_file(format.get(), streamIndex, std::numeric_limits<std::int64_t>::min(),
+                                               target, target, 0)
+                          : av_seek_frame(format.get(), streamIndex, target, AVSEEK_FLAG_BACKWARD);
+        if (r < 0) {
+            return std::unexpected(error("cannot seek (" + avError(r) + ")"));
+        }
+        avcodec_flush_buffers(decoder.get());
+        flushed = false;
+        haveCurrent = haveAhead = false;
+        av_frame_unref(current.get());
+        av_frame_unref(ahead.get());
+        if (auto d = decodeForward(want); !d) {
+            return d;
+        }
+        if (haveCurrent || fromStart) {
+            return {};
+        }
+        --key;
+    }
+}
+
+Expected<void> VideoReader::State::settleOn(std::int64_t want)
+{
+    if (haveCurrent && currentTicks == want) {
+        return {};
+    }
+    bool forward = haveCurrent && currentTicks < want;
+    if (forward) {
+        // Decoding forward from here beats seeking unless a keyframe lies well past the current picture.
+        const auto key = std::upper_bound(keyframes.begin(), keyframes.end(), want);
+        if (key != keyframes.begin()) {
+            const std::int64_t keyIndex = pictureIndex(*std::prev(key));
+            forward = keyIndex <= pictureIndex(currentTicks) + kForwardSlack;
+        }
+    }
+    if (forward) {
+        if (auto d = decodeForward(want); !d) {
+            return d;
+        }
+    } else if (auto s = seekTo(want); !s) {
+        return s;
+    }
+    if (!haveCurrent) {
+        return std::unexpected(error("no picture decodes at " + std::to_string(av_q2d(timeBase) * static_cast<double>(want - startTicks)) +
+                                     " s; the file may be corrupt"));
+    }
+    return {};
+}
+
+Expected<void> VideoReader::State::convert(const AVFrame* frame, Image& out)
+{
+    const auto pixelFormat = static_cast<AVPixelFormat>(frame->format);
+    const AVPixFmtDescriptor* desc = av_pix_fmt_desc_get(pixelFormat);
+    if (!desc) {
+        return std::unexpected(error("the decoder gave pictures in an unknown pixel format"));
+    }
+    const bool yuv = !(desc->flags & AV_PIX_FMT_FLAG_RGB) && desc->nb_components >= 3;
+    int space = frame->colorspace;
+    if (space == AVCOL_SPC_UNSPECIFIED || space == AVCOL_SPC_RESERVED || space == AVCOL_SPC_RGB) {
+        space = height >= 720 ? SWS_CS_ITU709 : SWS_CS_ITU601;
+    }
+    const int fullRange = frame->color_range == AVCOL_RANGE_JPEG || pixelFormat == AV_PIX_FMT_YUVJ420P ||
+                                  pixelFormat == AV_PIX_FMT_YUVJ422P || pixelFormat == AV_PIX_FMT_YUVJ444P
+                              ? 1
+                              : 0;
+    if (!sws || swsWidth != frame->width || swsHeight != frame->height || swsFormat != frame->format ||
+        swsSpace != space || swsRange != fullRange) {
+        // Bilinear chroma upsampling with full horizontal chroma interpolation and accurate rounding: the picture a
+        // careful player shows, not the fastest.
+        sws.reset(sws_getContext(frame->width, frame->height, pixelFormat, width, height, AV_PIX_FMT_RGBA,
+                                 SWS_BILINEAR | SWS_ACCURATE_RND | SWS_FULL_CHR_H_INT, nullptr, nullptr, nullptr));
+        if (!sws) {
+            return std::unexpected(error(std::string("cannot convert pictures of pixel format ") + desc->name +
+                                         " to RGB"));
+        }
+        if (yuv) {
+            sws_setColorspaceDetails(sws.get(), sws_getCoefficients(space), fullRange,
+                                     sws_getCoefficients(SWS_CS_DEFAULT), 1, 0, 1 << 16, 1 << 16);
+        }
+        swsWidth = frame->width;
+        swsHeight = frame->height;
+        swsFormat = frame->format;
+        swsSpace = space;
+        swsRange = fullRange;
+    }
+    std::uint8_t* dst[4] = {rgba.get(), nullptr, nullptr, nullptr};
+    const int dstStride[4] = {rgbaStride, 0, 0, 0};
+    if (sws_scale(sws.get(), frame->data, frame->linesize, 0, frame->height, dst, dstStride) != height) {
+        return std::unexpected(error("cannot convert a picture to RGB"));
+    }
+    if (out.width != width || out.height != height || out.rgba.size() != static_cast<std::size_t>(width) * height * 4) {
+        out = Image(width, height);
+    }
+    const bool alpha = (desc->flags & AV_PIX_FMT_FLAG_ALPHA) != 0;
+    for (int y = 0; y < height; ++y) {
+        const std::uint8_t* p = rgba.get() + static_cast<std::ptrdiff_t>(y) * rgbaStride;
+        float* q = out.rgba.data() + static_cast<std::size_t>(y) * width * 4;
+        if (!alpha) {
+            for (int x = 0; x < width * 4; x += 4) {
+                q[x] = toFloat[p[x]];
+                q[x + 1] = toFloat[p[x + 1]];
+                q[x + 2] = toFloat[p[x + 2]];
+                q[x + 3] = 1.0f;
+            }
+        } else {
+            // Straight alpha from swscale; Simplicia's images are premultiplied (as image_io premultiplies a PNG).
+            for (int x = 0; x < width * 4; x += 4) {
+                const float a = toFloat[p[x + 3]];
+                q[x] = toFloat[p[x]] * a;
+                q[x + 1] = toFloat[p[x + 1]] * a;
+                q[x + 2] = toFloat[p[x + 2]] * a;
+                q[x + 3] = a;
+            }
+        }
+    }
+    return {};
+}
+
+VideoReader::VideoReader(std::unique_ptr<State> state) : m_state(std::move(state)) {}
+VideoReader::VideoReader(VideoReader&& other) noexcept = default;
+VideoReader& VideoReader::operator=(VideoReader&& other) noexcept = default;
+VideoReader::~VideoReader() = default;
+
+Expected<VideoReader> VideoReader::open(const std::filesystem::path& path)
+{
+    quietFfmpegLogs();
+    auto s = std::make_unique<State>();
+    s->path = path;
+    Expected<void> opened;
+    std::string printed;
+    {
+        // What FFmpeg prints while opening (at error level: "moov atom not found") joins the one-line message.
+        StderrCapture capture;
+        opened = s->open();
+        printed = capture.finish();
+    }
+    if (!opened) {
+        std::string message = opened.error().message;
+        if (!printed.empty()) {
+            message += " [FFmpeg: " + withoutLogContexts(printed) + "]";
+        }
+        return fail(message);
+    }
+    return VideoReader(std::move(s));
+}
+
+Expected<void> VideoReader::State::open()
+{
+    State* s = this;
+    bool isoMedia = false; // starts like MP4 / MOV (an "ftyp" box)
+    {
+        // FFmpeg would read a device or a FIFO for ever: only a regular file within the bound goes to it.
+        auto file = InputFile::open(path, kVideoInput);
+        if (!file) {
+            return std::unexpected(file.error());
+        }
+        auto head = file->head(kImageSignatureBytes);
+        if (!head) {
+            return std::unexpected(head.error());
+        }
+        if (const auto image = detectImageFormat(*head, path.extension().string())) {
+            return std::unexpected(s->error("this is a " + std::string(image->name) +
+                                            " image, not a video; use it as a still image"));
+        }
+        isoMedia = head->size() >= 8 && head->compare(4, 4, "ftyp") == 0;
+    }
+
+    AVDictionary* options = nullptr;
+    av_dict_set(&options, "protocol_whitelist", "file", 0);
+    av_dict_set(&options, "format_whitelist", kDemuxers, 0);
+    AVFormatContext* raw = nullptr;
+    // "file:" so that a colon in the name is not read as a protocol.
+    const std::string url = "file:" + path.string();
+    const int opened = avformat_open_input(&raw, url.c_str(), nullptr, &options);
+    av_dict_free(&options);
+    if (opened < 0) {
+        if (isoMedia && opened == AVERROR_INVALIDDATA) {
+            // ffmpeg and most cameras write the MP4 index (the moov box) last: a cut file has none.
+            return std::unexpected(s->error("the MP4/MOV file has no index (moov box): it is truncated, or its "
+                                            "recording never finished"));
+        }
+        if (opened == AVERROR(EINVAL) || opened == AVERROR_INVALIDDATA) {
+            return std::unexpected(s->error(std::string("not a video in a format Simplicia reads (") + kDemuxerNames +
+                                            "), or its header is truncated (" + avError(opened) + ")"));
+        }
+        return std::unexpected(s->error("cannot open video (" + avError(opened) + ")"));
+    }
+    s->format.reset(raw);
+    if (int r = avformat_find_stream_info(raw, nullptr); r < 0) {
+        return std::unexpected(s->error("cannot read the video's streams (" + avError(r) + "); the file may be "
+                                        "truncated or corrupt"));
+    }
+    for (unsigned i = 0; i < raw->nb_streams; ++i) {
+        if (raw->streams[i]->codecpar->codec_type == AVMEDIA_TYPE_AUDIO) {
+            s->audio = true;
+        }
+    }
+    const AVCodec* codec = nullptr;
+    s->streamIndex = av_find_best_stream(raw, AVMEDIA_TYPE_VIDEO, -1, -1, &codec, 0);
+    if (s->streamIndex == AVERROR_STREAM_NOT_FOUND) {
+        return std::unexpected(s->error("the file has no video stream" + std::string(s->audio ? " (only audio)" : "")));
+    }
+    if (s->streamIndex < 0 || !codec) {
+        const AVStream* st = s->streamIndex >= 0 ? raw->streams[s->streamIndex] : nullptr;
+        const AVCodecDescriptor* d = st ? avcodec_descriptor_get(st->codecpar->codec_id) : nullptr;
+        return std::unexpected(s->error("this FFmpeg has no decoder for its video codec" +
+                                        std::string(d ? std::string(" (") + d->name + ")" : "") +
+                                        "; convert it first, e.g. ffmpeg -i IN -c:v libx264 -crf 16 OUT.mp4"));
+    }
+    s->stream = raw->streams[s->streamIndex];
+    s->timeBase = s->stream->time_base;
+    for (unsigned i = 0; i < raw->nb_streams; ++i) {
+        if (static_cast<int>(i) != s->streamIndex) {
+            raw->streams[i]->discard = AVDISCARD_ALL;
+        }
+    }
+    const AVCodecParameters* par = s->stream->codecpar;
+    s->width = par->width;
+    s->height = par->height;
+    if (s->width <= 0 || s->height <= 0) {
+        return std::unexpected(s->error("the video stream has no picture size"));
+    }
+    if (s->width > kMaxSide || s->height > kMaxSide ||
+        static_cast<std::int64_t>(s->width) * s->height > kMaxPixels) {
+        return std::unexpected(s->error("video is " + std::to_string(s->width) + "x" + std::to_string(s->height) +
+                                        ", larger than the limit of " + std::to_string(kMaxPixels) + " pixels (" +
+                                        std::to_string(kMaxSide) + " per side); scale it down first"));
+    }
+
+    const AVRational guessed = av_guess_frame_rate(raw, s->stream, nullptr);
+    if (guessed.num <= 0 || guessed.den <= 0 || av_q2d(guessed) > 1000.0) {
+        return std::unexpected(s->error("the video stream has no usable frame rate"));
+    }
+    s->rate = FrameRate{guessed.num, guessed.den};
+
+    std::size_t matrixSize = 0;
+    if (const std::uint8_t* matrix = av_stream_get_side_data(s->stream, AV_PKT_DATA_DISPLAYMATRIX, &matrixSize);
+        matrix && matrixSize >= 9 * sizeof(std::int32_t)) {
+        const double counterClockwise = av_display_rotation_get(reinterpret_cast<const std::int32_t*>(matrix));
+        if (std::isfinite(counterClockwise)) {
+            const long quarter = std::lround(-counterClockwise / 90.0);
+            s->rotation = static_cast<int>(((quarter % 4) + 4) % 4) * 90;
+        }
+    }
+
+    s->decoder.reset(avcodec_alloc_context3(codec));
+    if (!s->decoder || avcodec_parameters_to_context(s->decoder.get(), par) < 0) {
+        return std::unexpected(s->error("cannot set up the video decoder"));
+    }
+    s->decoder->pkt_timebase = s->timeBase;
+    // Frame threads hold a picture each: a few are as fast on 1080p and keep the memory the same on any machine.
+    s->decoder->thread_count = static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 4u));
+    if (int r = avcodec_open2(s->decoder.get(), codec, nullptr); r < 0) {
+        return std::unexpected(s->error(std::string("cannot open the ") + codec->name + " decoder (" + avError(r) +
+                                        ")"));
+    }
+    s->packet.reset(av_packet_alloc());
+    s->current.reset(av_frame_alloc());
+    s->ahead.reset(av_frame_alloc());
+    if (!s->packet || !s->current || !s->ahead) {
+        return std::unexpected(s->error("out of memory"));
+    }
+
+    // The index: one pass over the stream's packets, demuxing only. A read error or a packet cut short is a
+    // truncated or damaged file, reported now rather than at some frame of a render.
+    std::int64_t lastEnd = std::numeric_limits<std::int64_t>::min();
+    std::int64_t packets = 0; // including those an edit list drops, as the container's frame count does
+    for (;;) {
+        const int r = av_read_frame(raw, s->packet.get());
+        if (r == AVERROR_EOF) {
+            break;
+        }
+        if (r < 0) {
+            return std::unexpected(s->error("cannot read the video (" + avError(r) + "); the file is truncated or "
+                                            "corrupt"));
+        }
+        AVPacket* p = s->packet.get();
+        if (p->stream_index == s->streamIndex) {
+            ++packets;
+        }
+        if (p->stream_index == s->streamIndex && !(p->flags & AV_PKT_FLAG_DISCARD)) {
+            if (p->flags & AV_PKT_FLAG_CORRUPT) {
+                av_packet_unref(p);
+                return std::unexpected(s->error("the video data ends early or is damaged (at packet " +
+                                                std::to_string(s->pictures.size()) + "); the file is truncated or "
+                                                "corrupt"));
+            }
+            const std::int64_t ticks = p->pts != AV_NOPTS_VALUE ? p->pts : p->dts;
+            if (ticks == AV_NOPTS_VALUE) {
+                av_packet_unref(p);
+                return std::unexpected(s->error("the video has no timestamps; remux it first, e.g. ffmpeg -i IN -c "
+                                                "copy OUT.mp4"));
+            }
+            s->pictures.push_back(ticks);
+            if (p->flags & AV_PKT_FLAG_KEY) {
+                s->keyframes.push_back(ticks);
+            }
+            lastEnd = std::max(lastEnd, ticks + std::max<std::int64_t>(p->duration, 0));
+        }
+        av_packet_unref(p);
+    }
+    if (s->pictures.empty()) {
+        return std::unexpected(s->error("the video stream has no frames"));
+    }
+    if (s->stream->nb_frames > 0 && packets < s->stream->nb_frames) {
+        return std::unexpected(s->error("the video data ends after " + std::to_string(packets) + " of " +
+                                        std::to_string(s->stream->nb_frames) + " frames; the file is truncated"));
+    }
+    std::sort(s->pictures.begin(), s->pictures.end());
+    s->pictures.erase(std::unique(s->pictures.begin(), s->pictures.end()), s->pictures.end());
+    std::sort(s->keyframes.begin(), s->keyframes.end());
+    s->startTicks = s->pictures.front();
+    const double tick = av_q2d(s->timeBase);
+    const double toleranceSeconds = std::min(kTimestampTolerance, 0.25 / s->rate.value());
+    s->toleranceTicks = static_cast<std::int64_t>(std::floor(toleranceSeconds / tick));
+    // The last picture lasts its packet's duration, or one frame when the container gives none.
+    std::int64_t end = lastEnd;
+    if (end <= s->pictures.back()) {
+        end = s->pictures.back() + std::max<std::int64_t>(1, s->gridTicks(1));
+    }
+    const std::int64_t span = end - s->startTicks;
+    s->duration = static_cast<double>(span) * tick;
+    s->frameCount = std::max<std::int64_t>(
+        1, av_rescale_rnd(std::max<std::int64_t>(0, span - s->toleranceTicks),
+                          static_cast<std::int64_t>(s->rate.num) * s->timeBase.num,
+                          static_cast<std::int64_t>(s->rate.den) * s->timeBase.den, AV_ROUND_UP));
+    s->variable = static_cast<std::int64_t>(s->pictures.size()) != s->frameCount;
+    for (std::size_t i = 0; i < s->pictures.size() && !s->variable; ++i) {
+        const std::int64_t grid = s->startTicks + s->gridTicks(static_cast<std::int64_t>(i));
+        s->variable = std::llabs(s->pictures[i] - grid) > s->toleranceTicks;
+    }
+
+    for (int i = 0; i < 256; ++i) {
+        // As OpenImageIO turns an 8-bit file into floats (a product, which differs from i / 255 in the last bit).
+        s->toFloat[static_cast<std::size_t>(i)] = static_cast<float>(i) * (1.0f / 255.0f);
+    }
+    s->rgbaStride = FFALIGN(s->width * 4, 64);
+    s->rgba.reset(static_cast<std::uint8_t*>(av_malloc(static_cast<std::size_t>(s->rgbaStride) * s->height)));
+    if (!s->rgba) {
+        return std::unexpected(s->error("out of memory"));
+    }
+
+    // Back to the start, and the first picture decoded: a codec that cannot decode this stream fails here.
+    if (auto first = s->seekTo(s->startTicks); !first) {
+        return std::unexpected(first.error());
+    }
+    if (!s->haveCurrent) {
+        return std::unexpected(s->error("its first frame does not decode; the file may be corrupt"));
+    }
+    s->stats.seeks = 0;
+    return {};
+}
+
+const std::filesystem::path& VideoReader::path() const { return m_state->path; }
+int VideoReader::width() const { return m_state->width; }
+int VideoReader::height() const { return m_state->height; }
+FrameRate VideoReader::frameRate() const { return m_state->rate; }
+std::int64_t VideoReader::frameCount() const { return m_state->frameCount; }
+double VideoReader::duration() const { return m_state->duration; }
+std::int64_t VideoReader::pictureCount() const { return static_cast<std::int64_t>(m_state->pictures.size()); }
+bool VideoReader::variableFrameRate() const { return m_state->variable; }
+bool VideoReader::hasAudio() const { return m_state->audio; }
+int VideoReader::rotation() const { return m_state->rotation; }
+const char* VideoReader::codecName() const { return m_state->decoder->codec->name; }
+VideoReader::Stats VideoReader::stats() const { return m_state->stats; }
+
+double VideoReader::frameTime(std::int64_t k) const
+{
+    return static_cast<double>(k) * m_state->rate.den / m_state->rate.num;
+}
+
+std::int64_t VideoReader::frameAt(double t) const
+{
+    if (!(t > 0.0)) {
+        return 0;
+    }
+    const double k = std::floor((t + 1e-6) * m_state->rate.num / m_state->rate.den);
+    if (k >= static_cast<double>(m_state->frameCount - 1)) {
+        return m_state->frameCount - 1;
+    }
+    return static_cast<std::int64_t>(k);
+}
+
+Expected<void> VideoReader::read(std::int64_t k, Image& out)
+{
+    State& s = *m_state;
+    if (k < 0 || k >= s.frameCount) {
+        return std::unexpected(s.error("no frame " + std::to_string(k) + " (the video has frames 0 to " +
+                                       std::to_string(s.frameCount - 1) + ")"));
+    }
+    const std::int64_t picture =
+        std::max<std::int64_t>(0, s.pictureIndex(s.startTicks + s.gridTicks(k) + s.toleranceTicks));
+    if (auto settled = s.settleOn(s.pictures[static_cast<std::size_t>(picture)]); !settled) {
+        // The decoder's state is unknown after an error: the next read seeks.
+        s.haveCurrent = s.haveAhead = false;
+        return settled;
+    }
+    return s.convert(s.current.get(), out);
+}
+
+} // namespace simplicia::video
