@@ -9,3 +9,6 @@ endif()
 
 add_executable(simplicia_bench_perf bench_perf.cpp)
 target_link_libraries(simplicia_bench_perf PRIVATE simplicia_core simplicia_warnings benchmark::benchmark)
+
+add_executable(simplicia_bench_video_reader bench_video_reader.cpp)
+target_link_libraries(simplicia_bench_video_reader PRIVATE simplicia_video simplicia_core simplicia_warnings)
