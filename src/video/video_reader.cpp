@@ -275,11 +275,14 @@ Expected<void> VideoReader::State::convert(const AVFrame* frame, Image& out)
                                   pixelFormat == AV_PIX_FMT_YUVJ422P || pixelFormat == AV_PIX_FMT_YUVJ444P
                               ? 1
                               : 0;
+    // More than 8 bits a sample (10-bit footage) goes through 16-bit RGBA, so that the precision is kept.
+    const bool deep = desc->comp[0].depth > 8;
     if (!sws || swsWidth != frame->width || swsHeight != frame->height || swsFormat != frame->format ||
         swsSpace != space || swsRange != fullRange) {
         // Bilinear chroma upsampling with full horizontal chroma interpolation and accurate rounding: the picture a
         // careful player shows, not the fastest.
-        sws.reset(sws_getContext(frame->width, frame->height, pixelFormat, width, height, AV_PIX_FMT_RGBA,
+        sws.reset(sws_getContext(frame->width, frame->height, pixelFormat, width, height,
+                                 deep ? AV_PIX_FMT_RGBA64 : AV_PIX_FMT_RGBA,
                                  SWS_BILINEAR | SWS_ACCURATE_RND | SWS_FULL_CHR_H_INT, nullptr, nullptr, nullptr));
         if (!sws) {
             return std::unexpected(error(std::string("cannot convert pictures of pixel format ") + desc->name +
@@ -295,6 +298,13 @@ Expected<void> VideoReader::State::convert(const AVFrame* frame, Image& out)
         swsSpace = space;
         swsRange = fullRange;
     }
+    if (const int stride = FFALIGN(width * (deep ? 8 : 4), 64); !rgba || rgbaStride != stride) {
+        rgbaStride = stride;
+        rgba.reset(static_cast<std::uint8_t*>(av_malloc(static_cast<std::size_t>(stride) * height)));
+        if (!rgba) {
+            return std::unexpected(error("out of memory"));
+        }
+    }
     std::uint8_t* dst[4] = {rgba.get(), nullptr, nullptr, nullptr};
     const int dstStride[4] = {rgbaStride, 0, 0, 0};
     if (sws_scale(sws.get(), frame->data, frame->linesize, 0, frame->height, dst, dstStride) != height) {
@@ -304,6 +314,22 @@ Expected<void> VideoReader::State::convert(const AVFrame* frame, Image& out)
         out = Image(width, height);
     }
     const bool alpha = (desc->flags & AV_PIX_FMT_FLAG_ALPHA) != 0;
+    if (deep) {
+        // As OpenImageIO turns a 16-bit file into floats.
+        constexpr float kScale = 1.0f / 65535.0f;
+        for (int y = 0; y < height; ++y) {
+            const auto* p = reinterpret_cast<const std::uint16_t*>(rgba.get() + static_cast<std::ptrdiff_t>(y) * rgbaStride);
+            float* q = out.rgba.data() + static_cast<std::size_t>(y) * width * 4;
+            for (int x = 0; x < width * 4; x += 4) {
+                const float a = alpha ? static_cast<float>(p[x + 3]) * kScale : 1.0f;
+                q[x] = static_cast<float>(p[x]) * kScale * a;
+                q[x + 1] = static_cast<float>(p[x + 1]) * kScale * a;
+                q[x + 2] = static_cast<float>(p[x + 2]) * kScale * a;
+                q[x + 3] = a;
+            }
+        }
+        return {};
+    }
     for (int y = 0; y < height; ++y) {
         const std::uint8_t* p = rgba.get() + static_cast<std::ptrdiff_t>(y) * rgbaStride;
         float* q = out.rgba.data() + static_cast<std::size_t>(y) * width * 4;
@@ -545,11 +571,6 @@ Expected<void> VideoReader::State::open()
     for (int i = 0; i < 256; ++i) {
         // As OpenImageIO turns an 8-bit file into floats (a product, which differs from i / 255 in the last bit).
         s->toFloat[static_cast<std::size_t>(i)] = static_cast<float>(i) * (1.0f / 255.0f);
-    }
-    s->rgbaStride = FFALIGN(s->width * 4, 64);
-    s->rgba.reset(static_cast<std::uint8_t*>(av_malloc(static_cast<std::size_t>(s->rgbaStride) * s->height)));
-    if (!s->rgba) {
-        return std::unexpected(s->error("out of memory"));
     }
 
     // Back to the start, and the first picture decoded: a codec that cannot decode this stream fails here.

@@ -332,6 +332,30 @@ TEST(VideoReader, RotationFromTheDisplayMatrix)
     EXPECT_EQ(frameNumber(turnedBack), 5);
 }
 
+// 10-bit footage keeps its precision: it goes through 16-bit RGBA, and the floats are what image_io gives for the
+// same pixels saved as a 16-bit TIFF (max abs difference 0). Most values are then not multiples of 1/255.
+TEST(VideoReader, TenBitFootageKeepsItsPrecision)
+{
+    const fs::path clip = makeClip("numbered10.mp4", numberedSource(12) +
+                                                         " -c:v libx264 -preset ultrafast -pix_fmt yuv420p10le");
+    VideoReader reader = openOrDie(clip);
+    Image frame;
+    ASSERT_TRUE(reader.read(9, frame));
+    EXPECT_EQ(frameNumber(frame), 9);
+    std::size_t off = 0;
+    for (std::size_t i = 0; i < frame.rgba.size(); i += 4) {
+        const float v = frame.rgba[i + 1] * 255.0f;
+        off += std::abs(v - std::round(v)) > 0.01f ? 1 : 0;
+    }
+    EXPECT_GT(off, frame.rgba.size() / 4 / 2) << "values off the 8-bit steps";
+    const fs::path tif = workDir() / ("frame9-" + std::to_string(::getpid()) + ".tif");
+    ASSERT_TRUE(writeImage(tif, frame));
+    auto back = readImage(tif);
+    ASSERT_TRUE(back) << back.error().message;
+    EXPECT_EQ(maxAbsDifference(frame, *back), 0.0f);
+    fs::remove(tif);
+}
+
 std::string openError(const fs::path& path)
 {
     auto reader = VideoReader::open(path);
