@@ -157,9 +157,10 @@ Expected<bool> VideoReader::State::decodeNext(AVFrame* into)
             av_packet_unref(packet.get());
             continue;
         }
+        // The decoder just asked for input, so it takes this packet (it may not refuse both ways at once).
         r = avcodec_send_packet(decoder.get(), packet.get());
         av_packet_unref(packet.get());
-        if (r < 0 && r != AVERROR(EAGAIN)) {
+        if (r < 0) {
             return std::unexpected(error("cannot decode the video (" + avError(r) + "); the file may be corrupt"));
         }
     }
@@ -253,8 +254,9 @@ Expected<void> VideoReader::State::settleOn(std::int64_t want)
         return s;
     }
     if (!haveCurrent) {
-        return std::unexpected(error("no picture decodes at " + std::to_string(av_q2d(timeBase) * static_cast<double>(want - startTicks)) +
-                                     " s; the file may be corrupt"));
+        const double seconds = av_q2d(timeBase) * static_cast<double>(want - startTicks);
+        return std::unexpected(
+            error("no picture decodes at " + std::to_string(seconds) + " s; the file may be corrupt"));
     }
     return {};
 }
@@ -318,7 +320,8 @@ Expected<void> VideoReader::State::convert(const AVFrame* frame, Image& out)
         // As OpenImageIO turns a 16-bit file into floats.
         constexpr float kScale = 1.0f / 65535.0f;
         for (int y = 0; y < height; ++y) {
-            const auto* p = reinterpret_cast<const std::uint16_t*>(rgba.get() + static_cast<std::ptrdiff_t>(y) * rgbaStride);
+            const std::uint8_t* row = rgba.get() + static_cast<std::ptrdiff_t>(y) * rgbaStride;
+            const auto* p = reinterpret_cast<const std::uint16_t*>(row);
             float* q = out.rgba.data() + static_cast<std::size_t>(y) * width * 4;
             for (int x = 0; x < width * 4; x += 4) {
                 const float a = alpha ? static_cast<float>(p[x + 3]) * kScale : 1.0f;

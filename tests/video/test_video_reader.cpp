@@ -53,7 +53,7 @@ fs::path makeClip(const std::string& name, const std::string& args)
     return out;
 }
 
-/// The numbered test picture: 160x120, 25 fps; `frames` frames at `rate`.
+/// The numbered test picture: 160x120, 25 fps, `frames` frames; `extra` filters follow.
 std::string numberedSource(int frames, const std::string& extra = "")
 {
     return "-f lavfi -i \"nullsrc=s=160x120:r=25,trim=end_frame=" + std::to_string(frames) +
@@ -65,9 +65,9 @@ std::string numberedSource(int frames, const std::string& extra = "")
 /// 60 frames (2.4 s) of H.264 in MP4, a keyframe every 12 frames exactly, B-frames, with a sine as AAC sound.
 fs::path h264Clip()
 {
-    return makeClip("numbered.mp4", numberedSource(60) +
-                                        " -f lavfi -i sine=frequency=440:duration=2.4 -map 0:v -map 1:a -c:v libx264 "
-                                        "-preset veryfast -g 12 -keyint_min 12 -sc_threshold 0 -bf 3 -c:a aac -shortest");
+    const std::string sound = " -f lavfi -i sine=frequency=440:duration=2.4 -map 0:v -map 1:a -c:v libx264 ";
+    const std::string gop = "-preset veryfast -g 12 -keyint_min 12 -sc_threshold 0 -bf 3 -c:a aac -shortest";
+    return makeClip("numbered.mp4", numberedSource(60) + sound + gop);
 }
 
 /// The same picture as VP9 in WebM (millisecond timestamps), no sound.
