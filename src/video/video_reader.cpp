@@ -420,6 +420,9 @@ Expected<void> VideoReader::State::open()
             return std::unexpected(s->error("the MP4/MOV file has no index (moov box): it is truncated, or its "
                                             "recording never finished"));
         }
+        if (opened == AVERROR_EOF) {
+            return std::unexpected(s->error("the file ends inside its header: it is truncated or empty"));
+        }
         if (opened == AVERROR(EINVAL) || opened == AVERROR_INVALIDDATA) {
             return std::unexpected(s->error(std::string("not a video in a format Simplicia reads (") + kDemuxerNames +
                                             "), or its header is truncated (" + avError(opened) + ")"));

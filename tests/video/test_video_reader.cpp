@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -15,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -188,6 +190,14 @@ void checkExactFrames(const fs::path& clip)
         EXPECT_EQ(maxAbsDifference(img, frames[static_cast<std::size_t>(k)]), 0.0f) << "frame " << k;
     }
     EXPECT_EQ(reader.stats().seeks, seeksBefore);
+    // Random reads (seeded): the same pixels again.
+    std::mt19937 rng(7);
+    std::uniform_int_distribution<std::int64_t> pick(0, static_cast<std::int64_t>(frames.size()) - 1);
+    for (int i = 0; i < 30; ++i) {
+        const std::int64_t k = pick(rng);
+        ASSERT_TRUE(reader.read(k, img));
+        EXPECT_EQ(maxAbsDifference(img, frames[static_cast<std::size_t>(k)]), 0.0f) << "frame " << k;
+    }
     // The same frame twice, then the last frame and the first.
     for (const std::int64_t k : {26, 26, 59, 0}) {
         ASSERT_TRUE(reader.read(k, img));
@@ -372,7 +382,19 @@ TEST(VideoReader, BadFilesGiveOneClearLine)
     EXPECT_NE(missing.find("no-such-clip.mp4: cannot read video (No such file or directory)"), std::string::npos)
         << missing;
 
-    EXPECT_NE(openError(dir).find("cannot read video"), std::string::npos);
+    EXPECT_NE(openError(dir).find("cannot read video (it is a folder)"), std::string::npos);
+
+    // A FIFO is refused before anything reads it (FFmpeg would wait for a writer for ever).
+    const fs::path fifo = workDir() / ("pipe-" + std::to_string(::getpid()) + ".mp4");
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    const std::string pipe = openError(fifo);
+    EXPECT_NE(pipe.find("cannot read video (it is a named pipe, not a regular file)"), std::string::npos) << pipe;
+    fs::remove(fifo);
+
+    // A WebM with its track but no frame: ffmpeg writes the header only.
+    const fs::path empty = makeClip("empty.webm", "-f lavfi -i nullsrc=s=160x120:r=25 -frames:v 0 -c:v libvpx-vp9");
+    const std::string noFrames = openError(empty);
+    EXPECT_NE(noFrames.find("truncated or empty"), std::string::npos) << noFrames;
 
     const fs::path png = workDir() / ("still-" + std::to_string(::getpid()) + ".png");
     ASSERT_TRUE(writeImage(png, Image(8, 8, glm::vec4(0.5f, 0.5f, 0.5f, 1.0f))));
