@@ -12,7 +12,9 @@ extern "C" {
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdarg>
 #include <cstring>
+#include <mutex>
 #include <limits>
 #include <thread>
 #include <vector>
@@ -35,23 +37,63 @@ std::string quoted(const std::filesystem::path& path)
     return path.string();
 }
 
-/// FFmpeg's log lines without their "[mov,mp4,m4a,3gp,3g2,mj2 @ 0x55e1...] " context prefixes.
-std::string withoutLogContexts(const std::string& printed)
+// What FFmpeg logs (at the level quietFfmpegLogs sets: errors) in a thread that is opening a video goes into that
+// open's message instead of to stderr. The callback is process-wide; in any other thread, or outside an open, it
+// is FFmpeg's own. (Not StderrCapture: that would swallow every thread's stderr for the whole index pass.)
+thread_local std::string* t_openLog = nullptr;
+constexpr std::size_t kOpenLogChars = 300;
+
+void openLogCallback(void* context, int level, const char* format, va_list args)
 {
-    std::string out;
-    std::size_t i = 0;
-    while (i < printed.size()) {
-        if (printed[i] == '[') {
-            const std::size_t close = printed.find("] ", i);
-            if (close != std::string::npos && printed.find(" @ ", i) < close) {
-                i = close + 2;
-                continue;
-            }
-        }
-        out += printed[i++];
+    if (!t_openLog) {
+        av_log_default_callback(context, level, format, args);
+        return;
     }
-    return out;
+    if (level > av_log_get_level() || t_openLog->size() >= kOpenLogChars) {
+        return;
+    }
+    char line[512];
+    int printPrefix = 0;
+    // No context: the message without its "[mov,mp4,m4a,3gp,3g2,mj2 @ 0x55e1...]" prefix.
+    if (av_log_format_line2(nullptr, level, format, args, line, sizeof line, &printPrefix) < 0) {
+        return;
+    }
+    std::string text;
+    for (const char* c = line; *c; ++c) {
+        if (static_cast<unsigned char>(*c) >= 0x20) {
+            text += *c;
+        }
+    }
+    if (text.empty()) {
+        return;
+    }
+    if (!t_openLog->empty()) {
+        *t_openLog += "; ";
+    }
+    *t_openLog += text;
+    if (t_openLog->size() > kOpenLogChars) {
+        t_openLog->resize(kOpenLogChars);
+        *t_openLog += "...";
+    }
 }
+
+/// Collects this thread's FFmpeg log lines while alive.
+class OpenLog {
+public:
+    OpenLog()
+    {
+        static std::once_flag once;
+        std::call_once(once, [] { av_log_set_callback(openLogCallback); });
+        t_openLog = &m_text;
+    }
+    ~OpenLog() { t_openLog = nullptr; }
+    OpenLog(const OpenLog&) = delete;
+    OpenLog& operator=(const OpenLog&) = delete;
+    const std::string& text() const { return m_text; }
+
+private:
+    std::string m_text;
+};
 
 struct AvFree {
     void operator()(std::uint8_t* p) const { av_free(p); }
@@ -367,18 +409,12 @@ Expected<VideoReader> VideoReader::open(const std::filesystem::path& path)
     quietFfmpegLogs();
     auto s = std::make_unique<State>();
     s->path = path;
-    Expected<void> opened;
-    std::string printed;
-    {
-        // What FFmpeg prints while opening (at error level: "moov atom not found") joins the one-line message.
-        StderrCapture capture;
-        opened = s->open();
-        printed = capture.finish();
-    }
-    if (!opened) {
+    // What FFmpeg logs while opening ("moov atom not found") joins the one-line message.
+    OpenLog log;
+    if (auto opened = s->open(); !opened) {
         std::string message = opened.error().message;
-        if (!printed.empty()) {
-            message += " [FFmpeg: " + withoutLogContexts(printed) + "]";
+        if (!log.text().empty()) {
+            message += " [FFmpeg: " + log.text() + "]";
         }
         return fail(message);
     }

@@ -12,6 +12,8 @@
 // keyframes (16 bytes a picture: 0.6 MB for an hour at 25 fps); read() holds the picture it returned and at most
 // one picture decoded past it, besides the decoder's own reference frames. Nothing grows with the clip's length
 // beyond the index.
+//
+// A reader is used by one thread at a time; open one per thread to read in parallel.
 #include "core/expected.h"
 #include "core/file_io.h"
 #include "core/image.h"

@@ -372,6 +372,8 @@ std::string openError(const fs::path& path)
     EXPECT_FALSE(reader) << path;
     const std::string message = reader ? std::string() : reader.error().message;
     std::printf("%s\n", message.c_str());
+    EXPECT_EQ(message.find('\n'), std::string::npos) << "one line";
+    EXPECT_EQ(message.rfind(path.string(), 0), 0u) << "starts with the file's name";
     return message;
 }
 
