@@ -207,6 +207,11 @@ void checkExactFrames(const fs::path& clip)
 
 TEST(VideoReader, H264FramesAreExactInAnyOrder) { checkExactFrames(h264Clip()); }
 TEST(VideoReader, Vp9FramesAreExactInAnyOrder) { checkExactFrames(vp9Clip()); }
+// Written to a pipe, a WebM has no cues (no keyframe index), as a browser's recording: seeking still lands right.
+TEST(VideoReader, Vp9WithoutCuesFramesAreExactInAnyOrder)
+{
+    checkExactFrames(makeClip("nocues.webm", "-i '" + vp9Clip().string() + "' -c copy -f webm - >"));
+}
 
 TEST(VideoReader, FrameTimeAndFrameAtAreInverse)
 {
