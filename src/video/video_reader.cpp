@@ -133,7 +133,8 @@ struct VideoReader::State {
     bool haveAhead = false;
     std::int64_t currentTicks = 0;
     std::int64_t aheadTicks = 0;
-    bool flushed = false; // the demuxer ended and the decoder was told
+    bool flushed = false;          // the demuxer ended and the decoder was told
+    bool decodedSinceSeek = false; // a picture came out of the decoder since the last seek
 
     // Colour conversion.
     SwsPtr sws;
@@ -173,6 +174,7 @@ Expected<bool> VideoReader::State::decodeNext(AVFrame* into)
         int r = avcodec_receive_frame(decoder.get(), into);
         if (r >= 0) {
             ++stats.picturesDecoded;
+            decodedSinceSeek = true;
             return true;
         }
         if (r == AVERROR_EOF) {
@@ -202,6 +204,11 @@ Expected<bool> VideoReader::State::decodeNext(AVFrame* into)
         // The decoder just asked for input, so it takes this packet (it may not refuse both ways at once).
         r = avcodec_send_packet(decoder.get(), packet.get());
         av_packet_unref(packet.get());
+        if (r == AVERROR_INVALIDDATA && !decodedSinceSeek) {
+            // Pictures before the first keyframe after a seek may reference what the decoder never saw (a stream
+            // cut mid-GOP); they are skipped until a picture decodes. Past that, damaged data is an error.
+            continue;
+        }
         if (r < 0) {
             return std::unexpected(error("cannot decode the video (" + avError(r) + "); the file may be corrupt"));
         }
@@ -253,14 +260,22 @@ Expected<void> VideoReader::State::seekTo(std::int64_t want)
         const bool fromStart = key == keyframes.begin() || attempt >= 3;
         const std::int64_t target = fromStart ? startTicks : *std::prev(key);
         ++stats.seeks;
-        int r = fromStart ? avformat_seek_file(format.get(), streamIndex, std::numeric_limits<std::int64_t>::min(),
+        int r = -1;
+        if (fromStart && !(format->iformat->flags & AVFMT_NO_BYTE_SEEK)) {
+            // The very first byte: a timestamp search in a stream without an index (MPEG-TS) can land past it.
+            r = av_seek_frame(format.get(), -1, 0, AVSEEK_FLAG_BYTE);
+        }
+        if (r < 0) {
+            r = fromStart ? avformat_seek_file(format.get(), streamIndex, std::numeric_limits<std::int64_t>::min(),
                                                target, target, 0)
                           : av_seek_frame(format.get(), streamIndex, target, AVSEEK_FLAG_BACKWARD);
+        }
         if (r < 0) {
             return std::unexpected(error("cannot seek (" + avError(r) + ")"));
         }
         avcodec_flush_buffers(decoder.get());
         flushed = false;
+        decodedSinceSeek = false;
         haveCurrent = haveAhead = false;
         av_frame_unref(current.get());
         av_frame_unref(ahead.get());
@@ -557,25 +572,27 @@ Expected<void> VideoReader::State::open()
         AVPacket* p = s->packet.get();
         if (p->stream_index == s->streamIndex) {
             ++packets;
-        }
-        if (p->stream_index == s->streamIndex && !(p->flags & AV_PKT_FLAG_DISCARD)) {
             if (p->flags & AV_PKT_FLAG_CORRUPT) {
                 av_packet_unref(p);
                 return std::unexpected(s->error("the video data ends early or is damaged (at packet " +
-                                                std::to_string(s->pictures.size()) + "); the file is truncated or "
-                                                "corrupt"));
+                                                std::to_string(packets) + "); the file is truncated or corrupt"));
             }
             const std::int64_t ticks = p->pts != AV_NOPTS_VALUE ? p->pts : p->dts;
-            if (ticks == AV_NOPTS_VALUE) {
+            // A packet an edit list hides is no picture of the clip, but a keyframe among them is where decoding
+            // the clip's first pictures starts.
+            const bool hidden = (p->flags & AV_PKT_FLAG_DISCARD) != 0;
+            if (ticks == AV_NOPTS_VALUE && !hidden) {
                 av_packet_unref(p);
                 return std::unexpected(s->error("the video has no timestamps; remux it first, e.g. ffmpeg -i IN -c "
                                                 "copy OUT.mp4"));
             }
-            s->pictures.push_back(ticks);
-            if (p->flags & AV_PKT_FLAG_KEY) {
+            if (ticks != AV_NOPTS_VALUE && (p->flags & AV_PKT_FLAG_KEY)) {
                 s->keyframes.push_back(ticks);
             }
-            lastEnd = std::max(lastEnd, ticks + std::max<std::int64_t>(p->duration, 0));
+            if (!hidden) {
+                s->pictures.push_back(ticks);
+                lastEnd = std::max(lastEnd, ticks + std::max<std::int64_t>(p->duration, 0));
+            }
         }
         av_packet_unref(p);
     }
@@ -589,6 +606,12 @@ Expected<void> VideoReader::State::open()
     std::sort(s->pictures.begin(), s->pictures.end());
     s->pictures.erase(std::unique(s->pictures.begin(), s->pictures.end()), s->pictures.end());
     std::sort(s->keyframes.begin(), s->keyframes.end());
+    // Pictures before the first keyframe cannot be decoded (a stream cut mid-GOP, as a recording joined late):
+    // the clip starts at its first keyframe.
+    if (!s->keyframes.empty() && s->keyframes.front() > s->pictures.front()) {
+        s->pictures.erase(s->pictures.begin(),
+                          std::lower_bound(s->pictures.begin(), s->pictures.end(), s->keyframes.front()));
+    }
     s->startTicks = s->pictures.front();
     const double tick = av_q2d(s->timeBase);
     const double toleranceSeconds = std::min(kTimestampTolerance, 0.25 / s->rate.value());

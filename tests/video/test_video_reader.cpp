@@ -310,6 +310,35 @@ TEST(VideoReader, EditListHidesTheFramesBeforeTheCut)
     }
 }
 
+// An MPEG-TS cut mid-GOP (as a recording joined late): the pictures before its first keyframe cannot be decoded,
+// so the clip starts there (a keyframe every 12 frames: frame 0 shows a multiple of 12), and reads stay exact.
+TEST(VideoReader, TransportStreamCutMidGopStartsAtItsFirstKeyframe)
+{
+    const fs::path ts = makeClip("numbered.ts", "-i '" + h264Clip().string() + "' -c copy -an -f mpegts");
+    std::string bytes;
+    {
+        std::ifstream in(ts, std::ios::binary);
+        bytes.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    ASSERT_GT(bytes.size(), 188u * 30);
+    const fs::path cut = workDir() / ("cut-" + std::to_string(::getpid()) + ".ts");
+    std::ofstream(cut, std::ios::binary) << bytes.substr(188 * (bytes.size() / 188 / 3));
+    VideoReader reader = openOrDie(cut);
+    const std::int64_t first = 60 - reader.frameCount();
+    EXPECT_GT(first, 0);
+    EXPECT_EQ(first % 12, 0) << "starts at a keyframe";
+    const std::vector<Image> frames = readAllSequentially(reader);
+    for (std::size_t k = 0; k < frames.size(); ++k) {
+        EXPECT_EQ(frameNumber(frames[k]), static_cast<int>(first + static_cast<std::int64_t>(k))) << "frame " << k;
+    }
+    Image img;
+    for (const std::int64_t k : {reader.frameCount() - 1, std::int64_t{0}, reader.frameCount() / 2, std::int64_t{3}}) {
+        ASSERT_TRUE(reader.read(k, img));
+        EXPECT_EQ(maxAbsDifference(img, frames[static_cast<std::size_t>(k)]), 0.0f) << "frame " << k;
+    }
+    fs::remove(cut);
+}
+
 TEST(VideoReader, RotationFromTheDisplayMatrix)
 {
     // ffmpeg's "rotate=90" tag writes a matrix that players (and ffmpeg's autorotate) apply as a quarter turn
