@@ -43,7 +43,8 @@ public:
     /// Opens `path` (a regular file within kVideoInput's bound), picks its best video stream, indexes it and decodes
     /// its first frame. Errors are one line naming the file: missing or not a regular file, an image rather than a
     /// video, no video stream, no decoder for the codec, a size past kMaxPixels / kMaxSide, no frames, a truncated or
-    /// corrupt file (a read error while indexing), timestamps missing.
+    /// corrupt file (a read error while indexing), timestamps missing. Pictures before the stream's first keyframe
+    /// (a stream cut mid-GOP) are not part of the clip.
     static Expected<VideoReader> open(const std::filesystem::path& path);
 
     VideoReader(VideoReader&& other) noexcept;
@@ -88,7 +89,9 @@ public:
     /// (then premultiplied, as image_io delivers). YUV is converted with the stream's matrix and range (untagged
     /// footage: BT.709 from 720 lines up, BT.601 below, limited range). Reading frame k after frame j < k with no
     /// keyframe within a few frames before k decodes forward without seeking; any other read seeks to the keyframe
-    /// at or before frame k and decodes forward. A decode error is an error, not a partial frame.
+    /// at or before frame k and decodes forward. Data the decoder rejects right after a seek, before a picture
+    /// decodes, is skipped (pictures referring to what precedes the keyframe); any later decode error is an error,
+    /// not a partial frame.
     Expected<void> read(std::int64_t k, Image& out);
 
     /// What the reader did, for tests and benchmarks.
