@@ -135,6 +135,7 @@ struct VideoReader::State {
     std::int64_t aheadTicks = 0;
     bool flushed = false;          // the demuxer ended and the decoder was told
     bool decodedSinceSeek = false; // a picture came out of the decoder since the last seek
+    bool byteSeekable = false;     // MPEG-TS / PS: packets resynchronise at any byte, the start is byte 0
 
     // Colour conversion.
     SwsPtr sws;
@@ -261,7 +262,7 @@ Expected<void> VideoReader::State::seekTo(std::int64_t want)
         const std::int64_t target = fromStart ? startTicks : *std::prev(key);
         ++stats.seeks;
         int r = -1;
-        if (fromStart && !(format->iformat->flags & AVFMT_NO_BYTE_SEEK)) {
+        if (fromStart && byteSeekable) {
             // The very first byte: a timestamp search in a stream without an index (MPEG-TS) can land past it.
             r = av_seek_frame(format.get(), -1, 0, AVSEEK_FLAG_BYTE);
         }
@@ -481,6 +482,7 @@ Expected<void> VideoReader::State::open()
         return std::unexpected(s->error("cannot open video (" + avError(opened) + ")"));
     }
     s->format.reset(raw);
+    s->byteSeekable = std::strcmp(raw->iformat->name, "mpegts") == 0 || std::strcmp(raw->iformat->name, "mpeg") == 0;
     if (int r = avformat_find_stream_info(raw, nullptr); r < 0) {
         return std::unexpected(s->error("cannot read the video's streams (" + avError(r) + "); the file may be "
                                         "truncated or corrupt"));

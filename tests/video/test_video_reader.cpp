@@ -213,6 +213,38 @@ TEST(VideoReader, Vp9WithoutCuesFramesAreExactInAnyOrder)
     checkExactFrames(makeClip("nocues.webm", "-i '" + vp9Clip().string() + "' -c copy -f webm - >"));
 }
 
+// Other containers and codecs: H.264 copied into Matroska and QuickTime, MPEG-4 Part 2 in AVI (no presentation
+// times: the demuxer derives them), Theora in Ogg, ProRes in MOV (intra-only: every picture a keyframe).
+TEST(VideoReader, OtherContainersReadExactly)
+{
+    const std::string h264 = "-i '" + h264Clip().string() + "' -an -c copy";
+    const std::pair<const char*, std::string> clips[] = {
+        {"numbered.mkv", h264},
+        {"numbered.mov", h264},
+        {"numbered.avi", numberedSource(60) + " -c:v mpeg4 -q:v 3 -g 12"},
+        {"numbered.ogv", numberedSource(60) + " -c:v libtheora -q:v 7 -g 12"},
+        {"prores.mov", numberedSource(60) + " -c:v prores_ks -profile:v 0"},
+    };
+    for (const auto& [name, args] : clips) {
+        SCOPED_TRACE(name);
+        const fs::path clip = makeClip(name, args);
+        auto opened = VideoReader::open(clip);
+        ASSERT_TRUE(opened) << opened.error().message;
+        VideoReader& reader = *opened;
+        EXPECT_EQ(reader.frameCount(), 60);
+        EXPECT_EQ(reader.frameRate().value(), 25.0);
+        const std::vector<Image> frames = readAllSequentially(reader);
+        for (std::size_t k = 0; k < frames.size(); ++k) {
+            EXPECT_EQ(frameNumber(frames[k]), static_cast<int>(k)) << "frame " << k;
+        }
+        Image img;
+        for (const std::int64_t k : {40, 3, 39, 0, 59, 25}) {
+            ASSERT_TRUE(reader.read(k, img));
+            EXPECT_EQ(maxAbsDifference(img, frames[static_cast<std::size_t>(k)]), 0.0f) << "frame " << k;
+        }
+    }
+}
+
 TEST(VideoReader, FrameTimeAndFrameAtAreInverse)
 {
     VideoReader reader = openOrDie(h264Clip());
