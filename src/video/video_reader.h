@@ -9,9 +9,9 @@
 // equal within kTimestampTolerance (containers round them: WebM to the millisecond).
 //
 // Memory. open() demuxes the file once, without decoding, to index every picture's presentation time and the
-// keyframes (16 bytes a picture: 0.6 MB for an hour at 25 fps); read() holds the picture it returned and at most
-// one picture decoded past it, besides the decoder's own reference frames. Nothing grows with the clip's length
-// beyond the index.
+// keyframes (8 bytes a picture and 8 a keyframe: 0.7 MB for an hour at 25 fps); read() holds the picture it
+// returned and at most one picture decoded past it, besides the decoder's own reference frames. Nothing grows with
+// the clip's length beyond the index.
 //
 // A reader is used by one thread at a time; open one per thread to read in parallel.
 #include "core/expected.h"
