@@ -516,7 +516,7 @@ long residentKiB()
 }
 
 // Reading every frame of a 150-frame 1080p clip keeps the reader's memory bounded: the resident size grows by less
-// than 100 MB (46-73 MB measured, of which the output image is 33 MB and the RGBA staging 8 MB; holding the
+// than 100 MB (45-73 MB measured, of which the output image is 33 MB and the RGBA staging 8 MB; holding the
 // clip's pictures would take 150 x 3 MB as YUV). Under
 // AddressSanitizer freed blocks wait in its 256 MB quarantine, so the bound is 400 MB there.
 TEST(VideoReader, MemoryStaysBoundedOver1080pClip)
