@@ -32,6 +32,10 @@ constexpr const char* kDemuxerNames = "MP4/MOV, WebM/MKV, AVI, MPEG-TS/PS, FLV, 
 /// flushes the decoder and its threads, which costs about as much as decoding that many pictures.
 constexpr std::int64_t kForwardSlack = 8;
 
+/// The most pictures a stream may have (over 4 days at 25 fps): the index stays under 160 MB even for a hostile file
+/// of tiny packets.
+constexpr std::size_t kMaxPictures = 10'000'000;
+
 std::string quoted(const std::filesystem::path& path)
 {
     return path.string();
@@ -592,6 +596,11 @@ Expected<void> VideoReader::State::open()
                 s->keyframes.push_back(ticks);
             }
             if (!hidden) {
+                if (s->pictures.size() >= kMaxPictures) {
+                    av_packet_unref(p);
+                    return std::unexpected(s->error("the video has more than " + std::to_string(kMaxPictures) +
+                                                    " frames, the most Simplicia reads; cut it into parts first"));
+                }
                 s->pictures.push_back(ticks);
                 lastEnd = std::max(lastEnd, ticks + std::max<std::int64_t>(p->duration, 0));
             }

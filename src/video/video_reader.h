@@ -43,8 +43,8 @@ public:
     /// Opens `path` (a regular file within kVideoInput's bound), picks its best video stream, indexes it and decodes
     /// its first frame. Errors are one line naming the file: missing or not a regular file, an image rather than a
     /// video, no video stream, no decoder for the codec, a size past kMaxPixels / kMaxSide, no frames, a truncated or
-    /// corrupt file (a read error while indexing), timestamps missing. Pictures before the stream's first keyframe
-    /// (a stream cut mid-GOP) are not part of the clip.
+    /// corrupt file (a read error while indexing), timestamps missing, more than 10 million pictures. Pictures
+    /// before the stream's first keyframe (a stream cut mid-GOP) are not part of the clip.
     static Expected<VideoReader> open(const std::filesystem::path& path);
 
     VideoReader(VideoReader&& other) noexcept;
