@@ -707,4 +707,37 @@ Expected<void> VideoReader::read(std::int64_t k, Image& out)
     return s.convert(s.current.get(), out);
 }
 
+Image turnClockwise(const Image& stored, int rotation)
+{
+    const int quarter = static_cast<int>(((std::lround(rotation / 90.0) % 4) + 4) % 4);
+    if (quarter == 0) {
+        return stored;
+    }
+    const int w = stored.width, h = stored.height;
+    Image out(quarter == 2 ? w : h, quarter == 2 ? h : w);
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+            // Where stored pixel (x, y) lands: a quarter turn clockwise takes it to (h - 1 - y, x).
+            int u = x, v = y;
+            if (quarter == 1) {
+                u = h - 1 - y;
+                v = x;
+            } else if (quarter == 2) {
+                u = w - 1 - x;
+                v = h - 1 - y;
+            } else {
+                u = y;
+                v = w - 1 - x;
+            }
+            const float* p = &stored.rgba[stored.index(x, y)];
+            float* q = &out.rgba[out.index(u, v)];
+            q[0] = p[0];
+            q[1] = p[1];
+            q[2] = p[2];
+            q[3] = p[3];
+        }
+    }
+    return out;
+}
+
 } // namespace simplicia::video

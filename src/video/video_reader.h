@@ -73,7 +73,7 @@ public:
     bool variableFrameRate() const;
     bool hasAudio() const;
     /// Degrees (0, 90, 180 or 270) to turn a decoded picture clockwise to show it upright, from the stream's display
-    /// matrix (phone footage). read() returns pictures as stored: it does not apply this.
+    /// matrix (phone footage). read() returns pictures as stored: turnClockwise() applies this.
     int rotation() const;
     /// The codec's name ("h264", "vp9"), for messages.
     const char* codecName() const;
@@ -106,5 +106,9 @@ private:
     explicit VideoReader(std::unique_ptr<State> state);
     std::unique_ptr<State> m_state;
 };
+
+/// `stored` turned `rotation` degrees clockwise (0, 90, 180 or 270, as VideoReader::rotation() gives; anything else
+/// is taken modulo 360 and rounded to a quarter turn): the picture as a player shows it. 90 and 270 swap the sides.
+Image turnClockwise(const Image& stored, int rotation);
 
 } // namespace simplicia::video

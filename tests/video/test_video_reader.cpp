@@ -386,7 +386,7 @@ TEST(VideoReader, RotationFromTheDisplayMatrix)
 
     // ffmpeg's upright picture is the stored one turned 270 degrees clockwise: stored (x, y) lands at (y, W-1-x).
     // ffmpeg turns the YUV picture before converting it, so its chroma is interpolated along the other axis: the
-    // colours agree within 8/255 (4/255 measured), and the turned picture still reads 5.
+    // colours agree within 8/255 (4/255 measured).
     const fs::path upright = makeClip(
         "rotated5.png", "-i '" + clip.string() +
                             "' -vf \"select=eq(n\\,5)\" -fps_mode passthrough -frames:v 1 "
@@ -395,17 +395,25 @@ TEST(VideoReader, RotationFromTheDisplayMatrix)
     ASSERT_TRUE(theirs) << theirs.error().message;
     ASSERT_EQ(theirs->width, 120);
     ASSERT_EQ(theirs->height, 160);
-    Image turnedBack(frame.width, frame.height);
+    const Image turned = turnClockwise(frame, reader.rotation());
+    ASSERT_EQ(turned.width, 120);
+    ASSERT_EQ(turned.height, 160);
     float worst = 0.0f;
     for (int y = 0; y < frame.height; ++y) {
         for (int x = 0; x < frame.width; ++x) {
-            turnedBack.set(x, y, theirs->at(y, frame.width - 1 - x));
-            const glm::vec4 d = frame.at(x, y) - turnedBack.at(x, y);
+            // By hand: stored (x, y) is at (y, W - 1 - x) upright, in ffmpeg's picture and in turnClockwise's.
+            const glm::vec4 d = frame.at(x, y) - theirs->at(y, frame.width - 1 - x);
             worst = std::max({worst, std::abs(d.r), std::abs(d.g), std::abs(d.b)});
+            EXPECT_EQ(turned.at(y, frame.width - 1 - x), frame.at(x, y));
         }
     }
     EXPECT_LE(worst, 8.0f / 255.0f);
-    EXPECT_EQ(frameNumber(turnedBack), 5);
+    // The other turns: four quarter turns are the picture again, two are a half turn.
+    const Image quarter = turnClockwise(frame, 90);
+    EXPECT_EQ(quarter.at(frame.height - 1, 0), frame.at(0, 0)) << "the top-left corner goes to the top right";
+    EXPECT_EQ(maxAbsDifference(turnClockwise(turnClockwise(quarter, 90), 180), frame), 0.0f);
+    EXPECT_EQ(maxAbsDifference(turnClockwise(turnClockwise(frame, 90), 90), turnClockwise(frame, 180)), 0.0f);
+    EXPECT_EQ(turnClockwise(frame, 180).at(0, 0), frame.at(frame.width - 1, frame.height - 1));
 }
 
 // 10-bit footage keeps its precision: it goes through 16-bit RGBA, and the floats are what image_io gives for the
