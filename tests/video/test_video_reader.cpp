@@ -245,6 +245,35 @@ TEST(VideoReader, OtherContainersReadExactly)
     }
 }
 
+// 29.97 fps (30000/1001): WebM rounds each picture's time to the millisecond, to either side of k / fps (frame 2 is
+// at 67 ms, after 2 / 29.97 = 66.73 ms); the tolerance keeps frame k on picture k.
+TEST(VideoReader, NtscRateInMillisecondTimestampsIsExact)
+{
+    const std::string source = "-f lavfi -i \"nullsrc=s=160x120:r=30000/1001,trim=end_frame=45,format=yuv420p,"
+                               "geq=lum='if(lt(Y,24),if(mod(floor(N/pow(2,floor(X/20))),2),235,16),128)':cb=128:cr=128\"";
+    for (const char* name : {"ntsc.webm", "ntsc.mp4"}) {
+        SCOPED_TRACE(name);
+        const std::string codec = std::string(name) == "ntsc.webm"
+                                      ? " -c:v libvpx-vp9 -g 12 -deadline realtime -cpu-used 8 -b:v 200k"
+                                      : " -c:v libx264 -preset ultrafast -g 12";
+        VideoReader reader = openOrDie(makeClip(name, source + codec));
+        EXPECT_EQ(reader.frameRate().num, 30000);
+        EXPECT_EQ(reader.frameRate().den, 1001);
+        EXPECT_EQ(reader.frameCount(), 45);
+        EXPECT_FALSE(reader.variableFrameRate());
+        Image img;
+        for (std::int64_t k = 0; k < reader.frameCount(); ++k) {
+            ASSERT_TRUE(reader.read(k, img));
+            EXPECT_EQ(frameNumber(img), static_cast<int>(k)) << "frame " << k;
+            EXPECT_EQ(reader.frameAt(reader.frameTime(k)), k);
+        }
+        for (const std::int64_t k : {30, 2, 44, 0}) {
+            ASSERT_TRUE(reader.read(k, img));
+            EXPECT_EQ(frameNumber(img), static_cast<int>(k)) << "frame " << k;
+        }
+    }
+}
+
 TEST(VideoReader, FrameTimeAndFrameAtAreInverse)
 {
     VideoReader reader = openOrDie(h264Clip());
