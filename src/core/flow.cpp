@@ -458,45 +458,49 @@ void latticeAxes(const ForwardGrid& grid, std::vector<double>& xs, std::vector<d
     }
 }
 
-FlowTerms moveGridByFlow(ForwardGrid& grid, const Placement& placement, const std::vector<SimplexPair>& pairs)
+namespace {
+
+// The flow of `terms` from the placed lattice vertices into `moved`: the velocity there, then flowOnLattice.
+void flowPlacedLattice(std::span<const double> xs, std::span<const double> ys, const Placement& placement,
+                       std::span<const Vec2> placed, const FlowTerms& terms, std::vector<Vec2>& moved)
 {
-    const std::size_t n = grid.rest.size();
-    std::vector<Vec2> placed(n), velocity(n);
-    const Similarity toCanvas = placement.forward();
-    for (std::size_t i = 0; i < n; ++i) {
-        placed[i] = toCanvas.apply(grid.rest[i]);
-    }
-    FlowTerms terms = flowTerms(pairs);
+    std::vector<Vec2> velocity(placed.size());
     evaluateFieldFast(placed, terms.pairs, terms.frames, velocity);
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = 0; i < velocity.size(); ++i) {
         velocity[i] -= placed[i];
     }
-    std::vector<double> xs, ys;
-    latticeAxes(grid, xs, ys);
-    grid.moved.resize(n);
-    flowOnLattice(xs, ys, placement, placed, velocity, grid.moved);
-    return terms;
+    moved.resize(placed.size());
+    flowOnLattice(xs, ys, placement, placed, velocity, moved);
 }
-
-namespace {
 
 // The displacement phi(x) - x at the lattice's vertices for one frame's pairs.
 void flowDisplacement(std::span<const double> xs, std::span<const double> ys, const Placement& placement,
                       std::span<const Vec2> placed, const std::vector<SimplexPair>& pairs,
                       std::vector<Vec2>& d)
 {
-    const FlowTerms terms = flowTerms(pairs);
-    std::vector<Vec2> velocity(placed.size());
-    evaluateFieldFast(placed, terms.pairs, terms.frames, velocity);
-    for (std::size_t i = 0; i < velocity.size(); ++i) {
-        velocity[i] -= placed[i];
-    }
-    d.resize(placed.size());
-    flowOnLattice(xs, ys, placement, placed, velocity, d);
+    flowPlacedLattice(xs, ys, placement, placed, flowTerms(pairs), d);
     for (std::size_t i = 0; i < d.size(); ++i) {
         d[i] -= placed[i];
     }
 }
+
+} // namespace
+
+FlowTerms moveGridByFlow(ForwardGrid& grid, const Placement& placement, const std::vector<SimplexPair>& pairs)
+{
+    std::vector<Vec2> placed(grid.rest.size());
+    const Similarity toCanvas = placement.forward();
+    for (std::size_t i = 0; i < placed.size(); ++i) {
+        placed[i] = toCanvas.apply(grid.rest[i]);
+    }
+    FlowTerms terms = flowTerms(pairs);
+    std::vector<double> xs, ys;
+    latticeAxes(grid, xs, ys);
+    flowPlacedLattice(xs, ys, placement, placed, terms, grid.moved);
+    return terms;
+}
+
+namespace {
 
 // Marks the intervals of one axis where bilinear lookups of d would miss by more than tol: the second divided
 // difference of d along the axis at line i, times h^2 / 8 for each interval beside it. `at(line, other)` is the
@@ -577,16 +581,7 @@ ForwardGrid makeFlowLattice(int imageW, int imageH, int canvasW, int canvasH, co
     uniform.kind = GridKind::Uniform;
     ForwardGrid grid = makeGridLattice(imageW, imageH, canvasW, canvasH, placement, uniform, marginLevel);
     // The canvas seen from the image, plus a few cells: refining beyond it changes nothing anyone sees.
-    double minX = 0.0, minY = 0.0, maxX = imageW, maxY = imageH;
-    bool first = true;
-    for (Vec2 c : {Vec2(0, 0), Vec2(canvasW, 0), Vec2(0, canvasH), Vec2(canvasW, canvasH)}) {
-        const Vec2 p = placement.applyInverse(c);
-        minX = first ? p.x : std::min(minX, p.x);
-        minY = first ? p.y : std::min(minY, p.y);
-        maxX = first ? p.x : std::max(maxX, p.x);
-        maxY = first ? p.y : std::max(maxY, p.y);
-        first = false;
-    }
+    const ImageBox seen = canvasPreimage(canvasW, canvasH, placement);
     const double pad = 4.0 * options.spacing;
     const double tol = 0.25 * options.tolerance;
     const double minSpacing = options.spacing / 8.0;
@@ -603,9 +598,9 @@ ForwardGrid makeFlowLattice(int imageW, int imageH, int canvasW, int canvasH, co
         const std::size_t nx = xs.size();
         for (const std::vector<SimplexPair>& pairs : pairSets) {
             flowDisplacement(xs, ys, placement, placed, pairs, d);
-            markBends(xs, ys.size(), d, [nx](std::size_t i, std::size_t j) { return j * nx + i; }, minX - pad,
-                      maxX + pad, tol, minSpacing, splitX);
-            markBends(ys, nx, d, [nx](std::size_t j, std::size_t i) { return j * nx + i; }, minY - pad, maxY + pad, tol,
+            markBends(xs, ys.size(), d, [nx](std::size_t i, std::size_t j) { return j * nx + i; }, seen.minX - pad,
+                      seen.maxX + pad, tol, minSpacing, splitX);
+            markBends(ys, nx, d, [nx](std::size_t j, std::size_t i) { return j * nx + i; }, seen.minY - pad, seen.maxY + pad, tol,
                       minSpacing, splitY);
             markFolds(xs, ys, placed, d, minSpacing / 4.0, splitX, splitY);
         }

@@ -97,6 +97,22 @@ ForwardGrid makeRectilinearLattice(const std::vector<double>& xs, const std::vec
     return g;
 }
 
+ImageBox canvasPreimage(int canvasW, int canvasH, const Placement& placement)
+{
+    const Similarity toImage = placement.inverse();
+    ImageBox box;
+    bool first = true;
+    for (Vec2 c : {Vec2(0, 0), Vec2(canvasW, 0), Vec2(0, canvasH), Vec2(canvasW, canvasH)}) {
+        const Vec2 p = toImage.apply(c);
+        box.minX = first ? p.x : std::min(box.minX, p.x);
+        box.minY = first ? p.y : std::min(box.minY, p.y);
+        box.maxX = first ? p.x : std::max(box.maxX, p.x);
+        box.maxY = first ? p.y : std::max(box.maxY, p.y);
+        first = false;
+    }
+    return box;
+}
+
 namespace {
 
 ForwardGrid makeLattice(const std::vector<double>& xs, const std::vector<double>& ys, int imageW, int imageH)
@@ -114,14 +130,9 @@ struct LatticeReach {
 LatticeReach clampedReach(int imageW, int imageH, int canvasW, int canvasH, const Placement& placement, double spacing,
                           int marginLevel)
 {
-    double minX = 0.0, minY = 0.0, maxX = imageW, maxY = imageH;
-    for (Vec2 c : {Vec2(0, 0), Vec2(canvasW, 0), Vec2(0, canvasH), Vec2(canvasW, canvasH)}) {
-        const Vec2 p = placement.applyInverse(c);
-        minX = std::min(minX, p.x);
-        minY = std::min(minY, p.y);
-        maxX = std::max(maxX, p.x);
-        maxY = std::max(maxY, p.y);
-    }
+    const ImageBox seen = canvasPreimage(canvasW, canvasH, placement);
+    const double minX = std::min(0.0, seen.minX), minY = std::min(0.0, seen.minY);
+    const double maxX = std::max(double(imageW), seen.maxX), maxY = std::max(double(imageH), seen.maxY);
     const double margin = std::max(16.0 * spacing, 0.25 * std::max(imageW, imageH)) * std::ldexp(1.0, marginLevel);
     return {margin - minX, margin + maxX - imageW, margin - minY, margin + maxY - imageH};
 }

@@ -58,6 +58,12 @@ ForwardGrid makeGridLattice(int imageW, int imageH, int canvasW, int canvasH, co
                             const GridOptions& options, int marginLevel);
 inline constexpr int kMaxMarginLevel = 4;
 
+/// The box of image points the canvas shows under `placement` (the preimages of its four corners), image pixels.
+struct ImageBox {
+    double minX = 0.0, minY = 0.0, maxX = 0.0, maxY = 0.0;
+};
+ImageBox canvasPreimage(int canvasW, int canvasH, const Placement& placement);
+
 /// The tensor product of the lines xs and ys (strictly increasing, image pixels): vertex (i, j) at j * xs.size() + i,
 /// uv clamped to the image, cells split along their (i,j)-(i+1,j+1) diagonal, listed row by row (`moved` empty).
 ForwardGrid makeRectilinearLattice(const std::vector<double>& xs, const std::vector<double>& ys, int imageW, int imageH);
