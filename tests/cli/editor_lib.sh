@@ -83,3 +83,57 @@ editor_quit() {
     echo "FAIL: the editor did not quit ($1)" >&2
     exit 1
 }
+
+# editor_inner_begin ARG...: the inner part's start: WORK and LOG ($WORK/editor.log) set, the editor started on
+# ARG... (editor_start), and killed when the script exits.
+editor_inner_begin() {
+    WORK=$SIMPLICIA_WORK
+    LOG=$WORK/editor.log
+    editor_start "$LOG" "$@"
+    trap 'kill -9 "$PID" 2>/dev/null || true' EXIT
+}
+
+# editor_count PATTERN: how many lines of $LOG match PATTERN (grep -E).
+editor_count() {
+    grep -Ec "$1" "$LOG" || true
+}
+
+# editor_wait_count PATTERN N WHAT [TRIES=120]: waits (TRIES x 0.25 s) until $LOG has N lines matching PATTERN.
+editor_wait_count() {
+    local tries=${4:-120}
+    for _ in $(seq "$tries"); do
+        [ "$(editor_count "$1")" -ge "$2" ] && return 0
+        sleep 0.25
+    done
+    echo "FAIL: $3 ($(editor_count "$1") lines matching '$1', expected $2)" >&2
+    exit 1
+}
+
+# editor_at_canvas PANE X Y: moves the mouse onto canvas point (X, Y) of pane source|result (the last view line of
+# $LOG). editor_click_canvas PANE X Y: and clicks there.
+editor_at_canvas() {
+    local sx sy
+    read -r sx sy < <(editor_screen "$LOG" "$1" "$2" "$3")
+    xdotool mousemove --window "$WID" "$sx" "$sy"
+    sleep 0.3
+}
+editor_click_canvas() {
+    editor_at_canvas "$@"
+    xdotool click 1
+    sleep 0.4
+}
+
+# editor_at_widget NAME: moves the mouse onto the widget's last "widget NAME X Y" line of $LOG.
+# editor_click_widget NAME: and clicks it.
+editor_at_widget() {
+    local x y
+    read -r x y < <(grep -E "^widget $1 " "$LOG" | tail -1 | awk '{ print $3, $4 }')
+    [ -n "$x" ] || { echo "FAIL: widget $1 was not logged" >&2; exit 1; }
+    xdotool mousemove --window "$WID" "$x" "$y"
+    sleep 0.3
+}
+editor_click_widget() {
+    editor_at_widget "$1"
+    xdotool click 1
+    sleep 0.4
+}

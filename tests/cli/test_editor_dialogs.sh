@@ -16,40 +16,13 @@ set -euo pipefail
 source "$(dirname "$(realpath "$0")")/editor_lib.sh"
 
 if [ "${1:-}" = "--inner" ]; then
-    WORK=$SIMPLICIA_WORK
-    LOG=$WORK/editor.log
-    editor_start "$LOG" "$WORK/proj/hopper.simplicia.json"
-    trap 'kill -9 "$PID" 2>/dev/null || true' EXIT
+    editor_inner_begin "$SIMPLICIA_WORK/proj/hopper.simplicia.json"
     key() { editor_key "$1"; }
     wait_log() { editor_wait_log "$LOG" "$1" "$2" "${3:-30}"; }
-    # count PATTERN: lines of the log matching it.
-    count() { grep -Ec "$1" "$LOG" || true; }
-    # wait_count PATTERN N WHAT: until the log has N lines matching PATTERN.
-    wait_count() {
-        for _ in $(seq 120); do
-            [ "$(count "$1")" -ge "$2" ] && return 0
-            sleep 0.25
-        done
-        echo "FAIL: $3 ($(count "$1") lines matching '$1', expected $2)" >&2
-        exit 1
-    }
-    click_widget() { # NAME
-        local x y
-        read -r x y < <(grep "^widget $1 " "$LOG" | tail -1 | awk '{ print $3, $4 }')
-        [ -n "$x" ] || { echo "FAIL: widget $1 was not logged" >&2; exit 1; }
-        xdotool mousemove --window "$WID" "$x" "$y"
-        sleep 0.3
-        xdotool click 1
-        sleep 0.4
-    }
-    click_canvas() { # pane x y
-        local sx sy
-        read -r sx sy < <(editor_screen "$LOG" "$1" "$2" "$3")
-        xdotool mousemove --window "$WID" "$sx" "$sy"
-        sleep 0.3
-        xdotool click 1
-        sleep 0.4
-    }
+    count() { editor_count "$1"; }
+    wait_count() { editor_wait_count "$1" "$2" "$3"; } # PATTERN N WHAT
+    click_widget() { editor_click_widget "$1"; } # NAME
+    click_canvas() { editor_click_canvas "$@"; } # pane x y
     type_name() { # select the name field's text and type over it
         xdotool key --clearmodifiers ctrl+a
         xdotool type --delay 20 "$1"

@@ -22,30 +22,12 @@ if [ "${1:-}" = "--inner" ]; then
     trap 'kill -9 "$PID" 2>/dev/null || true' EXIT
     key() { editor_key "$1"; }
     wait_log() { editor_wait_log "$LOG" "$1" "$2" "${3:-30}"; }
-    count() { grep -Ec "$1" "$LOG" || true; }
-    wait_count() { # PATTERN N WHAT
-        for _ in $(seq 120); do
-            [ "$(count "$1")" -ge "$2" ] && return 0
-            sleep 0.25
-        done
-        echo "FAIL: $3 ($(count "$1") lines matching '$1', expected $2)" >&2
-        exit 1
-    }
+    count() { editor_count "$1"; }
+    wait_count() { editor_wait_count "$1" "$2" "$3"; } # PATTERN N WHAT
     last() { grep -E "$1" "$LOG" | tail -1; }
-    at_canvas() { # pane x y: move there
-        local sx sy
-        read -r sx sy < <(editor_screen "$LOG" "$1" "$2" "$3")
-        xdotool mousemove --window "$WID" "$sx" "$sy"
-        sleep 0.3
-    }
-    click_canvas() { at_canvas "$@"; xdotool click 1; sleep 0.4; }
-    at_widget() { # NAME
-        local x y
-        read -r x y < <(last "^widget $1 " | awk '{ print $3, $4 }')
-        [ -n "$x" ] || { echo "FAIL: widget $1 was not logged" >&2; exit 1; }
-        xdotool mousemove --window "$WID" "$x" "$y"
-        sleep 0.3
-    }
+    at_canvas() { editor_at_canvas "$@"; } # pane x y: move there
+    click_canvas() { editor_click_canvas "$@"; }
+    at_widget() { editor_at_widget "$1"; } # NAME
     saves=0
     save_copy() { # NAME: Ctrl+S, then a copy of the project as saved
         saves=$((saves + 1))

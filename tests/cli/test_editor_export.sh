@@ -11,10 +11,7 @@ set -euo pipefail
 source "$(dirname "$(realpath "$0")")/editor_lib.sh"
 
 if [ "${1:-}" = "--inner" ]; then
-    WORK=$SIMPLICIA_WORK
-    LOG=$WORK/editor.log
-    editor_start "$LOG" "$WORK/hopper.simplicia.json"
-    trap 'kill -9 "$PID" 2>/dev/null || true' EXIT
+    editor_inner_begin "$SIMPLICIA_WORK/hopper.simplicia.json"
     xdotool key --clearmodifiers ctrl+e
     sleep 1
     xdotool key --clearmodifiers Return

@@ -15,10 +15,7 @@ set -euo pipefail
 source "$(dirname "$(realpath "$0")")/editor_lib.sh"
 
 if [ "${1:-}" = "--inner" ]; then
-    WORK=$SIMPLICIA_WORK
-    LOG=$WORK/editor.log
-    editor_start "$LOG" "$WORK/hopper.simplicia.json"
-    trap 'kill -9 "$PID" 2>/dev/null || true' EXIT
+    editor_inner_begin "$SIMPLICIA_WORK/hopper.simplicia.json"
     wait_log() { editor_wait_log "$LOG" "$1" "$2"; }
     # save_as NAME: Ctrl+S, then keep a copy of what was saved.
     saves=0

@@ -9,10 +9,7 @@ set -euo pipefail
 source "$(dirname "$(realpath "$0")")/editor_lib.sh"
 
 if [ "${1:-}" = "--inner" ]; then
-    WORK=$SIMPLICIA_WORK
-    LOG=$WORK/editor.log
-    editor_start "$LOG" "$WORK/hopper.simplicia.json"
-    trap 'kill -9 "$PID" 2>/dev/null || true' EXIT
+    editor_inner_begin "$SIMPLICIA_WORK/hopper.simplicia.json"
     screen() { editor_screen "$LOG" "$@"; } # pane x y
     moveto() { # pane x y
         read -r sx sy < <(screen "$1" "$2" "$3")

@@ -14,35 +14,12 @@ set -euo pipefail
 source "$(dirname "$(realpath "$0")")/editor_lib.sh"
 
 if [ "${1:-}" = "--inner" ]; then
-    WORK=$SIMPLICIA_WORK
-    LOG=$WORK/editor.log
-    editor_start "$LOG" "$WORK/photos/hopper.jpg"
-    trap 'kill -9 "$PID" 2>/dev/null || true' EXIT
+    editor_inner_begin "$SIMPLICIA_WORK/photos/hopper.jpg"
     wait_log() { editor_wait_log "$LOG" "$1" "$2" "${3:-30}"; }
-    count() { grep -Ec "$1" "$LOG" || true; }
-    wait_count() { # PATTERN N WHAT
-        for _ in $(seq 240); do
-            [ "$(count "$1")" -ge "$2" ] && return 0
-            sleep 0.25
-        done
-        echo "FAIL: $3 ($(count "$1") lines matching '$1', expected $2)" >&2
-        exit 1
-    }
-    at_widget() { # NAME
-        local x y
-        read -r x y < <(grep "^widget $1 " "$LOG" | tail -1 | awk '{ print $3, $4 }')
-        [ -n "$x" ] || { echo "FAIL: widget $1 was not logged" >&2; exit 1; }
-        xdotool mousemove --window "$WID" "$x" "$y"
-        sleep 0.3
-    }
-    click_canvas() { # pane x y
-        local sx sy
-        read -r sx sy < <(editor_screen "$LOG" "$1" "$2" "$3")
-        xdotool mousemove --window "$WID" "$sx" "$sy"
-        sleep 0.3
-        xdotool click 1
-        sleep 0.4
-    }
+    count() { editor_count "$1"; }
+    wait_count() { editor_wait_count "$1" "$2" "$3" 240; } # PATTERN N WHAT
+    at_widget() { editor_at_widget "$1"; } # NAME
+    click_canvas() { editor_click_canvas "$@"; } # pane x y
     type_into() { # WIDGET TEXT: click a timeline field, type over it, Enter
         at_widget "$1"
         xdotool click 1
