@@ -60,6 +60,8 @@ std::string imageIdForFile(const std::filesystem::path& file);
 
 /// Index of the feature with this id, or -1.
 int featureIndex(const Project& project, const std::string& id);
+/// The feature with this id, or nullptr.
+Feature* findFeature(Project& project, const std::string& id);
 
 /// One model change. apply() turns `project` into the next state or says why it cannot (leaving it unspecified:
 /// History applies to a copy).
@@ -74,6 +76,22 @@ public:
     /// True when apply() itself guarantees a loadable result, so History skips the save/parse round trip (which
     /// costs about 2 ms for 50 features: too much for every mouse move of a drag).
     virtual bool validatesItself() const { return false; }
+};
+
+/// A command that can be one step of a drag (a handle, a numeric field, a slider): it carries the drag id that
+/// merges consecutive commands of one drag into one undo step (0: a step of its own).
+class DragCommand : public Command {
+public:
+    std::uint64_t dragId() const final { return m_dragId; }
+
+protected:
+    explicit DragCommand(std::uint64_t dragId)
+        : m_dragId(dragId)
+    {
+    }
+
+private:
+    std::uint64_t m_dragId;
 };
 
 /// Adds a feature (at `index`, or at the end). An empty or taken id is made unique from the kind's name.
@@ -137,19 +155,17 @@ struct VertexMove {
 ///
 /// With `autoKey` false, a target move at a time without a key edits the key in effect at t instead (the last key at
 /// or before t, else the first), so the track keeps its keys; an anchor still gets its first key, at t.
-class MoveVertices : public Command {
+class MoveVertices : public DragCommand {
 public:
     MoveVertices(std::vector<VertexMove> moves, double t = 0.0, std::uint64_t dragId = 0, bool autoKey = true);
     std::string name() const override { return "Move vertices"; }
     Expected<void> apply(Project& project) const override;
-    std::uint64_t dragId() const override { return m_dragId; }
     /// Checks what a move can break: finite coordinates and non-degenerate sources (targets may be degenerate).
     bool validatesItself() const override { return true; }
 
 private:
     std::vector<VertexMove> m_moves;
     double m_t;
-    std::uint64_t m_dragId;
     bool m_autoKey;
 };
 
@@ -168,30 +184,26 @@ private:
 };
 
 /// A feature's own kernel (nullopt: use the project default).
-class SetFeatureWeight : public Command {
+class SetFeatureWeight : public DragCommand {
 public:
     SetFeatureWeight(std::string featureId, std::optional<WeightKernel> weight, std::uint64_t dragId = 0);
     std::string name() const override { return "Set kernel"; }
     Expected<void> apply(Project& project) const override;
-    std::uint64_t dragId() const override { return m_dragId; }
 
 private:
     std::string m_featureId;
     std::optional<WeightKernel> m_weight;
-    std::uint64_t m_dragId;
 };
 
 /// Project-wide kernel, mapping, grid spacing and border.
-class SetDefaults : public Command {
+class SetDefaults : public DragCommand {
 public:
     explicit SetDefaults(Defaults defaults, std::uint64_t dragId = 0);
     std::string name() const override { return "Set project defaults"; }
     Expected<void> apply(Project& project) const override;
-    std::uint64_t dragId() const override { return m_dragId; }
 
 private:
     Defaults m_defaults;
-    std::uint64_t m_dragId;
 };
 
 class Rename : public Command {
@@ -290,19 +302,17 @@ std::optional<KeyClip> copyKey(const Project& project, const std::string& track,
 /// Pastes a clip as the key at t of `track` (a key already there is replaced). A target key pastes onto a feature
 /// of the same vertex count (and, for `from` geometry, with a source on that image); a blend key onto the blend
 /// track. Keys stay ordered by time.
-class PasteKey : public Command {
+class PasteKey : public DragCommand {
 public:
     /// A paste onto several tracks passes one drag id to each, making them one undo step.
     PasteKey(std::string track, double t, KeyClip clip, std::uint64_t dragId = 0);
     std::string name() const override { return "Paste key"; }
     Expected<void> apply(Project& project) const override;
-    std::uint64_t dragId() const override { return m_dragId; }
 
 private:
     std::string m_track;
     double m_t;
     KeyClip m_clip;
-    std::uint64_t m_dragId;
 };
 
 /// Deletes the key at t. Deleting a feature's last key makes it an anchor.
@@ -320,18 +330,16 @@ private:
 /// Moves the key at `from` to `to`. Fails unless the keys stay strictly ordered and t >= 0 (clampKeyTime gives a
 /// time that does). A drag sends one command per mouse move, each from where the last one left the key, with one
 /// drag id: one undo step.
-class MoveKey : public Command {
+class MoveKey : public DragCommand {
 public:
     MoveKey(std::string track, double from, double to, std::uint64_t dragId = 0);
     std::string name() const override { return "Move key"; }
     Expected<void> apply(Project& project) const override;
-    std::uint64_t dragId() const override { return m_dragId; }
 
 private:
     std::string m_track;
     double m_from;
     double m_to;
-    std::uint64_t m_dragId;
 };
 
 /// The interpolation of the segment arriving at the key at t (target or blend key).
@@ -363,41 +371,35 @@ private:
 };
 
 /// The weights of the blend key at t (image id -> weight in [0, 1e9], not all 0).
-class SetBlendWeights : public Command {
+class SetBlendWeights : public DragCommand {
 public:
     SetBlendWeights(double t, std::vector<std::pair<std::string, double>> weights, std::uint64_t dragId = 0);
     std::string name() const override { return "Set blend weights"; }
     Expected<void> apply(Project& project) const override;
-    std::uint64_t dragId() const override { return m_dragId; }
 
 private:
     double m_t;
     std::vector<std::pair<std::string, double>> m_weights;
-    std::uint64_t m_dragId;
 };
 
-class SetFps : public Command {
+class SetFps : public DragCommand {
 public:
     explicit SetFps(double fps, std::uint64_t dragId = 0);
     std::string name() const override { return "Set fps"; }
     Expected<void> apply(Project& project) const override;
-    std::uint64_t dragId() const override { return m_dragId; }
 
 private:
     double m_fps;
-    std::uint64_t m_dragId;
 };
 
-class SetDuration : public Command {
+class SetDuration : public DragCommand {
 public:
     explicit SetDuration(double duration, std::uint64_t dragId = 0);
     std::string name() const override { return "Set duration"; }
     Expected<void> apply(Project& project) const override;
-    std::uint64_t dragId() const override { return m_dragId; }
 
 private:
     double m_duration;
-    std::uint64_t m_dragId;
 };
 
 /// Undo/redo of commands, as pairs of whole projects (see the top of this file).

@@ -8,6 +8,7 @@
 #include "ui/editor.h"
 #include "ui/export_job.h"
 #include "ui/settings.h"
+#include "ui/test_log.h"
 #include "ui/view.h"
 
 #include <cstdint>
@@ -104,7 +105,6 @@ struct Editor {
     std::optional<Project> recoveryOffer; ///< a recovered project the start-up prompt offers
     bool recoveryPromptPending = false;
     double loggedTime = -1.0;             ///< --test-log: the playhead last printed
-    std::string lastTimelineLog;          ///< --test-log: the timeline geometry last printed
 
     // Export (panel_export.cpp).
     bool exportOpen = false;
@@ -178,7 +178,6 @@ struct Editor {
     std::vector<std::string> selection;
     std::set<std::string> hiddenGroups; ///< groups whose simplices the canvas does not show (view state, not saved)
     std::set<std::string> lockedGroups; ///< groups whose handles the canvas does not let move or select
-    std::string lastGroupLog;         ///< --test-log: the features panel's group buttons last printed
     std::vector<Vec2> pending;        ///< canvas points of the feature being placed
     std::string placingSourceFor;     ///< non-empty: the clicks place this feature's source on the shown image
     std::optional<HandleHit> hover;
@@ -208,13 +207,14 @@ struct Editor {
     AfterPrompt afterPrompt = AfterPrompt::None;     ///< ... for quitting or opening these files
     std::vector<std::filesystem::path> pendingOpen;
     std::string loggedError;          ///< --test-log: the error popup's text last printed
-    std::map<std::string, std::string> widgetLog; ///< --test-log: widget positions last printed
+    std::map<std::string, std::string> testLogLast; ///< --test-log: the lines last printed, by what they show
     bool quit = false;                ///< leave the main loop
-    std::string lastViewLog;
+    bool shortcutsOpen = false;       ///< Help > Shortcuts is shown
+    std::vector<std::string> droppedFiles; ///< files dropped onto the window (GLFW's callback), handled in the frame
     std::string title;                ///< the window title last set
 };
 
-// Actions (editor.cpp).
+// Actions (editor_actions.cpp; the clipboard copy in editor_pictures.cpp).
 /// Runs a command through the history; a failure becomes the editor's error. True on success.
 bool runCommand(Editor& e, const Command& command);
 void showError(Editor& e, std::string message);
@@ -232,9 +232,6 @@ bool saveTo(Editor& e, const std::filesystem::path& path);
 /// Adds an image file to the project (a new project when there is none), its id named after the file.
 Expected<void> tryAddImageFile(Editor& e, const std::filesystem::path& path);
 bool addImageFile(Editor& e, const std::filesystem::path& path);
-/// --test-log: prints "widget NAME X Y" (a point of the last ImGui item, window pixels: xFraction of the way across,
-/// half way down) when it moves, so that a test can click it.
-void logWidget(Editor& e, const std::string& name, float xFraction = 0.5f);
 void save(Editor& e);
 void saveAs(Editor& e);
 void openBrowser(Editor& e, BrowserMode mode);

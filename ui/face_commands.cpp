@@ -20,7 +20,7 @@ Expected<void> AddFace::apply(Project& project) const
 }
 
 ExaggerateFace::ExaggerateFace(std::vector<Vec2> mean, faces::ExaggerateOptions options, std::uint64_t dragId)
-    : m_mean(std::move(mean)), m_options(std::move(options)), m_dragId(dragId)
+    : DragCommand(dragId), m_mean(std::move(mean)), m_options(std::move(options))
 {
 }
 

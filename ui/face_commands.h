@@ -28,17 +28,15 @@ private:
 
 /// targets = mean + K (source - mean) for the face features (faces::exaggerate), as one key at `options.at` or
 /// as the whole track. A slider drag passes one drag id, so the drag is one undo step.
-class ExaggerateFace : public Command {
+class ExaggerateFace : public DragCommand {
 public:
     ExaggerateFace(std::vector<Vec2> mean, faces::ExaggerateOptions options, std::uint64_t dragId = 0);
     std::string name() const override { return "Exaggerate"; }
     Expected<void> apply(Project& project) const override;
-    std::uint64_t dragId() const override { return m_dragId; }
 
 private:
     std::vector<Vec2> m_mean;
     faces::ExaggerateOptions m_options;
-    std::uint64_t m_dragId;
 };
 
 } // namespace simplicia::ui

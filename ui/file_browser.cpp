@@ -132,9 +132,8 @@ void drawFileBrowser(Editor& e)
     }
     ImGui::SetNextWindowSize(ImVec2(640.0f, 460.0f), ImGuiCond_Appearing);
     const bool shown = ImGui::BeginPopupModal(title, nullptr);
-    if (e.options.testLog && shown != b.shown) {
-        std::printf("browser %s\n", shown ? "opened" : "closed");
-        std::fflush(stdout);
+    if (shown != b.shown) {
+        testLog(e, "browser %s\n", shown ? "opened" : "closed");
     }
     b.shown = shown;
     if (!shown) {
@@ -206,10 +205,9 @@ void drawFileBrowser(Editor& e)
                                 ? "Image paths are written relative to the folder the project is saved in."
                                 : "A project (.json) or an image (a new project).");
     }
-    if (e.options.testLog && message != b.loggedError) {
+    if (testLogging(e) && message != b.loggedError) {
         b.loggedError = message;
-        std::printf("browser error %s\n", message.c_str());
-        std::fflush(stdout);
+        testLog(e, "browser error %s\n", message.c_str());
     }
     ImGui::EndPopup();
 }

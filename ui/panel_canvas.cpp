@@ -326,6 +326,83 @@ void placeVertex(Editor& e, Vec2 canvasPoint)
     }
 }
 
+/// A press on a handle: the drag starts (Shift: the whole simplex), and the feature is selected (Ctrl toggles it).
+void startHandleDrag(Editor& e, Pane pane, Vec2 canvasPoint)
+{
+    const ImGuiIO& io = ImGui::GetIO();
+    e.drag = e.hover;
+    e.dragId = e.history.newDragId();
+    const Feature& f = e.doc.project().features[static_cast<std::size_t>(
+        featureIndex(e.doc.project(), e.hover->ref.featureId))];
+    const std::vector<Vec2> verts = paneVertices(e, f, pane);
+    e.dragGrab = verts[static_cast<std::size_t>(e.hover->ref.vertex)] - canvasPoint;
+    e.dragWhole = io.KeyShift;
+    e.dragStartPoint = canvasPoint;
+    e.dragStartVertices.clear();
+    for (const Vec2& v : verts) {
+        e.dragStartVertices.push_back(v);
+    }
+    if (io.KeyCtrl) {
+        if (isSelected(e, f.id)) {
+            std::erase(e.selection, f.id);
+        } else {
+            e.selection.push_back(f.id);
+        }
+    } else if (!isSelected(e, f.id)) {
+        selectOnly(e, f.id);
+    }
+}
+
+/// The dragged handle (or its whole simplex) to the mouse: one MoveVertices of the drag's undo step.
+void moveDraggedHandle(Editor& e, Vec2 canvasPoint)
+{
+    std::vector<VertexMove> moves;
+    const Placement placement = shownPlacement(e);
+    const auto toModel = [&](Vec2 c) { return e.drag->ref.role == Role::Source ? placement.applyInverse(c) : c; };
+    if (e.dragWhole) {
+        const Vec2 delta = canvasPoint - e.dragStartPoint;
+        for (std::size_t v = 0; v < e.dragStartVertices.size(); ++v) {
+            VertexRef ref = e.drag->ref;
+            ref.vertex = static_cast<int>(v);
+            moves.push_back({ref, toModel(e.dragStartVertices[v] + delta)});
+        }
+    } else {
+        moves.push_back({e.drag->ref, toModel(canvasPoint + e.dragGrab)});
+    }
+    runCommand(e, MoveVertices(moves, e.time, e.dragId, e.autoKey));
+}
+
+/// The box selection being dragged in this pane: drawn while the button is down; on release, the features whose
+/// shown vertices are all inside join the selection.
+void updateBoxSelection(Editor& e, Pane pane, Vec2 rectMin, Vec2 canvasPoint)
+{
+    const Vec2 lo = glm::min(*e.boxStart, canvasPoint);
+    const Vec2 hi = glm::max(*e.boxStart, canvasPoint);
+    if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+        ImDrawList* dl = ImGui::GetWindowDrawList();
+        dl->AddRectFilled(im(e.view.toScreen(rectMin, lo)), im(e.view.toScreen(rectMin, hi)),
+                          IM_COL32(120, 160, 255, 40));
+        dl->AddRect(im(e.view.toScreen(rectMin, lo)), im(e.view.toScreen(rectMin, hi)),
+                    IM_COL32(120, 160, 255, 200));
+    } else {
+        // A feature is in the box when all its vertices shown in this pane are.
+        for (const Feature& f : e.doc.project().features) {
+            if (featureHidden(e, f) || featureLocked(e, f)) {
+                continue;
+            }
+            const std::vector<Vec2> verts = paneVertices(e, f, pane);
+            bool inside = !verts.empty() && glm::length(hi - lo) * e.view.zoom > 3.0;
+            for (const Vec2& v : verts) {
+                inside = inside && v.x >= lo.x && v.x <= hi.x && v.y >= lo.y && v.y <= hi.y;
+            }
+            if (inside && !isSelected(e, f.id)) {
+                e.selection.push_back(f.id);
+            }
+        }
+        e.boxStart.reset();
+    }
+}
+
 void handlePaneInput(Editor& e, Pane pane, Vec2 rectMin, bool hovered)
 {
     const ImGuiIO& io = ImGui::GetIO();
@@ -357,27 +434,7 @@ void handlePaneInput(Editor& e, Pane pane, Vec2 rectMin, bool hovered)
             e.hover.reset(); // deleted since it was found
         }
         if (e.hover && e.hover->pane == pane && e.pending.empty() && e.placingSourceFor.empty()) {
-            e.drag = e.hover;
-            e.dragId = e.history.newDragId();
-            const Feature& f = e.doc.project().features[static_cast<std::size_t>(
-                featureIndex(e.doc.project(), e.hover->ref.featureId))];
-            const std::vector<Vec2> verts = paneVertices(e, f, pane);
-            e.dragGrab = verts[static_cast<std::size_t>(e.hover->ref.vertex)] - canvasPoint;
-            e.dragWhole = io.KeyShift;
-            e.dragStartPoint = canvasPoint;
-            e.dragStartVertices.clear();
-            for (const Vec2& v : verts) {
-                e.dragStartVertices.push_back(v);
-            }
-            if (io.KeyCtrl) {
-                if (isSelected(e, f.id)) {
-                    std::erase(e.selection, f.id);
-                } else {
-                    e.selection.push_back(f.id);
-                }
-            } else if (!isSelected(e, f.id)) {
-                selectOnly(e, f.id);
-            }
+            startHandleDrag(e, pane, canvasPoint);
         } else if ((e.tool != Tool::Select || !e.placingSourceFor.empty()) && pane == Pane::Source) {
             placeVertex(e, canvasPoint);
         } else if (e.tool != Tool::Select) {
@@ -393,22 +450,7 @@ void handlePaneInput(Editor& e, Pane pane, Vec2 rectMin, bool hovered)
     if (e.drag && e.drag->pane == pane) {
         if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
             if (ImGui::IsMouseDragging(ImGuiMouseButton_Left, 1.0f)) {
-                std::vector<VertexMove> moves;
-                const Placement placement = shownPlacement(e);
-                const auto toModel = [&](Vec2 c) {
-                    return e.drag->ref.role == Role::Source ? placement.applyInverse(c) : c;
-                };
-                if (e.dragWhole) {
-                    const Vec2 delta = canvasPoint - e.dragStartPoint;
-                    for (std::size_t v = 0; v < e.dragStartVertices.size(); ++v) {
-                        VertexRef ref = e.drag->ref;
-                        ref.vertex = static_cast<int>(v);
-                        moves.push_back({ref, toModel(e.dragStartVertices[v] + delta)});
-                    }
-                } else {
-                    moves.push_back({e.drag->ref, toModel(canvasPoint + e.dragGrab)});
-                }
-                runCommand(e, MoveVertices(moves, e.time, e.dragId, e.autoKey));
+                moveDraggedHandle(e, canvasPoint);
             }
             ImGui::SetMouseCursor(e.dragWhole ? ImGuiMouseCursor_ResizeAll : ImGuiMouseCursor_Hand);
         } else {
@@ -421,31 +463,7 @@ void handlePaneInput(Editor& e, Pane pane, Vec2 rectMin, bool hovered)
         ImGui::SetMouseCursor(ImGuiMouseCursor_TextInput); // the I-beam is ImGui 1.86's nearest to a crosshair
     }
     if (e.boxStart && e.boxPane == pane) {
-        const Vec2 lo = glm::min(*e.boxStart, canvasPoint);
-        const Vec2 hi = glm::max(*e.boxStart, canvasPoint);
-        if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
-            ImDrawList* dl = ImGui::GetWindowDrawList();
-            dl->AddRectFilled(im(e.view.toScreen(rectMin, lo)), im(e.view.toScreen(rectMin, hi)),
-                              IM_COL32(120, 160, 255, 40));
-            dl->AddRect(im(e.view.toScreen(rectMin, lo)), im(e.view.toScreen(rectMin, hi)),
-                        IM_COL32(120, 160, 255, 200));
-        } else {
-            // A feature is in the box when all its vertices shown in this pane are.
-            for (const Feature& f : e.doc.project().features) {
-                if (featureHidden(e, f) || featureLocked(e, f)) {
-                    continue;
-                }
-                const std::vector<Vec2> verts = paneVertices(e, f, pane);
-                bool inside = !verts.empty() && glm::length(hi - lo) * e.view.zoom > 3.0;
-                for (const Vec2& v : verts) {
-                    inside = inside && v.x >= lo.x && v.x <= hi.x && v.y >= lo.y && v.y <= hi.y;
-                }
-                if (inside && !isSelected(e, f.id)) {
-                    e.selection.push_back(f.id);
-                }
-            }
-            e.boxStart.reset();
-        }
+        updateBoxSelection(e, pane, rectMin, canvasPoint);
     }
 }
 

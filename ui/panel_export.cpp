@@ -99,10 +99,7 @@ void encodedSize(const Editor& e, int& width, int& height)
 
 void logExport(const Editor& e, const std::string& line)
 {
-    if (e.options.testLog) {
-        std::printf("export %s\n", line.c_str());
-        std::fflush(stdout);
-    }
+    testLog(e, "export %s\n", line.c_str());
 }
 
 } // namespace
@@ -352,10 +349,7 @@ void drawExportDialog(Editor& e)
         e.exportReported = true;
         const std::string r = job->result();
         e.status = r.empty() ? std::string("exported ") + e.exportPath : "export: " + r;
-        if (e.options.testLog) {
-            std::printf("export done %s\n", r.empty() ? "ok" : r.c_str());
-            std::fflush(stdout);
-        }
+        testLog(e, "export done %s\n", r.empty() ? "ok" : r.c_str());
         if (!r.empty() && r != "cancelled") {
             showError(e, "Export failed: " + r);
         }
@@ -424,10 +418,9 @@ void drawExportDialog(Editor& e)
         if (busy) {
             const std::int64_t total = job->total();
             const std::int64_t done = job->done();
-            if (e.options.testLog && done != e.exportLogged) {
+            if (testLogging(e) && done != e.exportLogged) {
                 e.exportLogged = done;
-                std::printf("export progress %lld/%lld\n", static_cast<long long>(done), static_cast<long long>(total));
-                std::fflush(stdout);
+                testLog(e, "export progress %lld/%lld\n", static_cast<long long>(done), static_cast<long long>(total));
             }
             const float fraction = total > 0 ? static_cast<float>(static_cast<double>(done) / static_cast<double>(total)) : 0.0f;
             char overlay[96];

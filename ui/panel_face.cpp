@@ -138,11 +138,8 @@ bool exaggerateFace(Editor& e, double factor, std::map<std::string, double> regi
     if (!runCommand(e, ExaggerateFace(*mean, o, dragId))) {
         return false;
     }
-    if (e.options.testLog) {
-        std::printf("face exaggerated %s factor %.4f%s\n", o.imageId.c_str(), factor,
-                    o.at ? (" at " + std::to_string(*o.at)).c_str() : "");
-        std::fflush(stdout);
-    }
+    testLog(e, "face exaggerated %s factor %.4f%s\n", o.imageId.c_str(), factor,
+            o.at ? (" at " + std::to_string(*o.at)).c_str() : "");
     return true;
 }
 
@@ -301,11 +298,8 @@ void pollFaceDetection(Editor& e)
     if (e.viewFitted && !e.fitWholeCanvas) {
         e.fitPending = true; // the fit was the canvas for want of a face: now there is one
     }
-    if (e.options.testLog) {
-        std::printf("face detected %zu images features %lld (was %zu features)\n", ids.size(),
-                    static_cast<long long>(faceFeatures), before);
-        std::fflush(stdout);
-    }
+    testLog(e, "face detected %zu images features %lld (was %zu features)\n", ids.size(),
+            static_cast<long long>(faceFeatures), before);
 }
 
 bool faceDetectionRunning(const Editor& e)
@@ -333,10 +327,7 @@ void stepExaggeration(Editor& e, double delta)
         char buf[96];
         std::snprintf(buf, sizeof buf, "Exaggeration %.2f: the %s of the sliders", now, delta > 0.0 ? "top" : "bottom");
         e.status = buf;
-        if (e.options.testLog) {
-            std::printf("status %s\n", buf);
-            std::fflush(stdout);
-        }
+        testLog(e, "status %s\n", buf);
         return;
     }
     if (exaggerateFace(e, next, {}, 0)) {
@@ -411,7 +402,7 @@ void drawFaceSection(Editor& e)
         factors[""] = overallFactor(e, factors);
     }
     const std::set<std::string> meaningful = meaningfulGroups(p, *mean, imageId, e.time, factors, e.lockedGroups);
-    if (e.options.testLog) { // the sliders' values, "-" for a group without a factor
+    if (testLogging(e)) { // the sliders' values, "-" for a group without a factor
         std::string line = "face sliders";
         for (const auto& [group, k] : factors) {
             char item[64];
@@ -424,11 +415,7 @@ void drawFaceSection(Editor& e)
                 line += '-';
             }
         }
-        if (line != e.widgetLog["face sliders"]) {
-            e.widgetLog["face sliders"] = line;
-            std::printf("%s\n", line.c_str());
-            std::fflush(stdout);
-        }
+        testLogChanged(e, "face sliders", line + "\n");
     }
     ImGui::Text("Exaggeration of '%s'%s", imageId.c_str(),
                 animated && e.faceKeyAtPlayhead ? (" at " + std::to_string(e.time).substr(0, 5) + " s").c_str() : "");

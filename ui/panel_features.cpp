@@ -125,11 +125,7 @@ void drawFeaturesPanel(Editor& e, Vec2 pos, Vec2 size)
                     ImGui::PopStyleColor();
                 }
             }
-            if (e.options.testLog && groupLog != e.lastGroupLog) {
-                e.lastGroupLog = groupLog;
-                std::fputs(groupLog.c_str(), stdout);
-                std::fflush(stdout);
-            }
+            testLogChanged(e, "#groups", groupLog);
             groupLog.clear();
             if (p.features.empty()) {
                 ImGui::TextWrapped("No features yet. Pick the Point, Line or Triangle tool and click on the source "

@@ -382,10 +382,7 @@ bool copySelectedKey(Editor& e)
     std::snprintf(buf, sizeof buf, "Copied the key of %s at %.3f s (Ctrl+V pastes it at the playhead)",
                   track.empty() ? "the blend" : ("\"" + track + "\"").c_str(), t);
     e.status = buf;
-    if (e.options.testLog) {
-        std::printf("copied key %s %.6f\n", track.empty() ? "(blend)" : track.c_str(), t);
-        std::fflush(stdout);
-    }
+    testLog(e, "copied key %s %.6f\n", track.empty() ? "(blend)" : track.c_str(), t);
     return true;
 }
 
@@ -421,68 +418,192 @@ void pasteKey(Editor& e)
                       e.time);
         e.status = buf;
     }
-    if (e.options.testLog) {
-        std::printf("pasted key on %d of %zu tracks at %.6f\n", pasted, tracks.size(), e.time);
-        std::fflush(stdout);
-    }
+    testLog(e, "pasted key on %d of %zu tracks at %.6f\n", pasted, tracks.size(), e.time);
 }
+
+namespace {
+
+/// Play, first and last frame, loop, auto-key, onion skin, curves, Key, the playhead's time, fps and duration.
+void drawTransport(Editor& e)
+{
+    const Project& p = e.doc.project();
+    if (ImGui::Button(e.playing ? "Pause" : "Play", ImVec2(60.0f, 0.0f))) {
+        togglePlay(e);
+    }
+    tooltip("Play / pause at the project's fps (Enter)");
+    ImGui::SameLine();
+    if (ImGui::Button("|<")) {
+        seekFrame(e, 0);
+    }
+    tooltip("First frame (Home)");
+    ImGui::SameLine();
+    if (ImGui::Button(">|")) {
+        seekFrame(e, p.frameCount() - 1);
+    }
+    tooltip("Last frame (End)");
+    ImGui::SameLine();
+    ImGui::Checkbox("loop", &e.loop);
+    ImGui::SameLine();
+    ImGui::Checkbox("auto-key", &e.autoKey);
+    tooltip("On: moving a target at a time without a key adds a key there. Off: the move edits the key in "
+            "effect");
+    ImGui::SameLine();
+    ImGui::Checkbox("onion skin", &e.onionSkin);
+    ImGui::SameLine();
+    ImGui::Checkbox("curves", &e.showCurves);
+    tooltip("Show the warp and the dissolve as curves over time instead of the key tracks (C)");
+    tooltip("Draw each feature's previous (green) and next (red) key faintly in the result pane (O)");
+    ImGui::SameLine();
+    if (ImGui::Button("Key")) {
+        keySelection(e);
+    }
+    tooltip("Key the selected features at the playhead (K); with none selected, the blend of a morph");
+    ImGui::SameLine();
+    ImGui::Text("t = %.3f s  frame %lld / %lld", e.time, static_cast<long long>(currentFrame(e)),
+                static_cast<long long>(std::max<std::int64_t>(p.frameCount() - 1, 0)));
+    ImGui::SameLine();
+    double fps = p.fps;
+    ImGui::SetNextItemWidth(90.0f);
+    if (ImGui::InputDouble("fps", &fps, 0.0, 0.0, "%.3g", ImGuiInputTextFlags_EnterReturnsTrue) && fps != p.fps) {
+        runCommand(e, SetFps(fps));
+    }
+    logWidget(e, "fps");
+    ImGui::SameLine();
+    double duration = p.duration;
+    ImGui::SetNextItemWidth(90.0f);
+    if (ImGui::InputDouble("duration (s)", &duration, 0.0, 0.0, "%.3f", ImGuiInputTextFlags_EnterReturnsTrue) &&
+        duration != p.duration) {
+        runCommand(e, SetDuration(duration));
+    }
+    logWidget(e, "duration");
+}
+
+/// The ruler from `origin`: ticks every frame when there is room, labels in seconds, what lies past the clip's end
+/// shaded; a click or drag on it scrubs. Returns its rectangle (r0, r1).
+std::pair<ImVec2, ImVec2> drawRuler(Editor& e, const Axis& axis, ImVec2 origin)
+{
+    const Project& q = e.doc.project();
+    ImDrawList* dl = ImGui::GetWindowDrawList();
+    const ImVec2 r0(axis.x0 - kDiamond, origin.y);
+    const ImVec2 r1(axis.x0 + axis.width + kDiamond, origin.y + kRulerHeight);
+    dl->AddRectFilled(r0, r1, IM_COL32(45, 45, 52, 255));
+    const double frameDt = 1.0 / std::max(q.fps, 1e-3);
+    double step = frameDt;
+    while (step / axis.length * axis.width < 6.0) {
+        step *= 5.0;
+    }
+    double labelStep = 0.1;
+    while (labelStep / axis.length * axis.width < 60.0) {
+        labelStep *= labelStep < 1.0 ? 5.0 : 2.0;
+    }
+    for (double t = 0.0; t <= axis.length + 1e-9; t += step) {
+        const float x = axis.x(t);
+        dl->AddLine(ImVec2(x, r1.y - 5.0f), ImVec2(x, r1.y), IM_COL32(150, 150, 150, 255));
+    }
+    for (double t = 0.0; t <= axis.length + 1e-9; t += labelStep) {
+        const float x = axis.x(t);
+        char label[32];
+        std::snprintf(label, sizeof label, "%gs", std::round(t * 1000.0) / 1000.0);
+        dl->AddLine(ImVec2(x, r0.y), ImVec2(x, r1.y), IM_COL32(110, 110, 110, 255));
+        dl->AddText(ImVec2(x + 3.0f, r0.y + 2.0f), IM_COL32(210, 210, 210, 255), label);
+    }
+    if (q.duration < axis.length) { // keys past the end of the clip: shade what is not rendered
+        dl->AddRectFilled(ImVec2(axis.x(q.duration), r0.y), r1, IM_COL32(90, 30, 30, 120));
+    }
+    ImGui::SetCursorScreenPos(r0);
+    ImGui::InvisibleButton("##ruler", ImVec2(r1.x - r0.x, kRulerHeight));
+    tooltip("Click or drag to scrub");
+    if (ImGui::IsItemActive()) {
+        e.scrubbing = true;
+        const double t = snapToFrame(q, axis.t(ImGui::GetIO().MousePos.x));
+        seekFrame(e, static_cast<std::int64_t>(std::llround(t * q.fps)));
+    } else {
+        e.scrubbing = false;
+    }
+    return {r0, r1};
+}
+
+/// One track's row at height y: its name (click selects the feature), its keys, and its lane (a double-click adds
+/// a key, a click deselects the key).
+void drawTrackRow(Editor& e, const std::string& track, std::size_t row, const Axis& axis, ImVec2 c0, float y,
+                  float width, bool& menuRequested)
+{
+    ImDrawList* cdl = ImGui::GetWindowDrawList();
+    const bool selected = !track.empty() && isSelected(e, track);
+    const ImU32 bg = selected ? IM_COL32(60, 70, 95, 255)
+                              : (row % 2 == 0 ? IM_COL32(36, 36, 40, 255) : IM_COL32(42, 42, 46, 255));
+    cdl->AddRectFilled(ImVec2(c0.x, y), ImVec2(c0.x + width, y + kRowHeight), bg);
+    ImGui::SetCursorScreenPos(ImVec2(c0.x + 4.0f, y + 1.0f));
+    ImGui::PushID(static_cast<int>(row));
+    if (ImGui::Selectable(track.empty() ? "(blend)" : track.c_str(), selected, 0,
+                          ImVec2(kNamesWidth - 8.0f, kRowHeight - 2.0f)) &&
+        !track.empty()) {
+        selectOnly(e, track);
+    }
+    // The keys first, so that they take the mouse before the lane under them.
+    drawKeys(e, track, axis, y, menuRequested);
+    // Double-click on the row's lane: a key there. A click deselects the key.
+    ImGui::SetCursorScreenPos(ImVec2(axis.x0 - kDiamond, y));
+    ImGui::InvisibleButton("##lane", ImVec2(axis.width + 2.0f * kDiamond, kRowHeight));
+    if (ImGui::IsItemHovered() && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) {
+        const double t = snapToFrame(e.doc.project(), axis.t(ImGui::GetIO().MousePos.x));
+        if (keyIndex(e.doc.project(), track, t) < 0 && runCommand(e, AddKey(track, t))) {
+            e.selectedKey = std::make_pair(track, t);
+        }
+    } else if (ImGui::IsItemClicked(ImGuiMouseButton_Left)) {
+        e.selectedKey.reset();
+    }
+    ImGui::PopID();
+}
+
+/// The track rows in a scrolling child: the blend first (in a morph), then one per feature; the playhead over
+/// them, and the key menu.
+void drawTracks(Editor& e, const Axis& axis, ImVec2 childSize)
+{
+    const Project& q = e.doc.project();
+    bool menuRequested = false;
+    if (ImGui::BeginChild("##tracks", childSize, false)) {
+        ImDrawList* cdl = ImGui::GetWindowDrawList();
+        const ImVec2 c0 = ImGui::GetCursorScreenPos();
+        std::vector<std::string> tracks;
+        if (q.images.size() > 1 || !q.blend.empty()) {
+            tracks.push_back(kBlendTrack);
+        }
+        for (const Feature& f : q.features) {
+            tracks.push_back(f.id);
+        }
+        if (testLogging(e)) { // where the rows are, so a test can click on keys
+            char line[160];
+            std::snprintf(line, sizeof line, "timeline %.3f %.3f %.9f %.3f %.3f\n", axis.x0, axis.width, axis.length,
+                          c0.y, kRowHeight);
+            testLogChanged(e, "#timeline", line);
+        }
+        float y = c0.y;
+        for (std::size_t row = 0; row < tracks.size(); ++row) {
+            drawTrackRow(e, tracks[row], row, axis, c0, y, childSize.x, menuRequested);
+            y += kRowHeight;
+        }
+        // Keep the child's content size right for scrolling.
+        ImGui::SetCursorScreenPos(ImVec2(c0.x, y));
+        ImGui::Dummy(ImVec2(1.0f, 1.0f));
+        // The playhead.
+        const float px = axis.x(e.time);
+        cdl->AddLine(ImVec2(px, c0.y), ImVec2(px, std::max(y, c0.y + childSize.y)), IM_COL32(255, 80, 60, 255), 2.0f);
+        if (menuRequested) {
+            ImGui::OpenPopup("##keymenu");
+        }
+        drawKeyMenu(e);
+    }
+    ImGui::EndChild();
+}
+
+} // namespace
 
 void drawTimelinePanel(Editor& e, Vec2 pos, Vec2 size)
 {
     if (beginPanel("##timeline", pos, size, ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoScrollbar)) {
-        const Project& p = e.doc.project();
-        // Transport and clip settings.
-        if (ImGui::Button(e.playing ? "Pause" : "Play", ImVec2(60.0f, 0.0f))) {
-            togglePlay(e);
-        }
-        tooltip("Play / pause at the project's fps (Enter)");
-        ImGui::SameLine();
-        if (ImGui::Button("|<")) {
-            seekFrame(e, 0);
-        }
-        tooltip("First frame (Home)");
-        ImGui::SameLine();
-        if (ImGui::Button(">|")) {
-            seekFrame(e, p.frameCount() - 1);
-        }
-        tooltip("Last frame (End)");
-        ImGui::SameLine();
-        ImGui::Checkbox("loop", &e.loop);
-        ImGui::SameLine();
-        ImGui::Checkbox("auto-key", &e.autoKey);
-        tooltip("On: moving a target at a time without a key adds a key there. Off: the move edits the key in "
-                "effect");
-        ImGui::SameLine();
-        ImGui::Checkbox("onion skin", &e.onionSkin);
-        ImGui::SameLine();
-        ImGui::Checkbox("curves", &e.showCurves);
-        tooltip("Show the warp and the dissolve as curves over time instead of the key tracks (C)");
-        tooltip("Draw each feature's previous (green) and next (red) key faintly in the result pane (O)");
-        ImGui::SameLine();
-        if (ImGui::Button("Key")) {
-            keySelection(e);
-        }
-        tooltip("Key the selected features at the playhead (K); with none selected, the blend of a morph");
-        ImGui::SameLine();
-        ImGui::Text("t = %.3f s  frame %lld / %lld", e.time, static_cast<long long>(currentFrame(e)),
-                    static_cast<long long>(std::max<std::int64_t>(p.frameCount() - 1, 0)));
-        ImGui::SameLine();
-        double fps = p.fps;
-        ImGui::SetNextItemWidth(90.0f);
-        if (ImGui::InputDouble("fps", &fps, 0.0, 0.0, "%.3g", ImGuiInputTextFlags_EnterReturnsTrue) && fps != p.fps) {
-            runCommand(e, SetFps(fps));
-        }
-        logWidget(e, "fps");
-        ImGui::SameLine();
-        double duration = p.duration;
-        ImGui::SetNextItemWidth(90.0f);
-        if (ImGui::InputDouble("duration (s)", &duration, 0.0, 0.0, "%.3f", ImGuiInputTextFlags_EnterReturnsTrue) &&
-            duration != p.duration) {
-            runCommand(e, SetDuration(duration));
-        }
-        logWidget(e, "duration");
-
-        const Project& q = e.doc.project(); // the commands above may have changed it
+        drawTransport(e);
+        const Project& q = e.doc.project(); // the transport's commands may have changed it
         ImDrawList* dl = ImGui::GetWindowDrawList();
         const ImVec2 origin = ImGui::GetCursorScreenPos();
         const float avail = ImGui::GetContentRegionAvail().x;
@@ -490,117 +611,16 @@ void drawTimelinePanel(Editor& e, Vec2 pos, Vec2 size)
         axis.x0 = origin.x + kNamesWidth + kDiamond + 2.0f;
         axis.width = std::max(avail - kNamesWidth - 2.0f * kDiamond - 8.0f - ImGui::GetStyle().ScrollbarSize, 50.0f);
         axis.length = shownLength(q);
+        const auto [r0, r1] = drawRuler(e, axis, origin);
 
-        // Ruler: ticks every frame when there is room, labels in seconds; drag to scrub.
-        const ImVec2 r0(axis.x0 - kDiamond, origin.y);
-        const ImVec2 r1(axis.x0 + axis.width + kDiamond, origin.y + kRulerHeight);
-        dl->AddRectFilled(r0, r1, IM_COL32(45, 45, 52, 255));
-        const double frameDt = 1.0 / std::max(q.fps, 1e-3);
-        double step = frameDt;
-        while (step / axis.length * axis.width < 6.0) {
-            step *= 5.0;
-        }
-        double labelStep = 0.1;
-        while (labelStep / axis.length * axis.width < 60.0) {
-            labelStep *= labelStep < 1.0 ? 5.0 : 2.0;
-        }
-        for (double t = 0.0; t <= axis.length + 1e-9; t += step) {
-            const float x = axis.x(t);
-            dl->AddLine(ImVec2(x, r1.y - 5.0f), ImVec2(x, r1.y), IM_COL32(150, 150, 150, 255));
-        }
-        for (double t = 0.0; t <= axis.length + 1e-9; t += labelStep) {
-            const float x = axis.x(t);
-            char label[32];
-            std::snprintf(label, sizeof label, "%gs", std::round(t * 1000.0) / 1000.0);
-            dl->AddLine(ImVec2(x, r0.y), ImVec2(x, r1.y), IM_COL32(110, 110, 110, 255));
-            dl->AddText(ImVec2(x + 3.0f, r0.y + 2.0f), IM_COL32(210, 210, 210, 255), label);
-        }
-        if (q.duration < axis.length) { // keys past the end of the clip: shade what is not rendered
-            dl->AddRectFilled(ImVec2(axis.x(q.duration), r0.y), r1, IM_COL32(90, 30, 30, 120));
-        }
-        ImGui::SetCursorScreenPos(r0);
-        ImGui::InvisibleButton("##ruler", ImVec2(r1.x - r0.x, kRulerHeight));
-        tooltip("Click or drag to scrub");
-        if (ImGui::IsItemActive()) {
-            e.scrubbing = true;
-            const double t = snapToFrame(q, axis.t(ImGui::GetIO().MousePos.x));
-            seekFrame(e, static_cast<std::int64_t>(std::llround(t * q.fps)));
-        } else {
-            e.scrubbing = false;
-        }
-
-        // Track rows: the blend first, then one per feature, in a scrolling child.
+        // Track rows, or the curves, below the ruler.
         const ImVec2 rowsOrigin(origin.x, origin.y + kRulerHeight + 2.0f);
         ImGui::SetCursorScreenPos(rowsOrigin);
         const ImVec2 childSize(avail, std::max(ImGui::GetContentRegionAvail().y, kRowHeight));
         if (e.showCurves) {
             drawCurves(e, axis, rowsOrigin, childSize);
-        }
-        if (!e.showCurves) {
-            bool menuRequested = false;
-            if (ImGui::BeginChild("##tracks", childSize, false)) {
-                ImDrawList* cdl = ImGui::GetWindowDrawList();
-                const ImVec2 c0 = ImGui::GetCursorScreenPos();
-                std::vector<std::string> tracks;
-                if (q.images.size() > 1 || !q.blend.empty()) {
-                    tracks.push_back(kBlendTrack);
-                }
-                for (const Feature& f : q.features) {
-                    tracks.push_back(f.id);
-                }
-                if (e.options.testLog) { // where the rows are, so a test can click on keys
-                    char line[160];
-                    std::snprintf(line, sizeof line, "timeline %.3f %.3f %.9f %.3f %.3f\n", axis.x0, axis.width,
-                                  axis.length, c0.y, kRowHeight);
-                    if (e.lastTimelineLog != line) {
-                        e.lastTimelineLog = line;
-                        std::fputs(line, stdout);
-                        std::fflush(stdout);
-                    }
-                }
-                float y = c0.y;
-                for (std::size_t row = 0; row < tracks.size(); ++row) {
-                    const std::string& track = tracks[row];
-                    const bool selected = !track.empty() && isSelected(e, track);
-                    const ImU32 bg = selected ? IM_COL32(60, 70, 95, 255)
-                                              : (row % 2 == 0 ? IM_COL32(36, 36, 40, 255) : IM_COL32(42, 42, 46, 255));
-                    cdl->AddRectFilled(ImVec2(c0.x, y), ImVec2(c0.x + avail, y + kRowHeight), bg);
-                    ImGui::SetCursorScreenPos(ImVec2(c0.x + 4.0f, y + 1.0f));
-                    ImGui::PushID(static_cast<int>(row));
-                    if (ImGui::Selectable(track.empty() ? "(blend)" : track.c_str(), selected, 0,
-                                          ImVec2(kNamesWidth - 8.0f, kRowHeight - 2.0f)) &&
-                        !track.empty()) {
-                        selectOnly(e, track);
-                    }
-                    // The keys first, so that they take the mouse before the lane under them.
-                    drawKeys(e, track, axis, y, menuRequested);
-                    // Double-click on the row's lane: a key there. A click deselects the key.
-                    ImGui::SetCursorScreenPos(ImVec2(axis.x0 - kDiamond, y));
-                    ImGui::InvisibleButton("##lane", ImVec2(axis.width + 2.0f * kDiamond, kRowHeight));
-                    if (ImGui::IsItemHovered() && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) {
-                        const double t = snapToFrame(e.doc.project(), axis.t(ImGui::GetIO().MousePos.x));
-                        if (keyIndex(e.doc.project(), track, t) < 0 && runCommand(e, AddKey(track, t))) {
-                            e.selectedKey = std::make_pair(track, t);
-                        }
-                    } else if (ImGui::IsItemClicked(ImGuiMouseButton_Left)) {
-                        e.selectedKey.reset();
-                    }
-                    ImGui::PopID();
-                    y += kRowHeight;
-                }
-                // Keep the child's content size right for scrolling.
-                ImGui::SetCursorScreenPos(ImVec2(c0.x, y));
-                ImGui::Dummy(ImVec2(1.0f, 1.0f));
-                // The playhead.
-                const float px = axis.x(e.time);
-                cdl->AddLine(ImVec2(px, c0.y), ImVec2(px, std::max(y, c0.y + childSize.y)), IM_COL32(255, 80, 60, 255),
-                             2.0f);
-                if (menuRequested) {
-                    ImGui::OpenPopup("##keymenu");
-                }
-                drawKeyMenu(e);
-            }
-            ImGui::EndChild();
+        } else {
+            drawTracks(e, axis, childSize);
         }
         const float px = axis.x(e.time);
         dl->AddTriangleFilled(ImVec2(px - 6.0f, r0.y), ImVec2(px + 6.0f, r0.y), ImVec2(px, r0.y + 10.0f),

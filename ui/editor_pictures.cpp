@@ -1,0 +1,270 @@
+// The editor's pictures: the project's images decoded, the result and source drawn when they change, the grid
+// and fold overlays, the --capture-result picture and the frame copied to the clipboard.
+#include "core/flow.h"
+#include "core/forward_grid.h"
+#include "core/image_io.h"
+#include "ui/clipboard_x11.h"
+#include "ui/editor_internal.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <memory>
+#include <set>
+
+#include <unistd.h>
+
+namespace simplicia::ui {
+
+namespace {
+
+/// Decodes the project's images when the list (or the folder it is relative to) changed.
+void refreshImages(Editor& e)
+{
+    const Project& p = e.doc.project();
+    if (e.images && p.images == e.loadedImageList && p.baseDir == e.loadedBaseDir) {
+        return;
+    }
+    if (!e.images && p.images == e.loadedImageList && p.baseDir == e.loadedBaseDir && !e.loadedImageList.empty()) {
+        return; // failed before; do not retry every frame
+    }
+    e.loadedImageList = p.images;
+    e.loadedBaseDir = p.baseDir;
+    e.images.reset();
+    e.renderedProject.reset();
+    e.renderedSourceProject.reset();
+    if (p.images.empty()) {
+        return;
+    }
+    auto loaded = loadProjectImages(p);
+    if (!loaded) {
+        showError(e, "Cannot load the images: " + loaded.error().message);
+        return;
+    }
+    e.images = std::move(*loaded);
+    if (e.resultRenderer) {
+        e.resultRenderer->releaseTextures();
+    }
+    if (e.sourceRenderer) {
+        e.sourceRenderer->releaseTextures();
+    }
+}
+
+/// The grid and fold overlays for the current project (CPU: the same grid the renderer draws).
+void computeOverlays(Editor& e)
+{
+    e.gridLines.clear();
+    e.foldTriangles.clear();
+    e.foldMarks.clear();
+    // Folds are outlined only when the renderer counted some: the CPU grid costs a full field evaluation.
+    if (!e.images || (!e.showGrid && !(e.showFolds && e.stats.folded > 0))) {
+        return;
+    }
+    const Project& p = e.doc.project();
+    if (p.defaults.mapping == Mapping::Inverse) {
+        return;
+    }
+    for (const ImageLayer& layer : frameLayers(p, e.time)) {
+        const Image& tex = e.images->images[static_cast<std::size_t>(layer.imageIndex)];
+        const Placement placement = p.images[static_cast<std::size_t>(layer.imageIndex)].placement.value_or(Placement{});
+        const TranslationField field(layer.pairs);
+        if (e.showGrid) {
+            // A coarser lattice for looking at: every line of a 4 px grid would be a grey fog.
+            const double spacing = std::max(p.defaults.gridSpacing, 16.0);
+            ForwardGrid grid;
+            if (p.defaults.mapping == Mapping::Flow) {
+                grid = makeGridLattice(tex.width, tex.height, e.images->canvas.width, e.images->canvas.height, placement,
+                                       GridOptions{spacing, Border::Transparent}, 0);
+                moveGridByFlow(grid, placement, layer.pairs);
+            } else {
+                grid = buildForwardGrid(tex.width, tex.height, e.images->canvas.width, e.images->canvas.height,
+                                        placement, field, GridOptions{spacing, Border::Transparent});
+            }
+            const int stride = grid.cols + 1;
+            for (int j = 0; j <= grid.rows; ++j) {
+                for (int i = 0; i <= grid.cols; ++i) {
+                    const Vec2 a = grid.moved[static_cast<std::size_t>(j * stride + i)];
+                    if (i < grid.cols) {
+                        e.gridLines.push_back(a);
+                        e.gridLines.push_back(grid.moved[static_cast<std::size_t>(j * stride + i + 1)]);
+                    }
+                    if (j < grid.rows) {
+                        e.gridLines.push_back(a);
+                        e.gridLines.push_back(grid.moved[static_cast<std::size_t>((j + 1) * stride + i)]);
+                    }
+                }
+            }
+        }
+        if (e.showFolds && e.stats.folded > 0) {
+            // The renderer's own lattice (WarpCache, as GlRenderer builds it), so the outline matches the count.
+            if (e.overlayCache.clipWide() != (p.duration > 0.0)) {
+                e.overlayCache = WarpCache(GridKind::Adaptive, 0.25, p.duration > 0.0);
+            }
+            const ForwardGrid& grid = e.overlayCache.grid(p, *e.images, layer);
+            for (std::size_t t = 0; t + 2 < grid.indices.size(); t += 3) {
+                if (isFolded(grid, t) && e.foldTriangles.size() < 3 * 200000) {
+                    e.foldTriangles.insert(e.foldTriangles.end(), {grid.moved[grid.indices[t]],
+                                                                   grid.moved[grid.indices[t + 1]],
+                                                                   grid.moved[grid.indices[t + 2]]});
+                }
+            }
+        }
+    }
+    // Folded triangles are often slivers a pixel wide: a ring marks each 24 px cell that has some.
+    constexpr double kCell = 24.0;
+    std::set<std::pair<long, long>> cells;
+    for (std::size_t i = 0; i + 2 < e.foldTriangles.size(); i += 3) {
+        const Vec2 c = (e.foldTriangles[i] + e.foldTriangles[i + 1] + e.foldTriangles[i + 2]) / 3.0;
+        if (!std::isfinite(c.x) || !std::isfinite(c.y)) {
+            continue;
+        }
+        const std::pair<long, long> cell(std::lround(std::floor(c.x / kCell)), std::lround(std::floor(c.y / kCell)));
+        if (cells.insert(cell).second) {
+            e.foldMarks.push_back((Vec2(static_cast<double>(cell.first), static_cast<double>(cell.second)) + 0.5) *
+                                  kCell);
+        }
+    }
+}
+
+/// Triangles of the drag preview's uniform lattice (for the largest image): with the preview drawn at the shown
+/// zoom, a 1024^2 image with 50 features draws in about 5.4 ms on llvmpipe on two cores (bench/editor_drag.sh).
+constexpr double kPreviewTriangles = 8192.0;
+
+double previewSpacing(const ProjectImages& images)
+{
+    double area = 0.0;
+    for (const Image& im : images.images) {
+        area = std::max(area, static_cast<double>(im.width) * static_cast<double>(im.height));
+    }
+    return std::sqrt(2.0 * area / kPreviewTriangles);
+}
+
+} // namespace
+
+void refreshPictures(Editor& e)
+{
+    refreshImages(e);
+    if (!e.images || !e.resultRenderer || !e.sourceRenderer) {
+        return;
+    }
+    const Project& p = e.doc.project();
+    // While a handle is dragged the result is drawn without multisampling (llvmpipe's triangle setup is the limit);
+    // the release draws it again with MSAA. While dragging, the result is drawn on a uniform preview lattice of
+    // about kPreviewTriangles triangles (GlOptions::previewSpacing) with its own field cache: a target drag is a
+    // weighted sum over it, a source drag recomputes the dragged feature's columns only. The release draws the
+    // project's own grid again (its adaptive lattice is rebuilt if the sources changed).
+    const Project& shown = p;
+    const bool preview = e.drag.has_value();
+    if (!e.renderedProject || *e.renderedProject != shown || e.renderedPreview != preview || e.renderedTime != e.time) {
+        GlOptions options = e.resultRenderer->options();
+        options.msaaSamples = preview ? 0 : kResultMsaa;
+        options.mipmaps = !preview;
+        options.previewSpacing = preview ? previewSpacing(*e.images) : 0.0;
+        // An animated project is drawn on the clip-wide lattice its export uses, so that a frame and its folds are
+        // those of the exported clip (a lattice refined for the first frame drawn, often the unwarped start, is
+        // too coarse for the caricature at the end).
+        options.clipGrid = p.duration > 0.0;
+        // Drawn at the size it is shown (the canvas texture is shown at e.view.zoom), in steps of 1/8 so that a
+        // zoom during a drag does not reallocate the framebuffers every frame.
+        options.previewScale = std::min(1.0, std::ceil(e.view.zoom * 8.0) / 8.0);
+        e.resultRenderer->setOptions(options);
+        e.renderedPreview = preview;
+        const auto start = Clock::now();
+        FrameStats stats;
+        auto ok = e.resultRenderer->draw(shown, *e.images, e.time, &stats);
+        e.renderedProject = shown;
+        e.renderedTime = e.time;
+        if (!ok) {
+            showError(e, "Cannot draw the result: " + ok.error().message);
+        } else {
+            e.stats = stats;
+            e.mirrored = flowDroppedFeatures(shown, e.time);
+            e.timings = e.resultRenderer->lastTimings();
+        }
+        computeOverlays(e);
+        e.warpMs = msSince(start);
+        ++e.resultDraws;
+    }
+    e.sourceImage = std::clamp(e.sourceImage, 0, static_cast<int>(p.images.size()) - 1);
+    // The source pane: the chosen image alone, unwarped, placed on the canvas.
+    Project src;
+    src.canvas = e.images->canvas;
+    src.images = p.images;
+    src.baseDir = p.baseDir;
+    src.defaults.gridSpacing = 64.0; // the identity warp is exact at any spacing
+    src.defaults.border = p.defaults.border;
+    src.blend = {BlendKey{0.0, {{p.images[static_cast<std::size_t>(e.sourceImage)].id, 1.0}}, Interp::Linear}};
+    if (!e.renderedSourceProject || *e.renderedSourceProject != src) {
+        auto ok = e.sourceRenderer->draw(src, *e.images, 0.0, nullptr);
+        e.renderedSourceProject = src;
+        if (!ok) {
+            showError(e, "Cannot draw the source image: " + ok.error().message);
+        }
+    }
+}
+
+Expected<void> writeCapture(Editor& e, const std::filesystem::path& path)
+{
+    if (!e.images || !e.resultRenderer) {
+        return fail("no picture to capture");
+    }
+    const GlOptions shown = e.resultRenderer->options();
+    e.resultRenderer->setOptions(GlOptions{false, 0});
+    auto picture = e.resultRenderer->render(e.doc.project(), *e.images, e.time, nullptr);
+    e.resultRenderer->setOptions(shown);
+    e.renderedProject.reset(); // the canvas texture now holds the capture; draw the shown picture again
+    if (!picture) {
+        return fail(picture.error().message);
+    }
+    return writeImage(path, *picture);
+}
+
+
+void copyFrameToClipboard(Editor& e)
+{
+    if (!e.images || !e.resultRenderer) {
+        showError(e, "Copy frame: no picture yet (open a project or an image)");
+        return;
+    }
+    // The frame as `simplicia render` draws a still (the renderer's defaults: mipmaps, 4x MSAA), at the canvas size.
+    const GlOptions shown = e.resultRenderer->options();
+    e.resultRenderer->setOptions(GlOptions{});
+    auto picture = e.resultRenderer->render(e.doc.project(), *e.images, e.time, nullptr);
+    e.resultRenderer->setOptions(shown);
+    e.renderedProject.reset();
+    if (!picture) {
+        showError(e, "Copy frame: " + picture.error().message);
+        return;
+    }
+    std::error_code ec;
+    const std::filesystem::path file =
+        std::filesystem::temp_directory_path(ec) / ("simplicia-clipboard-" + std::to_string(getpid()) + ".png");
+    auto written = writeImage(file, *picture);
+    std::vector<unsigned char> png;
+    if (written) {
+        std::ifstream in(file, std::ios::binary);
+        png.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+    std::filesystem::remove(file, ec);
+    if (!written || png.empty()) {
+        showError(e, "Copy frame: cannot encode the PNG" + (written ? std::string() : ": " + written.error().message));
+        return;
+    }
+    if (!e.clipboard) {
+        e.clipboard = std::make_shared<ImageClipboard>();
+    }
+    const std::size_t bytes = png.size();
+    if (auto ok = e.clipboard->offerPng(std::move(png)); !ok) {
+        showError(e, "Copy frame: " + ok.error().message);
+        return;
+    }
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "Copied the frame at %.3f s to the clipboard (%dx%d PNG, %.0f kB)", e.time,
+                  picture->width, picture->height, static_cast<double>(bytes) / 1e3);
+    e.status = buf;
+    testLog(e, "clipboard frame %.6f %dx%d %zu bytes\n", e.time, picture->width, picture->height, bytes);
+}
+
+} // namespace simplicia::ui

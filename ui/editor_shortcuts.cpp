@@ -1,0 +1,133 @@
+// The editor's keyboard shortcuts (ui/README.md, "Using it"), taken from the input queue a frame at a time.
+#include "ui/editor_internal.h"
+#include "ui/input_queue.h"
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_internal.h>
+
+#include <vector>
+
+namespace simplicia::ui {
+
+namespace {
+
+/// Ctrl+key: the file, edit, key-clipboard and face commands.
+void handleControlShortcut(Editor& e, int key, bool shift)
+{
+    if (key == GLFW_KEY_Z) {
+        shift ? redo(e) : undo(e);
+    } else if (key == GLFW_KEY_Y) {
+        redo(e);
+    } else if (key == GLFW_KEY_S) {
+        shift ? saveAs(e) : save(e);
+    } else if (key == GLFW_KEY_O || key == GLFW_KEY_N) {
+        openBrowser(e, BrowserMode::Open);
+    } else if (key == GLFW_KEY_E) {
+        openExport(e, shift);
+    } else if (key == GLFW_KEY_D) {
+        duplicateSelection(e);
+    } else if (key == GLFW_KEY_M) {
+        mirrorSelection(e);
+    } else if (key == GLFW_KEY_Q) {
+        requestQuit(e);
+    } else if (key == GLFW_KEY_C && shift) {
+        copyFrameToClipboard(e);
+    } else if (key == GLFW_KEY_C) {
+        if (!copySelectedKey(e)) {
+            e.status = "Nothing to copy: click a key diamond on the timeline first";
+        }
+    } else if (key == GLFW_KEY_V) {
+        pasteKey(e);
+    } else if (key == GLFW_KEY_L) {
+        startFaceDetection(e);
+    } else if (key == GLFW_KEY_RIGHT_BRACKET) {
+        stepExaggeration(e, 1.0);
+    } else if (key == GLFW_KEY_LEFT_BRACKET) {
+        stepExaggeration(e, -1.0);
+    }
+}
+
+/// A key without Ctrl: tools, the playhead, keys, view toggles.
+void handlePlainShortcut(Editor& e, int key, bool shift)
+{
+    switch (key) {
+    case GLFW_KEY_DELETE:
+    case GLFW_KEY_BACKSPACE:
+        if (!deleteSelectedKey(e)) {
+            deleteSelection(e);
+        }
+        break;
+    case GLFW_KEY_ENTER:
+        if (!e.exportOpen) { // the export dialog takes Enter
+            togglePlay(e);
+        }
+        break;
+    case GLFW_KEY_LEFT: seekFrame(e, currentFrame(e) - 1); break;
+    case GLFW_KEY_RIGHT: seekFrame(e, currentFrame(e) + 1); break;
+    case GLFW_KEY_HOME: seekFrame(e, 0); break;
+    case GLFW_KEY_END: seekFrame(e, e.doc.project().frameCount() - 1); break;
+    case GLFW_KEY_K: keySelection(e); break;
+    case GLFW_KEY_O: e.onionSkin = !e.onionSkin; break;
+    case GLFW_KEY_C: e.showCurves = !e.showCurves; break;
+    case GLFW_KEY_ESCAPE:
+        e.pending.clear();
+        e.placingSourceFor.clear();
+        break;
+    case GLFW_KEY_V: e.tool = Tool::Select; e.pending.clear(); break;
+    case GLFW_KEY_P: e.tool = Tool::Point; e.pending.clear(); break;
+    case GLFW_KEY_L: e.tool = Tool::Line; e.pending.clear(); break;
+    case GLFW_KEY_T: e.tool = Tool::Triangle; e.pending.clear(); break;
+    case GLFW_KEY_F: shift ? fitCanvas(e) : fitFace(e); break;
+    case GLFW_KEY_H:
+        e.showHandles = !e.showHandles;
+        e.status = e.showHandles ? "handles shown (H hides them)" : "handles hidden (H shows them)";
+        break;
+    case GLFW_KEY_1: actualSize(e); break;
+    case GLFW_KEY_TAB:
+        e.viewMode = e.viewMode == ViewMode::SideBySide ? ViewMode::Source
+                     : e.viewMode == ViewMode::Source    ? ViewMode::Result
+                                                         : ViewMode::SideBySide;
+        break;
+    case GLFW_KEY_G:
+        e.showGrid = !e.showGrid;
+        e.renderedProject.reset();
+        break;
+    default: break;
+    }
+}
+
+void handleShortcut(Editor& e, const KeyPress& press)
+{
+    const bool shift = (press.mods & GLFW_MOD_SHIFT) != 0;
+    if ((press.mods & GLFW_MOD_CONTROL) != 0) {
+        handleControlShortcut(e, press.key, shift);
+    } else {
+        handlePlainShortcut(e, press.key, shift);
+    }
+}
+
+} // namespace
+
+void handleShortcuts(Editor& e)
+{
+    const std::vector<KeyPress> presses = takeKeyPresses();
+    const ImGuiIO& io = ImGui::GetIO();
+    if (io.WantTextInput || ImGui::GetTopMostPopupModal() != nullptr) {
+        return; // a text field or a modal dialog has the keyboard
+    }
+    for (const KeyPress& press : presses) {
+        // An open menu (or combo, or context menu) closes on a key: Esc only closes it, a shortcut then acts.
+        if (ImGui::IsPopupOpen(nullptr, ImGuiPopupFlags_AnyPopupId)) {
+            ImGui::ClosePopupToLevel(0, true);
+            testLog(e, "closed menus\n");
+            if (press.key == GLFW_KEY_ESCAPE) {
+                continue;
+            }
+        }
+        handleShortcut(e, press);
+    }
+}
+
+} // namespace simplicia::ui
