@@ -5,7 +5,6 @@
 #include "render/window_context.h"
 #include "ui/editor_internal.h"
 #include "ui/imgui_util.h"
-#include "ui/input_queue.h"
 #include "ui/recovery.h"
 
 #define GLFW_INCLUDE_NONE
@@ -30,18 +29,6 @@ namespace simplicia::ui {
 
 namespace {
 
-/// Files dropped onto the window: GLFW's callback queues them on the Editor (the window's user pointer).
-void onDrop(GLFWwindow* window, int count, const char** paths)
-{
-    auto* e = static_cast<Editor*>(glfwGetWindowUserPointer(window));
-    if (e == nullptr) {
-        return;
-    }
-    for (int i = 0; i < count; ++i) {
-        e->droppedFiles.emplace_back(paths[i]);
-    }
-}
-
 /// Dear ImGui's context and its GLFW and OpenGL 3 backends for the editor's window, and the teardown of everything
 /// that holds GL objects while the window's context is still current: made after the window and the renderers,
 /// it ends before the window goes, on every way out of runEditor.
@@ -58,20 +45,17 @@ public:
         ImGui::StyleColorsDark();
         ImGui_ImplGlfw_InitForOpenGL(e.window, true);
         ImGui_ImplOpenGL3_Init("#version 330 core");
-        glfwSetWindowUserPointer(e.window, &e);
-        glfwSetDropCallback(e.window, &onDrop);
-        installInputQueue(e.window); // in front of ImGui's key, character and mouse-button callbacks
+        e.input.install(e.window); // in front of ImGui's key, character and mouse-button callbacks
     }
     ~ImGuiSession()
     {
         // The renderers hold GL objects: release them while the context is current, before the window goes.
         m_editor.resultRenderer.reset();
         m_editor.sourceRenderer.reset();
+        m_editor.input.uninstall(m_editor.window);
         ImGui_ImplOpenGL3_Shutdown();
         ImGui_ImplGlfw_Shutdown();
         ImGui::DestroyContext();
-        glfwSetDropCallback(m_editor.window, nullptr);
-        glfwSetWindowUserPointer(m_editor.window, nullptr);
     }
     ImGuiSession(const ImGuiSession&) = delete;
     ImGuiSession& operator=(const ImGuiSession&) = delete;
@@ -147,11 +131,10 @@ void updateTitle(Editor& e)
 
 void handleDrops(Editor& e)
 {
-    if (e.droppedFiles.empty()) {
+    const std::vector<std::string> dropped = e.input.takeDroppedFiles();
+    if (dropped.empty()) {
         return;
     }
-    std::vector<std::string> dropped;
-    dropped.swap(e.droppedFiles);
     // Images dropped on a project join it (a morph); a project file, or images on an empty editor, open instead.
     if (!isProjectFile(dropped.front()) && !e.doc.project().images.empty()) {
         for (const std::string& path : dropped) {
@@ -213,7 +196,7 @@ private:
 /// Waits for input, or polls while something moves (a drag, a pan, queued input, a capture, playback).
 void waitForEvents(Editor& e, WindowContext& window)
 {
-    if (e.drag || e.panning || !e.options.captureResult.empty() || inputPending()) {
+    if (e.drag || e.panning || !e.options.captureResult.empty() || e.input.pending()) {
         glfwPollEvents();
     } else if (e.playing) {
         glfwWaitEventsTimeout(0.25 / std::max(e.doc.project().fps, 4.0)); // wake for the next frame
@@ -229,10 +212,10 @@ void waitForEvents(Editor& e, WindowContext& window)
 /// The frame's ImGui panels; an exception from one of them becomes the error popup, not the end of the editor.
 void buildPanels(Editor& e, WindowContext& window)
 {
-    deliverInput(window.window(), ImGui::GetIO().WantTextInput);
+    e.input.deliver(window.window(), ImGui::GetIO().WantTextInput);
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();
-    placeMouseForPress();
+    e.input.placeMouseForPress();
     ImGui::NewFrame();
     const auto uiStart = Clock::now();
     try {

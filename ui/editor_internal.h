@@ -37,7 +37,8 @@ void refreshPictures(Editor& e);
 Expected<void> writeCapture(Editor& e, const std::filesystem::path& path);
 
 // Input and dialogs.
-/// This frame's key presses as shortcuts, unless a text field or a modal dialog has the keyboard (editor_shortcuts.cpp).
+/// This frame's key presses as shortcuts, unless a text field or a modal dialog has the keyboard
+/// (editor_shortcuts.cpp).
 void handleShortcuts(Editor& e);
 void drawMenuBar(Editor& e);         // editor_menu.cpp
 void drawShortcutsWindow(Editor& e); // editor_menu.cpp

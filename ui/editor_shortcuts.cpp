@@ -1,6 +1,5 @@
 // The editor's keyboard shortcuts (ui/README.md, "Using it"), taken from the input queue a frame at a time.
 #include "ui/editor_internal.h"
-#include "ui/input_queue.h"
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -112,7 +111,7 @@ void handleShortcut(Editor& e, const KeyPress& press)
 
 void handleShortcuts(Editor& e)
 {
-    const std::vector<KeyPress> presses = takeKeyPresses();
+    const std::vector<KeyPress> presses = e.input.takeKeyPresses();
     const ImGuiIO& io = ImGui::GetIO();
     if (io.WantTextInput || ImGui::GetTopMostPopupModal() != nullptr) {
         return; // a text field or a modal dialog has the keyboard

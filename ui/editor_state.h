@@ -7,6 +7,7 @@
 #include "ui/curves.h"
 #include "ui/editor.h"
 #include "ui/export_job.h"
+#include "ui/input_queue.h"
 #include "ui/settings.h"
 #include "ui/test_log.h"
 #include "ui/view.h"
@@ -72,6 +73,7 @@ struct Editor {
     EditorOptions options;
     Settings settings;
     GLFWwindow* window = nullptr;
+    InputQueue input; ///< the window's keys, characters, mouse buttons and dropped files, a frame's share at a time
 
     Document doc;
     History history;
@@ -210,7 +212,6 @@ struct Editor {
     std::map<std::string, std::string> testLogLast; ///< --test-log: the lines last printed, by what they show
     bool quit = false;                ///< leave the main loop
     bool shortcutsOpen = false;       ///< Help > Shortcuts is shown
-    std::vector<std::string> droppedFiles; ///< files dropped onto the window (GLFW's callback), handled in the frame
     std::string title;                ///< the window title last set
 };
 

@@ -11,10 +11,9 @@ namespace simplicia::ui {
 
 namespace {
 
-std::string groupLog; ///< --test-log: "group NAME HIDE_X HIDE_Y LOCK_X LOCK_Y" lines of this frame
-
-/// A group's header: its name (click selects the group, Ctrl+click adds it), then hide and lock toggles.
-void drawGroupHeader(Editor& e, const std::string& group)
+/// A group's header: its name (click selects the group, Ctrl+click adds it), then hide and lock toggles. Appends
+/// its --test-log line ("group NAME HIDE_X HIDE_Y LOCK_X LOCK_Y") to `groupLog`.
+void drawGroupHeader(Editor& e, const std::string& group, std::string& groupLog)
 {
     const Project& p = e.doc.project();
     ImGui::PushID(("group:" + group).c_str());
@@ -91,10 +90,11 @@ void drawFeaturesPanel(Editor& e, Vec2 pos, Vec2 size)
         ImGui::Separator();
         if (ImGui::BeginChild("##list")) {
             std::string lastGroup = "\x01";
+            std::string groupLog; // --test-log: the group headers' lines of this frame
             for (const Feature& f : p.features) {
                 if (f.group != lastGroup) {
                     lastGroup = f.group;
-                    drawGroupHeader(e, f.group);
+                    drawGroupHeader(e, f.group, groupLog);
                 }
                 const bool dim = featureHidden(e, f) || featureLocked(e, f);
                 if (dim) {
@@ -126,7 +126,6 @@ void drawFeaturesPanel(Editor& e, Vec2 pos, Vec2 size)
                 }
             }
             testLogChanged(e, "#groups", groupLog);
-            groupLog.clear();
             if (p.features.empty()) {
                 ImGui::TextWrapped("No features yet. Pick the Point, Line or Triangle tool and click on the source "
                                    "image.");
