@@ -6,6 +6,7 @@ add_library(simplicia_core STATIC
     field_cache.cpp
     flow.cpp
     forward_grid.cpp
+    adaptive_lattice.cpp
     raster.cpp
     file_io.cpp
     image.cpp
@@ -18,6 +19,7 @@ add_library(simplicia_core STATIC
     project_writer.cpp
     track.cpp
     frame.cpp
+    warp_cache.cpp
     warp_point.cpp
     parallel.cpp
 )
