@@ -4,6 +4,7 @@ pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libswsc
 add_library(simplicia_video STATIC
     video_encoder.cpp
     video_reader.cpp
+    video_reader_convert.cpp
     audio_track.cpp
     frame_ops.cpp
     stmap.cpp

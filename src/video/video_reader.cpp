@@ -1,12 +1,10 @@
 #include "video/video_reader.h"
 
 #include "core/image_signature.h"
-#include "video/ffmpeg_ptr.h"
+#include "video/video_reader_state.h"
 
 extern "C" {
 #include <libavutil/display.h>
-#include <libavutil/imgutils.h>
-#include <libavutil/pixdesc.h>
 }
 
 #include <algorithm>
@@ -35,11 +33,6 @@ constexpr std::int64_t kForwardSlack = 8;
 /// The most pictures a stream may have (over 4 days at 25 fps): the index stays under 160 MB even for a hostile file
 /// of tiny packets.
 constexpr std::size_t kMaxPictures = 10'000'000;
-
-std::string quoted(const std::filesystem::path& path)
-{
-    return path.string();
-}
 
 // What FFmpeg logs (at the level quietFfmpegLogs sets: errors) in a thread that is opening a video goes into that
 // open's message instead of to stderr. The callback is process-wide; in any other thread, or outside an open, it
@@ -99,78 +92,7 @@ private:
     std::string m_text;
 };
 
-struct AvFree {
-    void operator()(std::uint8_t* p) const { av_free(p); }
-};
-
 } // namespace
-
-struct VideoReader::State {
-    std::filesystem::path path;
-    InputPtr format;
-    int streamIndex = -1;
-    AVStream* stream = nullptr;
-    CodecContextPtr decoder;
-    PacketPtr packet;
-    AVRational timeBase{1, 1};
-
-    // The index: every picture's presentation time (sorted), and the keyframes' (sorted), in timeBase ticks.
-    std::vector<std::int64_t> pictures;
-    std::vector<std::int64_t> keyframes;
-    std::int64_t startTicks = 0;
-    std::int64_t toleranceTicks = 0;
-
-    int width = 0;
-    int height = 0;
-    FrameRate rate;
-    std::int64_t frameCount = 0;
-    double duration = 0.0;
-    bool variable = false;
-    bool audio = false;
-    int rotation = 0;
-
-    // Decoding: `current` is the picture read() last settled on; `ahead` a picture decoded past it (when a read
-    // overshot, at a gap of variable-rate footage). Their times are in ticks.
-    FramePtr current;
-    FramePtr ahead;
-    bool haveCurrent = false;
-    bool haveAhead = false;
-    std::int64_t currentTicks = 0;
-    std::int64_t aheadTicks = 0;
-    bool flushed = false;          // the demuxer ended and the decoder was told
-    bool decodedSinceSeek = false; // a picture came out of the decoder since the last seek
-    bool byteSeekable = false;     // MPEG-TS / PS: packets resynchronise at any byte, the start is byte 0
-
-    // Colour conversion.
-    SwsPtr sws;
-    int swsWidth = 0, swsHeight = 0, swsFormat = -1, swsSpace = -1, swsRange = -1;
-    std::unique_ptr<std::uint8_t, AvFree> rgba;
-    int rgbaStride = 0;
-    std::array<float, 256> toFloat{};
-
-    Stats stats;
-
-    Error error(const std::string& what) const { return Error{quoted(path) + ": " + what}; }
-
-    std::int64_t pictureIndex(std::int64_t ticks) const
-    {
-        const auto it = std::upper_bound(pictures.begin(), pictures.end(), ticks);
-        return static_cast<std::int64_t>(it - pictures.begin()) - 1;
-    }
-    /// The grid time k / fps in ticks from the start, rounded down.
-    std::int64_t gridTicks(std::int64_t k) const
-    {
-        return av_rescale_rnd(k, static_cast<std::int64_t>(rate.den) * timeBase.den,
-                              static_cast<std::int64_t>(rate.num) * timeBase.num, AV_ROUND_DOWN);
-    }
-
-    Expected<bool> decodeNext(AVFrame* into);
-    Expected<void> decodeForward(std::int64_t want);
-    Expected<void> seekTo(std::int64_t want);
-    Expected<void> settleOn(std::int64_t want);
-    Expected<void> convert(const AVFrame* frame, Image& out);
-    Expected<void> open();
-};
 
 // The next picture in presentation order; false once the stream has ended.
 Expected<bool> VideoReader::State::decodeNext(AVFrame* into)
@@ -323,102 +245,6 @@ Expected<void> VideoReader::State::settleOn(std::int64_t want)
     return {};
 }
 
-Expected<void> VideoReader::State::convert(const AVFrame* frame, Image& out)
-{
-    const auto pixelFormat = static_cast<AVPixelFormat>(frame->format);
-    const AVPixFmtDescriptor* desc = av_pix_fmt_desc_get(pixelFormat);
-    if (!desc) {
-        return std::unexpected(error("the decoder gave pictures in an unknown pixel format"));
-    }
-    const bool yuv = !(desc->flags & AV_PIX_FMT_FLAG_RGB) && desc->nb_components >= 3;
-    int space = frame->colorspace;
-    if (space == AVCOL_SPC_UNSPECIFIED || space == AVCOL_SPC_RESERVED || space == AVCOL_SPC_RGB) {
-        space = height >= 720 ? SWS_CS_ITU709 : SWS_CS_ITU601;
-    }
-    const int fullRange = frame->color_range == AVCOL_RANGE_JPEG || pixelFormat == AV_PIX_FMT_YUVJ420P ||
-                                  pixelFormat == AV_PIX_FMT_YUVJ422P || pixelFormat == AV_PIX_FMT_YUVJ444P
-                              ? 1
-                              : 0;
-    // More than 8 bits a sample (10-bit footage) goes through 16-bit RGBA, so that the precision is kept.
-    const bool deep = desc->comp[0].depth > 8;
-    if (!sws || swsWidth != frame->width || swsHeight != frame->height || swsFormat != frame->format ||
-        swsSpace != space || swsRange != fullRange) {
-        // Bilinear chroma upsampling with full horizontal chroma interpolation and accurate rounding: the picture a
-        // careful player shows, not the fastest.
-        sws.reset(sws_getContext(frame->width, frame->height, pixelFormat, width, height,
-                                 deep ? AV_PIX_FMT_RGBA64 : AV_PIX_FMT_RGBA,
-                                 SWS_BILINEAR | SWS_ACCURATE_RND | SWS_FULL_CHR_H_INT, nullptr, nullptr, nullptr));
-        if (!sws) {
-            return std::unexpected(error(std::string("cannot convert pictures of pixel format ") + desc->name +
-                                         " to RGB"));
-        }
-        if (yuv) {
-            sws_setColorspaceDetails(sws.get(), sws_getCoefficients(space), fullRange,
-                                     sws_getCoefficients(SWS_CS_DEFAULT), 1, 0, 1 << 16, 1 << 16);
-        }
-        swsWidth = frame->width;
-        swsHeight = frame->height;
-        swsFormat = frame->format;
-        swsSpace = space;
-        swsRange = fullRange;
-    }
-    if (const int stride = FFALIGN(width * (deep ? 8 : 4), 64); !rgba || rgbaStride != stride) {
-        rgbaStride = stride;
-        rgba.reset(static_cast<std::uint8_t*>(av_malloc(static_cast<std::size_t>(stride) * height)));
-        if (!rgba) {
-            return std::unexpected(error("out of memory"));
-        }
-    }
-    std::uint8_t* dst[4] = {rgba.get(), nullptr, nullptr, nullptr};
-    const int dstStride[4] = {rgbaStride, 0, 0, 0};
-    if (sws_scale(sws.get(), frame->data, frame->linesize, 0, frame->height, dst, dstStride) != height) {
-        return std::unexpected(error("cannot convert a picture to RGB"));
-    }
-    if (out.width != width || out.height != height || out.rgba.size() != static_cast<std::size_t>(width) * height * 4) {
-        out = Image(width, height);
-    }
-    const bool alpha = (desc->flags & AV_PIX_FMT_FLAG_ALPHA) != 0;
-    if (deep) {
-        // As OpenImageIO turns a 16-bit file into floats.
-        constexpr float kScale = 1.0f / 65535.0f;
-        for (int y = 0; y < height; ++y) {
-            const std::uint8_t* row = rgba.get() + static_cast<std::ptrdiff_t>(y) * rgbaStride;
-            const auto* p = reinterpret_cast<const std::uint16_t*>(row);
-            float* q = out.rgba.data() + static_cast<std::size_t>(y) * width * 4;
-            for (int x = 0; x < width * 4; x += 4) {
-                const float a = alpha ? static_cast<float>(p[x + 3]) * kScale : 1.0f;
-                q[x] = static_cast<float>(p[x]) * kScale * a;
-                q[x + 1] = static_cast<float>(p[x + 1]) * kScale * a;
-                q[x + 2] = static_cast<float>(p[x + 2]) * kScale * a;
-                q[x + 3] = a;
-            }
-        }
-        return {};
-    }
-    for (int y = 0; y < height; ++y) {
-        const std::uint8_t* p = rgba.get() + static_cast<std::ptrdiff_t>(y) * rgbaStride;
-        float* q = out.rgba.data() + static_cast<std::size_t>(y) * width * 4;
-        if (!alpha) {
-            for (int x = 0; x < width * 4; x += 4) {
-                q[x] = toFloat[p[x]];
-                q[x + 1] = toFloat[p[x + 1]];
-                q[x + 2] = toFloat[p[x + 2]];
-                q[x + 3] = 1.0f;
-            }
-        } else {
-            // Straight alpha from swscale; Simplicia's images are premultiplied (as image_io premultiplies a PNG).
-            for (int x = 0; x < width * 4; x += 4) {
-                const float a = toFloat[p[x + 3]];
-                q[x] = toFloat[p[x]] * a;
-                q[x + 1] = toFloat[p[x + 1]] * a;
-                q[x + 2] = toFloat[p[x + 2]] * a;
-                q[x + 3] = a;
-            }
-        }
-    }
-    return {};
-}
-
 VideoReader::VideoReader(std::unique_ptr<State> state) : m_state(std::move(state)) {}
 VideoReader::VideoReader(VideoReader&& other) noexcept = default;
 VideoReader& VideoReader::operator=(VideoReader&& other) noexcept = default;
@@ -443,25 +269,53 @@ Expected<VideoReader> VideoReader::open(const std::filesystem::path& path)
 
 Expected<void> VideoReader::State::open()
 {
-    State* s = this;
-    bool isoMedia = false; // starts like MP4 / MOV (an "ftyp" box)
-    {
-        // FFmpeg would read a device or a FIFO for ever: only a regular file within the bound goes to it.
-        auto file = InputFile::open(path, kVideoInput);
-        if (!file) {
-            return std::unexpected(file.error());
-        }
-        auto head = file->head(kImageSignatureBytes);
-        if (!head) {
-            return std::unexpected(head.error());
-        }
-        if (const auto image = detectImageFormat(*head, path.extension().string())) {
-            return std::unexpected(s->error("this is a " + std::string(image->name) +
-                                            " image, not a video; use it as a still image"));
-        }
-        isoMedia = head->size() >= 8 && head->compare(4, 4, "ftyp") == 0;
+    const auto isoMedia = checkInput();
+    if (!isoMedia) {
+        return std::unexpected(isoMedia.error());
     }
+    if (auto container = openContainer(*isoMedia); !container) {
+        return container;
+    }
+    const auto codec = pickStream();
+    if (!codec) {
+        return std::unexpected(codec.error());
+    }
+    if (auto picture = readPictureFormat(); !picture) {
+        return picture;
+    }
+    if (auto decoding = openDecoder(*codec); !decoding) {
+        return decoding;
+    }
+    const auto lastEnd = indexPackets();
+    if (!lastEnd) {
+        return std::unexpected(lastEnd.error());
+    }
+    measureTiming(*lastEnd);
+    return decodeFirst();
+}
 
+Expected<bool> VideoReader::State::checkInput()
+{
+    // FFmpeg would read a device or a FIFO for ever: only a regular file within the bound goes to it. The file is
+    // closed again before FFmpeg opens it.
+    auto file = InputFile::open(path, kVideoInput);
+    if (!file) {
+        return std::unexpected(file.error());
+    }
+    auto head = file->head(kImageSignatureBytes);
+    if (!head) {
+        return std::unexpected(head.error());
+    }
+    if (const auto image = detectImageFormat(*head, path.extension().string())) {
+        return std::unexpected(error("this is a " + std::string(image->name) +
+                                     " image, not a video; use it as a still image"));
+    }
+    // Starts like MP4 / MOV (an "ftyp" box).
+    return head->size() >= 8 && head->compare(4, 4, "ftyp") == 0;
+}
+
+Expected<void> VideoReader::State::openContainer(bool isoMedia)
+{
     AVDictionary* options = nullptr;
     av_dict_set(&options, "protocol_whitelist", "file", 0);
     av_dict_set(&options, "format_whitelist", kDemuxers, 0);
@@ -473,115 +327,136 @@ Expected<void> VideoReader::State::open()
     if (opened < 0) {
         if (isoMedia && opened == AVERROR_INVALIDDATA) {
             // ffmpeg and most cameras write the MP4 index (the moov box) last: a cut file has none.
-            return std::unexpected(s->error("the MP4/MOV file has no index (moov box): it is truncated, or its "
-                                            "recording never finished"));
+            return std::unexpected(error("the MP4/MOV file has no index (moov box): it is truncated, or its "
+                                         "recording never finished"));
         }
         if (opened == AVERROR_EOF) {
-            return std::unexpected(s->error("the file ends inside its header: it is truncated or empty"));
+            return std::unexpected(error("the file ends inside its header: it is truncated or empty"));
         }
         if (opened == AVERROR(EINVAL) || opened == AVERROR_INVALIDDATA) {
-            return std::unexpected(s->error(std::string("not a video in a format Simplicia reads (") + kDemuxerNames +
-                                            "), or its header is truncated (" + avError(opened) + ")"));
+            return std::unexpected(error(std::string("not a video in a format Simplicia reads (") + kDemuxerNames +
+                                         "), or its header is truncated (" + avError(opened) + ")"));
         }
-        return std::unexpected(s->error("cannot open video (" + avError(opened) + ")"));
+        return std::unexpected(error("cannot open video (" + avError(opened) + ")"));
     }
-    s->format.reset(raw);
-    s->byteSeekable = std::strcmp(raw->iformat->name, "mpegts") == 0 || std::strcmp(raw->iformat->name, "mpeg") == 0;
+    format.reset(raw);
+    byteSeekable = std::strcmp(raw->iformat->name, "mpegts") == 0 || std::strcmp(raw->iformat->name, "mpeg") == 0;
     if (int r = avformat_find_stream_info(raw, nullptr); r < 0) {
-        return std::unexpected(s->error("cannot read the video's streams (" + avError(r) + "); the file may be "
-                                        "truncated or corrupt"));
+        return std::unexpected(error("cannot read the video's streams (" + avError(r) + "); the file may be "
+                                     "truncated or corrupt"));
     }
+    return {};
+}
+
+Expected<const AVCodec*> VideoReader::State::pickStream()
+{
+    AVFormatContext* raw = format.get();
     for (unsigned i = 0; i < raw->nb_streams; ++i) {
         if (raw->streams[i]->codecpar->codec_type == AVMEDIA_TYPE_AUDIO) {
-            s->audio = true;
+            audio = true;
         }
     }
     const AVCodec* codec = nullptr;
-    s->streamIndex = av_find_best_stream(raw, AVMEDIA_TYPE_VIDEO, -1, -1, &codec, 0);
-    if (s->streamIndex == AVERROR_STREAM_NOT_FOUND) {
-        return std::unexpected(s->error("the file has no video stream" + std::string(s->audio ? " (only audio)" : "")));
+    streamIndex = av_find_best_stream(raw, AVMEDIA_TYPE_VIDEO, -1, -1, &codec, 0);
+    if (streamIndex == AVERROR_STREAM_NOT_FOUND) {
+        return std::unexpected(error("the file has no video stream" + std::string(audio ? " (only audio)" : "")));
     }
-    if (s->streamIndex < 0 || !codec) {
-        const AVStream* st = s->streamIndex >= 0 ? raw->streams[s->streamIndex] : nullptr;
+    if (streamIndex < 0 || !codec) {
+        const AVStream* st = streamIndex >= 0 ? raw->streams[streamIndex] : nullptr;
         const AVCodecDescriptor* d = st ? avcodec_descriptor_get(st->codecpar->codec_id) : nullptr;
-        return std::unexpected(s->error("this FFmpeg has no decoder for its video codec" +
-                                        std::string(d ? std::string(" (") + d->name + ")" : "") +
-                                        "; convert it first, e.g. ffmpeg -i IN -c:v libx264 -crf 16 OUT.mp4"));
+        return std::unexpected(error("this FFmpeg has no decoder for its video codec" +
+                                     std::string(d ? std::string(" (") + d->name + ")" : "") +
+                                     "; convert it first, e.g. ffmpeg -i IN -c:v libx264 -crf 16 OUT.mp4"));
     }
-    s->stream = raw->streams[s->streamIndex];
-    s->timeBase = s->stream->time_base;
+    stream = raw->streams[streamIndex];
+    timeBase = stream->time_base;
     for (unsigned i = 0; i < raw->nb_streams; ++i) {
-        if (static_cast<int>(i) != s->streamIndex) {
+        if (static_cast<int>(i) != streamIndex) {
             raw->streams[i]->discard = AVDISCARD_ALL;
         }
     }
-    const AVCodecParameters* par = s->stream->codecpar;
-    s->width = par->width;
-    s->height = par->height;
-    if (s->width <= 0 || s->height <= 0) {
-        return std::unexpected(s->error("the video stream has no picture size"));
+    return codec;
+}
+
+Expected<void> VideoReader::State::readPictureFormat()
+{
+    AVFormatContext* raw = format.get();
+    const AVCodecParameters* par = stream->codecpar;
+    width = par->width;
+    height = par->height;
+    if (width <= 0 || height <= 0) {
+        return std::unexpected(error("the video stream has no picture size"));
     }
-    if (s->width > kMaxSide || s->height > kMaxSide ||
-        static_cast<std::int64_t>(s->width) * s->height > kMaxPixels) {
-        return std::unexpected(s->error("video is " + std::to_string(s->width) + "x" + std::to_string(s->height) +
-                                        ", larger than the limit of " + std::to_string(kMaxPixels) + " pixels (" +
-                                        std::to_string(kMaxSide) + " per side); scale it down first"));
+    if (width > kMaxSide || height > kMaxSide || static_cast<std::int64_t>(width) * height > kMaxPixels) {
+        return std::unexpected(error("video is " + std::to_string(width) + "x" + std::to_string(height) +
+                                     ", larger than the limit of " + std::to_string(kMaxPixels) + " pixels (" +
+                                     std::to_string(kMaxSide) + " per side); scale it down first"));
     }
 
-    const AVRational guessed = av_guess_frame_rate(raw, s->stream, nullptr);
+    const AVRational guessed = av_guess_frame_rate(raw, stream, nullptr);
     if (guessed.num <= 0 || guessed.den <= 0 || av_q2d(guessed) > 1000.0) {
-        return std::unexpected(s->error("the video stream has no usable frame rate"));
+        return std::unexpected(error("the video stream has no usable frame rate"));
     }
-    s->rate = FrameRate{guessed.num, guessed.den};
+    rate = FrameRate{guessed.num, guessed.den};
 
     std::size_t matrixSize = 0;
-    if (const std::uint8_t* matrix = av_stream_get_side_data(s->stream, AV_PKT_DATA_DISPLAYMATRIX, &matrixSize);
+    if (const std::uint8_t* matrix = av_stream_get_side_data(stream, AV_PKT_DATA_DISPLAYMATRIX, &matrixSize);
         matrix && matrixSize >= 9 * sizeof(std::int32_t)) {
         const double counterClockwise = av_display_rotation_get(reinterpret_cast<const std::int32_t*>(matrix));
         if (std::isfinite(counterClockwise)) {
             const long quarter = std::lround(-counterClockwise / 90.0);
-            s->rotation = static_cast<int>(((quarter % 4) + 4) % 4) * 90;
+            rotation = static_cast<int>(((quarter % 4) + 4) % 4) * 90;
         }
     }
+    return {};
+}
 
-    s->decoder.reset(avcodec_alloc_context3(codec));
-    if (!s->decoder || avcodec_parameters_to_context(s->decoder.get(), par) < 0) {
-        return std::unexpected(s->error("cannot set up the video decoder"));
+Expected<void> VideoReader::State::openDecoder(const AVCodec* codec)
+{
+    const AVCodecParameters* par = stream->codecpar;
+    decoder.reset(avcodec_alloc_context3(codec));
+    if (!decoder || avcodec_parameters_to_context(decoder.get(), par) < 0) {
+        return std::unexpected(error("cannot set up the video decoder"));
     }
-    s->decoder->pkt_timebase = s->timeBase;
+    decoder->pkt_timebase = timeBase;
     // Frame threads hold a picture each: a few are as fast on 1080p and keep the memory the same on any machine.
-    s->decoder->thread_count = static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 4u));
-    if (int r = avcodec_open2(s->decoder.get(), codec, nullptr); r < 0) {
-        return std::unexpected(s->error(std::string("cannot open the ") + codec->name + " decoder (" + avError(r) +
-                                        ")"));
+    decoder->thread_count = static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 4u));
+    if (int r = avcodec_open2(decoder.get(), codec, nullptr); r < 0) {
+        return std::unexpected(error(std::string("cannot open the ") + codec->name + " decoder (" + avError(r) +
+                                     ")"));
     }
-    s->packet.reset(av_packet_alloc());
-    s->current.reset(av_frame_alloc());
-    s->ahead.reset(av_frame_alloc());
-    if (!s->packet || !s->current || !s->ahead) {
-        return std::unexpected(s->error("out of memory"));
+    packet.reset(av_packet_alloc());
+    current.reset(av_frame_alloc());
+    ahead.reset(av_frame_alloc());
+    if (!packet || !current || !ahead) {
+        return std::unexpected(error("out of memory"));
     }
+    return {};
+}
 
+Expected<std::int64_t> VideoReader::State::indexPackets()
+{
+    AVFormatContext* raw = format.get();
     // The index: one pass over the stream's packets, demuxing only. A read error or a packet cut short is a
     // truncated or damaged file, reported now rather than at some frame of a render.
     std::int64_t lastEnd = std::numeric_limits<std::int64_t>::min();
     std::int64_t packets = 0; // including those an edit list drops, as the container's frame count does
     for (;;) {
-        const int r = av_read_frame(raw, s->packet.get());
+        const int r = av_read_frame(raw, packet.get());
         if (r == AVERROR_EOF) {
             break;
         }
         if (r < 0) {
-            return std::unexpected(s->error("cannot read the video (" + avError(r) + "); the file is truncated or "
-                                            "corrupt"));
+            return std::unexpected(error("cannot read the video (" + avError(r) + "); the file is truncated or "
+                                         "corrupt"));
         }
-        AVPacket* p = s->packet.get();
-        if (p->stream_index == s->streamIndex) {
+        AVPacket* p = packet.get();
+        if (p->stream_index == streamIndex) {
             ++packets;
             if (p->flags & AV_PKT_FLAG_CORRUPT) {
                 av_packet_unref(p);
-                return std::unexpected(s->error("the video data ends early or is damaged (at packet " +
-                                                std::to_string(packets) + "); the file is truncated or corrupt"));
+                return std::unexpected(error("the video data ends early or is damaged (at packet " +
+                                             std::to_string(packets) + "); the file is truncated or corrupt"));
             }
             const std::int64_t ticks = p->pts != AV_NOPTS_VALUE ? p->pts : p->dts;
             // A packet an edit list hides is no picture of the clip, but a keyframe among them is where decoding
@@ -589,74 +464,81 @@ Expected<void> VideoReader::State::open()
             const bool hidden = (p->flags & AV_PKT_FLAG_DISCARD) != 0;
             if (ticks == AV_NOPTS_VALUE && !hidden) {
                 av_packet_unref(p);
-                return std::unexpected(s->error("the video has no timestamps; remux it first, e.g. ffmpeg -i IN -c "
-                                                "copy OUT.mp4"));
+                return std::unexpected(error("the video has no timestamps; remux it first, e.g. ffmpeg -i IN -c "
+                                             "copy OUT.mp4"));
             }
             if (ticks != AV_NOPTS_VALUE && (p->flags & AV_PKT_FLAG_KEY)) {
-                s->keyframes.push_back(ticks);
+                keyframes.push_back(ticks);
             }
             if (!hidden) {
-                if (s->pictures.size() >= kMaxPictures) {
+                if (pictures.size() >= kMaxPictures) {
                     av_packet_unref(p);
-                    return std::unexpected(s->error("the video has more than " + std::to_string(kMaxPictures) +
-                                                    " frames, the most Simplicia reads; cut it into parts first"));
+                    return std::unexpected(error("the video has more than " + std::to_string(kMaxPictures) +
+                                                 " frames, the most Simplicia reads; cut it into parts first"));
                 }
-                s->pictures.push_back(ticks);
+                pictures.push_back(ticks);
                 lastEnd = std::max(lastEnd, ticks + std::max<std::int64_t>(p->duration, 0));
             }
         }
         av_packet_unref(p);
     }
-    if (s->pictures.empty()) {
-        return std::unexpected(s->error("the video stream has no frames"));
+    if (pictures.empty()) {
+        return std::unexpected(error("the video stream has no frames"));
     }
-    if (s->stream->nb_frames > 0 && packets < s->stream->nb_frames) {
-        return std::unexpected(s->error("the video data ends after " + std::to_string(packets) + " of " +
-                                        std::to_string(s->stream->nb_frames) + " frames; the file is truncated"));
+    if (stream->nb_frames > 0 && packets < stream->nb_frames) {
+        return std::unexpected(error("the video data ends after " + std::to_string(packets) + " of " +
+                                     std::to_string(stream->nb_frames) + " frames; the file is truncated"));
     }
-    std::sort(s->pictures.begin(), s->pictures.end());
-    s->pictures.erase(std::unique(s->pictures.begin(), s->pictures.end()), s->pictures.end());
-    std::sort(s->keyframes.begin(), s->keyframes.end());
+    std::sort(pictures.begin(), pictures.end());
+    pictures.erase(std::unique(pictures.begin(), pictures.end()), pictures.end());
+    std::sort(keyframes.begin(), keyframes.end());
     // Pictures before the first keyframe cannot be decoded (a stream cut mid-GOP, as a recording joined late):
     // the clip starts at its first keyframe.
-    if (!s->keyframes.empty() && s->keyframes.front() > s->pictures.front()) {
-        s->pictures.erase(s->pictures.begin(),
-                          std::lower_bound(s->pictures.begin(), s->pictures.end(), s->keyframes.front()));
+    if (!keyframes.empty() && keyframes.front() > pictures.front()) {
+        pictures.erase(pictures.begin(), std::lower_bound(pictures.begin(), pictures.end(), keyframes.front()));
     }
-    s->startTicks = s->pictures.front();
-    const double tick = av_q2d(s->timeBase);
-    const double toleranceSeconds = std::min(kTimestampTolerance, 0.25 / s->rate.value());
-    s->toleranceTicks = static_cast<std::int64_t>(std::floor(toleranceSeconds / tick));
+    return lastEnd;
+}
+
+void VideoReader::State::measureTiming(std::int64_t lastEnd)
+{
+    startTicks = pictures.front();
+    const double tick = av_q2d(timeBase);
+    const double toleranceSeconds = std::min(kTimestampTolerance, 0.25 / rate.value());
+    toleranceTicks = static_cast<std::int64_t>(std::floor(toleranceSeconds / tick));
     // The last picture lasts its packet's duration, or one frame when the container gives none.
     std::int64_t end = lastEnd;
-    if (end <= s->pictures.back()) {
-        end = s->pictures.back() + std::max<std::int64_t>(1, s->gridTicks(1));
+    if (end <= pictures.back()) {
+        end = pictures.back() + std::max<std::int64_t>(1, gridTicks(1));
     }
-    const std::int64_t span = end - s->startTicks;
-    s->duration = static_cast<double>(span) * tick;
-    s->frameCount = std::max<std::int64_t>(
-        1, av_rescale_rnd(std::max<std::int64_t>(0, span - s->toleranceTicks),
-                          static_cast<std::int64_t>(s->rate.num) * s->timeBase.num,
-                          static_cast<std::int64_t>(s->rate.den) * s->timeBase.den, AV_ROUND_UP));
-    s->variable = static_cast<std::int64_t>(s->pictures.size()) != s->frameCount;
-    for (std::size_t i = 0; i < s->pictures.size() && !s->variable; ++i) {
-        const std::int64_t grid = s->startTicks + s->gridTicks(static_cast<std::int64_t>(i));
-        s->variable = std::llabs(s->pictures[i] - grid) > s->toleranceTicks;
+    const std::int64_t span = end - startTicks;
+    duration = static_cast<double>(span) * tick;
+    frameCount = std::max<std::int64_t>(
+        1, av_rescale_rnd(std::max<std::int64_t>(0, span - toleranceTicks),
+                          static_cast<std::int64_t>(rate.num) * timeBase.num,
+                          static_cast<std::int64_t>(rate.den) * timeBase.den, AV_ROUND_UP));
+    variable = static_cast<std::int64_t>(pictures.size()) != frameCount;
+    for (std::size_t i = 0; i < pictures.size() && !variable; ++i) {
+        const std::int64_t grid = startTicks + gridTicks(static_cast<std::int64_t>(i));
+        variable = std::llabs(pictures[i] - grid) > toleranceTicks;
     }
+}
 
+Expected<void> VideoReader::State::decodeFirst()
+{
     for (int i = 0; i < 256; ++i) {
         // As OpenImageIO turns an 8-bit file into floats (a product, which differs from i / 255 in the last bit).
-        s->toFloat[static_cast<std::size_t>(i)] = static_cast<float>(i) * (1.0f / 255.0f);
+        toFloat[static_cast<std::size_t>(i)] = static_cast<float>(i) * (1.0f / 255.0f);
     }
 
     // Back to the start, and the first picture decoded: a codec that cannot decode this stream fails here.
-    if (auto first = s->seekTo(s->startTicks); !first) {
+    if (auto first = seekTo(startTicks); !first) {
         return std::unexpected(first.error());
     }
-    if (!s->haveCurrent) {
-        return std::unexpected(s->error("its first frame does not decode; the file may be corrupt"));
+    if (!haveCurrent) {
+        return std::unexpected(error("its first frame does not decode; the file may be corrupt"));
     }
-    s->stats.seeks = 0;
+    stats.seeks = 0;
     return {};
 }
 
