@@ -165,6 +165,10 @@ private:
     Expected<void> drainGraph();
     Expected<void> startPaletteUse();
     Expected<void> rgbaFrame(const Image& image, AVFrame* into);
+    // The steps of open(), in order; `file` is the output path as a string.
+    Expected<void> openEncoder(const std::string& file, AVRational fr);
+    Expected<void> openOutput(const std::string& file);
+    Expected<void> allocateFrames();
 
     VideoFormat m_format = VideoFormat::Mp4;
     VideoOptions m_options;
@@ -203,7 +207,22 @@ Expected<void> LibavEncoder::open(const std::filesystem::path& path, VideoFormat
         return fail(file + ": cannot set up the " + videoFormatName(format) + " muxer (" + avError(r) + ")");
     }
     m_out.reset(oc);
+    if (auto e = openEncoder(file, fr); !e) {
+        return e;
+    }
+    if (auto o = openOutput(file); !o) {
+        return o;
+    }
+    return allocateFrames();
+}
 
+// The codec for m_format, set up for the padded size and rate `fr`, and the video stream that carries it.
+Expected<void> LibavEncoder::openEncoder(const std::string& file, AVRational fr)
+{
+    const VideoFormat format = m_format;
+    const VideoOptions& options = m_options;
+    const bool yuv = format != VideoFormat::Gif;
+    AVFormatContext* oc = m_out.get();
     const char* codecName = format == VideoFormat::Mp4 ? "libx264" : format == VideoFormat::Webm ? "libvpx-vp9" : "gif";
     const AVCodec* codec = avcodec_find_encoder_by_name(codecName);
     if (!codec) {
@@ -247,7 +266,7 @@ Expected<void> LibavEncoder::open(const std::filesystem::path& path, VideoFormat
     if (oc->oformat->flags & AVFMT_GLOBALHEADER) {
         enc->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
     }
-    int r = avcodec_open2(enc, codec, &opts);
+    const int r = avcodec_open2(enc, codec, &opts);
     av_dict_free(&opts);
     if (r < 0) {
         return fail(std::string("cannot open the ") + codecName + " encoder (" + avError(r) + ")");
@@ -260,10 +279,17 @@ Expected<void> LibavEncoder::open(const std::filesystem::path& path, VideoFormat
     m_stream->avg_frame_rate = fr;
     m_stream->r_frame_rate = fr;
     avcodec_parameters_from_context(m_stream->codecpar, enc);
+    return {};
+}
 
-    if (!options.audio.empty() && format != VideoFormat::Gif) {
-        auto audio = AudioMux::open(options.audio, oc, format == VideoFormat::Mp4 ? "aac" : "libopus",
-                                    options.audioStart, options.audioDuration);
+// The audio stream (when asked for), then the file opened and the container's header written: after this no
+// stream can be added.
+Expected<void> LibavEncoder::openOutput(const std::string& file)
+{
+    AVFormatContext* oc = m_out.get();
+    if (!m_options.audio.empty() && m_format != VideoFormat::Gif) {
+        auto audio = AudioMux::open(m_options.audio, oc, m_format == VideoFormat::Mp4 ? "aac" : "libopus",
+                                    m_options.audioStart, m_options.audioDuration);
         if (!audio) {
             return std::unexpected(audio.error());
         }
@@ -276,18 +302,24 @@ Expected<void> LibavEncoder::open(const std::filesystem::path& path, VideoFormat
         }
     }
     AVDictionary* muxOpts = nullptr;
-    if (format == VideoFormat::Mp4) {
+    if (m_format == VideoFormat::Mp4) {
         av_dict_set(&muxOpts, "movflags", "+faststart", 0);
     }
-    r = avformat_write_header(oc, &muxOpts);
+    const int r = avformat_write_header(oc, &muxOpts);
     av_dict_free(&muxOpts);
     if (r < 0) {
         return fail(file + ": cannot write the header (" + avError(r) + ")");
     }
+    return {};
+}
 
+// The packet and the frames addFrame fills: a Y'CbCr frame and its converter, or (GIF) the frame the filters take.
+Expected<void> LibavEncoder::allocateFrames()
+{
+    AVCodecContext* enc = m_enc.get();
     m_packet.reset(av_packet_alloc());
     m_frame.reset(av_frame_alloc());
-    if (yuv) {
+    if (m_format != VideoFormat::Gif) {
         m_frame->format = enc->pix_fmt;
         m_frame->width = m_width;
         m_frame->height = m_height;
