@@ -25,6 +25,7 @@ add_library(simplicia_gl STATIC
     shader_library.cpp
     headless_context.cpp
     gl_renderer.cpp
+    gl_renderer_resources.cpp
     field_shader.cpp
     ${SIMPLICIA_SHADER_INC}
 )

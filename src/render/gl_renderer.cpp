@@ -1,4 +1,5 @@
 #include "render/gl_renderer.h"
+#include "render/gl_renderer_impl.h"
 
 #include "core/forward_grid.h"
 #include "core/raster.h"
@@ -14,7 +15,6 @@
 #include <cmath>
 #include <chrono>
 #include <cstdint>
-#include <cstring>
 #include <optional>
 #include <span>
 #include <vector>
@@ -25,52 +25,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-GLenum internalFormat(FramebufferFormat f)
-{
-    switch (f) {
-    case FramebufferFormat::Rgba16F:
-        return GL_RGBA16F;
-    case FramebufferFormat::Rgba32F:
-        return GL_RGBA32F;
-    case FramebufferFormat::Rgba8:
-        break;
-    }
-    return GL_RGBA8;
-}
-
 double msSince(Clock::time_point start)
 {
     return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
-
-// Identifies an image's pixels cheaply: its storage, its size, and a hash of at most ~256k of its floats.
-struct ImageKey {
-    const float* data = nullptr;
-    int width = 0;
-    int height = 0;
-    std::uint64_t fingerprint = 0;
-
-    bool operator==(const ImageKey&) const = default;
-};
-
-ImageKey keyOf(const Image& image)
-{
-    ImageKey key{image.rgba.data(), image.width, image.height, 1469598103934665603ull};
-    const std::size_t n = image.rgba.size();
-    const std::size_t step = std::max<std::size_t>(1, n / 262144) | 1; // odd, so it visits every channel
-    for (std::size_t i = 0; i < n; i += step) {
-        std::uint32_t bits = 0;
-        std::memcpy(&bits, &image.rgba[i], sizeof bits);
-        key.fingerprint = (key.fingerprint ^ bits) * 1099511628211ull;
-    }
-    return key;
-}
-
-// Multisampling asked for, clamped to the driver's limit; fewer than 2 samples is none.
-int samplesFor(const GlOptions& options, int maxSamples)
-{
-    const int samples = std::min(options.msaaSamples, maxSamples);
-    return samples >= 2 ? samples : 0;
 }
 
 // Saves the GL state the passes change and puts it back on destruction (imgui_impl_opengl3's habit), so that
@@ -149,113 +106,7 @@ private:
     GLboolean m_multisample = GL_TRUE, m_srgb = GL_FALSE;
 };
 
-struct CachedTexture {
-    ImageKey key;
-    gl::Texture texture{GL_TEXTURE_2D};
-    bool hasMipmaps = false;
-};
-
-// Vertex and index buffers of one layer, kept across frames: uv and indices change only with the rest lattice.
-struct LayerMesh {
-    gl::VertexArray vao;
-    gl::Buffer positions{GL_ARRAY_BUFFER};
-    gl::Buffer uvs{GL_ARRAY_BUFFER};
-    gl::Buffer indices{GL_ELEMENT_ARRAY_BUFFER};
-    // FieldEval::Shader: grid_field.vert moves the rest positions (on the canvas; they change only with the
-    // lattice) into `positions` by transform feedback, once per vertex, and the grid pass draws those. Drawing
-    // through grid_field.vert directly would shade a vertex for each triangle that uses it (llvmpipe's vertex
-    // cache is small): about 3 times the field evaluations.
-    gl::VertexArray fieldVao;
-    gl::Buffer restPositions{GL_ARRAY_BUFFER};
-    gl::FieldPairBuffer pairs; // this frame's pairs for grid_field.vert
-    std::uint64_t restGeneration = 0; // the lattice generation `restPositions` holds, 0 for none
-    std::size_t vertexCount = 0;
-    std::vector<float> uvData; // what `uvs` holds
-    std::uint64_t generation = 0; // of the ForwardGrid lattice whose indices are uploaded
-    std::size_t indexCount = 0;
-};
-
-// A colour target of the canvas's size: a texture (or multisampled texture) and its framebuffer.
-struct Target {
-    gl::Texture texture;
-    gl::Framebuffer fbo;
-};
-
 } // namespace
-
-struct GlRenderer::Impl {
-    std::optional<HeadlessContext> context; // first: destroyed after every GL object below
-    std::string description;
-    GlOptions options;
-    GlTimings timings;
-
-    std::optional<gl::Program> gridProgram;
-    std::optional<gl::Program> gridFieldProgram;
-    std::optional<gl::Program> accumulateProgram;
-    std::optional<gl::Program> solidProgram;
-    int gridCanvasSize = -1;
-    int gridImage = -1;
-    int fieldCanvasSize = -1;
-    int fieldPairs = -1;
-    int fieldPairCount = -1;
-    // FieldEval::Auto: frames timed so far and the counted (second) frame time of each mode.
-    int autoFrames = 0;
-    double autoCpuMs = 0.0;
-    double autoShaderMs = 0.0;
-    FieldEval fieldUsed = FieldEval::Cpu;
-    int accumulateLayer = -1;
-    int accumulateWeight = -1;
-    int solidColor = -1;
-    std::optional<gl::VertexArray> emptyVao; // core profile needs a bound VAO for the full-screen triangle
-
-    int maxTextureSize = 0;
-    int maxViewport[2] = {0, 0};
-    int maxSamples = 0;
-
-    int width = 0;  // framebuffer size: the canvas's, or smaller for a preview (GlOptions::previewScale)
-    int height = 0;
-    float canvasW = 0.0f; // the canvas size the grid's positions are in
-    float canvasH = 0.0f;
-    int samples = 0; // of the multisampled layer target, 0 when there is none
-    FramebufferFormat format = FramebufferFormat::Rgba8;
-    std::optional<Target> layerMsaa;
-    std::optional<Target> layer;
-    std::optional<Target> canvas;
-    bool canvasMipmapsFresh = false; // prepareDisplay: the canvas's mipmaps are of the last draw
-    std::optional<gl::Texture> cpuLayer; // Mapping::Inverse: the CPU-warped layer, drawn through the grid pass
-
-    std::vector<std::optional<CachedTexture>> textures; // by image index
-    std::vector<LayerMesh> meshes;                       // by layer slot in the frame
-    WarpCache warpCache;                                 // grids and source-only field caches across frames
-    WarpCache previewCache{GridKind::Uniform};           // GlOptions::previewSpacing's lattices and caches
-    std::vector<float> positionData;
-    std::vector<float> uvScratch;
-
-    ~Impl()
-    {
-        if (context) {
-            context->makeCurrent();
-        }
-    }
-
-    Expected<void> init();
-    Expected<void> ensureTargets(int w, int h);
-    Expected<const gl::Texture*> imageTexture(int index, const Image& image);
-    /// positions: the moved ones (Cpu), or the rest ones on the canvas with `restGeneration` their lattice's
-    /// generation (Shader; uploaded only when the lattice changed).
-    void uploadMesh(LayerMesh& mesh, const ForwardGrid& grid, std::span<const Vec2> positions, int imageW, int imageH,
-                    std::uint64_t restGeneration = 0);
-    /// Draws the mesh into `output` (cleared to transparent first), through the multisampled target if asked;
-    /// with fieldShader, through grid_field.vert and the mesh's pairs.
-    void warpPass(const LayerMesh& mesh, const gl::Texture& texture, bool multisample, Target& output,
-                  bool fieldShader = false);
-    /// The mode this frame uses (FieldEval::Auto: Cpu, Cpu, Shader, Shader, then the faster).
-    FieldEval frameFieldEval() const;
-    void accumulatePass(float weight);
-    void backgroundPass(const glm::dvec4& background);
-    Expected<void> drawFrame(const Project& project, const ProjectImages& images, double t, FrameStats* stats);
-    Image readCanvas();
-};
 
 Expected<void> GlRenderer::Impl::init()
 {
@@ -311,169 +162,6 @@ Expected<void> GlRenderer::Impl::init()
     SIMPLICIA_GL_CHECK(glGetIntegerv(GL_MAX_COLOR_TEXTURE_SAMPLES, &colorSamples));
     maxSamples = std::min(maxSamples, colorSamples);
     return {};
-}
-
-Expected<void> GlRenderer::Impl::ensureTargets(int w, int h)
-{
-    const int wantSamples = samplesFor(options, maxSamples);
-    if (canvas && w == width && h == height && wantSamples == samples && options.format == format) {
-        return {};
-    }
-    if (w <= 0 || h <= 0) {
-        return fail("canvas " + std::to_string(w) + "x" + std::to_string(h) + " is empty");
-    }
-    const int limitW = std::min(maxTextureSize, maxViewport[0]);
-    const int limitH = std::min(maxTextureSize, maxViewport[1]);
-    if (w > limitW || h > limitH) {
-        return fail("canvas " + std::to_string(w) + "x" + std::to_string(h) + " is larger than this OpenGL allows (" +
-                    std::to_string(limitW) + "x" + std::to_string(limitH) + "); use --backend cpu");
-    }
-    auto makeTarget = [&](int sampleCount, const char* what) -> Expected<Target> {
-        Target target{gl::Texture(sampleCount > 0 ? GL_TEXTURE_2D_MULTISAMPLE : GL_TEXTURE_2D), gl::Framebuffer()};
-        target.texture.bind(0);
-        if (sampleCount > 0) {
-            SIMPLICIA_GL_CHECK(glTexImage2DMultisample(GL_TEXTURE_2D_MULTISAMPLE, sampleCount, internalFormat(options.format),
-                                                       w, h, GL_TRUE));
-        } else {
-            SIMPLICIA_GL_CHECK(glTexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(internalFormat(options.format)), w, h, 0,
-                                            GL_RGBA, GL_FLOAT, nullptr));
-            SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST));
-            SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST));
-            SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE));
-            SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE));
-            SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 0));
-        }
-        target.fbo.attachColor(target.texture);
-        if (Expected<void> ok = target.fbo.checkComplete(what); !ok) {
-            return std::unexpected(ok.error());
-        }
-        return target;
-    };
-    layerMsaa.reset();
-    layer.reset();
-    canvas.reset();
-    cpuLayer.reset();
-    if (wantSamples > 0) {
-        Expected<Target> t = makeTarget(wantSamples, "multisampled layer");
-        if (!t) {
-            return std::unexpected(t.error());
-        }
-        layerMsaa.emplace(std::move(*t));
-    }
-    for (auto [slot, what] : {std::pair{&layer, "layer"}, std::pair{&canvas, "canvas"}}) {
-        Expected<Target> t = makeTarget(0, what);
-        if (!t) {
-            return std::unexpected(t.error());
-        }
-        slot->emplace(std::move(*t));
-    }
-    width = w;
-    height = h;
-    samples = wantSamples;
-    format = options.format;
-    return {};
-}
-
-Expected<const gl::Texture*> GlRenderer::Impl::imageTexture(int index, const Image& image)
-{
-    if (image.empty()) {
-        return fail("image " + std::to_string(index) + " is empty");
-    }
-    if (image.width > maxTextureSize || image.height > maxTextureSize) {
-        return fail("image " + std::to_string(index) + " (" + std::to_string(image.width) + "x" +
-                    std::to_string(image.height) + ") is larger than GL_MAX_TEXTURE_SIZE " +
-                    std::to_string(maxTextureSize) + "; use --backend cpu");
-    }
-    if (textures.size() <= static_cast<std::size_t>(index)) {
-        textures.resize(static_cast<std::size_t>(index) + 1);
-    }
-    std::optional<CachedTexture>& slot = textures[static_cast<std::size_t>(index)];
-    const ImageKey key = keyOf(image);
-    if (!slot || !(slot->key == key)) {
-        slot.emplace();
-        slot->key = key;
-        slot->texture.bind(0);
-        SIMPLICIA_GL_CHECK(glPixelStorei(GL_UNPACK_ALIGNMENT, 4));
-        SIMPLICIA_GL_CHECK(glPixelStorei(GL_UNPACK_ROW_LENGTH, 0));
-        // Rows go up top-down as core holds them: texel row j is image row j, so v = y / height needs no flip.
-        SIMPLICIA_GL_CHECK(glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, image.width, image.height, 0, GL_RGBA, GL_FLOAT,
-                                        image.rgba.data()));
-        SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE));
-        SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE));
-        SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR));
-    }
-    slot->texture.bind(0);
-    const bool mip = options.mipmaps;
-    // MAX_LEVEL first: glGenerateMipmap only fills the levels up to it.
-    SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, mip ? 1000 : 0));
-    if (mip && !slot->hasMipmaps) {
-        SIMPLICIA_GL_CHECK(glGenerateMipmap(GL_TEXTURE_2D));
-        slot->hasMipmaps = true;
-    }
-    SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, mip ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR));
-    return &slot->texture;
-}
-
-void GlRenderer::Impl::uploadMesh(LayerMesh& mesh, const ForwardGrid& grid, std::span<const Vec2> positions,
-                                  int imageW, int imageH, std::uint64_t restGeneration)
-{
-    mesh.vao.bind();
-    auto toFloats = [&] {
-        positionData.resize(positions.size() * 2);
-        for (std::size_t i = 0; i < positions.size(); ++i) {
-            positionData[2 * i] = static_cast<float>(positions[i].x);
-            positionData[2 * i + 1] = static_cast<float>(positions[i].y);
-        }
-    };
-    mesh.vertexCount = positions.size();
-    if (restGeneration == 0) {
-        toFloats();
-        mesh.positions.upload(positionData.data(), positionData.size() * sizeof(float), GL_STREAM_DRAW);
-    } else {
-        if (restGeneration != mesh.restGeneration) {
-            toFloats();
-            mesh.fieldVao.bind();
-            mesh.restPositions.upload(positionData.data(), positionData.size() * sizeof(float), GL_STATIC_DRAW);
-            SIMPLICIA_GL_CHECK(glEnableVertexAttribArray(0));
-            SIMPLICIA_GL_CHECK(glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr));
-            SIMPLICIA_GL_CHECK(glDisableVertexAttribArray(1));
-            mesh.restGeneration = restGeneration;
-            mesh.vao.bind();
-        }
-        // The transform feedback pass fills it.
-        const std::size_t bytes = positions.size() * 2 * sizeof(float);
-        if (mesh.positions.size() != bytes) {
-            mesh.positions.upload(nullptr, bytes, GL_DYNAMIC_COPY);
-        }
-    }
-    mesh.positions.bind();
-    SIMPLICIA_GL_CHECK(glEnableVertexAttribArray(0));
-    SIMPLICIA_GL_CHECK(glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr));
-
-    // The rest lattice (hence uv) changes only when the clamp margin grows or the image changes.
-    std::vector<float>& uvData = uvScratch;
-    uvData.resize(grid.uv.size() * 2);
-    const double invW = 1.0 / imageW;
-    const double invH = 1.0 / imageH;
-    for (std::size_t i = 0; i < grid.uv.size(); ++i) {
-        uvData[2 * i] = static_cast<float>(grid.uv[i].x * invW);
-        uvData[2 * i + 1] = static_cast<float>(grid.uv[i].y * invH);
-    }
-    if (uvData != mesh.uvData) {
-        mesh.uvs.upload(uvData.data(), uvData.size() * sizeof(float), GL_STATIC_DRAW);
-        std::swap(mesh.uvData, uvData);
-    }
-    mesh.uvs.bind();
-    SIMPLICIA_GL_CHECK(glEnableVertexAttribArray(1));
-    SIMPLICIA_GL_CHECK(glVertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr));
-
-    // Indices depend only on the lattice's shape; they keep the rest order that folds are drawn in.
-    if (grid.generation != mesh.generation || grid.generation == 0 || grid.indices.size() != mesh.indexCount) {
-        mesh.indices.upload(grid.indices.data(), grid.indices.size() * sizeof(std::uint32_t), GL_STATIC_DRAW);
-        mesh.generation = grid.generation;
-        mesh.indexCount = grid.indices.size();
-    }
-    mesh.indices.bind();
 }
 
 void GlRenderer::Impl::warpPass(const LayerMesh& mesh, const gl::Texture& texture, bool multisample, Target& output,
@@ -611,81 +299,15 @@ Expected<void> GlRenderer::Impl::drawFrame(const Project& project, const Project
         const Image& image = images.images[imageIndex];
         const Placement placement = project.images[imageIndex].placement.value_or(Placement{});
         LayerMesh& mesh = meshes[li];
-
         if (project.defaults.mapping == Mapping::Inverse) {
-            // FBIM has no grid: warp on the CPU (core), then draw the layer 1:1 through the grid pass.
-            Clock::time_point start = Clock::now();
-            Image warped(width, height, glm::vec4(0.0f));
-            inverseWarp(TranslationField::inverseOf(frameLayer.pairs), image, placement, project.defaults.border,
-                        warped);
-            ForwardGrid quad;
-            quad.cols = 1;
-            quad.rows = 1;
-            quad.uv = {Vec2(0, 0), Vec2(width, 0), Vec2(0, height), Vec2(width, height)};
-            quad.rest = quad.uv;
-            quad.moved = quad.uv;
-            quad.indices = {0, 1, 3, 0, 3, 2};
-            timings.grid += msSince(start);
-            start = Clock::now();
-            if (!cpuLayer) {
-                cpuLayer.emplace(GL_TEXTURE_2D);
-            }
-            cpuLayer->bind(0);
-            SIMPLICIA_GL_CHECK(glPixelStorei(GL_UNPACK_ALIGNMENT, 4));
-            SIMPLICIA_GL_CHECK(glPixelStorei(GL_UNPACK_ROW_LENGTH, 0));
-            SIMPLICIA_GL_CHECK(
-                glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, width, height, 0, GL_RGBA, GL_FLOAT, warped.rgba.data()));
-            SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST));
-            SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST));
-            SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 0));
-            uploadMesh(mesh, quad, quad.moved, width, height);
-            timings.upload += msSince(start);
-            start = Clock::now();
-            warpPass(mesh, *cpuLayer, false, output);
-            if (!direct) {
-                accumulatePass(static_cast<float>(frameLayer.weight));
-            }
-            timings.draw += msSince(start);
+            drawInverseLayer(project, frameLayer, image, placement, mesh, output, direct);
             continue;
         }
-
-        Clock::time_point start = Clock::now();
-        if (warpCache.clipWide() != options.clipGrid) {
-            warpCache = WarpCache(GridKind::Adaptive, 0.25, options.clipGrid);
+        if (Expected<void> ok =
+                drawForwardLayer(project, images, frameLayer, image, cache, fieldEval, mesh, output, direct, total);
+            !ok) {
+            return ok;
         }
-        const bool shader = fieldEval == FieldEval::Shader;
-        const ForwardGrid* grid = nullptr;
-        std::span<const Vec2> positions;
-        if (shader) {
-            // The same lattice; the field is the vertex shader's. Folds are not counted (no moved positions here).
-            const WarpCache::Lattice lattice = cache.lattice(project, images, frameLayer);
-            grid = lattice.grid;
-            positions = lattice.placed;
-        } else {
-            grid = &cache.grid(project, images, frameLayer);
-            positions = grid->moved;
-            total.folded += countFoldedTriangles(*grid);
-        }
-        total.triangles += static_cast<std::int64_t>(grid->triangleCount());
-        timings.grid += msSince(start);
-
-        start = Clock::now();
-        Expected<const gl::Texture*> texture = imageTexture(frameLayer.imageIndex, image);
-        if (!texture) {
-            return std::unexpected(texture.error());
-        }
-        uploadMesh(mesh, *grid, positions, image.width, image.height, shader ? grid->generation : 0);
-        if (shader) {
-            mesh.pairs.upload(frameLayer.pairs);
-        }
-        timings.upload += msSince(start);
-
-        start = Clock::now();
-        warpPass(mesh, **texture, true, output, shader);
-        if (!direct) {
-            accumulatePass(static_cast<float>(frameLayer.weight));
-        }
-        timings.draw += msSince(start);
     }
     const Clock::time_point start = Clock::now();
     backgroundPass(canvasSpec.background);
@@ -694,10 +316,88 @@ Expected<void> GlRenderer::Impl::drawFrame(const Project& project, const Project
     if (stats != nullptr) {
         *stats = total;
     }
+    recordFrameTime(fieldEval);
+    return {};
+}
+
+void GlRenderer::Impl::drawInverseLayer(const Project& project, const ImageLayer& frameLayer, const Image& image,
+                                        const Placement& placement, LayerMesh& mesh, Target& output, bool direct)
+{
+    // FBIM has no grid: warp on the CPU (core), then draw the layer 1:1 through the grid pass.
+    Clock::time_point start = Clock::now();
+    Image warped(width, height, glm::vec4(0.0f));
+    inverseWarp(TranslationField::inverseOf(frameLayer.pairs), image, placement, project.defaults.border, warped);
+    ForwardGrid quad;
+    quad.cols = 1;
+    quad.rows = 1;
+    quad.uv = {Vec2(0, 0), Vec2(width, 0), Vec2(0, height), Vec2(width, height)};
+    quad.rest = quad.uv;
+    quad.moved = quad.uv;
+    quad.indices = {0, 1, 3, 0, 3, 2};
+    timings.grid += msSince(start);
+    start = Clock::now();
+    uploadCpuLayer(warped);
+    uploadMesh(mesh, quad, quad.moved, width, height);
+    timings.upload += msSince(start);
+    start = Clock::now();
+    warpPass(mesh, *cpuLayer, false, output);
+    if (!direct) {
+        accumulatePass(static_cast<float>(frameLayer.weight));
+    }
+    timings.draw += msSince(start);
+}
+
+Expected<void> GlRenderer::Impl::drawForwardLayer(const Project& project, const ProjectImages& images,
+                                                  const ImageLayer& frameLayer, const Image& image, WarpCache& cache,
+                                                  FieldEval fieldEval, LayerMesh& mesh, Target& output, bool direct,
+                                                  FrameStats& total)
+{
+    Clock::time_point start = Clock::now();
+    if (warpCache.clipWide() != options.clipGrid) {
+        warpCache = WarpCache(GridKind::Adaptive, 0.25, options.clipGrid);
+    }
+    const bool shader = fieldEval == FieldEval::Shader;
+    const ForwardGrid* grid = nullptr;
+    std::span<const Vec2> positions;
+    if (shader) {
+        // The same lattice; the field is the vertex shader's. Folds are not counted (no moved positions here).
+        const WarpCache::Lattice lattice = cache.lattice(project, images, frameLayer);
+        grid = lattice.grid;
+        positions = lattice.placed;
+    } else {
+        grid = &cache.grid(project, images, frameLayer);
+        positions = grid->moved;
+        total.folded += countFoldedTriangles(*grid);
+    }
+    total.triangles += static_cast<std::int64_t>(grid->triangleCount());
+    timings.grid += msSince(start);
+
+    start = Clock::now();
+    Expected<const gl::Texture*> texture = imageTexture(frameLayer.imageIndex, image);
+    if (!texture) {
+        return std::unexpected(texture.error());
+    }
+    uploadMesh(mesh, *grid, positions, image.width, image.height, shader ? grid->generation : 0);
+    if (shader) {
+        mesh.pairs.upload(frameLayer.pairs);
+    }
+    timings.upload += msSince(start);
+
+    start = Clock::now();
+    warpPass(mesh, **texture, true, output, shader);
+    if (!direct) {
+        accumulatePass(static_cast<float>(frameLayer.weight));
+    }
+    timings.draw += msSince(start);
+    return {};
+}
+
+// The first frame of each mode warms it up (lattice and cache builds, texture uploads, shader JIT); the second is
+// the one compared.
+void GlRenderer::Impl::recordFrameTime(FieldEval fieldEval)
+{
     fieldUsed = fieldEval;
     if (options.fieldEval == FieldEval::Auto && autoFrames < 4) {
-        // The first frame of each mode warms it up (lattice and cache builds, texture uploads, shader JIT); the
-        // second is the one compared.
         const double ms = timings.grid + timings.upload + timings.draw;
         if (autoFrames == 1) {
             autoCpuMs = ms;
@@ -706,7 +406,6 @@ Expected<void> GlRenderer::Impl::drawFrame(const Project& project, const Project
         }
         ++autoFrames;
     }
-    return {};
 }
 
 FieldEval GlRenderer::Impl::frameFieldEval() const
@@ -849,7 +548,7 @@ const GlTimings& GlRenderer::lastTimings() const
 
 int GlRenderer::effectiveSamples() const
 {
-    return samplesFor(m_impl->options, m_impl->maxSamples);
+    return Impl::samplesFor(m_impl->options, m_impl->maxSamples);
 }
 
 FieldEval GlRenderer::fieldEvalUsed() const
