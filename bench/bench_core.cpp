@@ -42,8 +42,10 @@ Image gradientImage(int w, int h)
     Image img(w, h);
     for (int y = 0; y < h; ++y) {
         for (int x = 0; x < w; ++x) {
-            img.set(x, y, glm::vec4(static_cast<float>(x) / static_cast<float>(w), static_cast<float>(y) / static_cast<float>(h),
-                                    ((x / 16 + y / 16) % 2) ? 1.0f : 0.2f, 1.0f));
+            img.set(x, y,
+                    glm::vec4(static_cast<float>(x) / static_cast<float>(w),
+                              static_cast<float>(y) / static_cast<float>(h), ((x / 16 + y / 16) % 2) ? 1.0f : 0.2f,
+                              1.0f));
         }
     }
     return img;
@@ -65,14 +67,12 @@ void BM_Field(benchmark::State& state)
         field.evaluate(pts, out);
         benchmark::DoNotOptimize(out.data());
     }
-    state.counters["vertices/s"] = benchmark::Counter(static_cast<double>(pts.size()) * static_cast<double>(state.iterations()),
-                                                      benchmark::Counter::kIsRate);
+    state.counters["vertices/s"] =
+        benchmark::Counter(static_cast<double>(pts.size()) * static_cast<double>(state.iterations()),
+                           benchmark::Counter::kIsRate);
     state.SetLabel(std::string(simplexKindName(kind)) + " x" + std::to_string(features));
 }
-BENCHMARK(BM_Field)
-    ->ArgsProduct({{1, 2, 3}, {1, 10, 100}})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+BENCHMARK(BM_Field)->ArgsProduct({{1, 2, 3}, {1, 10, 100}})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 Project stillProject(Mapping mapping)
 {
@@ -138,7 +138,8 @@ void BM_Still1024Parts(benchmark::State& state)
     double area = 0.0; // of the moved triangles, in canvas pixels (over the canvas and the margin)
     for (std::size_t t = 0; t < grid.triangleCount(); ++t) {
         area += std::abs(signedArea2(grid.moved[grid.indices[3 * t]], grid.moved[grid.indices[3 * t + 1]],
-                                     grid.moved[grid.indices[3 * t + 2]])) / 2.0;
+                                     grid.moved[grid.indices[3 * t + 2]])) /
+                2.0;
     }
     state.counters["area Mpx"] = area * 1e-6;
     state.SetLabel(state.range(0) == 3 ? "raster only, uniform 4 px grid" : "raster only, adaptive grid");

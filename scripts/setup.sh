@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
     # toolchain
-    build-essential cmake pkg-config
+    build-essential cmake pkg-config clang-format-14
     # core
     libglm-dev libopenimageio-dev openimageio-tools nlohmann-json3-dev libcli11-dev
     # tests and benchmarks

@@ -38,8 +38,7 @@ struct ImageClipboard::Impl {
 
 ImageClipboard::ImageClipboard()
     : m_impl(std::make_unique<Impl>())
-{
-}
+{}
 
 ImageClipboard::~ImageClipboard()
 {
@@ -141,8 +140,8 @@ Expected<void> ImageClipboard::offerPng(std::vector<unsigned char> png)
     m_impl->halt();
     std::promise<std::string> started;
     std::future<std::string> result = started.get_future();
-    m_impl->worker = std::thread(serve, std::move(png), std::move(started), std::ref(m_impl->stop),
-                                 std::ref(m_impl->owning));
+    m_impl->worker =
+        std::thread(serve, std::move(png), std::move(started), std::ref(m_impl->stop), std::ref(m_impl->owning));
     if (result.wait_for(std::chrono::seconds(5)) != std::future_status::ready) {
         m_impl->halt();
         return fail("the X server did not answer within 5 s");

@@ -20,8 +20,7 @@ Document::Document(Project project, std::filesystem::path path)
     : m_project(std::move(project))
     , m_saved(m_project)
     , m_path(std::move(path))
-{
-}
+{}
 
 Expected<void> validateProject(const Project& project)
 {
@@ -78,8 +77,8 @@ std::string imageIdForFile(const std::filesystem::path& file)
 {
     std::string id = file.stem().string();
     for (char& c : id) {
-        const bool keep = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' ||
-                          c == '_';
+        const bool keep =
+            (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' || c == '_';
         if (!keep) {
             c = '_';
         }
@@ -97,8 +96,7 @@ Feature* findFeature(Project& project, const std::string& id)
 
 History::History(std::size_t limit)
     : m_limit(std::max<std::size_t>(limit, 1))
-{
-}
+{}
 
 Expected<void> History::execute(Document& document, const Command& command)
 {

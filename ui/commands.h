@@ -87,8 +87,7 @@ public:
 protected:
     explicit DragCommand(std::uint64_t dragId)
         : m_dragId(dragId)
-    {
-    }
+    {}
 
 private:
     std::uint64_t m_dragId;
@@ -292,7 +291,7 @@ private:
 /// `from`), interpolation and motion; or a blend key's weights and interpolation.
 struct KeyClip {
     bool blend = false;
-    std::string track;   ///< where it was copied from
+    std::string track;    ///< where it was copied from
     GeometryKey geometry; ///< !blend
     BlendKey weights;     ///< blend
 };

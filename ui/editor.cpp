@@ -35,7 +35,8 @@ namespace {
 class ImGuiSession {
 public:
     explicit ImGuiSession(Editor& e)
-        : m_editor(e), m_iniPath((settingsFolder() / "imgui.ini").string())
+        : m_editor(e)
+        , m_iniPath((settingsFolder() / "imgui.ini").string())
     {
         IMGUI_CHECKVERSION();
         ImGui::CreateContext();
@@ -102,8 +103,8 @@ void prepareDefaultFramebuffer(int width, int height)
     using Viewport = void (*)(int x, int y, int w, int h);
     using ClearColor = void (*)(float r, float g, float b, float a);
     using Clear = void (*)(unsigned mask);
-    constexpr unsigned kFramebuffer = 0x8D40;     // GL_FRAMEBUFFER
-    constexpr unsigned kColorBufferBit = 0x4000;  // GL_COLOR_BUFFER_BIT
+    constexpr unsigned kFramebuffer = 0x8D40;    // GL_FRAMEBUFFER
+    constexpr unsigned kColorBufferBit = 0x4000; // GL_COLOR_BUFFER_BIT
     static const auto bind = reinterpret_cast<BindFramebuffer>(glfwGetProcAddress("glBindFramebuffer"));
     static const auto viewport = reinterpret_cast<Viewport>(glfwGetProcAddress("glViewport"));
     static const auto clearColor = reinterpret_cast<ClearColor>(glfwGetProcAddress("glClearColor"));
@@ -368,8 +369,7 @@ int runEditor(const EditorOptions& options)
         auto result = GlRenderer::createInCurrentContext(GlOptions{true, kResultMsaa});
         auto source = GlRenderer::createInCurrentContext(GlOptions{true, 0});
         if (!result || !source) {
-            std::fprintf(stderr, "simplicia: edit: %s\n",
-                         (!result ? result.error() : source.error()).message.c_str());
+            std::fprintf(stderr, "simplicia: edit: %s\n", (!result ? result.error() : source.error()).message.c_str());
             return 2;
         }
         e.resultRenderer = std::move(*result);

@@ -326,13 +326,11 @@ void openBrowser(Editor& e, BrowserMode mode)
     } else if (e.browser.folder.empty()) {
         e.browser.folder = std::filesystem::current_path(ec);
     }
-    std::string name = mode == BrowserMode::SaveAs
-                           ? (e.doc.path().empty() ? std::string("untitled.simplicia.json")
-                                                   : e.doc.path().filename().string())
-                           : std::string();
+    std::string name = mode == BrowserMode::SaveAs ? (e.doc.path().empty() ? std::string("untitled.simplicia.json")
+                                                                           : e.doc.path().filename().string())
+                                                   : std::string();
     std::snprintf(e.browser.fileName, sizeof e.browser.fileName, "%s", name.c_str());
 }
-
 
 void requestQuit(Editor& e)
 {

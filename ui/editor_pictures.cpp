@@ -68,15 +68,16 @@ void computeOverlays(Editor& e)
     }
     for (const ImageLayer& layer : frameLayers(p, e.time)) {
         const Image& tex = e.images->images[static_cast<std::size_t>(layer.imageIndex)];
-        const Placement placement = p.images[static_cast<std::size_t>(layer.imageIndex)].placement.value_or(Placement{});
+        const Placement placement =
+            p.images[static_cast<std::size_t>(layer.imageIndex)].placement.value_or(Placement{});
         const TranslationField field(layer.pairs);
         if (e.showGrid) {
             // A coarser lattice for looking at: every line of a 4 px grid would be a grey fog.
             const double spacing = std::max(p.defaults.gridSpacing, 16.0);
             ForwardGrid grid;
             if (p.defaults.mapping == Mapping::Flow) {
-                grid = makeGridLattice(tex.width, tex.height, e.images->canvas.width, e.images->canvas.height, placement,
-                                       GridOptions{spacing, Border::Transparent}, 0);
+                grid = makeGridLattice(tex.width, tex.height, e.images->canvas.width, e.images->canvas.height,
+                                       placement, GridOptions{spacing, Border::Transparent}, 0);
                 moveGridByFlow(grid, placement, layer.pairs);
             } else {
                 grid = buildForwardGrid(tex.width, tex.height, e.images->canvas.width, e.images->canvas.height,
@@ -105,9 +106,9 @@ void computeOverlays(Editor& e)
             const ForwardGrid& grid = e.overlayCache.grid(p, *e.images, layer);
             for (std::size_t t = 0; t + 2 < grid.indices.size(); t += 3) {
                 if (isFolded(grid, t) && e.foldTriangles.size() < 3 * 200000) {
-                    e.foldTriangles.insert(e.foldTriangles.end(), {grid.moved[grid.indices[t]],
-                                                                   grid.moved[grid.indices[t + 1]],
-                                                                   grid.moved[grid.indices[t + 2]]});
+                    e.foldTriangles.insert(e.foldTriangles.end(),
+                                           {grid.moved[grid.indices[t]], grid.moved[grid.indices[t + 1]],
+                                            grid.moved[grid.indices[t + 2]]});
                 }
             }
         }
@@ -220,7 +221,6 @@ Expected<void> writeCapture(Editor& e, const std::filesystem::path& path)
     }
     return writeImage(path, *picture);
 }
-
 
 void copyFrameToClipboard(Editor& e)
 {

@@ -128,8 +128,7 @@ void drawUnsavedPrompt(Editor& e)
                 e.quit = true;
             }
         };
-        if (ImGui::Button("Save (Enter)", ImVec2(130.0f, 0.0f)) || promptKey(GLFW_KEY_ENTER) ||
-            promptKey(GLFW_KEY_S)) {
+        if (ImGui::Button("Save (Enter)", ImVec2(130.0f, 0.0f)) || promptKey(GLFW_KEY_ENTER) || promptKey(GLFW_KEY_S)) {
             ImGui::CloseCurrentPopup();
             if (e.doc.path().empty()) {
                 saveAs(e); // the action goes on once the project is saved (trySave)

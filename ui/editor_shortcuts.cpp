@@ -63,37 +63,68 @@ void handlePlainShortcut(Editor& e, int key, bool shift)
             togglePlay(e);
         }
         break;
-    case GLFW_KEY_LEFT: seekFrame(e, currentFrame(e) - 1); break;
-    case GLFW_KEY_RIGHT: seekFrame(e, currentFrame(e) + 1); break;
-    case GLFW_KEY_HOME: seekFrame(e, 0); break;
-    case GLFW_KEY_END: seekFrame(e, e.doc.project().frameCount() - 1); break;
-    case GLFW_KEY_K: keySelection(e); break;
-    case GLFW_KEY_O: e.onionSkin = !e.onionSkin; break;
-    case GLFW_KEY_C: e.showCurves = !e.showCurves; break;
+    case GLFW_KEY_LEFT:
+        seekFrame(e, currentFrame(e) - 1);
+        break;
+    case GLFW_KEY_RIGHT:
+        seekFrame(e, currentFrame(e) + 1);
+        break;
+    case GLFW_KEY_HOME:
+        seekFrame(e, 0);
+        break;
+    case GLFW_KEY_END:
+        seekFrame(e, e.doc.project().frameCount() - 1);
+        break;
+    case GLFW_KEY_K:
+        keySelection(e);
+        break;
+    case GLFW_KEY_O:
+        e.onionSkin = !e.onionSkin;
+        break;
+    case GLFW_KEY_C:
+        e.showCurves = !e.showCurves;
+        break;
     case GLFW_KEY_ESCAPE:
         e.pending.clear();
         e.placingSourceFor.clear();
         break;
-    case GLFW_KEY_V: e.tool = Tool::Select; e.pending.clear(); break;
-    case GLFW_KEY_P: e.tool = Tool::Point; e.pending.clear(); break;
-    case GLFW_KEY_L: e.tool = Tool::Line; e.pending.clear(); break;
-    case GLFW_KEY_T: e.tool = Tool::Triangle; e.pending.clear(); break;
-    case GLFW_KEY_F: shift ? fitCanvas(e) : fitFace(e); break;
+    case GLFW_KEY_V:
+        e.tool = Tool::Select;
+        e.pending.clear();
+        break;
+    case GLFW_KEY_P:
+        e.tool = Tool::Point;
+        e.pending.clear();
+        break;
+    case GLFW_KEY_L:
+        e.tool = Tool::Line;
+        e.pending.clear();
+        break;
+    case GLFW_KEY_T:
+        e.tool = Tool::Triangle;
+        e.pending.clear();
+        break;
+    case GLFW_KEY_F:
+        shift ? fitCanvas(e) : fitFace(e);
+        break;
     case GLFW_KEY_H:
         e.showHandles = !e.showHandles;
         e.status = e.showHandles ? "handles shown (H hides them)" : "handles hidden (H shows them)";
         break;
-    case GLFW_KEY_1: actualSize(e); break;
+    case GLFW_KEY_1:
+        actualSize(e);
+        break;
     case GLFW_KEY_TAB:
         e.viewMode = e.viewMode == ViewMode::SideBySide ? ViewMode::Source
-                     : e.viewMode == ViewMode::Source    ? ViewMode::Result
-                                                         : ViewMode::SideBySide;
+                     : e.viewMode == ViewMode::Source   ? ViewMode::Result
+                                                        : ViewMode::SideBySide;
         break;
     case GLFW_KEY_G:
         e.showGrid = !e.showGrid;
         e.renderedProject.reset();
         break;
-    default: break;
+    default:
+        break;
     }
 }
 

@@ -41,11 +41,11 @@ struct FileBrowserState {
     BrowserMode mode = BrowserMode::Open;
     std::filesystem::path folder;
     char fileName[512] = {};
-    std::string error;          ///< why the last Open / Save did not happen, shown in the browser
-    std::string loggedError;    ///< --test-log: the error last printed
-    bool shown = false;         ///< --test-log: the browser was drawn last frame
-    bool focusName = false;     ///< give the name field the keyboard (after a change of folder) ...
-    bool selectName = false;    ///< ... with its text selected
+    std::string error;                    ///< why the last Open / Save did not happen, shown in the browser
+    std::string loggedError;              ///< --test-log: the error last printed
+    bool shown = false;                   ///< --test-log: the browser was drawn last frame
+    bool focusName = false;               ///< give the name field the keyboard (after a change of folder) ...
+    bool selectName = false;              ///< ... with its text selected
     std::filesystem::path confirmReplace; ///< Save as: the existing file a second Save replaces
 };
 
@@ -59,8 +59,8 @@ enum class AfterPrompt { None, Quit, Open };
 /// A typed value of a numeric field (Ctrl+click or double-click to type), applied as one command when the field
 /// is left (Enter, Tab, a click elsewhere); Esc drops it (numeric_field.cpp).
 struct HeldField {
-    unsigned id = 0;                      ///< the ImGui item being typed into
-    std::function<void(Editor&)> apply;   ///< runs the command with the typed value
+    unsigned id = 0;                    ///< the ImGui item being typed into
+    std::function<void(Editor&)> apply; ///< runs the command with the typed value
 };
 
 /// A vertex handle under the mouse or being dragged.
@@ -82,50 +82,50 @@ struct Editor {
     // Timeline (panel_timeline.cpp).
     bool playing = false;
     bool loop = true;
-    bool autoKey = true;              ///< moving a target at a time without a key adds one there
-    bool onionSkin = false;           ///< the previous and next keys' targets, faint, in the result pane
-    double playOrigin = 0.0;          ///< the time playback started from
-    double playStartSeconds = 0.0;    ///< glfwGetTime() then; the playhead follows the wall clock
+    bool autoKey = true;           ///< moving a target at a time without a key adds one there
+    bool onionSkin = false;        ///< the previous and next keys' targets, faint, in the result pane
+    double playOrigin = 0.0;       ///< the time playback started from
+    double playStartSeconds = 0.0; ///< glfwGetTime() then; the playhead follows the wall clock
     std::optional<std::pair<std::string, double>> selectedKey; ///< track (kBlendTrack: blend) and key time
-    std::optional<KeyClip> keyClip;   ///< the key Ctrl+C copied
-    bool showCurves = false;          ///< the timeline shows the warp and dissolve curves instead of the tracks
-    TimelineCurves curves;            ///< ... computed for this project and selection
+    std::optional<KeyClip> keyClip;                            ///< the key Ctrl+C copied
+    bool showCurves = false; ///< the timeline shows the warp and dissolve curves instead of the tracks
+    TimelineCurves curves;   ///< ... computed for this project and selection
     std::optional<Project> curveProject;
     std::vector<std::string> curveSelection;
-    std::string keyDragTrack;         ///< the key being dragged in time ...
-    double keyDragTime = 0.0;         ///< ... where it is now
-    std::uint64_t keyDragId = 0;      ///< 0: no key drag
+    std::string keyDragTrack;    ///< the key being dragged in time ...
+    double keyDragTime = 0.0;    ///< ... where it is now
+    std::uint64_t keyDragId = 0; ///< 0: no key drag
     bool scrubbing = false;
-    std::string keyMenuTrack;         ///< the key the right-click menu edits
+    std::string keyMenuTrack; ///< the key the right-click menu edits
     double keyMenuTime = 0.0;
     std::uint64_t timelineFieldDragId = 0;
-    double renderedTime = -1.0;       ///< the time the result texture shows
+    double renderedTime = -1.0; ///< the time the result texture shows
 
     // Autosave and recovery (recovery.h).
     double lastAutosave = -1.0;           ///< steady-clock seconds of the last autosave (< 0: none yet)
     std::optional<Project> autosaved;     ///< what the recovery file holds
     std::optional<Project> recoveryOffer; ///< a recovered project the start-up prompt offers
     bool recoveryPromptPending = false;
-    double loggedTime = -1.0;             ///< --test-log: the playhead last printed
+    double loggedTime = -1.0; ///< --test-log: the playhead last printed
 
     // Export (panel_export.cpp).
     bool exportOpen = false;
-    bool exportStill = false;             ///< the dialog exports the current frame
-    int exportFormat = 0;                 ///< video: mp4, webm, gif, png sequence; still: png, jpg, tif, exr
+    bool exportStill = false; ///< the dialog exports the current frame
+    int exportFormat = 0;     ///< video: mp4, webm, gif, png sequence; still: png, jpg, tif, exr
     char exportPath[1024] = {};
     int exportWidth = 0;
     int exportHeight = 0;
     double exportFps = 0.0;
     int exportQuality = 75;
     std::unique_ptr<ExportJob> exportJob;
-    bool exportReported = false;          ///< the finished job's result went to the status bar
-    std::int64_t exportLogged = -1;       ///< --test-log: the progress last printed
+    bool exportReported = false;                          ///< the finished job's result went to the status bar
+    std::int64_t exportLogged = -1;                       ///< --test-log: the progress last printed
     ExportQuestion exportQuestion = ExportQuestion::None; ///< asked in place of the Export button
-    int exportQuestionFrame = 0;          ///< the ImGui frame it was asked in (its keys answer from the next one)
+    int exportQuestionFrame = 0;            ///< the ImGui frame it was asked in (its keys answer from the next one)
     bool exportConfirmedNoDuration = false; ///< a one-frame video of a project without duration was asked for
     std::filesystem::path exportConfirmedReplace; ///< the existing output the user chose to replace
-    std::string exportNoticeLogged;       ///< --test-log: the size notice last printed
-    std::shared_ptr<struct FoldScan> foldScan; ///< the clip's folded triangles per frame (panel_export.cpp)
+    std::string exportNoticeLogged;               ///< --test-log: the size notice last printed
+    std::shared_ptr<struct FoldScan> foldScan;    ///< the clip's folded triangles per frame (panel_export.cpp)
     bool foldScanLogged = false;
 
     // The clipboard (clipboard_x11.h): the frame Ctrl+Shift+C copied, offered until another client takes it.
@@ -141,78 +141,78 @@ struct Editor {
     // Pictures. The result renderer draws the live warp; the source renderer draws the chosen image unwarped.
     std::unique_ptr<GlRenderer> resultRenderer;
     std::unique_ptr<GlRenderer> sourceRenderer;
-    std::optional<ProjectImages> images;           ///< decoded images of the project (nullopt: none or failed)
-    std::vector<ProjectImage> loadedImageList;     ///< what `images` was decoded from
+    std::optional<ProjectImages> images;       ///< decoded images of the project (nullopt: none or failed)
+    std::vector<ProjectImage> loadedImageList; ///< what `images` was decoded from
     std::filesystem::path loadedBaseDir;
-    std::optional<Project> renderedProject;        ///< what the result texture shows
-    bool renderedPreview = false;                  ///< ... drawn as a drag preview (no MSAA)
-    std::optional<Project> renderedSourceProject;  ///< what the source texture shows
+    std::optional<Project> renderedProject;       ///< what the result texture shows
+    bool renderedPreview = false;                 ///< ... drawn as a drag preview (no MSAA)
+    std::optional<Project> renderedSourceProject; ///< what the source texture shows
     FrameStats stats;
     std::vector<std::string> mirrored; ///< flow mapping: features that drop out of the shown frame (their map mirrors)
     GlTimings timings;
     double warpMs = 0.0;
-    double frameMs = 0.0;   ///< one frame's work: pictures, panels, present (not the wait for input)
-    double uiMs = 0.0;      ///< building the panels (includes the commands a drag runs)
-    double presentMs = 0.0; ///< ImGui's draw and the buffer swap
+    double frameMs = 0.0;          ///< one frame's work: pictures, panels, present (not the wait for input)
+    double uiMs = 0.0;             ///< building the panels (includes the commands a drag runs)
+    double presentMs = 0.0;        ///< ImGui's draw and the buffer swap
     std::uint64_t resultDraws = 0; ///< how many times the result was drawn (for SIMPLICIA_FRAME_LOG)
 
     // Overlays, computed with the result when they are on.
     bool showHandles = true;
     bool showGrid = false;
     bool showFolds = true;
-    std::vector<Vec2> gridLines;      ///< pairs of canvas points
-    std::vector<Vec2> foldTriangles;  ///< triples of canvas points
-    std::vector<Vec2> foldMarks;      ///< centres of the 24 px canvas cells with folded triangles (ringed)
-    WarpCache overlayCache;           ///< the renderer's lattice, for outlining folded triangles
+    std::vector<Vec2> gridLines;     ///< pairs of canvas points
+    std::vector<Vec2> foldTriangles; ///< triples of canvas points
+    std::vector<Vec2> foldMarks;     ///< centres of the 24 px canvas cells with folded triangles (ringed)
+    WarpCache overlayCache;          ///< the renderer's lattice, for outlining folded triangles
 
     // Canvas interaction.
     Tool tool = Tool::Select;
     ViewMode viewMode = ViewMode::SideBySide;
     View view;
-    bool fitPending = true;           ///< fit the view at the next draw ...
-    bool fitWholeCanvas = false;      ///< ... to the whole canvas (Shift+F), else to the face when there is one (F)
-    bool viewFitted = false;          ///< the view is a fit (a new pane size, as Tab gives, fits it again) ...
-    Vec2 fittedPaneSize{0.0};         ///< ... of a pane this size; zoom, pan and 1:1 end it
+    bool fitPending = true;      ///< fit the view at the next draw ...
+    bool fitWholeCanvas = false; ///< ... to the whole canvas (Shift+F), else to the face when there is one (F)
+    bool viewFitted = false;     ///< the view is a fit (a new pane size, as Tab gives, fits it again) ...
+    Vec2 fittedPaneSize{0.0};    ///< ... of a pane this size; zoom, pan and 1:1 end it
     Vec2 paneSize{0.0};
     Vec2 sourcePaneMin{-1.0}; ///< screen top-left of each pane this frame (-1: not shown)
     Vec2 resultPaneMin{-1.0};
-    int sourceImage = 0;              ///< index into project.images shown in the source pane
+    int sourceImage = 0; ///< index into project.images shown in the source pane
     std::vector<std::string> selection;
     std::set<std::string> hiddenGroups; ///< groups whose simplices the canvas does not show (view state, not saved)
     std::set<std::string> lockedGroups; ///< groups whose handles the canvas does not let move or select
-    std::vector<Vec2> pending;        ///< canvas points of the feature being placed
-    std::string placingSourceFor;     ///< non-empty: the clicks place this feature's source on the shown image
+    std::vector<Vec2> pending;          ///< canvas points of the feature being placed
+    std::string placingSourceFor;       ///< non-empty: the clicks place this feature's source on the shown image
     std::optional<HandleHit> hover;
     std::optional<HandleHit> drag;
     std::uint64_t dragId = 0;
-    Vec2 dragGrab{0.0};               ///< handle position minus the mouse, in canvas pixels
-    bool dragWhole = false;           ///< Shift+drag: the handle's whole simplex moves
-    Vec2 dragStartPoint{0.0};         ///< canvas point where a whole-simplex drag started
+    Vec2 dragGrab{0.0};                  ///< handle position minus the mouse, in canvas pixels
+    bool dragWhole = false;              ///< Shift+drag: the handle's whole simplex moves
+    Vec2 dragStartPoint{0.0};            ///< canvas point where a whole-simplex drag started
     std::vector<Vec2> dragStartVertices; ///< the simplex's vertices then (image pixels for a source)
-    std::optional<Vec2> boxStart;     ///< canvas point where a box selection started
+    std::optional<Vec2> boxStart;        ///< canvas point where a box selection started
     Pane boxPane = Pane::Source;
-    std::uint64_t widgetDragId = 0;   ///< the undo step of the numeric field being dragged (0: none)
-    unsigned widgetActiveId = 0;      ///< ... and its ImGui item: another item starts another step
+    std::uint64_t widgetDragId = 0;     ///< the undo step of the numeric field being dragged (0: none)
+    unsigned widgetActiveId = 0;        ///< ... and its ImGui item: another item starts another step
     std::optional<HeldField> heldField; ///< a value being typed into a numeric field
-    char idField[256] = {};           ///< the properties panel's id and group fields
+    char idField[256] = {};             ///< the properties panel's id and group fields
     char groupField[256] = {};
-    std::string fieldsShow;           ///< the feature id and group the fields were filled from
+    std::string fieldsShow; ///< the feature id and group the fields were filled from
     bool panning = false;
-    double mirrorAxis = -1.0;         ///< canvas x; < 0: the canvas centre
+    double mirrorAxis = -1.0; ///< canvas x; < 0: the canvas centre
 
     // Messages, files, closing.
-    std::string error;                ///< shown in a popup until dismissed
+    std::string error; ///< shown in a popup until dismissed
     bool errorPopupPending = false;
-    std::string status;               ///< last notice in the status bar
+    std::string status; ///< last notice in the status bar
     FileBrowserState browser;
-    bool closePrompt = false;         ///< the unsaved-changes prompt is asked for ...
-    AfterPrompt afterPrompt = AfterPrompt::None;     ///< ... for quitting or opening these files
+    bool closePrompt = false;                    ///< the unsaved-changes prompt is asked for ...
+    AfterPrompt afterPrompt = AfterPrompt::None; ///< ... for quitting or opening these files
     std::vector<std::filesystem::path> pendingOpen;
-    std::string loggedError;          ///< --test-log: the error popup's text last printed
+    std::string loggedError;                        ///< --test-log: the error popup's text last printed
     std::map<std::string, std::string> testLogLast; ///< --test-log: the lines last printed, by what they show
-    bool quit = false;                ///< leave the main loop
-    bool shortcutsOpen = false;       ///< Help > Shortcuts is shown
-    std::string title;                ///< the window title last set
+    bool quit = false;                              ///< leave the main loop
+    bool shortcutsOpen = false;                     ///< Help > Shortcuts is shown
+    std::string title;                              ///< the window title last set
 };
 
 // Actions (editor_actions.cpp; the clipboard copy in editor_pictures.cpp).

@@ -19,9 +19,9 @@ struct ExportRequest {
     std::filesystem::path output; ///< .mp4, .webm, .gif, DIR/frame_%04d.png, or a still (.png .jpg .tif .exr)
     int width = 0;                ///< 0: the canvas size
     int height = 0;
-    double fps = 0.0;             ///< 0: the project's
+    double fps = 0.0; ///< 0: the project's
     int quality = 75;
-    bool still = false;           ///< one frame at `time`
+    bool still = false; ///< one frame at `time`
     double time = 0.0;
 };
 

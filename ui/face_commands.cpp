@@ -7,12 +7,11 @@ namespace simplicia::ui {
 
 AddFace::AddFace(std::vector<std::string> imageIds, std::vector<std::vector<Vec2>> landmarks, int canvasWidth,
                  int canvasHeight)
-    : m_imageIds(std::move(imageIds)),
-      m_landmarks(std::move(landmarks)),
-      m_canvasWidth(canvasWidth),
-      m_canvasHeight(canvasHeight)
-{
-}
+    : m_imageIds(std::move(imageIds))
+    , m_landmarks(std::move(landmarks))
+    , m_canvasWidth(canvasWidth)
+    , m_canvasHeight(canvasHeight)
+{}
 
 Expected<void> AddFace::apply(Project& project) const
 {
@@ -20,9 +19,10 @@ Expected<void> AddFace::apply(Project& project) const
 }
 
 ExaggerateFace::ExaggerateFace(std::vector<Vec2> mean, faces::ExaggerateOptions options, std::uint64_t dragId)
-    : DragCommand(dragId), m_mean(std::move(mean)), m_options(std::move(options))
-{
-}
+    : DragCommand(dragId)
+    , m_mean(std::move(mean))
+    , m_options(std::move(options))
+{}
 
 Expected<void> ExaggerateFace::apply(Project& project) const
 {

@@ -98,8 +98,7 @@ void insertCopies(Project& project, std::vector<Feature> copies, std::size_t aft
 AddFeature::AddFeature(Feature feature, std::optional<std::size_t> index)
     : m_feature(std::move(feature))
     , m_index(index)
-{
-}
+{}
 
 std::string AddFeature::resolvedId(const Project& project) const
 {
@@ -122,8 +121,7 @@ Expected<void> AddFeature::apply(Project& project) const
 
 AddImage::AddImage(ProjectImage image)
     : m_image(std::move(image))
-{
-}
+{}
 
 std::string AddImage::resolvedId(const Project& project) const
 {
@@ -156,17 +154,15 @@ Expected<void> AddImage::apply(Project& project) const
 
 DeleteFeatures::DeleteFeatures(std::vector<std::string> ids)
     : m_ids(std::move(ids))
-{
-}
+{}
 
 Expected<void> DeleteFeatures::apply(Project& project) const
 {
     if (auto ok = checkIds(project, m_ids); !ok) {
         return ok;
     }
-    std::erase_if(project.features, [&](const Feature& f) {
-        return std::find(m_ids.begin(), m_ids.end(), f.id) != m_ids.end();
-    });
+    std::erase_if(project.features,
+                  [&](const Feature& f) { return std::find(m_ids.begin(), m_ids.end(), f.id) != m_ids.end(); });
     return {};
 }
 
@@ -177,8 +173,7 @@ MoveVertices::MoveVertices(std::vector<VertexMove> moves, double t, std::uint64_
     , m_moves(std::move(moves))
     , m_t(t)
     , m_autoKey(autoKey)
-{
-}
+{}
 
 Expected<void> MoveVertices::apply(Project& project) const
 {
@@ -199,8 +194,8 @@ Expected<void> MoveVertices::apply(Project& project) const
         }
         const auto v = static_cast<std::size_t>(ref.vertex);
         if (ref.role == Role::Source) {
-            auto it = std::find_if(f->source.begin(), f->source.end(),
-                                   [&](const auto& s) { return s.first == ref.imageId; });
+            auto it =
+                std::find_if(f->source.begin(), f->source.end(), [&](const auto& s) { return s.first == ref.imageId; });
             if (it == f->source.end()) {
                 return fail("feature \"" + ref.featureId + "\" has no source on image \"" + ref.imageId + "\"");
             }
@@ -211,7 +206,8 @@ Expected<void> MoveVertices::apply(Project& project) const
                 moved.v[i] = it->second[i];
             }
             if (const std::string_view why = validateSource(moved); !why.empty()) {
-                return fail("feature \"" + ref.featureId + "\": source on \"" + ref.imageId + "\": " + std::string(why));
+                return fail("feature \"" + ref.featureId + "\": source on \"" + ref.imageId +
+                            "\": " + std::string(why));
             }
             continue;
         }
@@ -250,8 +246,7 @@ SetSource::SetSource(std::string featureId, std::string imageId, std::optional<s
     : m_featureId(std::move(featureId))
     , m_imageId(std::move(imageId))
     , m_vertices(std::move(vertices))
-{
-}
+{}
 
 Expected<void> SetSource::apply(Project& project) const
 {
@@ -291,8 +286,7 @@ SetFeatureWeight::SetFeatureWeight(std::string featureId, std::optional<WeightKe
     : DragCommand(dragId)
     , m_featureId(std::move(featureId))
     , m_weight(weight)
-{
-}
+{}
 
 Expected<void> SetFeatureWeight::apply(Project& project) const
 {
@@ -312,8 +306,7 @@ Expected<void> SetFeatureWeight::apply(Project& project) const
 SetDefaults::SetDefaults(Defaults defaults, std::uint64_t dragId)
     : DragCommand(dragId)
     , m_defaults(defaults)
-{
-}
+{}
 
 Expected<void> SetDefaults::apply(Project& project) const
 {
@@ -329,8 +322,7 @@ Expected<void> SetDefaults::apply(Project& project) const
 Rename::Rename(std::string featureId, std::string newId)
     : m_featureId(std::move(featureId))
     , m_newId(std::move(newId))
-{
-}
+{}
 
 Expected<void> Rename::apply(Project& project) const
 {
@@ -351,8 +343,7 @@ Expected<void> Rename::apply(Project& project) const
 SetGroup::SetGroup(std::vector<std::string> ids, std::string group)
     : m_ids(std::move(ids))
     , m_group(std::move(group))
-{
-}
+{}
 
 Expected<void> SetGroup::apply(Project& project) const
 {
@@ -370,8 +361,7 @@ Expected<void> SetGroup::apply(Project& project) const
 Duplicate::Duplicate(std::vector<std::string> ids, Vec2 offset)
     : m_ids(std::move(ids))
     , m_offset(offset)
-{
-}
+{}
 
 Expected<void> Duplicate::apply(Project& project) const
 {
@@ -395,8 +385,7 @@ Mirror::Mirror(std::vector<std::string> ids, double axisX, bool copy)
     : m_ids(std::move(ids))
     , m_axisX(axisX)
     , m_copy(copy)
-{
-}
+{}
 
 Expected<void> Mirror::apply(Project& project) const
 {

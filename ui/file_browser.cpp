@@ -56,9 +56,8 @@ std::vector<Entry> listFolder(const std::filesystem::path& folder, BrowserMode m
             out.push_back({name, isFolder});
         }
     }
-    std::sort(out.begin(), out.end(), [](const Entry& a, const Entry& b) {
-        return a.folder != b.folder ? a.folder : a.name < b.name;
-    });
+    std::sort(out.begin(), out.end(),
+              [](const Entry& a, const Entry& b) { return a.folder != b.folder ? a.folder : a.name < b.name; });
     return out;
 }
 

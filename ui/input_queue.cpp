@@ -160,8 +160,8 @@ void InputQueue::deliver(GLFWwindow* window, bool textInput)
         toImGui(window, ev);
         changed.insert(ev.key);
     }
-    bool typed = false;   // a character went to ImGui this frame
-    bool command = false; // a command key was pressed this frame
+    bool typed = false;         // a character went to ImGui this frame
+    bool command = false;       // a command key was pressed this frame
     bool modifierAside = false; // a modifier's release waits for the next frame
     bool pressed = false;       // a key was pressed this frame
     m_pressAt = false;
@@ -202,8 +202,8 @@ void InputQueue::deliver(GLFWwindow* window, bool textInput)
             // and Ctrl+A must reach it with Ctrl down.
             const bool releaseAfterPress = ev.action == GLFW_RELEASE && isModifier(ev.key) && pressed;
             if (changed.count(ev.key) > 0 || releaseAfterPress) {
-                const bool alreadyAside = std::any_of(m_setAside.begin(), m_setAside.end(),
-                                                      [&](const Event& a) { return a.key == ev.key; });
+                const bool alreadyAside =
+                    std::any_of(m_setAside.begin(), m_setAside.end(), [&](const Event& a) { return a.key == ev.key; });
                 if (ev.action != GLFW_RELEASE || alreadyAside) {
                     break;
                 }

@@ -68,8 +68,8 @@ public:
 private:
     struct Event {
         bool character = false;
-        bool mouse = false;  ///< a mouse button: `key` is the button
-        double x = 0.0;      ///< the cursor when it was pressed
+        bool mouse = false; ///< a mouse button: `key` is the button
+        double x = 0.0;     ///< the cursor when it was pressed
         double y = 0.0;
         int key = 0;
         int scancode = 0;
@@ -101,10 +101,10 @@ private:
     CharFn m_imguiChar = nullptr;
     MouseButtonFn m_imguiMouse = nullptr;
     CursorFn m_imguiCursor = nullptr;
-    double m_cursorX = 0.0;           ///< the cursor as the last motion event put it
+    double m_cursorX = 0.0; ///< the cursor as the last motion event put it
     double m_cursorY = 0.0;
     bool m_cursorKnown = false;
-    bool m_pressAt = false;           ///< this frame delivered a mouse press: ImGui sees the cursor where it was
+    bool m_pressAt = false; ///< this frame delivered a mouse press: ImGui sees the cursor where it was
     double m_pressX = 0.0;
     double m_pressY = 0.0;
 };

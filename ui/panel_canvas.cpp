@@ -20,8 +20,8 @@ namespace simplicia::ui {
 
 namespace {
 
-constexpr double kHandleRadius = 6.0;  // screen px
-constexpr double kHitRadius = 9.0;     // screen px
+constexpr double kHandleRadius = 6.0; // screen px
+constexpr double kHitRadius = 9.0;    // screen px
 constexpr ImU32 kSourceColor = IM_COL32(80, 200, 255, 255);
 constexpr ImU32 kTargetColor = IM_COL32(255, 170, 40, 255);
 constexpr ImU32 kSelectedColor = IM_COL32(255, 255, 255, 255);
@@ -62,10 +62,14 @@ void disableBlending(const ImDrawList*, const ImDrawCmd*)
 const char* toolName(Tool t)
 {
     switch (t) {
-    case Tool::Select: return "Select";
-    case Tool::Point: return "Point";
-    case Tool::Line: return "Line";
-    case Tool::Triangle: return "Triangle";
+    case Tool::Select:
+        return "Select";
+    case Tool::Point:
+        return "Point";
+    case Tool::Line:
+        return "Line";
+    case Tool::Triangle:
+        return "Triangle";
     }
     return "";
 }
@@ -196,7 +200,7 @@ void drawOnionSkin(const Editor& e, ImDrawList* dl, Vec2 rectMin)
             }
         }
         const std::pair<const GeometryKey*, ImU32> faint[] = {{prev, IM_COL32(90, 255, 120, 110)},
-                                                               {next, IM_COL32(255, 90, 90, 110)}};
+                                                              {next, IM_COL32(255, 90, 90, 110)}};
         for (const auto& [key, color] : faint) {
             if (key == nullptr) {
                 continue;
@@ -229,7 +233,7 @@ void drawFeatures(Editor& e, ImDrawList* dl, Pane pane, Vec2 rectMin)
         }
         const bool selected = isSelected(e, f.id);
         // A locked feature is drawn faint: it warps the picture but its handles do not move.
-        const ImU32 base = featureLocked(e, f) ? (pane == Pane::Source ? kSourceColor : kTargetColor) & 0x70FFFFFFu
+        const ImU32 base = featureLocked(e, f)    ? (pane == Pane::Source ? kSourceColor : kTargetColor) & 0x70FFFFFFu
                            : pane == Pane::Source ? kSourceColor
                                                   : kTargetColor;
         const ImU32 color = selected ? kSelectedColor : base;
@@ -288,7 +292,9 @@ void placeVertex(Editor& e, Vec2 canvasPoint)
         return;
     }
     Feature f;
-    f.kind = e.tool == Tool::Point ? SimplexKind::Point : e.tool == Tool::Line ? SimplexKind::Line : SimplexKind::Triangle;
+    f.kind = e.tool == Tool::Point  ? SimplexKind::Point
+             : e.tool == Tool::Line ? SimplexKind::Line
+                                    : SimplexKind::Triangle;
     const Placement placement = shownPlacement(e);
     std::vector<Vec2> source;
     for (const Vec2& c : e.pending) {
@@ -320,9 +326,10 @@ void placeVertex(Editor& e, Vec2 canvasPoint)
     e.pending.clear();
     if (runCommand(e, add)) {
         selectOnly(e, id);
-        e.status = "added " + id + (times.size() > 1 ? " (keyed at " + std::to_string(times.size()) +
-                                                           " times: its target follows the warp)"
-                                                     : std::string());
+        e.status =
+            "added " + id +
+            (times.size() > 1 ? " (keyed at " + std::to_string(times.size()) + " times: its target follows the warp)"
+                              : std::string());
     }
 }
 
@@ -332,8 +339,8 @@ void startHandleDrag(Editor& e, Pane pane, Vec2 canvasPoint)
     const ImGuiIO& io = ImGui::GetIO();
     e.drag = e.hover;
     e.dragId = e.history.newDragId();
-    const Feature& f = e.doc.project().features[static_cast<std::size_t>(
-        featureIndex(e.doc.project(), e.hover->ref.featureId))];
+    const Feature& f =
+        e.doc.project().features[static_cast<std::size_t>(featureIndex(e.doc.project(), e.hover->ref.featureId))];
     const std::vector<Vec2> verts = paneVertices(e, f, pane);
     e.dragGrab = verts[static_cast<std::size_t>(e.hover->ref.vertex)] - canvasPoint;
     e.dragWhole = io.KeyShift;
@@ -382,8 +389,7 @@ void updateBoxSelection(Editor& e, Pane pane, Vec2 rectMin, Vec2 canvasPoint)
         ImDrawList* dl = ImGui::GetWindowDrawList();
         dl->AddRectFilled(im(e.view.toScreen(rectMin, lo)), im(e.view.toScreen(rectMin, hi)),
                           IM_COL32(120, 160, 255, 40));
-        dl->AddRect(im(e.view.toScreen(rectMin, lo)), im(e.view.toScreen(rectMin, hi)),
-                    IM_COL32(120, 160, 255, 200));
+        dl->AddRect(im(e.view.toScreen(rectMin, lo)), im(e.view.toScreen(rectMin, hi)), IM_COL32(120, 160, 255, 200));
     } else {
         // A feature is in the box when all its vertices shown in this pane are.
         for (const Feature& f : e.doc.project().features) {
@@ -478,7 +484,7 @@ void drawPane(Editor& e, Pane pane, Vec2 rectMin, Vec2 rectSize)
     const ImVec2 a = im(rectMin);
     const ImVec2 b = im(rectMin + rectSize);
     dl->PushClipRect(a, b, true);
-    const unsigned tex = !e.images                ? 0u
+    const unsigned tex = !e.images              ? 0u
                          : pane == Pane::Source ? e.sourceRenderer->canvasTexture()
                                                 : e.resultRenderer->canvasTexture();
     if (tex == 0) {
@@ -647,8 +653,8 @@ void actualSize(Editor& e)
 void drawCanvasPanel(Editor& e, Vec2 pos, Vec2 size)
 {
     ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(8.0f, 8.0f));
-    if (beginPanel("Canvas", pos, size, ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoScrollbar |
-                                            ImGuiWindowFlags_NoScrollWithMouse)) {
+    if (beginPanel("Canvas", pos, size,
+                   ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse)) {
         drawToolbar(e);
         const Vec2 origin = vec(ImGui::GetCursorScreenPos());
         const Vec2 avail = vec(ImGui::GetContentRegionAvail());

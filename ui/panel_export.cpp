@@ -80,8 +80,8 @@ std::string sequenceFile(const std::string& pattern, long long k)
 std::filesystem::path existingOutput(const Editor& e)
 {
     const bool sequence = !e.exportStill && e.exportFormat == 3;
-    const std::filesystem::path file = sequence ? std::filesystem::path(sequenceFile(e.exportPath, 0))
-                                                : std::filesystem::path(e.exportPath);
+    const std::filesystem::path file =
+        sequence ? std::filesystem::path(sequenceFile(e.exportPath, 0)) : std::filesystem::path(e.exportPath);
     std::error_code ec;
     return std::filesystem::exists(file, ec) ? file : std::filesystem::path();
 }
@@ -180,8 +180,10 @@ void drawFoldWarning(Editor& e)
 {
     if (e.exportStill) {
         if (e.stats.folded > 0) {
-            ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.35f, 1.0f), "This frame has %lld folded triangles (ringed in red "
-                               "in the result pane).", static_cast<long long>(e.stats.folded));
+            ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.35f, 1.0f),
+                               "This frame has %lld folded triangles (ringed in red "
+                               "in the result pane).",
+                               static_cast<long long>(e.stats.folded));
         }
         return;
     }
@@ -280,8 +282,8 @@ bool drawQuestion(Editor& e)
     if (e.exportQuestion == ExportQuestion::NoDuration) {
         ImGui::TextColored(ask, "The project has no duration (0 s), so its clip is one frame.");
         ImGui::TextUnformatted("Set a duration in the timeline for an animation. Export now:");
-        const bool still = ImGui::Button("The frame as a PNG still (Enter)", ImVec2(250.0f, 0.0f)) ||
-                           answerKey(e, GLFW_KEY_ENTER);
+        const bool still =
+            ImGui::Button("The frame as a PNG still (Enter)", ImVec2(250.0f, 0.0f)) || answerKey(e, GLFW_KEY_ENTER);
         ImGui::SameLine();
         const bool video = ImGui::Button("A one-frame video", ImVec2(150.0f, 0.0f));
         logWidget(e, "export-one-frame-video");
@@ -292,8 +294,8 @@ bool drawQuestion(Editor& e)
             openExport(e, true); // the dialog becomes Export frame, PNG
             startExport(e);
             if (e.exportJob && e.exportJob->running()) {
-                e.status = "the project has no duration: exporting the frame as a PNG still, " +
-                           std::string(e.exportPath);
+                e.status =
+                    "the project has no duration: exporting the frame as a PNG still, " + std::string(e.exportPath);
             }
         } else if (video) {
             e.exportQuestion = ExportQuestion::None;
@@ -388,9 +390,10 @@ void drawExportDialog(Editor& e)
         const int askedW = e.exportWidth > 0 ? e.exportWidth : canvasWidth(e);
         const int askedH = e.exportHeight > 0 ? e.exportHeight : canvasHeight(e);
         if (encodedW != askedW || encodedH != askedH) {
-            ImGui::TextColored(ImVec4(1.0f, 0.8f, 0.3f, 1.0f),
-                               "%d x %d is encoded as %d x %d: %s in yuv420p needs even sizes (a padding row or column).",
-                               askedW, askedH, encodedW, encodedH, e.exportFormat == 0 ? "H.264" : "VP9");
+            ImGui::TextColored(
+                ImVec4(1.0f, 0.8f, 0.3f, 1.0f),
+                "%d x %d is encoded as %d x %d: %s in yuv420p needs even sizes (a padding row or column).", askedW,
+                askedH, encodedW, encodedH, e.exportFormat == 0 ? "H.264" : "VP9");
             char note[96];
             std::snprintf(note, sizeof note, "notice even %dx%d %dx%d", askedW, askedH, encodedW, encodedH);
             if (e.exportNoticeLogged != note) {
@@ -422,7 +425,8 @@ void drawExportDialog(Editor& e)
                 e.exportLogged = done;
                 testLog(e, "export progress %lld/%lld\n", static_cast<long long>(done), static_cast<long long>(total));
             }
-            const float fraction = total > 0 ? static_cast<float>(static_cast<double>(done) / static_cast<double>(total)) : 0.0f;
+            const float fraction =
+                total > 0 ? static_cast<float>(static_cast<double>(done) / static_cast<double>(total)) : 0.0f;
             char overlay[96];
             const double elapsed = job->elapsed();
             const double eta = done > 0 ? elapsed * static_cast<double>(total - done) / static_cast<double>(done) : 0.0;
@@ -449,8 +453,8 @@ void drawExportDialog(Editor& e)
         }
         // Esc closes the dialog (an export goes on: the status bar reports it), unless it answers a question or
         // leaves a text field.
-        if (!asking && ImGui::IsWindowFocused(ImGuiFocusedFlags_RootAndChildWindows) &&
-            !ImGui::GetIO().WantTextInput && ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) {
+        if (!asking && ImGui::IsWindowFocused(ImGuiFocusedFlags_RootAndChildWindows) && !ImGui::GetIO().WantTextInput &&
+            ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) {
             e.exportOpen = false;
         }
         if (!e.exportOpen) {

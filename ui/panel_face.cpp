@@ -42,8 +42,8 @@ struct FaceDetectJob {
     int canvasHeight = 0;
 
     std::atomic<bool> done{false};
-    std::string error;                      ///< the model could not be loaded
-    std::vector<std::vector<Vec2>> found;   ///< per image: its largest face's landmarks, or empty
+    std::string error;                    ///< the model could not be loaded
+    std::vector<std::vector<Vec2>> found; ///< per image: its largest face's landmarks, or empty
     std::vector<int> faceCounts;
     double seconds = 0.0;
     std::jthread thread;
@@ -130,7 +130,7 @@ bool exaggerateFace(Editor& e, double factor, std::map<std::string, double> regi
     faces::ExaggerateOptions o;
     o.factor = factor;
     o.regions = std::move(regions);
-    o.imageId = image->id; // a copy: the command replaces the project `image` points into
+    o.imageId = image->id;         // a copy: the command replaces the project `image` points into
     o.keepGroups = e.lockedGroups; // locked groups keep their targets
     if (e.faceKeyAtPlayhead && e.doc.project().duration > 0.0) {
         o.at = e.time;
@@ -320,9 +320,9 @@ void stepExaggeration(Editor& e, double delta)
     // From the face's factor; from 1 (the face itself) when the targets are no exaggeration of it (a morph's).
     const double now = currentExaggeration(e).value_or(1.0);
     // Steps land on multiples of 0.5, so K goes 1, 1.5, 2, ... from wherever it was, within the sliders' range.
-    const double next = std::clamp(delta > 0.0 ? std::floor(now * 2.0 + 1e-6) / 2.0 + 0.5
-                                               : std::ceil(now * 2.0 - 1e-6) / 2.0 - 0.5,
-                                   0.0, kSliderMax);
+    const double next =
+        std::clamp(delta > 0.0 ? std::floor(now * 2.0 + 1e-6) / 2.0 + 0.5 : std::ceil(now * 2.0 - 1e-6) / 2.0 - 0.5,
+                   0.0, kSliderMax);
     if (std::abs(next - now) < 1e-9) {
         char buf[96];
         std::snprintf(buf, sizeof buf, "Exaggeration %.2f: the %s of the sliders", now, delta > 0.0 ? "top" : "bottom");
@@ -487,7 +487,8 @@ void startFaceDetection(Editor& e)
                  "libdlib-data, then rebuild)");
 }
 
-void pollFaceDetection(Editor&) {}
+void pollFaceDetection(Editor&)
+{}
 
 bool faceDetectionRunning(const Editor&)
 {

@@ -94,8 +94,9 @@ void vertexEditor(Editor& e, const Feature& f, Role role, const std::string& ima
         });
         std::snprintf(label, sizeof label, "%s%zu-x", role == Role::Source ? "src" : "dst", v); // "dst0-x"
         logWidget(e, label, 0.1f); // inside the x field, left of the y field
-        tooltip(role == Role::Source ? "Source vertex in the image's pixels (drag, or Ctrl+click to type: Enter applies)"
-                                     : "Target vertex on the canvas (drag, or Ctrl+click to type: Enter applies)");
+        tooltip(role == Role::Source
+                    ? "Source vertex in the image's pixels (drag, or Ctrl+click to type: Enter applies)"
+                    : "Target vertex on the canvas (drag, or Ctrl+click to type: Enter applies)");
         ImGui::PopID();
     }
 }
@@ -194,12 +195,14 @@ void defaultsEditor(Editor& e)
         runCommand(editor, SetDefaults(next, step));
     };
     kernelEditor(e, d.weight, [setDefaults](Editor& editor, const WeightKernel& k, std::uint64_t step) {
-        setDefaults(editor, [k](Defaults& next) { next.weight = k; }, step);
+        setDefaults(
+            editor, [k](Defaults& next) { next.weight = k; }, step);
     });
     const char* mappings[] = {"forward", "inverse", "flow"};
     int mapping = static_cast<int>(d.mapping);
     if (ImGui::Combo("mapping", &mapping, mappings, 3)) {
-        setDefaults(e, [mapping](Defaults& next) { next.mapping = static_cast<Mapping>(mapping); }, 0);
+        setDefaults(
+            e, [mapping](Defaults& next) { next.mapping = static_cast<Mapping>(mapping); }, 0);
     }
     tooltip("forward: the paper's moved texture grid (GPU).  inverse: Beier-Neely's per-pixel warp (CPU, slower).\n"
             "flow: the grid moved by the flow of the blended velocities: never folds, for extreme caricature\n"
@@ -210,13 +213,15 @@ void defaultsEditor(Editor& e)
     const bool spaced = ImGui::SliderScalar("grid spacing", ImGuiDataType_Double, &spacing, &lo, &hi, "%.2f px",
                                             ImGuiSliderFlags_Logarithmic);
     numericField(e, spaced, [setDefaults, spacing](Editor& editor, std::uint64_t step) {
-        setDefaults(editor, [spacing](Defaults& next) { next.gridSpacing = spacing; }, step);
+        setDefaults(
+            editor, [spacing](Defaults& next) { next.gridSpacing = spacing; }, step);
     });
     tooltip("Vertex spacing of the forward grid in image pixels (finer: smoother, slower)");
     const char* borders[] = {"clamp", "transparent"};
     int border = static_cast<int>(d.border);
     if (ImGui::Combo("border", &border, borders, 2)) {
-        setDefaults(e, [border](Defaults& next) { next.border = static_cast<Border>(border); }, 0);
+        setDefaults(
+            e, [border](Defaults& next) { next.border = static_cast<Border>(border); }, 0);
     }
     tooltip("clamp: pulled-in edges repeat the image's edge.  transparent: outside the image is transparent.");
     ImGui::PopID();

@@ -55,10 +55,14 @@ double snapToFrame(const Project& p, double t)
 const char* interpLabel(Interp i)
 {
     switch (i) {
-    case Interp::Linear: return "linear";
-    case Interp::Smooth: return "smooth";
-    case Interp::Ease: return "ease";
-    case Interp::Hold: return "hold";
+    case Interp::Linear:
+        return "linear";
+    case Interp::Smooth:
+        return "smooth";
+    case Interp::Ease:
+        return "ease";
+    case Interp::Hold:
+        return "hold";
     }
     return "linear";
 }
@@ -88,8 +92,9 @@ void drawKeyMenu(Editor& e)
     const auto ki = static_cast<std::size_t>(k);
     ImGui::TextDisabled("%s key at %g s", track.empty() ? "blend" : track.c_str(), e.keyMenuTime);
     ImGui::Separator();
-    const Interp current = track.empty() ? p.blend[ki].interp
-                                         : p.features[static_cast<std::size_t>(featureIndex(p, track))].target[ki].interp;
+    const Interp current = track.empty()
+                               ? p.blend[ki].interp
+                               : p.features[static_cast<std::size_t>(featureIndex(p, track))].target[ki].interp;
     for (Interp i : {Interp::Linear, Interp::Smooth, Interp::Ease, Interp::Hold}) {
         if (ImGui::MenuItem(interpLabel(i), nullptr, current == i)) {
             runCommand(e, SetKeyInterp(track, e.keyMenuTime, i));
@@ -192,10 +197,11 @@ void drawKeys(Editor& e, const std::string& track, const Axis& axis, float y, bo
                               static_cast<long long>(std::llround(t * p.fps)));
         }
         ImGui::PopID();
-        const bool selected = e.selectedKey && e.selectedKey->first == track &&
-                              std::abs(e.selectedKey->second - t) <= kKeyTimeTolerance;
-        const ImU32 fill = selected ? IM_COL32(255, 200, 40, 255) : hovered ? IM_COL32(230, 230, 230, 255)
-                                                                             : IM_COL32(170, 170, 190, 255);
+        const bool selected =
+            e.selectedKey && e.selectedKey->first == track && std::abs(e.selectedKey->second - t) <= kKeyTimeTolerance;
+        const ImU32 fill = selected  ? IM_COL32(255, 200, 40, 255)
+                           : hovered ? IM_COL32(230, 230, 230, 255)
+                                     : IM_COL32(170, 170, 190, 255);
         const ImVec2 a(c.x, c.y - kDiamond);
         const ImVec2 b(c.x + kDiamond, c.y);
         const ImVec2 d(c.x, c.y + kDiamond);
@@ -269,8 +275,7 @@ void drawCurves(Editor& e, const Axis& axis, ImVec2 origin, ImVec2 size)
         seekFrame(e, static_cast<std::int64_t>(std::llround(t * p.fps)));
     }
     const float px = axis.x(e.time);
-    dl->AddLine(ImVec2(px, origin.y), ImVec2(px, origin.y + 2.0f * laneHeight + gap), IM_COL32(255, 80, 60, 255),
-                2.0f);
+    dl->AddLine(ImVec2(px, origin.y), ImVec2(px, origin.y + 2.0f * laneHeight + gap), IM_COL32(255, 80, 60, 255), 2.0f);
 }
 
 } // namespace
@@ -530,8 +535,8 @@ void drawTrackRow(Editor& e, const std::string& track, std::size_t row, const Ax
 {
     ImDrawList* cdl = ImGui::GetWindowDrawList();
     const bool selected = !track.empty() && isSelected(e, track);
-    const ImU32 bg = selected ? IM_COL32(60, 70, 95, 255)
-                              : (row % 2 == 0 ? IM_COL32(36, 36, 40, 255) : IM_COL32(42, 42, 46, 255));
+    const ImU32 bg =
+        selected ? IM_COL32(60, 70, 95, 255) : (row % 2 == 0 ? IM_COL32(36, 36, 40, 255) : IM_COL32(42, 42, 46, 255));
     cdl->AddRectFilled(ImVec2(c0.x, y), ImVec2(c0.x + width, y + kRowHeight), bg);
     ImGui::SetCursorScreenPos(ImVec2(c0.x + 4.0f, y + 1.0f));
     ImGui::PushID(static_cast<int>(row));

@@ -44,8 +44,8 @@ Settings loadSettings()
     if (!j.is_object()) {
         return s;
     }
-    if (auto w = j.find("window"); w != j.end() && w->is_array() && w->size() == 2 && (*w)[0].is_number_integer() &&
-                                   (*w)[1].is_number_integer()) {
+    if (auto w = j.find("window");
+        w != j.end() && w->is_array() && w->size() == 2 && (*w)[0].is_number_integer() && (*w)[1].is_number_integer()) {
         s.windowWidth = std::clamp((*w)[0].get<int>(), 400, 8192);
         s.windowHeight = std::clamp((*w)[1].get<int>(), 300, 8192);
     }

@@ -111,8 +111,7 @@ double clampKeyTime(const Project& project, const std::string& track, double fro
 AddKey::AddKey(std::string track, double t)
     : m_track(std::move(track))
     , m_t(t)
-{
-}
+{}
 
 Expected<void> AddKey::apply(Project& project) const
 {
@@ -170,8 +169,7 @@ PasteKey::PasteKey(std::string track, double t, KeyClip clip, std::uint64_t drag
     , m_track(std::move(track))
     , m_t(t)
     , m_clip(std::move(clip))
-{
-}
+{}
 
 Expected<void> PasteKey::apply(Project& project) const
 {
@@ -225,8 +223,7 @@ Expected<void> PasteKey::apply(Project& project) const
 DeleteKey::DeleteKey(std::string track, double t)
     : m_track(std::move(track))
     , m_t(t)
-{
-}
+{}
 
 Expected<void> DeleteKey::apply(Project& project) const
 {
@@ -249,8 +246,7 @@ MoveKey::MoveKey(std::string track, double from, double to, std::uint64_t dragId
     , m_track(std::move(track))
     , m_from(from)
     , m_to(to)
-{
-}
+{}
 
 Expected<void> MoveKey::apply(Project& project) const
 {
@@ -278,8 +274,7 @@ SetKeyInterp::SetKeyInterp(std::string track, double t, Interp interp)
     : m_track(std::move(track))
     , m_t(t)
     , m_interp(interp)
-{
-}
+{}
 
 Expected<void> SetKeyInterp::apply(Project& project) const
 {
@@ -300,8 +295,7 @@ SetKeyMotion::SetKeyMotion(std::string featureId, double t, Motion motion, int s
     , m_t(t)
     , m_motion(motion)
     , m_spin(spin)
-{
-}
+{}
 
 Expected<void> SetKeyMotion::apply(Project& project) const
 {
@@ -328,8 +322,7 @@ SetBlendWeights::SetBlendWeights(double t, std::vector<std::pair<std::string, do
     : DragCommand(dragId)
     , m_t(t)
     , m_weights(std::move(weights))
-{
-}
+{}
 
 Expected<void> SetBlendWeights::apply(Project& project) const
 {
@@ -357,8 +350,7 @@ Expected<void> SetBlendWeights::apply(Project& project) const
 SetFps::SetFps(double fps, std::uint64_t dragId)
     : DragCommand(dragId)
     , m_fps(fps)
-{
-}
+{}
 
 Expected<void> SetFps::apply(Project& project) const
 {
@@ -372,8 +364,7 @@ Expected<void> SetFps::apply(Project& project) const
 SetDuration::SetDuration(double duration, std::uint64_t dragId)
     : DragCommand(dragId)
     , m_duration(duration)
-{
-}
+{}
 
 Expected<void> SetDuration::apply(Project& project) const
 {

@@ -5,7 +5,7 @@
 namespace simplicia::ui {
 
 struct View {
-    Vec2 offset{0.0}; ///< canvas point at the top-left corner of the view rectangle
+    Vec2 offset{0.0};  ///< canvas point at the top-left corner of the view rectangle
     double zoom = 1.0; ///< screen pixels per canvas pixel
 
     Vec2 toScreen(Vec2 rectMin, Vec2 canvas) const { return rectMin + (canvas - offset) * zoom; }

@@ -25,8 +25,10 @@ Image gradientImage(int w, int h)
     Image img(w, h);
     for (int y = 0; y < h; ++y) {
         for (int x = 0; x < w; ++x) {
-            img.set(x, y, glm::vec4(static_cast<float>(x) / static_cast<float>(w), static_cast<float>(y) / static_cast<float>(h),
-                                    ((x / 16 + y / 16) % 2) ? 1.0f : 0.2f, 1.0f));
+            img.set(x, y,
+                    glm::vec4(static_cast<float>(x) / static_cast<float>(w),
+                              static_cast<float>(y) / static_cast<float>(h), ((x / 16 + y / 16) % 2) ? 1.0f : 0.2f,
+                              1.0f));
         }
     }
     return img;
@@ -264,11 +266,7 @@ void BM_GlFieldEval(benchmark::State& state)
                                         "hopper_animated, played"};
     state.SetLabel(std::string(shader ? "Shader: " : "Cpu: ") + names[workloadKind]);
 }
-BENCHMARK(BM_GlFieldEval)
-    ->ArgsProduct({{0, 1}, {0, 1, 2}})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->MinTime(2.0);
+BENCHMARK(BM_GlFieldEval)->ArgsProduct({{0, 1}, {0, 1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
 } // namespace
 

@@ -38,7 +38,7 @@ int runExaggerate(const ExaggerateArgs& args)
     faces::ExaggerateOptions options = std::move(*factors);
     options.at = args.at;
     options.imageId = args.image;
-    options.interp = args.interp == "linear" ? Interp::Linear
+    options.interp = args.interp == "linear"   ? Interp::Linear
                      : args.interp == "smooth" ? Interp::Smooth
                      : args.interp == "hold"   ? Interp::Hold
                                                : Interp::Ease;

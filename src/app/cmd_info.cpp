@@ -69,7 +69,8 @@ Runner addInfoCommand(CLI::App& app)
             anchors += f.target.empty() ? 1 : 0;
         }
         std::printf("project   %s\n", path->c_str());
-        std::printf("canvas    %dx%d%s\n", images->canvas.width, images->canvas.height, p.canvas ? "" : " (from the first image)");
+        std::printf("canvas    %dx%d%s\n", images->canvas.width, images->canvas.height,
+                    p.canvas ? "" : " (from the first image)");
         std::printf("images    %zu\n", p.images.size());
         for (std::size_t i = 0; i < p.images.size(); ++i) {
             const ProjectImage& img = p.images[i];
@@ -77,12 +78,14 @@ Runner addInfoCommand(CLI::App& app)
             std::printf("  %-8s %dx%d  %s%s\n", img.id.c_str(), px.width, px.height, img.path.c_str(),
                         img.placement ? "  (placed)" : "");
         }
-        std::printf("features  %zu: %d point, %d line, %d triangle (%d anchors)\n", p.features.size(), counts[1], counts[2],
-                    counts[3], anchors);
-        std::printf("warp      %s, %s border, grid %g px, kernel %s\n", std::string(mappingName(p.defaults.mapping)).c_str(),
+        std::printf("features  %zu: %d point, %d line, %d triangle (%d anchors)\n", p.features.size(), counts[1],
+                    counts[2], counts[3], anchors);
+        std::printf("warp      %s, %s border, grid %g px, kernel %s\n",
+                    std::string(mappingName(p.defaults.mapping)).c_str(),
                     std::string(borderName(p.defaults.border)).c_str(), p.defaults.gridSpacing,
                     std::string(kernelName(p.defaults.weight.kind)).c_str());
-        std::printf("time      %g s at %g fps: %lld frames\n", p.duration, p.fps, static_cast<long long>(p.frameCount()));
+        std::printf("time      %g s at %g fps: %lld frames\n", p.duration, p.fps,
+                    static_cast<long long>(p.frameCount()));
         if (p.defaults.mapping != Mapping::Inverse) {
             // The grid `render` draws for the still at t = 0 (adaptive, as rendered).
             std::int64_t folded = 0;

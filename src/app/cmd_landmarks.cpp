@@ -88,8 +88,9 @@ int runLandmarks(const LandmarksArgs& args)
     }
     if (args.stats) {
         const faces::FaceBox& b = found->face.box;
-        std::fprintf(stderr, "landmarks: model %.0f ms, detection and landmarks %.0f ms, %d face(s), using face %d "
-                             "(box %.0f,%.0f-%.0f,%.0f)\n",
+        std::fprintf(stderr,
+                     "landmarks: model %.0f ms, detection and landmarks %.0f ms, %d face(s), using face %d "
+                     "(box %.0f,%.0f-%.0f,%.0f)\n",
                      loadMs, found->detectMs, found->faceCount, args.face, b.left, b.top, b.right, b.bottom);
     }
     if (!args.quiet) {
@@ -110,8 +111,9 @@ Runner addLandmarksCommand(CLI::App& app)
     cmd->add_option("--face", args->face, "Which face when there are several: 0 the largest, 1 the next, ...")
         ->check(CLI::NonNegativeNumber);
     cmd->add_option("--id", args->id, "Image id in the project (default: from the file name)");
-    cmd->add_option("--factor", args->factor,
-                    "Exaggerate from the mean face by K (1 the face, 0 the average, > 1 a caricature; as `exaggerate`)");
+    cmd->add_option(
+        "--factor", args->factor,
+        "Exaggerate from the mean face by K (1 the face, 0 the average, > 1 a caricature; as `exaggerate`)");
     cmd->add_option("--region", args->regions, "Per-group factors, e.g. eyes=2,nose=3,mouth=0.5 (as `exaggerate`)");
     cmd->add_option("--mapping", args->mapping,
                     "flow (default: fold-free at any exaggeration) or forward (the paper's blend of translations)")

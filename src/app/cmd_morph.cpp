@@ -110,11 +110,13 @@ Runner addMorphCommand(CLI::App& app)
     auto* cmd = app.add_subcommand("morph", "Morph two faces, or chain several, in one command (needs libdlib-data)");
     auto args = std::make_shared<MorphArgs>();
     cmd->add_option("images", args->images, "Portraits, in order: A B [C ...]")->required();
-    cmd->add_option("-o,--output", args->output, "Output, as for `simplicia render` (.mp4, .webm, .gif, DIR/frame_%04d.png)")
+    cmd->add_option("-o,--output", args->output,
+                    "Output, as for `simplicia render` (.mp4, .webm, .gif, DIR/frame_%04d.png)")
         ->required();
     cmd->add_option("--duration", args->duration, "Length of the clip in seconds (default 2 s per transition)");
     cmd->add_option("--fps", args->fps, "Frame rate (default 30)");
-    cmd->add_option("--save", args->save, "Also keep the project it builds (editable, renders with `simplicia render`)");
+    cmd->add_option("--save", args->save,
+                    "Also keep the project it builds (editable, renders with `simplicia render`)");
     cmd->add_option("--mapping", args->mapping, "flow (default) or forward, as for `landmarks`")
         ->check(CLI::IsMember({"flow", "forward"}));
     cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but errors");

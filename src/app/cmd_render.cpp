@@ -50,7 +50,7 @@ public:
     CancelGuard()
     {
         g_cancelled.store(false);
-        struct sigaction sa{};
+        struct sigaction sa {};
         sa.sa_handler = onCancelSignal;
         sigemptyset(&sa.sa_mask);
         sigaction(SIGINT, &sa, &m_oldInt);
@@ -65,8 +65,8 @@ public:
     CancelGuard& operator=(const CancelGuard&) = delete;
 
 private:
-    struct sigaction m_oldInt{};
-    struct sigaction m_oldTerm{};
+    struct sigaction m_oldInt {};
+    struct sigaction m_oldTerm {};
 };
 
 int runRender(const RenderArgs& args)
@@ -144,8 +144,8 @@ Runner addRenderCommand(CLI::App& app)
                     "Quality 0-100, 100 best (x264: CRF = round(51 - 0.41 q); default 75, CRF 20)")
         ->check(CLI::Range(0, 100));
     cmd->add_option("--preset", args->preset, "x264 preset for .mp4 (default medium)")
-        ->check(CLI::IsMember({"ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow", "slower",
-                               "veryslow"}));
+        ->check(CLI::IsMember(
+            {"ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow", "slower", "veryslow"}));
     cmd->add_option("--audio", args->audio, "Audio file to mux into .mp4 (AAC) or .webm (Opus), trimmed to the clip");
     cmd->add_option("--stmap", args->stmap, "Also write the warp as UV maps, e.g. DIR/uv_%04d.exr (docs/video.md)");
     cmd->add_option("--backend", args->backend, "Renderer: auto, gl or cpu (default auto, or $SIMPLICIA_BACKEND)")

@@ -24,10 +24,13 @@ std::string clock(double seconds)
 } // namespace
 
 Progress::Progress(std::string what, std::int64_t total, bool quiet)
-    : m_what(std::move(what)), m_total(std::max<std::int64_t>(total, 1)), m_quiet(quiet), m_tty(isatty(STDERR_FILENO) == 1),
-      m_start(std::chrono::steady_clock::now()), m_lastDraw(m_start)
-{
-}
+    : m_what(std::move(what))
+    , m_total(std::max<std::int64_t>(total, 1))
+    , m_quiet(quiet)
+    , m_tty(isatty(STDERR_FILENO) == 1)
+    , m_start(std::chrono::steady_clock::now())
+    , m_lastDraw(m_start)
+{}
 
 Progress::~Progress()
 {

@@ -147,8 +147,9 @@ std::vector<double> cellErrors(const Level& level, const std::vector<const Trans
         for (std::size_t ci = 0; ci < level.cells.size(); ++ci) {
             // parentOf packs the parent's index and the cell's quadrant (qx, qy) in it as 4 p + 2 qy + qx.
             const std::int32_t packed = level.parentOf[ci];
-            const Vec2* parent =
-                packed >= 0 ? &level.parentValues[(static_cast<std::size_t>(packed >> 2) * nFields + fi) * kN] : nullptr;
+            const Vec2* parent = packed >= 0
+                                     ? &level.parentValues[(static_cast<std::size_t>(packed >> 2) * nFields + fi) * kN]
+                                     : nullptr;
             const int qx = packed & 1, qy = (packed >> 1) & 1;
             Vec2 f[kN];
             for (int k = 0; k < kN; ++k) {
@@ -165,7 +166,8 @@ std::vector<double> cellErrors(const Level& level, const std::vector<const Trans
                 for (int a = 0; a < kS; ++a) {
                     const double u = a / double(kS - 1), v = b / double(kS - 1);
                     // The cell's two triangles: (00, 10, 11) where u >= v, (00, 11, 01) where v > u.
-                    const Vec2 lin = u >= v ? f00 + u * (f10 - f00) + v * (f11 - f10) : f00 + v * (f01 - f00) + u * (f11 - f01);
+                    const Vec2 lin =
+                        u >= v ? f00 + u * (f10 - f00) + v * (f11 - f10) : f00 + v * (f01 - f00) + u * (f11 - f01);
                     worst = std::max(worst, glm::length(f[b * kS + a] - lin));
                 }
             }
@@ -266,7 +268,8 @@ void numberCorners(const std::vector<Cell>& leaves, int imageW, int imageH, Forw
         for (std::uint32_t i = 0; i < order.size(); ++i) {
             order[i] = i;
         }
-        std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return byRow[a].index < byRow[b].index; });
+        std::sort(order.begin(), order.end(),
+                  [&](std::uint32_t a, std::uint32_t b) { return byRow[a].index < byRow[b].index; });
         g.rest.resize(order.size());
         g.uv.resize(order.size());
         for (std::uint32_t k = 0; k < order.size(); ++k) {
@@ -274,7 +277,8 @@ void numberCorners(const std::vector<Cell>& leaves, int imageW, int imageH, Forw
             corner.index = k;
             const double x = corner.minor, y = corner.major;
             g.rest[k] = Vec2(x, y);
-            g.uv[k] = Vec2(std::clamp(x, 0.0, static_cast<double>(imageW)), std::clamp(y, 0.0, static_cast<double>(imageH)));
+            g.uv[k] =
+                Vec2(std::clamp(x, 0.0, static_cast<double>(imageW)), std::clamp(y, 0.0, static_cast<double>(imageH)));
         }
     }
     byCol.resize(byRow.size());
@@ -328,7 +332,8 @@ void triangulateLeaves(const std::vector<Cell>& leaves, const std::vector<Corner
         const std::uint32_t m = static_cast<std::uint32_t>(g.rest.size());
         const double mx = 0.5 * (c.x0 + c.x1), my = 0.5 * (c.y0 + c.y1);
         g.rest.emplace_back(mx, my);
-        g.uv.emplace_back(std::clamp(mx, 0.0, static_cast<double>(imageW)), std::clamp(my, 0.0, static_cast<double>(imageH)));
+        g.uv.emplace_back(std::clamp(mx, 0.0, static_cast<double>(imageW)),
+                          std::clamp(my, 0.0, static_cast<double>(imageH)));
         for (std::size_t i = 0; i < ring.size(); ++i) {
             g.indices.insert(g.indices.end(), {ring[i], ring[(i + 1) % ring.size()], m});
         }
@@ -362,9 +367,8 @@ ForwardGrid makeAdaptiveLattice(int imageW, int imageH, int canvasW, int canvasH
     }
     std::vector<Cell> leaves =
         refineCells(std::move(roots), fields, placement.forward(), limits, featureProbes(fields, placement));
-    std::sort(leaves.begin(), leaves.end(), [](const Cell& a, const Cell& b) {
-        return a.y0 != b.y0 ? a.y0 < b.y0 : a.x0 < b.x0;
-    });
+    std::sort(leaves.begin(), leaves.end(),
+              [](const Cell& a, const Cell& b) { return a.y0 != b.y0 ? a.y0 < b.y0 : a.x0 < b.x0; });
 
     ForwardGrid g;
     g.generation = nextGeneration();

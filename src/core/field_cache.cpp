@@ -106,8 +106,8 @@ SourceFrame sourceFrame(const SimplexPair& p)
     f.oneMinusA = static_cast<float>(1.0 - k.a);
     f.a = static_cast<float>(std::clamp(k.a, 1e-30, 1e30));
     f.b = static_cast<float>(std::min(k.b, kCap));
-    f.logConst = static_cast<float>(
-        std::clamp(k.b * (std::log(k.l) + k.p * std::log(simplexLength(p.source))), -1e30, 1e30));
+    f.logConst =
+        static_cast<float>(std::clamp(k.b * (std::log(k.l) + k.p * std::log(simplexLength(p.source))), -1e30, 1e30));
     return f;
 }
 
@@ -124,9 +124,8 @@ std::vector<SourceFrame> sourceFrames(const std::vector<SimplexPair>& pairs)
 }
 
 // One pair over a block of n vertices: log-weights and local coordinates.
-__attribute__((target_clones("avx2", "default"))) void pairBlock(const SourceFrame& f, const double* px,
-                                                                   const double* py, std::size_t n, float* logw,
-                                                                   float* uo, float* vo)
+__attribute__((target_clones("avx2", "default"))) void
+pairBlock(const SourceFrame& f, const double* px, const double* py, std::size_t n, float* logw, float* uo, float* vo)
 {
     float d[kBlock];
     if (f.kind == SimplexKind::Point) {
@@ -198,8 +197,8 @@ __attribute__((target_clones("avx2", "default"))) void expShifted(float* x, cons
 
 // Stores one pair's weights of a block with the drop applied, and adds the stored weights to the block's sums.
 __attribute__((target_clones("avx2", "default"))) void storeDropped(const float* w, const float* u, const float* v,
-                                                                      const float* floor, std::size_t n, float* wo,
-                                                                      float* wuo, float* wvo, float* stored)
+                                                                    const float* floor, std::size_t n, float* wo,
+                                                                    float* wuo, float* wvo, float* stored)
 {
     for (std::size_t i = 0; i < n; ++i) {
         const float wd = w[i] < floor[i] ? 0.0f : w[i];
@@ -212,11 +211,9 @@ __attribute__((target_clones("avx2", "default"))) void storeDropped(const float*
 
 // A new pair's weights of a block on the rows' existing scale (shift), with the rows' drop floor; a weight beyond
 // e^overflowLog times the row's old largest is flagged (its row is rebuilt) and stored as 0 meanwhile.
-__attribute__((target_clones("avx2", "default"))) void addColumnBlock(const float* logw, const float* u, const float* v,
-                                                                        const float* shift, const float* floor,
-                                                                        float overflowLog, std::size_t n, float* wo,
-                                                                        float* wuo, float* wvo, double* sum,
-                                                                        std::uint8_t* over)
+__attribute__((target_clones("avx2", "default"))) void
+addColumnBlock(const float* logw, const float* u, const float* v, const float* shift, const float* floor,
+               float overflowLog, std::size_t n, float* wo, float* wuo, float* wvo, double* sum, std::uint8_t* over)
 {
     for (std::size_t i = 0; i < n; ++i) {
         const float d = logw[i] - shift[i];
@@ -232,8 +229,8 @@ __attribute__((target_clones("avx2", "default"))) void addColumnBlock(const floa
 }
 
 __attribute__((target_clones("avx2", "default"))) void accumulate(const float* w, const float* wu, const float* wv,
-                                                                    std::size_t n, float t0x, float t0y, float t1x,
-                                                                    float t1y, float t2x, float t2y, float* ax, float* ay)
+                                                                  std::size_t n, float t0x, float t0y, float t1x,
+                                                                  float t1y, float t2x, float t2y, float* ax, float* ay)
 {
     for (std::size_t i = 0; i < n; ++i) {
         ax[i] += w[i] * t0x + wu[i] * t1x + wv[i] * t2x;
@@ -362,8 +359,7 @@ struct FieldCache::Scratch {
         : logw(k * kBlock)
         , u(k * kBlock)
         , v(k * kBlock)
-    {
-    }
+    {}
     std::vector<float> logw, u, v;
     std::vector<float> ow, owu, owv; // gathered rows: the block's columns before they are scattered
 };
@@ -399,8 +395,9 @@ void FieldCache::build(const std::vector<SimplexPair>& pairs)
     }
     const std::vector<SourceFrame> frames = sourceFrames(pairs);
     const std::size_t blocks = (n + kBlock - 1) / kBlock;
-    parallelFor(blocks,
-                [&](std::size_t b0, std::size_t b1) { buildRows(frames, nullptr, b0 * kBlock, std::min(n, b1 * kBlock)); });
+    parallelFor(blocks, [&](std::size_t b0, std::size_t b1) {
+        buildRows(frames, nullptr, b0 * kBlock, std::min(n, b1 * kBlock));
+    });
 }
 
 void FieldCache::setSources(const std::vector<SimplexPair>& pairs)
@@ -494,7 +491,8 @@ FieldCache::SourceUpdate FieldCache::updateSources(const std::vector<SimplexPair
         ++first;
     }
     std::size_t last = 0; // unchanged pairs at the end
-    while (last < kOld - first && last < kNew - first && sameSource(m_sources[kOld - 1 - last], pairs[kNew - 1 - last])) {
+    while (last < kOld - first && last < kNew - first &&
+           sameSource(m_sources[kOld - 1 - last], pairs[kNew - 1 - last])) {
         ++last;
     }
     SourceUpdate report;
@@ -647,7 +645,8 @@ void FieldCache::evaluateFrames(std::span<const TargetFrame> frames, std::span<V
     });
 }
 
-void FieldCache::updatePair(std::size_t k, const SimplexPair& before, const SimplexPair& after, std::span<Vec2> out) const
+void FieldCache::updatePair(std::size_t k, const SimplexPair& before, const SimplexPair& after,
+                            std::span<Vec2> out) const
 {
     const TargetFrame a = targetFrame(before);
     const TargetFrame b = targetFrame(after);
@@ -655,9 +654,9 @@ void FieldCache::updatePair(std::size_t k, const SimplexPair& before, const Simp
     const std::size_t n = m_points.size();
     const Column& c = m_columns[k];
     for (std::size_t i = 0; i < n; ++i) {
-        out[i] += (static_cast<double>(c.w[i]) * d0 + static_cast<double>(c.wu[i]) * d1 +
-                   static_cast<double>(c.wv[i]) * d2) *
-                  m_invSum[i];
+        out[i] +=
+            (static_cast<double>(c.w[i]) * d0 + static_cast<double>(c.wu[i]) * d1 + static_cast<double>(c.wv[i]) * d2) *
+            m_invSum[i];
     }
 }
 

@@ -114,8 +114,7 @@ AtomicFile::AtomicFile(std::filesystem::path target, std::filesystem::path tempo
     : m_target(std::move(target))
     , m_temporary(std::move(temporary))
     , m_fd(fd)
-{
-}
+{}
 
 Expected<AtomicFile> AtomicFile::create(const std::filesystem::path& target)
 {
@@ -125,7 +124,7 @@ Expected<AtomicFile> AtomicFile::create(const std::filesystem::path& target)
         return std::unexpected(stepFailed("create", errno));
     }
     // Keep the permissions of the file being replaced.
-    struct stat st { };
+    struct stat st {};
     if (::stat(target.c_str(), &st) == 0 && S_ISREG(st.st_mode)) {
         (void)::fchmod(fd, st.st_mode & 07777);
     }
@@ -136,8 +135,7 @@ AtomicFile::AtomicFile(AtomicFile&& other) noexcept
     : m_target(std::move(other.m_target))
     , m_temporary(std::move(other.m_temporary))
     , m_fd(std::exchange(other.m_fd, -1))
-{
-}
+{}
 
 AtomicFile& AtomicFile::operator=(AtomicFile&& other) noexcept
 {
@@ -250,8 +248,7 @@ InputFile::InputFile(std::filesystem::path path, const InputKind& kind, int fd, 
     , m_owned(owned)
     , m_stream(stream)
     , m_size(size)
-{
-}
+{}
 
 InputFile::InputFile(InputFile&& other) noexcept
     : m_path(std::move(other.m_path))
@@ -262,8 +259,7 @@ InputFile::InputFile(InputFile&& other) noexcept
     , m_size(other.m_size)
     , m_read(std::move(other.m_read))
     , m_atEnd(other.m_atEnd)
-{
-}
+{}
 
 InputFile& InputFile::operator=(InputFile&& other) noexcept
 {
@@ -327,7 +323,7 @@ Expected<InputFile> InputFile::open(const std::filesystem::path& path, const Inp
     if (fd < 0) {
         return failWith(errno == EISDIR ? "it is a folder" : errnoText(errno));
     }
-    struct stat st { };
+    struct stat st {};
     if (::fstat(fd, &st) != 0) {
         const int err = errno;
         ::close(fd);

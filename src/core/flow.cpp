@@ -298,8 +298,8 @@ public:
         for (std::size_t i = 0; i + 1 < n; ++i) {
             narrowest = std::min(narrowest, lines[i + 1] - lines[i]);
         }
-        const std::size_t buckets = std::clamp<std::size_t>(
-            static_cast<std::size_t>(std::ceil((m_hi - m_lo) / narrowest)), 1, 8 * n);
+        const std::size_t buckets =
+            std::clamp<std::size_t>(static_cast<std::size_t>(std::ceil((m_hi - m_lo) / narrowest)), 1, 8 * n);
         m_scale = static_cast<double>(buckets) / (m_hi - m_lo);
         m_bucket.resize(buckets + 1);
         std::size_t i = 0;
@@ -475,8 +475,7 @@ void flowPlacedLattice(std::span<const double> xs, std::span<const double> ys, c
 
 // The displacement phi(x) - x at the lattice's vertices for one frame's pairs.
 void flowDisplacement(std::span<const double> xs, std::span<const double> ys, const Placement& placement,
-                      std::span<const Vec2> placed, const std::vector<SimplexPair>& pairs,
-                      std::vector<Vec2>& d)
+                      std::span<const Vec2> placed, const std::vector<SimplexPair>& pairs, std::vector<Vec2>& d)
 {
     flowPlacedLattice(xs, ys, placement, placed, flowTerms(pairs), d);
     for (std::size_t i = 0; i < d.size(); ++i) {
@@ -598,10 +597,12 @@ ForwardGrid makeFlowLattice(int imageW, int imageH, int canvasW, int canvasH, co
         const std::size_t nx = xs.size();
         for (const std::vector<SimplexPair>& pairs : pairSets) {
             flowDisplacement(xs, ys, placement, placed, pairs, d);
-            markBends(xs, ys.size(), d, [nx](std::size_t i, std::size_t j) { return j * nx + i; }, seen.minX - pad,
-                      seen.maxX + pad, tol, minSpacing, splitX);
-            markBends(ys, nx, d, [nx](std::size_t j, std::size_t i) { return j * nx + i; }, seen.minY - pad, seen.maxY + pad, tol,
-                      minSpacing, splitY);
+            markBends(
+                xs, ys.size(), d, [nx](std::size_t i, std::size_t j) { return j * nx + i; }, seen.minX - pad,
+                seen.maxX + pad, tol, minSpacing, splitX);
+            markBends(
+                ys, nx, d, [nx](std::size_t j, std::size_t i) { return j * nx + i; }, seen.minY - pad, seen.maxY + pad,
+                tol, minSpacing, splitY);
             markFolds(xs, ys, placed, d, minSpacing / 4.0, splitX, splitY);
         }
         const bool any = std::any_of(splitX.begin(), splitX.end(), [](char c) { return c != 0; }) ||

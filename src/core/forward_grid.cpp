@@ -68,7 +68,8 @@ ForwardGrid makeRectilinearLattice(const std::vector<double>& xs, const std::vec
     for (double y : ys) {
         for (double x : xs) {
             g.rest.emplace_back(x, y);
-            g.uv.emplace_back(std::clamp(x, 0.0, static_cast<double>(imageW)), std::clamp(y, 0.0, static_cast<double>(imageH)));
+            g.uv.emplace_back(std::clamp(x, 0.0, static_cast<double>(imageW)),
+                              std::clamp(y, 0.0, static_cast<double>(imageH)));
         }
     }
     const std::uint32_t stride = static_cast<std::uint32_t>(g.cols + 1);

@@ -13,13 +13,13 @@ namespace simplicia {
 /// Each cell is two triangles; triangles are listed row by row, left to right (the rest order that
 /// fold-overs are drawn in).
 struct ForwardGrid {
-    int cols = 0; ///< uniform lattice: cells across; adaptive: number of leaf cells
-    int rows = 0; ///< uniform lattice: cells down; adaptive: 0
+    int cols = 0;                 ///< uniform lattice: cells across; adaptive: number of leaf cells
+    int rows = 0;                 ///< uniform lattice: cells down; adaptive: 0
     std::uint64_t generation = 0; ///< a new value for every lattice built, so renderers know when to re-upload
-    std::vector<Vec2> rest;  ///< rest positions in the image's pixels (may lie outside the image in the margin)
-    std::vector<Vec2> uv;    ///< texture coordinates in the image's pixels, clamped to [0, w] x [0, h]
-    std::vector<Vec2> moved; ///< canvas positions after placement and field
-    std::vector<std::uint32_t> indices; ///< 3 per triangle, in draw order
+    std::vector<Vec2> rest;       ///< rest positions in the image's pixels (may lie outside the image in the margin)
+    std::vector<Vec2> uv;         ///< texture coordinates in the image's pixels, clamped to [0, w] x [0, h]
+    std::vector<Vec2> moved;      ///< canvas positions after placement and field
+    std::vector<std::uint32_t> indices;  ///< 3 per triangle, in draw order
     std::vector<std::uint32_t> boundary; ///< the vertices on the lattice's outer boundary
 
     std::size_t vertexCount() const { return rest.size(); }
@@ -66,7 +66,8 @@ ImageBox canvasPreimage(int canvasW, int canvasH, const Placement& placement);
 
 /// The tensor product of the lines xs and ys (strictly increasing, image pixels): vertex (i, j) at j * xs.size() + i,
 /// uv clamped to the image, cells split along their (i,j)-(i+1,j+1) diagonal, listed row by row (`moved` empty).
-ForwardGrid makeRectilinearLattice(const std::vector<double>& xs, const std::vector<double>& ys, int imageW, int imageH);
+ForwardGrid makeRectilinearLattice(const std::vector<double>& xs, const std::vector<double>& ys, int imageW,
+                                   int imageH);
 
 /// True when every boundary vertex of the moved grid lies outside the open canvas rectangle, so the moved
 /// margin covers the canvas (used with Border::Clamp).

@@ -102,7 +102,8 @@ std::vector<SimplexPair> imagePairs(const Project& project, std::size_t imageInd
         SimplexPair pair;
         pair.source.kind = f.kind;
         pair.target.kind = f.kind;
-        for (int v = 0; v < vertexCount(f.kind) && v < static_cast<int>(src.size()) && v < static_cast<int>(dst.size()); ++v) {
+        for (int v = 0; v < vertexCount(f.kind) && v < static_cast<int>(src.size()) && v < static_cast<int>(dst.size());
+             ++v) {
             pair.source.v[v] = src[v];
             pair.target.v[v] = dst[v];
         }
@@ -191,7 +192,8 @@ Image renderFrameCpu(const Project& project, const ProjectImages& images, double
     FrameStats total;
     for (const ImageLayer& layer : layers) {
         const Image& texture = images.images[static_cast<std::size_t>(layer.imageIndex)];
-        const Placement placement = project.images[static_cast<std::size_t>(layer.imageIndex)].placement.value_or(Placement{});
+        const Placement placement =
+            project.images[static_cast<std::size_t>(layer.imageIndex)].placement.value_or(Placement{});
         Image& target = direct ? accum : layerImage;
         if (!direct) {
             std::fill(target.rgba.begin(), target.rgba.end(), 0.0f);

@@ -25,7 +25,7 @@ Expected<Canvas> resolveCanvas(const Project& project);
 /// What one image contributes to a frame: its pairs in canvas space and its blend weight.
 struct ImageLayer {
     int imageIndex = 0;
-    double weight = 0.0;           ///< normalised blend weight at t, > 0
+    double weight = 0.0;            ///< normalised blend weight at t, > 0
     std::vector<SimplexPair> pairs; ///< sources carried onto the canvas by the placement, targets at t
 };
 

@@ -37,8 +37,7 @@ struct PixelAllocator {
     PixelAllocator() = default;
     template <class U>
     PixelAllocator(const PixelAllocator<U>&) noexcept
-    {
-    }
+    {}
     T* allocate(std::size_t n) { return static_cast<T*>(allocateBuffer(n * sizeof(T))); }
     void deallocate(T* p, std::size_t n) noexcept { freeBuffer(p, n * sizeof(T)); }
     template <class U>

@@ -125,8 +125,8 @@ Expected<OpenedImage> openImage(const std::filesystem::path& path)
     const std::int64_t pixels = static_cast<std::int64_t>(spec.width) * spec.height;
     if (spec.width > kMaxSide || spec.height > kMaxSide || pixels > kMaxPixels) {
         return fail(quoted(path) + ": image is " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
-                    ", larger than the limit of " + std::to_string(kMaxPixels) + " pixels (" + std::to_string(kMaxSide) +
-                    " per side); scale it down first");
+                    ", larger than the limit of " + std::to_string(kMaxPixels) + " pixels (" +
+                    std::to_string(kMaxSide) + " per side); scale it down first");
     }
     return OpenedImage{std::move(*file), *format, std::move(input), std::move(spec)};
 }
@@ -220,12 +220,12 @@ Expected<void> writeImage(const std::filesystem::path& path, const Image& image)
         return fail(quoted(path) + ": nothing to write (empty image)");
     }
     std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     // The writer is chosen by the temporary's name, which keeps the extension.
     auto out = OIIO::ImageOutput::create(tempPathFor(path).string());
     if (!out) {
-        return fail(quoted(path) + ": cannot write images with extension '" + ext +
-                    "' (use .png, .jpg, .tif or .exr)");
+        return fail(quoted(path) + ": cannot write images with extension '" + ext + "' (use .png, .jpg, .tif or .exr)");
     }
     const bool jpeg = ext == ".jpg" || ext == ".jpeg";
     const int channels = jpeg ? 3 : 4;

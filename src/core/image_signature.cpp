@@ -120,8 +120,8 @@ constexpr std::array<Signature, 50> kSignatures = {{
 
 bool matches(std::string_view head, const Mark& mark)
 {
-    return mark.bytes.empty() ||
-        (head.size() >= mark.offset + mark.bytes.size() && head.substr(mark.offset, mark.bytes.size()) == mark.bytes);
+    return mark.bytes.empty() || (head.size() >= mark.offset + mark.bytes.size() &&
+                                  head.substr(mark.offset, mark.bytes.size()) == mark.bytes);
 }
 
 bool signatureMatches(std::string_view head, const FormatEntry& entry)

@@ -27,8 +27,8 @@ void parallelFor(std::size_t n, const std::function<void(std::size_t, std::size_
     if (n == 0) {
         return;
     }
-    const std::size_t workers =
-        std::min<std::size_t>(static_cast<std::size_t>(workerCount()), std::max<std::size_t>(1, n / std::max<std::size_t>(1, minChunk)));
+    const std::size_t workers = std::min<std::size_t>(static_cast<std::size_t>(workerCount()),
+                                                      std::max<std::size_t>(1, n / std::max<std::size_t>(1, minChunk)));
     if (workers <= 1) {
         fn(0, n);
         return;

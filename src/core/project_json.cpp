@@ -114,8 +114,7 @@ const Json& required(const Json& obj, const std::string& path, const char* key)
 void checkFields(const Json& obj, const std::string& path, std::initializer_list<const char*> allowed)
 {
     for (const auto& item : obj.items()) {
-        const bool known =
-            std::any_of(allowed.begin(), allowed.end(), [&](const char* a) { return item.key() == a; });
+        const bool known = std::any_of(allowed.begin(), allowed.end(), [&](const char* a) { return item.key() == a; });
         if (!known) {
             failAt(path, "unknown field " + quote(item.key()) + " (expected " + joinNames(allowed) + ")");
         }

@@ -164,7 +164,8 @@ private:
         }
         if (const Json* bg = find(j, "background")) {
             if (!bg->is_array() || bg->size() != 4) {
-                failAt("canvas.background", "must be an array of 4 numbers [r, g, b, a] in 0..1, not " + shortDump(*bg));
+                failAt("canvas.background",
+                       "must be an array of 4 numbers [r, g, b, a] in 0..1, not " + shortDump(*bg));
             }
             for (std::size_t i = 0; i < 4; ++i) {
                 const std::string p = indexPath("canvas.background", i);
@@ -324,8 +325,8 @@ private:
             f.id = nonEmptyStringAt(required(j, path, "id"), idPath);
             for (std::size_t k = 0; k < project.features.size(); ++k) {
                 if (project.features[k].id == f.id) {
-                    failAt(idPath, "duplicate feature id " + quote(f.id) + " (features[" + std::to_string(k) +
-                                       "] has it too)");
+                    failAt(idPath,
+                           "duplicate feature id " + quote(f.id) + " (features[" + std::to_string(k) + "] has it too)");
                 }
             }
             const std::string kindPath = childPath(path, "kind");
@@ -433,8 +434,8 @@ private:
                     key.motion = Motion::Vertex;
                 } else if (s == "rigid") {
                     if (f.kind == SimplexKind::Point) {
-                        failAt(mp, "motion \"rigid\" needs a line or a triangle; feature " + quote(f.id) +
-                                       " is a point");
+                        failAt(mp,
+                               "motion \"rigid\" needs a line or a triangle; feature " + quote(f.id) + " is a point");
                     }
                     key.motion = Motion::Rigid;
                 } else {

@@ -73,8 +73,9 @@ Json projectJson(const Project& project)
         j["path"] = img.path;
         if (img.placement) {
             const Placement& p = *img.placement;
-            j["placement"] = Json{
-                {"scale", jsonNumber(p.scale)}, {"rotate", jsonNumber(p.rotate)}, {"translate", pointJson(p.translate)}};
+            j["placement"] = Json{{"scale", jsonNumber(p.scale)},
+                                  {"rotate", jsonNumber(p.rotate)},
+                                  {"translate", pointJson(p.translate)}};
         }
         if (!img.landmarks.empty()) {
             j["landmarks"] = verticesJson(img.landmarks);

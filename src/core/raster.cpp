@@ -68,7 +68,7 @@ inline void clipSpan(const Edge& e, const EdgeCrossing& cross, double py, int x0
     }
     const double xs = cross.k0 + cross.k1 * py; // an estimate: the loops below find the exact pixel
     double guess = std::isfinite(xs) ? std::clamp(xs, x0 - 1.0, x1 + 1.0) : (e.a > 0.0 ? x0 : x1);
-    if (e.a > 0.0) { // holds from some pixel on: the first pixel where it holds
+    if (e.a > 0.0) {                     // holds from some pixel on: the first pixel where it holds
         int t = static_cast<int>(guess); // ceil of a small value, without libm
         t += static_cast<double>(t) < guess ? 1 : 0;
         t = std::clamp(t, x0, x1 + 1);
@@ -79,7 +79,7 @@ inline void clipSpan(const Edge& e, const EdgeCrossing& cross, double py, int x0
             ++t;
         }
         lo = std::max(lo, t);
-    } else { // holds up to some pixel: the last pixel where it holds
+    } else {                             // holds up to some pixel: the last pixel where it holds
         int t = static_cast<int>(guess); // floor of a small value, without libm
         t -= static_cast<double>(t) > guess ? 1 : 0;
         t = std::clamp(t, x0 - 1, x1);
@@ -93,8 +93,8 @@ inline void clipSpan(const Edge& e, const EdgeCrossing& cross, double py, int x0
     }
 }
 
-void rasterizeBand(const ForwardGrid& grid, std::span<const std::uint32_t> triangles, const Image& texture, Image& layer,
-                   int bandY0, int bandY1)
+void rasterizeBand(const ForwardGrid& grid, std::span<const std::uint32_t> triangles, const Image& texture,
+                   Image& layer, int bandY0, int bandY1)
 {
     for (const std::uint32_t t : triangles) { // binned: each reaches the band
         const std::uint32_t ia = grid.indices[3 * t], ib = grid.indices[3 * t + 1], ic = grid.indices[3 * t + 2];
@@ -112,12 +112,13 @@ void rasterizeBand(const ForwardGrid& grid, std::span<const std::uint32_t> trian
         }
         // Pixel rows whose centre y + 0.5 lies in [minY, maxY].
         const int y0 = std::max(bandY0, static_cast<int>(std::ceil(std::max(minY - 0.5, -1.0))));
-        const int y1 = std::min(bandY1 - 1, static_cast<int>(std::floor(std::min(maxY - 0.5, static_cast<double>(bandY1)))));
+        const int y1 =
+            std::min(bandY1 - 1, static_cast<int>(std::floor(std::min(maxY - 0.5, static_cast<double>(bandY1)))));
         const double minX = std::min({a.x, b.x, c.x});
         const double maxX = std::max({a.x, b.x, c.x});
         const int x0 = std::max(0, static_cast<int>(std::ceil(std::max(minX - 0.5, -1.0))));
-        const int x1 =
-            std::min(layer.width - 1, static_cast<int>(std::floor(std::min(maxX - 0.5, static_cast<double>(layer.width)))));
+        const int x1 = std::min(layer.width - 1,
+                                static_cast<int>(std::floor(std::min(maxX - 0.5, static_cast<double>(layer.width)))));
         if (x0 > x1 || y0 > y1) {
             continue;
         }

@@ -37,7 +37,7 @@ public:
 
     /// x'(x): where the field carries x. Canvas pixels in, canvas pixels out.
     Vec2 operator()(Vec2 x) const;
-    Vec2 translation(Vec2 x) const { return (*this)(x) - x; }
+    Vec2 translation(Vec2 x) const { return (*this)(x)-x; }
 
     /// out[i] = x'(in[i]), threaded over both cores. in and out may be the same span.
     void evaluate(std::span<const Vec2> in, std::span<Vec2> out) const;

@@ -109,10 +109,10 @@ WarpCache::Entry& WarpCache::update(const Project& project, const ProjectImages&
     const GridKind kind = m_kind;
     const GridOptions options{std::max(project.defaults.gridSpacing, m_minSpacing), project.defaults.border, kind,
                               m_tolerance};
-    const bool sameLattice = e.valid && e.imageW == tex.width && e.imageH == tex.height && e.options.kind == options.kind &&
-                             e.canvasW == images.canvas.width && e.canvasH == images.canvas.height &&
-                             e.placement == placement && e.options.spacing == options.spacing &&
-                             e.options.border == options.border && e.flow == flow;
+    const bool sameLattice =
+        e.valid && e.imageW == tex.width && e.imageH == tex.height && e.options.kind == options.kind &&
+        e.canvasW == images.canvas.width && e.canvasH == images.canvas.height && e.placement == placement &&
+        e.options.spacing == options.spacing && e.options.border == options.border && e.flow == flow;
     if (!sameLattice) {
         e = Entry{};
         e.imageW = tex.width;

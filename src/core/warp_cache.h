@@ -23,8 +23,7 @@ public:
         : m_kind(grid)
         , m_tolerance(tolerance)
         , m_clipWide(clipWide)
-    {
-    }
+    {}
     bool clipWide() const { return m_clipWide; }
 
     /// The grid of `layer`, moved to the layer's targets. Forward mapping only.
@@ -60,7 +59,7 @@ private:
         bool valid = false;
         bool flow = false; ///< built for the flow mapping
         ForwardGrid grid;
-        std::vector<Vec2> placed; ///< rest positions carried onto the canvas
+        std::vector<Vec2> placed;         ///< rest positions carried onto the canvas
         std::vector<SimplexPair> sources; ///< the pairs the lattice was built for (sources and kernels count)
         FieldCache cache;
     };

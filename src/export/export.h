@@ -19,19 +19,19 @@ namespace simplicia {
 /// What to export: the options of `simplicia render`, as its command line gives them (docs/video.md). Errors
 /// name the option ("--frames 3-1: ...").
 struct ExportOptions {
-    std::string output;                ///< .png .jpg .tif .exr (a still), DIR/frame_%04d.png (a sequence), .mp4 ...
-    std::optional<double> time;        ///< a still's time in seconds (default 0)
-    std::optional<long long> frame;    ///< or its frame index
-    std::string frames;                ///< "A-B" of a sequence or video (default all)
-    std::string size;                  ///< "WxH": the canvas scaled to fit and letterboxed (default the canvas)
-    std::optional<double> fps;         ///< overrides the project's
+    std::string output;             ///< .png .jpg .tif .exr (a still), DIR/frame_%04d.png (a sequence), .mp4 ...
+    std::optional<double> time;     ///< a still's time in seconds (default 0)
+    std::optional<long long> frame; ///< or its frame index
+    std::string frames;             ///< "A-B" of a sequence or video (default all)
+    std::string size;               ///< "WxH": the canvas scaled to fit and letterboxed (default the canvas)
+    std::optional<double> fps;      ///< overrides the project's
     int quality = video::kDefaultQuality;
-    std::string preset = "medium";     ///< x264 preset
-    std::string audio;                 ///< audio file to mux (.mp4, .webm)
-    std::string stmap;                 ///< UV maps: FILE.exr for a still, DIR/uv_%04d.exr for a sequence or video
-    std::string backend = "auto";      ///< auto, gl or cpu (makeFrameRenderer)
-    bool stats = false;                ///< a line per frame (triangles, folds, time) through ExportCallbacks::log
-    bool quiet = false;                ///< no notices (the padding note, the GL fallback)
+    std::string preset = "medium"; ///< x264 preset
+    std::string audio;             ///< audio file to mux (.mp4, .webm)
+    std::string stmap;             ///< UV maps: FILE.exr for a still, DIR/uv_%04d.exr for a sequence or video
+    std::string backend = "auto";  ///< auto, gl or cpu (makeFrameRenderer)
+    bool stats = false;            ///< a line per frame (triangles, folds, time) through ExportCallbacks::log
+    bool quiet = false;            ///< no notices (the padding note, the GL fallback)
 };
 
 /// A printf-style frame number in a path: exactly one %d, %Nd or %0Nd, and no other '%'.

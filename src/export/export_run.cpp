@@ -41,8 +41,7 @@ public:
         , m_images(images)
         , m_backend(backend)
         , m_callbacks(callbacks)
-    {
-    }
+    {}
 
     bool cancelled() const { return m_callbacks.cancel != nullptr && m_callbacks.cancel->load(); }
 

@@ -14,8 +14,7 @@ class CpuFrameRenderer final : public FrameRenderer {
 public:
     explicit CpuFrameRenderer(bool clip)
         : m_cache(GridKind::Adaptive, 0.25, clip)
-    {
-    }
+    {}
     Image render(const Project& project, const ProjectImages& images, double t, FrameStats* stats) override
     {
         return renderFrameCpu(project, images, t, stats, &m_cache);
@@ -33,8 +32,7 @@ public:
         : m_gl(std::move(gl))
         , m_cpu(clip)
         , m_quiet(quiet)
-    {
-    }
+    {}
 
     Image render(const Project& project, const ProjectImages& images, double t, FrameStats* stats) override
     {
@@ -84,7 +82,8 @@ Expected<std::unique_ptr<FrameRenderer>> makeFrameRenderer(const std::string& ba
         return fail("--backend gl: no OpenGL context (" + gl.error().message + "); use --backend cpu");
     }
     if (!quiet) {
-        std::fprintf(stderr, "simplicia: notice: no OpenGL context (%s); rendering on the CPU\n", gl.error().message.c_str());
+        std::fprintf(stderr, "simplicia: notice: no OpenGL context (%s); rendering on the CPU\n",
+                     gl.error().message.c_str());
     }
 #else
     if (backend == "gl") {

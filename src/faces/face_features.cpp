@@ -364,8 +364,8 @@ Expected<void> exaggerate(Project& project, const std::vector<Vec2>& mean, const
                 f.target.insert(f.target.begin(), start);
             }
         }
-        auto it = std::find_if(f.target.begin(), f.target.end(),
-                               [&](const GeometryKey& g) { return g.t >= key.t - 1e-9; });
+        auto it =
+            std::find_if(f.target.begin(), f.target.end(), [&](const GeometryKey& g) { return g.t >= key.t - 1e-9; });
         if (it != f.target.end() && std::abs(it->t - key.t) <= 1e-9) {
             key.t = it->t;
             key.motion = it->motion;

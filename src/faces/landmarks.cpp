@@ -111,8 +111,7 @@ struct LandmarkDetector::Impl {
 
 LandmarkDetector::LandmarkDetector(std::unique_ptr<Impl> impl)
     : m_impl(std::move(impl))
-{
-}
+{}
 LandmarkDetector::LandmarkDetector(LandmarkDetector&&) noexcept = default;
 LandmarkDetector& LandmarkDetector::operator=(LandmarkDetector&&) noexcept = default;
 LandmarkDetector::~LandmarkDetector() = default;

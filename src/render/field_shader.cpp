@@ -19,14 +19,34 @@ std::vector<float> packFieldPairs(const std::vector<SimplexPair>& pairs)
         const TargetFrame t = targetFrame(p);
         const float kernel = f.kernel == KernelKind::Exp ? 0.0f : f.kernel == KernelKind::Hermite ? 1.0f : 2.0f;
         const std::array<float, 4 * kFieldTexelsPerPair> texels = {
-            static_cast<float>(f.s0x), static_cast<float>(f.s0y), static_cast<float>(static_cast<int>(f.kind)), kernel,
-            f.dux, f.duy, f.dvx, f.dvy,
-            f.e1x, f.e1y, f.e2x, f.e2y,
-            f.invE1, f.invE2, f.invE3, f.invMu,
-            f.oneMinusA, f.a, f.b, f.logConst,
-            static_cast<float>(t.t0.x), static_cast<float>(t.t0.y),
-            static_cast<float>(t.t1.x), static_cast<float>(t.t1.y),
-            static_cast<float>(t.t2.x), static_cast<float>(t.t2.y), 0.0f, 0.0f,
+            static_cast<float>(f.s0x),
+            static_cast<float>(f.s0y),
+            static_cast<float>(static_cast<int>(f.kind)),
+            kernel,
+            f.dux,
+            f.duy,
+            f.dvx,
+            f.dvy,
+            f.e1x,
+            f.e1y,
+            f.e2x,
+            f.e2y,
+            f.invE1,
+            f.invE2,
+            f.invE3,
+            f.invMu,
+            f.oneMinusA,
+            f.a,
+            f.b,
+            f.logConst,
+            static_cast<float>(t.t0.x),
+            static_cast<float>(t.t0.y),
+            static_cast<float>(t.t1.x),
+            static_cast<float>(t.t1.y),
+            static_cast<float>(t.t2.x),
+            static_cast<float>(t.t2.y),
+            0.0f,
+            0.0f,
         };
         out.insert(out.end(), texels.begin(), texels.end());
     }
@@ -36,8 +56,7 @@ std::vector<float> packFieldPairs(const std::vector<SimplexPair>& pairs)
 FieldPairBuffer::FieldPairBuffer()
     : m_buffer(GL_TEXTURE_BUFFER)
     , m_texture(GL_TEXTURE_BUFFER)
-{
-}
+{}
 
 void FieldPairBuffer::upload(const std::vector<SimplexPair>& pairs)
 {

@@ -94,8 +94,7 @@ std::string programLog(GLuint program)
 Texture::Texture(unsigned target)
     : Handle(genTexture())
     , m_target(target)
-{
-}
+{}
 
 void Texture::bind(unsigned unit) const
 {
@@ -106,8 +105,7 @@ void Texture::bind(unsigned unit) const
 Buffer::Buffer(unsigned target)
     : Handle(genBuffer())
     , m_target(target)
-{
-}
+{}
 
 void Buffer::bind() const
 {
@@ -123,8 +121,7 @@ void Buffer::upload(const void* data, std::size_t bytes, unsigned usage)
 
 VertexArray::VertexArray()
     : Handle(genVertexArray())
-{
-}
+{}
 
 void VertexArray::bind() const
 {
@@ -133,8 +130,7 @@ void VertexArray::bind() const
 
 Framebuffer::Framebuffer()
     : Handle(genFramebuffer())
-{
-}
+{}
 
 void Framebuffer::bind() const
 {
@@ -196,7 +192,7 @@ Expected<Shader> Shader::compile(std::string_view name, unsigned stage, std::str
 }
 
 Expected<Program> Program::link(std::string_view name, const Shader& vertex, const Shader& fragment,
-                               std::span<const char* const> feedbackVaryings)
+                                std::span<const char* const> feedbackVaryings)
 {
     Program program(glCreateProgram());
     if (!program) {

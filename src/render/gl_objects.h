@@ -23,8 +23,7 @@ public:
     Handle& operator=(const Handle&) = delete;
     Handle(Handle&& other) noexcept
         : m_id(std::exchange(other.m_id, 0u))
-    {
-    }
+    {}
     Handle& operator=(Handle&& other) noexcept
     {
         if (this != &other) {
@@ -41,8 +40,7 @@ public:
 protected:
     explicit Handle(unsigned id)
         : m_id(id)
-    {
-    }
+    {}
 
 private:
     void reset()
@@ -119,8 +117,7 @@ public:
 private:
     explicit Shader(unsigned id)
         : Handle(id)
-    {
-    }
+    {}
 };
 
 class Program : public detail::Handle<detail::releaseProgram> {
@@ -137,8 +134,7 @@ public:
 private:
     explicit Program(unsigned id)
         : Handle(id)
-    {
-    }
+    {}
 };
 
 } // namespace simplicia::gl

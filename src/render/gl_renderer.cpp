@@ -213,7 +213,8 @@ void GlRenderer::Impl::warpPass(const LayerMesh& mesh, const gl::Texture& textur
     if (msaa) {
         SIMPLICIA_GL_CHECK(glBindFramebuffer(GL_READ_FRAMEBUFFER, layerMsaa->fbo.id()));
         SIMPLICIA_GL_CHECK(glBindFramebuffer(GL_DRAW_FRAMEBUFFER, output.fbo.id()));
-        SIMPLICIA_GL_CHECK(glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST));
+        SIMPLICIA_GL_CHECK(
+            glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST));
     }
 }
 
@@ -242,8 +243,9 @@ void GlRenderer::Impl::backgroundPass(const glm::dvec4& background)
     SIMPLICIA_GL_CHECK(glBlendFunc(GL_ONE_MINUS_DST_ALPHA, GL_ONE)); // layers over the background
     solidProgram->use();
     const double a = background.a;
-    SIMPLICIA_GL_CHECK(glUniform4f(solidColor, static_cast<float>(background.r * a), static_cast<float>(background.g * a),
-                                   static_cast<float>(background.b * a), static_cast<float>(a)));
+    SIMPLICIA_GL_CHECK(glUniform4f(solidColor, static_cast<float>(background.r * a),
+                                   static_cast<float>(background.g * a), static_cast<float>(background.b * a),
+                                   static_cast<float>(a)));
     emptyVao->bind();
     SIMPLICIA_GL_CHECK(glDrawArrays(GL_TRIANGLES, 0, 3));
     SIMPLICIA_GL_CHECK(glDisable(GL_BLEND));
@@ -451,8 +453,7 @@ Image GlRenderer::Impl::readCanvas()
 
 GlRenderer::GlRenderer(std::unique_ptr<Impl> impl)
     : m_impl(std::move(impl))
-{
-}
+{}
 
 GlRenderer::~GlRenderer() = default;
 
@@ -524,7 +525,9 @@ void GlRenderer::prepareDisplay(double zoom)
         m_impl->canvasMipmapsFresh = true;
     }
     SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER,
-                                       mipmapped ? GL_LINEAR_MIPMAP_LINEAR : scale < 1.0 ? GL_LINEAR : GL_NEAREST));
+                                       mipmapped     ? GL_LINEAR_MIPMAP_LINEAR
+                                       : scale < 1.0 ? GL_LINEAR
+                                                     : GL_NEAREST));
     SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, scale < 1.0 ? GL_LINEAR : GL_NEAREST));
 }
 

@@ -45,10 +45,10 @@ struct GlRenderer::Impl {
         // cache is small): about 3 times the field evaluations.
         gl::VertexArray fieldVao;
         gl::Buffer restPositions{GL_ARRAY_BUFFER};
-        gl::FieldPairBuffer pairs; // this frame's pairs for grid_field.vert
+        gl::FieldPairBuffer pairs;        // this frame's pairs for grid_field.vert
         std::uint64_t restGeneration = 0; // the lattice generation `restPositions` holds, 0 for none
         std::size_t vertexCount = 0;
-        std::vector<float> uvData; // what `uvs` holds
+        std::vector<float> uvData;    // what `uvs` holds
         std::uint64_t generation = 0; // of the ForwardGrid lattice whose indices are uploaded
         std::size_t indexCount = 0;
     };
@@ -87,7 +87,7 @@ struct GlRenderer::Impl {
     int maxViewport[2] = {0, 0};
     int maxSamples = 0;
 
-    int width = 0;  // framebuffer size: the canvas's, or smaller for a preview (GlOptions::previewScale)
+    int width = 0; // framebuffer size: the canvas's, or smaller for a preview (GlOptions::previewScale)
     int height = 0;
     float canvasW = 0.0f; // the canvas size the grid's positions are in
     float canvasH = 0.0f;
@@ -96,13 +96,13 @@ struct GlRenderer::Impl {
     std::optional<Target> layerMsaa;
     std::optional<Target> layer;
     std::optional<Target> canvas;
-    bool canvasMipmapsFresh = false; // prepareDisplay: the canvas's mipmaps are of the last draw
+    bool canvasMipmapsFresh = false;     // prepareDisplay: the canvas's mipmaps are of the last draw
     std::optional<gl::Texture> cpuLayer; // Mapping::Inverse: the CPU-warped layer, drawn through the grid pass
 
     std::vector<std::optional<CachedTexture>> textures; // by image index
-    std::vector<LayerMesh> meshes;                       // by layer slot in the frame
-    WarpCache warpCache;                                 // grids and source-only field caches across frames
-    WarpCache previewCache{GridKind::Uniform};           // GlOptions::previewSpacing's lattices and caches
+    std::vector<LayerMesh> meshes;                      // by layer slot in the frame
+    WarpCache warpCache;                                // grids and source-only field caches across frames
+    WarpCache previewCache{GridKind::Uniform};          // GlOptions::previewSpacing's lattices and caches
     std::vector<float> positionData;
     std::vector<float> uvScratch;
 

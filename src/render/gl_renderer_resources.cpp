@@ -63,11 +63,11 @@ Expected<void> GlRenderer::Impl::ensureTargets(int w, int h)
         Target target{gl::Texture(sampleCount > 0 ? GL_TEXTURE_2D_MULTISAMPLE : GL_TEXTURE_2D), gl::Framebuffer()};
         target.texture.bind(0);
         if (sampleCount > 0) {
-            SIMPLICIA_GL_CHECK(glTexImage2DMultisample(GL_TEXTURE_2D_MULTISAMPLE, sampleCount, internalFormat(options.format),
-                                                       w, h, GL_TRUE));
+            SIMPLICIA_GL_CHECK(glTexImage2DMultisample(GL_TEXTURE_2D_MULTISAMPLE, sampleCount,
+                                                       internalFormat(options.format), w, h, GL_TRUE));
         } else {
-            SIMPLICIA_GL_CHECK(glTexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(internalFormat(options.format)), w, h, 0,
-                                            GL_RGBA, GL_FLOAT, nullptr));
+            SIMPLICIA_GL_CHECK(glTexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(internalFormat(options.format)), w, h,
+                                            0, GL_RGBA, GL_FLOAT, nullptr));
             SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST));
             SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST));
             SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE));
@@ -141,12 +141,13 @@ Expected<const gl::Texture*> GlRenderer::Impl::imageTexture(int index, const Ima
         SIMPLICIA_GL_CHECK(glGenerateMipmap(GL_TEXTURE_2D));
         slot->hasMipmaps = true;
     }
-    SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, mip ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR));
+    SIMPLICIA_GL_CHECK(
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, mip ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR));
     return &slot->texture;
 }
 
-void GlRenderer::Impl::uploadMesh(LayerMesh& mesh, const ForwardGrid& grid, std::span<const Vec2> positions,
-                                  int imageW, int imageH, std::uint64_t restGeneration)
+void GlRenderer::Impl::uploadMesh(LayerMesh& mesh, const ForwardGrid& grid, std::span<const Vec2> positions, int imageW,
+                                  int imageH, std::uint64_t restGeneration)
 {
     mesh.vao.bind();
     auto toFloats = [&] {

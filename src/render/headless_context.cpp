@@ -139,13 +139,9 @@ Attempt makeContext(EGLDisplay display)
         }
         config = EGL_NO_CONFIG_KHR;
     }
-    const EGLint contextAttribs[] = {EGL_CONTEXT_MAJOR_VERSION,
-                                     3,
-                                     EGL_CONTEXT_MINOR_VERSION,
-                                     3,
-                                     EGL_CONTEXT_OPENGL_PROFILE_MASK,
-                                     EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
-                                     EGL_NONE};
+    const EGLint contextAttribs[] = {
+        EGL_CONTEXT_MAJOR_VERSION,           3,       EGL_CONTEXT_MINOR_VERSION, 3, EGL_CONTEXT_OPENGL_PROFILE_MASK,
+        EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
     EGLContext context = eglCreateContext(display, config, EGL_NO_CONTEXT, contextAttribs);
     if (context == EGL_NO_CONTEXT) {
         return giveUp(eglFailure("eglCreateContext(OpenGL 3.3 core)"));
@@ -225,8 +221,8 @@ Expected<HeadlessContext> HeadlessContext::create()
     glGetIntegerv(GL_MINOR_VERSION, &minor);
     const auto* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
     const auto* version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
-    ctx.m_description = platform + ": " + (renderer != nullptr ? renderer : "?") + ", " +
-                        (version != nullptr ? version : "?");
+    ctx.m_description =
+        platform + ": " + (renderer != nullptr ? renderer : "?") + ", " + (version != nullptr ? version : "?");
     if (major < 3 || (major == 3 && minor < 3)) {
         return fail("no headless OpenGL context: " + ctx.m_description + " is older than OpenGL 3.3");
     }
@@ -237,8 +233,7 @@ HeadlessContext::HeadlessContext(HeadlessContext&& other) noexcept
     : m_display(std::exchange(other.m_display, nullptr))
     , m_context(std::exchange(other.m_context, nullptr))
     , m_description(std::move(other.m_description))
-{
-}
+{}
 
 HeadlessContext& HeadlessContext::operator=(HeadlessContext&& other) noexcept
 {

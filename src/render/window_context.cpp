@@ -81,8 +81,7 @@ Expected<WindowContext> WindowContext::create(const WindowOptions& options)
 WindowContext::WindowContext(WindowContext&& other) noexcept
     : m_window(std::exchange(other.m_window, nullptr))
     , m_description(std::move(other.m_description))
-{
-}
+{}
 
 WindowContext& WindowContext::operator=(WindowContext&& other) noexcept
 {

@@ -103,30 +103,31 @@ Image fitImage(const Image& src, int dstW, int dstH, glm::vec4 pad)
 void toRgba8(const Image& src, bool straight, int outW, int outH, std::vector<std::uint8_t>& out)
 {
     out.resize(static_cast<std::size_t>(outW) * outH * 4);
-    auto quant = [](float v) {
-        return static_cast<std::uint8_t>(std::clamp(v * 255.0f + 0.5f, 0.0f, 255.0f));
-    };
-    parallelFor(static_cast<std::size_t>(outH), [&](std::size_t b, std::size_t e) {
-        for (std::size_t y = b; y < e; ++y) {
-            const int sy = std::min(static_cast<int>(y), src.height - 1);
-            std::uint8_t* row = out.data() + y * static_cast<std::size_t>(outW) * 4;
-            for (int x = 0; x < outW; ++x) {
-                const float* p = src.rgba.data() + src.index(std::min(x, src.width - 1), sy);
-                float r = p[0], g = p[1], bl = p[2];
-                const float a = p[3];
-                if (straight) {
-                    const float k = a > 0.0f ? 1.0f / a : 0.0f;
-                    r *= k;
-                    g *= k;
-                    bl *= k;
+    auto quant = [](float v) { return static_cast<std::uint8_t>(std::clamp(v * 255.0f + 0.5f, 0.0f, 255.0f)); };
+    parallelFor(
+        static_cast<std::size_t>(outH),
+        [&](std::size_t b, std::size_t e) {
+            for (std::size_t y = b; y < e; ++y) {
+                const int sy = std::min(static_cast<int>(y), src.height - 1);
+                std::uint8_t* row = out.data() + y * static_cast<std::size_t>(outW) * 4;
+                for (int x = 0; x < outW; ++x) {
+                    const float* p = src.rgba.data() + src.index(std::min(x, src.width - 1), sy);
+                    float r = p[0], g = p[1], bl = p[2];
+                    const float a = p[3];
+                    if (straight) {
+                        const float k = a > 0.0f ? 1.0f / a : 0.0f;
+                        r *= k;
+                        g *= k;
+                        bl *= k;
+                    }
+                    row[4 * x + 0] = quant(r);
+                    row[4 * x + 1] = quant(g);
+                    row[4 * x + 2] = quant(bl);
+                    row[4 * x + 3] = quant(straight ? a : 1.0f);
                 }
-                row[4 * x + 0] = quant(r);
-                row[4 * x + 1] = quant(g);
-                row[4 * x + 2] = quant(bl);
-                row[4 * x + 3] = quant(straight ? a : 1.0f);
             }
-        }
-    }, 16);
+        },
+        16);
 }
 
 } // namespace simplicia::video

@@ -6,7 +6,6 @@
 #include "core/translation_field.h"
 #include "video/ffmpeg_ptr.h"
 
-
 namespace simplicia::video {
 
 Image stmapImage(const Project& project, const ProjectImages& images, double t)
@@ -25,14 +24,16 @@ Image stmapImage(const Project& project, const ProjectImages& images, double t)
     }
     const ImageLayer& layer = layers.front();
     const Image& texture = images.images[static_cast<std::size_t>(layer.imageIndex)];
-    const Placement placement = project.images[static_cast<std::size_t>(layer.imageIndex)].placement.value_or(Placement{});
+    const Placement placement =
+        project.images[static_cast<std::size_t>(layer.imageIndex)].placement.value_or(Placement{});
     // A texture whose colour is its own normalised coordinate: sampling it bilinearly anywhere inside returns the
     // (u, v) of the sample point exactly, since bilinear interpolation reproduces a linear ramp.
     Image uv(texture.width, texture.height);
     for (int y = 0; y < texture.height; ++y) {
         for (int x = 0; x < texture.width; ++x) {
-            uv.set(x, y, glm::vec4(static_cast<float>((x + 0.5) / texture.width),
-                                   static_cast<float>(1.0 - (y + 0.5) / texture.height), 0.0f, 1.0f));
+            uv.set(x, y,
+                   glm::vec4(static_cast<float>((x + 0.5) / texture.width),
+                             static_cast<float>(1.0 - (y + 0.5) / texture.height), 0.0f, 1.0f));
         }
     }
     if (project.defaults.mapping == Mapping::Inverse) {
@@ -42,8 +43,9 @@ Image stmapImage(const Project& project, const ProjectImages& images, double t)
         rasterizeGrid(cache.grid(first, images, layer), uv, out);
     } else {
         const TranslationField field(layer.pairs);
-        const ForwardGrid grid = buildForwardGrid(texture.width, texture.height, canvas.width, canvas.height, placement,
-                                                  field, GridOptions{project.defaults.gridSpacing, project.defaults.border});
+        const ForwardGrid grid =
+            buildForwardGrid(texture.width, texture.height, canvas.width, canvas.height, placement, field,
+                             GridOptions{project.defaults.gridSpacing, project.defaults.border});
         rasterizeGrid(grid, uv, out);
     }
     // Un-premultiply the partly covered edge pixels, so R and G stay coordinates.

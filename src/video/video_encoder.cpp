@@ -31,7 +31,8 @@ void quietFfmpegLogs()
 std::optional<VideoFormat> videoFormatFor(const std::filesystem::path& path)
 {
     std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     if (ext == ".mp4") {
         return VideoFormat::Mp4;
     }
@@ -66,7 +67,7 @@ int x264Lookahead(const std::string& preset, int width, int height)
 {
     // rc-lookahead of each preset (x264 --fullhelp).
     static const std::pair<const char*, int> kPresets[] = {
-        {"ultrafast", 0}, {"superfast", 0}, {"veryfast", 10}, {"faster", 20}, {"fast", 30},
+        {"ultrafast", 0}, {"superfast", 0}, {"veryfast", 10}, {"faster", 20},   {"fast", 30},
         {"medium", 40},   {"slow", 50},     {"slower", 60},   {"veryslow", 60}, {"placebo", 60},
     };
     int own = 40;
@@ -180,8 +181,8 @@ private:
     AVStream* m_stream = nullptr;
     std::unique_ptr<AudioMux> m_audio;
     SwsPtr m_sws;
-    FramePtr m_frame;   // what the encoder takes
-    FramePtr m_rgba;    // GIF: what the filters take
+    FramePtr m_frame; // what the encoder takes
+    FramePtr m_rgba;  // GIF: what the filters take
     PacketPtr m_packet;
     std::vector<std::uint8_t> m_rgba8;
     Graph m_paletteGen;
@@ -352,7 +353,8 @@ Expected<void> LibavEncoder::rgbaFrame(const Image& image, AVFrame* into)
     toRgba8(image, false, image.width, image.height, m_rgba8);
     for (int y = 0; y < image.height; ++y) {
         std::memcpy(into->data[0] + static_cast<std::ptrdiff_t>(y) * into->linesize[0],
-                    m_rgba8.data() + static_cast<std::size_t>(y) * image.width * 4, static_cast<std::size_t>(image.width) * 4);
+                    m_rgba8.data() + static_cast<std::size_t>(y) * image.width * 4,
+                    static_cast<std::size_t>(image.width) * 4);
     }
     return {};
 }

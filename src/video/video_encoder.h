@@ -22,8 +22,8 @@ const char* videoFormatName(VideoFormat format);
 inline constexpr int kDefaultQuality = 75;
 /// round(51 - 0.41 q): q 75 (default) -> CRF 20, q 68 -> 23 (x264's own default), q 100 -> 10, q 0 -> 51
 int x264Crf(int quality);
-int vp9Crf(int quality);      ///< round(63 - 0.5 q): q 75 (default) -> 26, q 100 -> 13, q 0 -> 63
-int gifColours(int quality);  ///< min(256, round(64 + 2.88 q)): q >= 67 -> 256 colours, q 0 -> 64
+int vp9Crf(int quality);     ///< round(63 - 0.5 q): q 75 (default) -> 26, q 100 -> 13, q 0 -> 63
+int gifColours(int quality); ///< min(256, round(64 + 2.88 q)): q >= 67 -> 256 colours, q 0 -> 64
 
 /// x264's rate-control lookahead for a preset and frame size: the preset's own (medium: 40 frames), bounded to
 /// about 10 frames of 1920x1080 (at least 10 frames), because the lookahead's frames are most of x264's memory
@@ -31,7 +31,7 @@ int gifColours(int quality);  ///< min(256, round(64 + 2.88 q)): q >= 67 -> 256 
 int x264Lookahead(const std::string& preset, int width, int height);
 
 struct VideoOptions {
-    int width = 0;  ///< frame size handed to addFrame; odd sizes are padded to even for yuv420p (paddedWidth)
+    int width = 0; ///< frame size handed to addFrame; odd sizes are padded to even for yuv420p (paddedWidth)
     int height = 0;
     double fps = 30.0;
     int quality = kDefaultQuality;

@@ -245,7 +245,9 @@ Expected<void> VideoReader::State::settleOn(std::int64_t want)
     return {};
 }
 
-VideoReader::VideoReader(std::unique_ptr<State> state) : m_state(std::move(state)) {}
+VideoReader::VideoReader(std::unique_ptr<State> state)
+    : m_state(std::move(state))
+{}
 VideoReader::VideoReader(VideoReader&& other) noexcept = default;
 VideoReader& VideoReader::operator=(VideoReader&& other) noexcept = default;
 VideoReader::~VideoReader() = default;
@@ -307,8 +309,8 @@ Expected<bool> VideoReader::State::checkInput()
         return std::unexpected(head.error());
     }
     if (const auto image = detectImageFormat(*head, path.extension().string())) {
-        return std::unexpected(error("this is a " + std::string(image->name) +
-                                     " image, not a video; use it as a still image"));
+        return std::unexpected(
+            error("this is a " + std::string(image->name) + " image, not a video; use it as a still image"));
     }
     // Starts like MP4 / MOV (an "ftyp" box).
     return head->size() >= 8 && head->compare(4, 4, "ftyp") == 0;
@@ -342,7 +344,8 @@ Expected<void> VideoReader::State::openContainer(bool isoMedia)
     format.reset(raw);
     byteSeekable = std::strcmp(raw->iformat->name, "mpegts") == 0 || std::strcmp(raw->iformat->name, "mpeg") == 0;
     if (int r = avformat_find_stream_info(raw, nullptr); r < 0) {
-        return std::unexpected(error("cannot read the video's streams (" + avError(r) + "); the file may be "
+        return std::unexpected(error("cannot read the video's streams (" + avError(r) +
+                                     "); the file may be "
                                      "truncated or corrupt"));
     }
     return {};
@@ -422,8 +425,7 @@ Expected<void> VideoReader::State::openDecoder(const AVCodec* codec)
     // Frame threads hold a picture each: a few are as fast on 1080p and keep the memory the same on any machine.
     decoder->thread_count = static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 4u));
     if (int r = avcodec_open2(decoder.get(), codec, nullptr); r < 0) {
-        return std::unexpected(error(std::string("cannot open the ") + codec->name + " decoder (" + avError(r) +
-                                     ")"));
+        return std::unexpected(error(std::string("cannot open the ") + codec->name + " decoder (" + avError(r) + ")"));
     }
     packet.reset(av_packet_alloc());
     current.reset(av_frame_alloc());
@@ -447,7 +449,8 @@ Expected<std::int64_t> VideoReader::State::indexPackets()
             break;
         }
         if (r < 0) {
-            return std::unexpected(error("cannot read the video (" + avError(r) + "); the file is truncated or "
+            return std::unexpected(error("cannot read the video (" + avError(r) +
+                                         "); the file is truncated or "
                                          "corrupt"));
         }
         AVPacket* p = packet.get();
@@ -513,10 +516,10 @@ void VideoReader::State::measureTiming(std::int64_t lastEnd)
     }
     const std::int64_t span = end - startTicks;
     duration = static_cast<double>(span) * tick;
-    frameCount = std::max<std::int64_t>(
-        1, av_rescale_rnd(std::max<std::int64_t>(0, span - toleranceTicks),
-                          static_cast<std::int64_t>(rate.num) * timeBase.num,
-                          static_cast<std::int64_t>(rate.den) * timeBase.den, AV_ROUND_UP));
+    frameCount =
+        std::max<std::int64_t>(1, av_rescale_rnd(std::max<std::int64_t>(0, span - toleranceTicks),
+                                                 static_cast<std::int64_t>(rate.num) * timeBase.num,
+                                                 static_cast<std::int64_t>(rate.den) * timeBase.den, AV_ROUND_UP));
     variable = static_cast<std::int64_t>(pictures.size()) != frameCount;
     for (std::size_t i = 0; i < pictures.size() && !variable; ++i) {
         const std::int64_t grid = startTicks + gridTicks(static_cast<std::int64_t>(i));
@@ -542,18 +545,54 @@ Expected<void> VideoReader::State::decodeFirst()
     return {};
 }
 
-const std::filesystem::path& VideoReader::path() const { return m_state->path; }
-int VideoReader::width() const { return m_state->width; }
-int VideoReader::height() const { return m_state->height; }
-FrameRate VideoReader::frameRate() const { return m_state->rate; }
-std::int64_t VideoReader::frameCount() const { return m_state->frameCount; }
-double VideoReader::duration() const { return m_state->duration; }
-std::int64_t VideoReader::pictureCount() const { return static_cast<std::int64_t>(m_state->pictures.size()); }
-bool VideoReader::variableFrameRate() const { return m_state->variable; }
-bool VideoReader::hasAudio() const { return m_state->audio; }
-int VideoReader::rotation() const { return m_state->rotation; }
-const char* VideoReader::codecName() const { return m_state->decoder->codec->name; }
-VideoReader::Stats VideoReader::stats() const { return m_state->stats; }
+const std::filesystem::path& VideoReader::path() const
+{
+    return m_state->path;
+}
+int VideoReader::width() const
+{
+    return m_state->width;
+}
+int VideoReader::height() const
+{
+    return m_state->height;
+}
+FrameRate VideoReader::frameRate() const
+{
+    return m_state->rate;
+}
+std::int64_t VideoReader::frameCount() const
+{
+    return m_state->frameCount;
+}
+double VideoReader::duration() const
+{
+    return m_state->duration;
+}
+std::int64_t VideoReader::pictureCount() const
+{
+    return static_cast<std::int64_t>(m_state->pictures.size());
+}
+bool VideoReader::variableFrameRate() const
+{
+    return m_state->variable;
+}
+bool VideoReader::hasAudio() const
+{
+    return m_state->audio;
+}
+int VideoReader::rotation() const
+{
+    return m_state->rotation;
+}
+const char* VideoReader::codecName() const
+{
+    return m_state->decoder->codec->name;
+}
+VideoReader::Stats VideoReader::stats() const
+{
+    return m_state->stats;
+}
 
 double VideoReader::frameTime(std::int64_t k) const
 {

@@ -36,8 +36,8 @@ Expected<void> VideoReader::State::convert(const AVFrame* frame, Image& out)
                                  deep ? AV_PIX_FMT_RGBA64 : AV_PIX_FMT_RGBA,
                                  SWS_BILINEAR | SWS_ACCURATE_RND | SWS_FULL_CHR_H_INT, nullptr, nullptr, nullptr));
         if (!sws) {
-            return std::unexpected(error(std::string("cannot convert pictures of pixel format ") + desc->name +
-                                         " to RGB"));
+            return std::unexpected(
+                error(std::string("cannot convert pictures of pixel format ") + desc->name + " to RGB"));
         }
         if (yuv) {
             sws_setColorspaceDetails(sws.get(), sws_getCoefficients(space), fullRange,

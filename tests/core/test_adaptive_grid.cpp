@@ -22,14 +22,18 @@ double worstDeviation(const ForwardGrid& g, const TranslationField& field, const
     samples = 0;
     for (std::size_t t = 0; t < g.triangleCount(); ++t) {
         const Vec2 a = g.rest[g.indices[3 * t]], b = g.rest[g.indices[3 * t + 1]], c = g.rest[g.indices[3 * t + 2]];
-        const Vec2 ma = g.moved[g.indices[3 * t]], mb = g.moved[g.indices[3 * t + 1]], mc = g.moved[g.indices[3 * t + 2]];
+        const Vec2 ma = g.moved[g.indices[3 * t]], mb = g.moved[g.indices[3 * t + 1]],
+                   mc = g.moved[g.indices[3 * t + 2]];
         const double area = cross(b - a, c - a);
-        const double x0 = std::max(0.0, std::min({a.x, b.x, c.x})), x1 = std::min<double>(imageW, std::max({a.x, b.x, c.x}));
-        const double y0 = std::max(0.0, std::min({a.y, b.y, c.y})), y1 = std::min<double>(imageH, std::max({a.y, b.y, c.y}));
+        const double x0 = std::max(0.0, std::min({a.x, b.x, c.x})),
+                     x1 = std::min<double>(imageW, std::max({a.x, b.x, c.x}));
+        const double y0 = std::max(0.0, std::min({a.y, b.y, c.y})),
+                     y1 = std::min<double>(imageH, std::max({a.y, b.y, c.y}));
         for (double y = std::ceil(y0 / h) * h; y <= y1; y += h) {
             for (double x = std::ceil(x0 / h) * h; x <= x1; x += h) {
                 const Vec2 p(x, y);
-                const double wa = cross(c - b, p - b) / area, wb = cross(a - c, p - c) / area, wc = cross(b - a, p - a) / area;
+                const double wa = cross(c - b, p - b) / area, wb = cross(a - c, p - c) / area,
+                             wc = cross(b - a, p - a) / area;
                 if (wa < -1e-12 || wb < -1e-12 || wc < -1e-12) {
                     continue;
                 }
@@ -59,8 +63,8 @@ TEST(AdaptiveGrid, WithinQuarterPixelAndAQuarterOfTheTrianglesOnTheCaricature)
     ForwardGrid adaptive = makeAdaptiveLattice(512, 600, 512, 600, Placement{}, adaptiveOptions, 0, {&field});
     moveGrid(adaptive, Placement{}, field);
     const double ratio = static_cast<double>(adaptive.triangleCount()) / static_cast<double>(uniform.triangleCount());
-    std::printf("[ adaptive ] %zu triangles vs %zu uniform (%.1f%%)\n", adaptive.triangleCount(), uniform.triangleCount(),
-                100.0 * ratio);
+    std::printf("[ adaptive ] %zu triangles vs %zu uniform (%.1f%%)\n", adaptive.triangleCount(),
+                uniform.triangleCount(), 100.0 * ratio);
     EXPECT_LE(ratio, 0.25);
     std::size_t samples = 0;
     const double worst = worstDeviation(adaptive, field, Placement{}, 512, 600, 0.5, samples);
@@ -73,11 +77,16 @@ TEST(AdaptiveGrid, WithinQuarterPixelAndAQuarterOfTheTrianglesOnTheCaricature)
 TEST(AdaptiveGrid, CrackFreeEveryInteriorEdgeSharedByTwoTriangles)
 {
     // A sharp point feature forces deep refinement next to coarse cells: hanging vertices must be fanned in.
-    std::vector<SimplexPair> pairs = {
-        {Simplex{SimplexKind::Point, {Vec2(100, 90)}}, Simplex{SimplexKind::Point, {Vec2(112, 80)}}, WeightKernel{KernelKind::Exp, 6.0}},
-        {Simplex{SimplexKind::Point, {Vec2(20, 20)}}, Simplex{SimplexKind::Point, {Vec2(20, 20)}}, WeightKernel{KernelKind::Exp, 6.0}}};
+    std::vector<SimplexPair> pairs = {{Simplex{SimplexKind::Point, {Vec2(100, 90)}},
+                                       Simplex{SimplexKind::Point, {Vec2(112, 80)}},
+                                       WeightKernel{KernelKind::Exp, 6.0}},
+                                      {Simplex{SimplexKind::Point, {Vec2(20, 20)}},
+                                       Simplex{SimplexKind::Point, {Vec2(20, 20)}},
+                                       WeightKernel{KernelKind::Exp, 6.0}}};
     const TranslationField field(pairs);
-    const ForwardGrid g = makeAdaptiveLattice(256, 200, 256, 200, Placement{}, GridOptions{4.0, Border::Transparent, GridKind::Adaptive, 0.25}, 0, {&field});
+    const ForwardGrid g =
+        makeAdaptiveLattice(256, 200, 256, 200, Placement{},
+                            GridOptions{4.0, Border::Transparent, GridKind::Adaptive, 0.25}, 0, {&field});
     std::map<std::pair<std::uint32_t, std::uint32_t>, int> edges;
     double area = 0.0;
     for (std::size_t t = 0; t < g.triangleCount(); ++t) {
@@ -98,7 +107,8 @@ TEST(AdaptiveGrid, CrackFreeEveryInteriorEdgeSharedByTwoTriangles)
         if (count == 1) {
             const Vec2 a = g.rest[edge.first], b = g.rest[edge.second];
             const bool onBorder = (a.x == b.x && (a.x == 0 || a.x == 256)) || (a.y == b.y && (a.y == 0 || a.y == 200));
-            ASSERT_TRUE(onBorder) << "an interior edge is used once: a crack at (" << a.x << "," << a.y << ")-(" << b.x << "," << b.y << ")";
+            ASSERT_TRUE(onBorder) << "an interior edge is used once: a crack at (" << a.x << "," << a.y << ")-(" << b.x
+                                  << "," << b.y << ")";
         }
     }
     EXPECT_GT(boundaryEdges, 0);

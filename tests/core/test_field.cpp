@@ -94,8 +94,9 @@ TEST(Field, SingleTriangleIsExactAffineMapWithShear)
     // A pure shear x' = x + 0.5 y, plus a translation.
     auto affine = [](Vec2 p) { return Vec2(p.x + 0.5 * p.y + 7.0, p.y - 3.0); };
     const Vec2 a(50, 60), b(150, 70), c(90, 160);
-    TranslationField f({{Simplex{SimplexKind::Triangle, {a, b, c}},
-                         Simplex{SimplexKind::Triangle, {affine(a), affine(b), affine(c)}}, defaultKernel(KernelKind::Exp)}});
+    TranslationField f(
+        {{Simplex{SimplexKind::Triangle, {a, b, c}}, Simplex{SimplexKind::Triangle, {affine(a), affine(b), affine(c)}},
+          defaultKernel(KernelKind::Exp)}});
     for (Vec2 x : samplePoints(5)) {
         const Vec2 y = f(x);
         const Vec2 e = affine(x);
@@ -171,7 +172,8 @@ TEST(Field, DegenerateTargetLineKeepsSourceDirectionAndStaysFinite)
 TEST(Field, InverseDropsNonInvertibleTargets)
 {
     const SimplexPair tri{Simplex{SimplexKind::Triangle, {Vec2(0, 0), Vec2(10, 0), Vec2(0, 10)}},
-                          Simplex{SimplexKind::Triangle, {Vec2(0, 0), Vec2(5, 5), Vec2(10, 10)}}, defaultKernel(KernelKind::Exp)};
+                          Simplex{SimplexKind::Triangle, {Vec2(0, 0), Vec2(5, 5), Vec2(10, 10)}},
+                          defaultKernel(KernelKind::Exp)};
     const SimplexPair pt{Simplex{SimplexKind::Point, {Vec2(0, 0)}}, Simplex{SimplexKind::Point, {Vec2(4, 0)}},
                          defaultKernel(KernelKind::Exp)};
     const TranslationField inv = TranslationField::inverseOf({tri, pt});
@@ -184,7 +186,8 @@ TEST(Field, InverseDropsNonInvertibleTargets)
 TEST(Field, EvaluateMatchesPointwise)
 {
     std::vector<SimplexPair> pairs = {linePair({10, 10}, {80, 30}, {12, 5}, {90, 40}),
-                                      {Simplex{SimplexKind::Point, {Vec2(50, 90)}}, Simplex{SimplexKind::Point, {Vec2(55, 80)}},
+                                      {Simplex{SimplexKind::Point, {Vec2(50, 90)}},
+                                       Simplex{SimplexKind::Point, {Vec2(55, 80)}},
                                        defaultKernel(KernelKind::BeierNeely)}};
     TranslationField f(pairs);
     const auto pts = samplePoints(8, 20000, 300);

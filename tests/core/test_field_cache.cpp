@@ -200,8 +200,9 @@ TEST(FieldCache, SourceEditsTouchOnlyTheChangedFeatures)
         EXPECT_EQ(u.removed, removed) << what;
         EXPECT_TRUE(cache.matches(pairs)) << what;
         const Worst w = compareWithFresh(cache, pts, pairs);
-        std::printf("[ edit     ] %-28s rows rebuilt %6zu of %zu, |updated - fresh| %.2g px, |updated - field| %.2g px\n",
-                    what, u.rows, n, w.fresh, w.direct);
+        std::printf(
+            "[ edit     ] %-28s rows rebuilt %6zu of %zu, |updated - fresh| %.2g px, |updated - field| %.2g px\n", what,
+            u.rows, n, w.fresh, w.direct);
         EXPECT_LT(w.fresh, 2e-3) << what;  // px: both caches are float columns (~1e-3 px of rounding at 1000 px)
         EXPECT_LT(w.direct, 0.01) << what; // px: the cache's stated bound
         worst.fresh = std::max(worst.fresh, w.fresh);
@@ -258,8 +259,9 @@ TEST(FieldCache, SourceEditsRebuildTheRowsAMovedFeatureDominated)
     auto check = [&](const char* what, const FieldCache::SourceUpdate& u) {
         EXPECT_FALSE(u.full) << what;
         const Worst w = compareWithFresh(cache, pts, pairs);
-        std::printf("[ edit     ] %-28s rows rebuilt %6zu of %zu, |updated - fresh| %.2g px, |updated - field| %.2g px\n",
-                    what, u.rows, n, w.fresh, w.direct);
+        std::printf(
+            "[ edit     ] %-28s rows rebuilt %6zu of %zu, |updated - fresh| %.2g px, |updated - field| %.2g px\n", what,
+            u.rows, n, w.fresh, w.direct);
         EXPECT_LT(w.fresh, 2e-3) << what;
         EXPECT_LT(w.direct, 0.01) << what;
         EXPECT_GT(u.rows, 0u) << what;
@@ -273,9 +275,10 @@ TEST(FieldCache, SourceEditsRebuildTheRowsAMovedFeatureDominated)
 
 TEST(FieldCache, FarFromEveryFeatureStaysFinite)
 {
-    std::vector<SimplexPair> pairs = {
-        {Simplex{SimplexKind::Point, {Vec2(0, 0)}}, Simplex{SimplexKind::Point, {Vec2(10, 0)}}, WeightKernel{KernelKind::Exp, 5.0}},
-        {Simplex{SimplexKind::Point, {Vec2(0, 3)}}, Simplex{SimplexKind::Point, {Vec2(0, 20)}}, WeightKernel{KernelKind::Exp, 5.0}}};
+    std::vector<SimplexPair> pairs = {{Simplex{SimplexKind::Point, {Vec2(0, 0)}},
+                                       Simplex{SimplexKind::Point, {Vec2(10, 0)}}, WeightKernel{KernelKind::Exp, 5.0}},
+                                      {Simplex{SimplexKind::Point, {Vec2(0, 3)}},
+                                       Simplex{SimplexKind::Point, {Vec2(0, 20)}}, WeightKernel{KernelKind::Exp, 5.0}}};
     const std::vector<Vec2> pts = {Vec2(1e6, 1e6), Vec2(-3e5, 2e5)};
     const FieldCache cache(pts, pairs);
     std::vector<Vec2> out(pts.size());

@@ -97,7 +97,7 @@ TEST(AtomicFile, ByNameWritersAndPermissions)
     std::fclose(f);
     ASSERT_TRUE(file->commit());
     EXPECT_EQ(slurp(target), "encoded");
-    struct stat st { };
+    struct stat st {};
     ASSERT_EQ(::stat(target.c_str(), &st), 0);
     EXPECT_EQ(st.st_mode & 0777, 0600u); // the replaced file's permissions are kept
 }

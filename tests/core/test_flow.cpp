@@ -20,7 +20,8 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-SimplexPair pair(SimplexKind kind, std::vector<Vec2> src, std::vector<Vec2> dst, WeightKernel w = defaultProjectKernel())
+SimplexPair pair(SimplexKind kind, std::vector<Vec2> src, std::vector<Vec2> dst,
+                 WeightKernel w = defaultProjectKernel())
 {
     SimplexPair p;
     p.source.kind = kind;
@@ -71,10 +72,8 @@ TEST(FlowLog, ExpOfLogIsTheMap)
 {
     // A shear, a stretch with rotation, a near-identity, a half turn with scale, and a strong squeeze.
     const std::vector<Affine2> maps = {
-        {glm::dmat2(1.0, 0.0, 0.8, 1.0), Vec2(5, -3)},
-        {glm::dmat2(1.3, 0.6, -0.9, 0.7), Vec2(-20, 40)},
-        {glm::dmat2(1.0 + 1e-9, 0.0, 0.0, 1.0), Vec2(1e-3, 0)},
-        {glm::dmat2(-2.0, 0.0, 0.0, -2.0), Vec2(7, 7)},
+        {glm::dmat2(1.0, 0.0, 0.8, 1.0), Vec2(5, -3)},          {glm::dmat2(1.3, 0.6, -0.9, 0.7), Vec2(-20, 40)},
+        {glm::dmat2(1.0 + 1e-9, 0.0, 0.0, 1.0), Vec2(1e-3, 0)}, {glm::dmat2(-2.0, 0.0, 0.0, -2.0), Vec2(7, 7)},
         {glm::dmat2(0.05, 0.0, 0.0, 3.0), Vec2(0, 0)},
     };
     for (const Affine2& m : maps) {
@@ -117,7 +116,8 @@ TEST(Flow, SinglePairsEqualTheirExactMaps)
     const std::vector<SimplexPair> pairs = {
         pair(SimplexKind::Point, {Vec2(40, 50)}, {Vec2(52, 43)}),
         pair(SimplexKind::Line, {Vec2(30, 30), Vec2(90, 40)}, {Vec2(35, 25), Vec2(80, 60)}),
-        pair(SimplexKind::Triangle, {Vec2(30, 30), Vec2(90, 35), Vec2(40, 90)}, {Vec2(28, 32), Vec2(95, 50), Vec2(60, 95)}),
+        pair(SimplexKind::Triangle, {Vec2(30, 30), Vec2(90, 35), Vec2(40, 90)},
+             {Vec2(28, 32), Vec2(95, 50), Vec2(60, 95)}),
     };
     for (const SimplexPair& p : pairs) {
         ForwardGrid g = lattice(128, 128);
@@ -174,7 +174,8 @@ TEST(Flow, WarpCacheMatchesTheReferenceFlow)
         f.target = {k};
         p.features.push_back(f);
     };
-    add("nose", SimplexKind::Triangle, {Vec2(40, 40), Vec2(56, 40), Vec2(48, 60)}, {Vec2(34, 38), Vec2(62, 38), Vec2(48, 72)});
+    add("nose", SimplexKind::Triangle, {Vec2(40, 40), Vec2(56, 40), Vec2(48, 60)},
+        {Vec2(34, 38), Vec2(62, 38), Vec2(48, 72)});
     add("mouth", SimplexKind::Line, {Vec2(36, 70), Vec2(60, 70)}, {Vec2(30, 74), Vec2(66, 70)});
     add("chin", SimplexKind::Point, {Vec2(48, 88)}, {Vec2(48, 93)});
     ProjectImages images;
@@ -223,7 +224,8 @@ TEST(Flow, InverseFlowUndoesTheFlow)
         }
     }
     const std::vector<SimplexPair> pairs = {
-        pair(SimplexKind::Triangle, {Vec2(210, 200), Vec2(320, 200), Vec2(265, 290)}, {Vec2(200, 190), Vec2(335, 195), Vec2(265, 320)}),
+        pair(SimplexKind::Triangle, {Vec2(210, 200), Vec2(320, 200), Vec2(265, 290)},
+             {Vec2(200, 190), Vec2(335, 195), Vec2(265, 320)}),
         pair(SimplexKind::Line, {Vec2(225, 300), Vec2(305, 300)}, {Vec2(215, 312), Vec2(318, 298)}),
         // the border held still, as face projects hold it
         pair(SimplexKind::Line, {Vec2(10, 12), Vec2(502, 12)}, {Vec2(10, 12), Vec2(502, 12)}),

@@ -32,7 +32,8 @@ void writeTestImage(const fs::path& path, int w, int h, int channels, OIIO::Type
     for (int y = 0; y < h; ++y) {
         for (int x = 0; x < w; ++x) {
             for (int c = 0; c < channels; ++c) {
-                px[static_cast<std::size_t>((y * w + x) * channels + c)] = static_cast<float>(x + 10 * y + 50 * c) / 255.0f;
+                px[static_cast<std::size_t>((y * w + x) * channels + c)] =
+                    static_cast<float>(x + 10 * y + 50 * c) / 255.0f;
             }
         }
     }
@@ -81,9 +82,9 @@ TEST(ImageIo, ExifOrientationTurnsThePhotoUpright)
     ASSERT_TRUE(img) << img.error().message;
     ASSERT_EQ(img->width, 4);
     ASSERT_EQ(img->height, 6);
-    EXPECT_NEAR(img->at(3, 0).r, 0.0f, 1e-6);             // stored (0, 0)
-    EXPECT_NEAR(img->at(0, 0).r, 30.0f / 255.0f, 1e-6);   // stored (0, 3): the bottom-left comes to the top-left
-    EXPECT_NEAR(img->at(3, 5).r, 5.0f / 255.0f, 1e-6);    // stored (5, 0)
+    EXPECT_NEAR(img->at(3, 0).r, 0.0f, 1e-6);           // stored (0, 0)
+    EXPECT_NEAR(img->at(0, 0).r, 30.0f / 255.0f, 1e-6); // stored (0, 3): the bottom-left comes to the top-left
+    EXPECT_NEAR(img->at(3, 5).r, 5.0f / 255.0f, 1e-6);  // stored (5, 0)
 }
 
 TEST(ImageIo, WriteIsAtomicAndKeepsAlpha)

@@ -92,7 +92,8 @@ TEST(Render, IdentityReproducesEightBitInputExactlyBothMappings)
     // Targets equal sources, one of each kind.
     p.features = {feature("pt", SimplexKind::Point, {{100, 100}}, {{100, 100}}),
                   feature("ln", SimplexKind::Line, {{200, 150}, {300, 170}}, {{200, 150}, {300, 170}}),
-                  feature("tr", SimplexKind::Triangle, {{220, 300}, {300, 310}, {260, 360}}, {{220, 300}, {300, 310}, {260, 360}})};
+                  feature("tr", SimplexKind::Triangle, {{220, 300}, {300, 310}, {260, 360}},
+                          {{220, 300}, {300, 310}, {260, 360}})};
     ProjectImages images{{*tex}, *p.canvas};
     for (Mapping m : {Mapping::Forward, Mapping::Inverse}) {
         p.defaults.mapping = m;
@@ -147,10 +148,12 @@ TEST(Render, InverseWithLinesEqualsPlainFbim)
     k.b = b;
     k.p = pw;
     k.l = 1.0;
-    std::vector<SimplexPair> pairs = {
-        {Simplex{SimplexKind::Line, {Vec2(60, 60), Vec2(140, 70)}}, Simplex{SimplexKind::Line, {Vec2(55, 50), Vec2(150, 80)}}, k},
-        {Simplex{SimplexKind::Line, {Vec2(100, 120), Vec2(110, 180)}}, Simplex{SimplexKind::Line, {Vec2(95, 130), Vec2(120, 170)}}, k},
-        {Simplex{SimplexKind::Line, {Vec2(30, 150), Vec2(60, 190)}}, Simplex{SimplexKind::Line, {Vec2(20, 160), Vec2(70, 185)}}, k}};
+    std::vector<SimplexPair> pairs = {{Simplex{SimplexKind::Line, {Vec2(60, 60), Vec2(140, 70)}},
+                                       Simplex{SimplexKind::Line, {Vec2(55, 50), Vec2(150, 80)}}, k},
+                                      {Simplex{SimplexKind::Line, {Vec2(100, 120), Vec2(110, 180)}},
+                                       Simplex{SimplexKind::Line, {Vec2(95, 130), Vec2(120, 170)}}, k},
+                                      {Simplex{SimplexKind::Line, {Vec2(30, 150), Vec2(60, 190)}},
+                                       Simplex{SimplexKind::Line, {Vec2(20, 160), Vec2(70, 185)}}, k}};
     const TranslationField inv = TranslationField::inverseOf(pairs);
     int beyond = 0;
     double worst = 0.0;
@@ -199,19 +202,20 @@ TEST(Render, ForwardAndInverseAgreeForMildWarp)
     }
     // The forward field and the target-based inverse field are not exact inverses; for a warp of ~4 px they differ
     // by a fraction of a pixel.
-    EXPECT_LT(worst, 0.75);     // px
-    EXPECT_LT(sum / n, 0.25);   // px, mean
+    EXPECT_LT(worst, 0.75);   // px
+    EXPECT_LT(sum / n, 0.25); // px, mean
 }
 
 TEST(Render, GridRasteriserMatchesExactForwardField)
 {
     const int w = 128, h = 128;
     const Image tex = test::coordinateImage(w, h);
-    std::vector<SimplexPair> pairs = {
-        {Simplex{SimplexKind::Line, {Vec2(30, 40), Vec2(90, 50)}}, Simplex{SimplexKind::Line, {Vec2(25, 45), Vec2(100, 40)}},
-         WeightKernel{KernelKind::Exp, 30.0}},
-        {Simplex{SimplexKind::Triangle, {Vec2(40, 80), Vec2(90, 85), Vec2(60, 115)}},
-         Simplex{SimplexKind::Triangle, {Vec2(45, 80), Vec2(95, 90), Vec2(70, 120)}}, WeightKernel{KernelKind::Exp, 30.0}}};
+    std::vector<SimplexPair> pairs = {{Simplex{SimplexKind::Line, {Vec2(30, 40), Vec2(90, 50)}},
+                                       Simplex{SimplexKind::Line, {Vec2(25, 45), Vec2(100, 40)}},
+                                       WeightKernel{KernelKind::Exp, 30.0}},
+                                      {Simplex{SimplexKind::Triangle, {Vec2(40, 80), Vec2(90, 85), Vec2(60, 115)}},
+                                       Simplex{SimplexKind::Triangle, {Vec2(45, 80), Vec2(95, 90), Vec2(70, 120)}},
+                                       WeightKernel{KernelKind::Exp, 30.0}}};
     const TranslationField field(pairs);
     const ForwardGrid grid = buildForwardGrid(w, h, w, h, Placement{}, field, GridOptions{1.0, Border::Clamp});
     Image layer(w, h);
@@ -261,7 +265,8 @@ TEST(Render, FoldedTrianglesAreCounted)
 {
     // A 16x8 image at 4 px spacing: 4x2 cells, 16 triangles. Mirror the right half's vertices about x = 8:
     // the 8 triangles there reverse orientation.
-    ForwardGrid g = buildForwardGrid(16, 8, 16, 8, Placement{}, TranslationField{}, GridOptions{4.0, Border::Transparent});
+    ForwardGrid g =
+        buildForwardGrid(16, 8, 16, 8, Placement{}, TranslationField{}, GridOptions{4.0, Border::Transparent});
     ASSERT_EQ(g.triangleCount(), 16u);
     EXPECT_EQ(countFoldedTriangles(g), 0);
     for (std::size_t i = 0; i < g.rest.size(); ++i) {
@@ -277,7 +282,8 @@ TEST(Render, FoldsDrawInRestOrder)
     // Fold the right half back over the left: where they overlap, the right half (later in rest order) shows.
     const int w = 32, h = 8;
     const Image tex = test::coordinateImage(w, h);
-    ForwardGrid g = buildForwardGrid(w, h, w, h, Placement{}, TranslationField{}, GridOptions{4.0, Border::Transparent});
+    ForwardGrid g =
+        buildForwardGrid(w, h, w, h, Placement{}, TranslationField{}, GridOptions{4.0, Border::Transparent});
     for (std::size_t i = 0; i < g.rest.size(); ++i) {
         if (g.rest[i].x > 16) {
             g.moved[i].x = 32 - g.rest[i].x;
@@ -297,7 +303,8 @@ TEST(Render, RasteriserCoversExactlyThePixelCentresInsideTheTriangles)
     // colours to 1e-5 (float sampling of coordinates that agree to ~1e-12 px).
     const int w = 64, h = 64;
     const Image tex = test::coordinateImage(w, h);
-    ForwardGrid g = buildForwardGrid(w, h, w, h, Placement{}, TranslationField{}, GridOptions{4.0, Border::Transparent});
+    ForwardGrid g =
+        buildForwardGrid(w, h, w, h, Placement{}, TranslationField{}, GridOptions{4.0, Border::Transparent});
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> jitter(-3.0, 3.0);
     for (Vec2& v : g.moved) {

@@ -45,7 +45,7 @@ TEST(Track, LinearAtAndBetweenKeysAndHoldsOutside)
 {
     Project p = pointProject({key(1, {0, 0}), key(3, {10, 20})});
     const Feature& f = p.features[0];
-    EXPECT_NEAR(evaluateTarget(p, f, 0.0)[0].x, 0.0, kTol);  // before the first key: hold
+    EXPECT_NEAR(evaluateTarget(p, f, 0.0)[0].x, 0.0, kTol); // before the first key: hold
     EXPECT_NEAR(evaluateTarget(p, f, 1.0)[0].x, 0.0, kTol);
     EXPECT_NEAR(evaluateTarget(p, f, 2.0)[0].x, 5.0, kTol);
     EXPECT_NEAR(evaluateTarget(p, f, 2.5)[0].y, 15.0, kTol);

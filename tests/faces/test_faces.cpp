@@ -310,8 +310,8 @@ TEST(Morph, LaterFacesArePlacedOnTheFirst)
     auto a = detectFaceInFile(detector(), kSource / "examples/faces/grace_hopper.jpg");
     auto b = detectFaceInFile(detector(), kSource / "examples/faces/eileen_collins.jpg");
     ASSERT_TRUE(a && b);
-    const Project p = morphProject({"a.jpg", "b.jpg"}, {"a", "b"}, 512, 600,
-                                   {a->face.landmarks, b->face.landmarks}, 2.0, 24.0);
+    const Project p =
+        morphProject({"a.jpg", "b.jpg"}, {"a", "b"}, 512, 600, {a->face.landmarks, b->face.landmarks}, 2.0, 24.0);
     ASSERT_TRUE(p.images[1].placement);
     const Placement& pl = *p.images[1].placement;
     // Collins's face (~90 px) is scaled up to Hopper's (~200 px).
@@ -356,9 +356,9 @@ TEST(AddFace, OnAProjectWithFeaturesKeepsThemAndMatchesTheLandmarkProject)
         }
         ++faceFeatures;
         const std::string id = r.id == "nose-tip" ? "nose-tip-2" : r.id;
-        const int i = static_cast<int>(std::find_if(p.features.begin(), p.features.end(),
-                                                    [&](const Feature& f) { return f.id == id; }) -
-                                       p.features.begin());
+        const int i = static_cast<int>(
+            std::find_if(p.features.begin(), p.features.end(), [&](const Feature& f) { return f.id == id; }) -
+            p.features.begin());
         ASSERT_LT(i, static_cast<int>(p.features.size())) << id;
         const Feature& f = p.features[static_cast<std::size_t>(i)];
         EXPECT_EQ(f.source, r.source) << id;
@@ -371,7 +371,8 @@ TEST(AddFace, OnAProjectWithFeaturesKeepsThemAndMatchesTheLandmarkProject)
     EXPECT_EQ(p.features.size(), 1 + faceFeatures + 4);
     EXPECT_EQ(p.defaults, Project{}.defaults);
     // Anchors were added (the project had none).
-    EXPECT_EQ(std::count_if(p.features.begin(), p.features.end(), [](const Feature& f) { return f.group == "anchors"; }),
+    EXPECT_EQ(std::count_if(p.features.begin(), p.features.end(),
+                            [](const Feature& f) { return f.group == "anchors"; }),
               4);
     auto parsed = parseProject(serializeProject(p), "added.json");
     ASSERT_TRUE(parsed) << parsed.error().message;
@@ -392,8 +393,8 @@ TEST(AddFace, TwoImagesArePlacedAndKeyedLikeAMorph)
     auto a = detectFaceInFile(detector(), kSource / "examples/faces/grace_hopper.jpg");
     auto b = detectFaceInFile(detector(), kSource / "examples/faces/eileen_collins.jpg");
     ASSERT_TRUE(a && b);
-    const Project reference = morphProject({"a.jpg", "b.jpg"}, {"a", "b"}, 512, 600,
-                                           {a->face.landmarks, b->face.landmarks}, 2.0, 24.0);
+    const Project reference =
+        morphProject({"a.jpg", "b.jpg"}, {"a", "b"}, 512, 600, {a->face.landmarks, b->face.landmarks}, 2.0, 24.0);
     Project p;
     for (const char* id : {"a", "b"}) {
         ProjectImage img;

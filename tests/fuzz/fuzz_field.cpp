@@ -20,20 +20,35 @@ constexpr double kMaxCoordinate = 1e9; // the loader's limit (project_io.cpp)
 
 class Bytes {
 public:
-    Bytes(const std::uint8_t* data, std::size_t size) : m_data(data), m_size(size) {}
+    Bytes(const std::uint8_t* data, std::size_t size)
+        : m_data(data)
+        , m_size(size)
+    {}
 
-    std::uint8_t byte()
-    {
-        return m_pos < m_size ? m_data[m_pos++] : 0;
-    }
+    std::uint8_t byte() { return m_pos < m_size ? m_data[m_pos++] : 0; }
 
     double number()
     {
-        static constexpr double kEdges[] = {0.0, -0.0, 1e-6, 1e-7, 1.0000001, 0.5, 1e9, -1e9, 1e9 + 1.0, 999999999.9,
-                                            1e-300, 5e-324, 1e300, -1e308,
+        static constexpr double kEdges[] = {0.0,
+                                            -0.0,
+                                            1e-6,
+                                            1e-7,
+                                            1.0000001,
+                                            0.5,
+                                            1e9,
+                                            -1e9,
+                                            1e9 + 1.0,
+                                            999999999.9,
+                                            1e-300,
+                                            5e-324,
+                                            1e300,
+                                            -1e308,
                                             std::numeric_limits<double>::infinity(),
                                             -std::numeric_limits<double>::infinity(),
-                                            std::numeric_limits<double>::quiet_NaN(), 32768.0, 1e4, 3.0};
+                                            std::numeric_limits<double>::quiet_NaN(),
+                                            32768.0,
+                                            1e4,
+                                            3.0};
         const std::uint8_t mode = byte();
         switch (mode % 4) {
         case 0:

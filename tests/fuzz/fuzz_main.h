@@ -42,8 +42,7 @@ inline int replay(int argc, char** argv)
         }
     }
     if (files.empty()) {
-        std::fprintf(stderr, "usage: %s [FILE|DIR...] (replays inputs; with none, reads one from stdin)\n",
-                     argv[0]);
+        std::fprintf(stderr, "usage: %s [FILE|DIR...] (replays inputs; with none, reads one from stdin)\n", argv[0]);
         return 2;
     }
     for (const auto& f : files) {

@@ -100,7 +100,7 @@ inline std::filesystem::path outputDir()
             if (::simplicia::test::envIs("SIMPLICIA_SKIP_GL", "1")) {                                                  \
                 GTEST_SKIP() << "GL test skipped because SIMPLICIA_SKIP_GL=1: " << requireGlShared.error;              \
             }                                                                                                          \
-            FAIL() << requireGlShared.error << " (set SIMPLICIA_SKIP_GL=1 to skip the GL tests explicitly)";          \
+            FAIL() << requireGlShared.error << " (set SIMPLICIA_SKIP_GL=1 to skip the GL tests explicitly)";           \
         }                                                                                                              \
     } while (0)
 
@@ -187,7 +187,8 @@ inline std::string writeOutput(const Image& image, const std::string& name)
 /// On failure the actual and the difference images are left in SIMPLICIA_TEST_OUTPUT_DIR.
 inline void expectMatchesGolden(const Image& actual, const std::string& name, const Thresholds& t = {})
 {
-    const std::filesystem::path golden = std::filesystem::path(SIMPLICIA_SOURCE_DIR) / "tests" / "golden" / (name + ".png");
+    const std::filesystem::path golden =
+        std::filesystem::path(SIMPLICIA_SOURCE_DIR) / "tests" / "golden" / (name + ".png");
     if (envIs("SIMPLICIA_UPDATE_GOLDEN", "1")) {
         std::filesystem::create_directories(golden.parent_path());
         auto ok = writeImage(golden, actual);

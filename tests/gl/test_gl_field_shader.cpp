@@ -170,10 +170,10 @@ TEST(GlFieldShader, PositionsMatchTheCpuFieldForAllKindsAndKernels)
                 std::max(kc.tolerance > kMaxErrorVsFloatPath ? worstFloatB50 : worstFloat, eF);
             worstDouble = std::max(worstDouble, eD);
             worstFastVsDouble = std::max(worstFastVsDouble, maxDistance(fast, exact));
-            EXPECT_LE(eF, kc.tolerance)
-                << kc.name << ", pairs " << kinds << ": shader vs evaluateFieldFast at (" << points[iF].x << ", "
-                << points[iF].y << "): " << (*gpu)[iF].x << ", " << (*gpu)[iF].y << " vs " << fast[iF].x << ", "
-                << fast[iF].y << " (tolerance " << kc.tolerance << " px)";
+            EXPECT_LE(eF, kc.tolerance) << kc.name << ", pairs " << kinds << ": shader vs evaluateFieldFast at ("
+                                        << points[iF].x << ", " << points[iF].y << "): " << (*gpu)[iF].x << ", "
+                                        << (*gpu)[iF].y << " vs " << fast[iF].x << ", " << fast[iF].y << " (tolerance "
+                                        << kc.tolerance << " px)";
             EXPECT_LE(eD, kMaxErrorVsDouble)
                 << kc.name << ", pairs " << kinds << ": shader vs TranslationField at (" << points[iD].x << ", "
                 << points[iD].y << "): " << (*gpu)[iD].x << ", " << (*gpu)[iD].y << " vs " << exact[iD].x << ", "

@@ -71,7 +71,8 @@ void addAnchors(Project& p, const std::string& imageId, double w, double h)
 {
     const std::vector<Vec2> points = {{0, 0}, {w / 2, 0}, {w, 0}, {0, h / 2}, {w, h / 2}, {0, h}, {w / 2, h}, {w, h}};
     for (std::size_t i = 0; i < points.size(); ++i) {
-        p.features.push_back(feature(imageId + "-anchor" + std::to_string(i), SimplexKind::Point, {{imageId, {points[i]}}}));
+        p.features.push_back(
+            feature(imageId + "-anchor" + std::to_string(i), SimplexKind::Point, {{imageId, {points[i]}}}));
     }
 }
 
@@ -142,7 +143,8 @@ std::vector<Scene> scenes()
         Scene s = oneImage("caricature", "grace_hopper_160.jpg");
         s.project.defaults.weight = expKernel(20.0);
         const Vec2 l(69, 64), r(95, 63), c = (l + r) * 0.5;
-        s.project.features.push_back(feature("eyes", SimplexKind::Line, {{"a", {l, r}}}, {c + 1.5 * (l - c), c + 1.5 * (r - c)}));
+        s.project.features.push_back(
+            feature("eyes", SimplexKind::Line, {{"a", {l, r}}}, {c + 1.5 * (l - c), c + 1.5 * (r - c)}));
         s.project.features.push_back(feature("nose", SimplexKind::Point, {{"a", {{82, 80}}}}, {{82, 88}}));
         s.project.features.push_back(feature("chin", SimplexKind::Triangle, {{"a", {{71, 98}, {94, 97.5}, {82, 108}}}},
                                              {{68, 102}, {97, 101.5}, {82, 122}}));
@@ -198,7 +200,8 @@ std::vector<Scene> scenes()
         s.project.features.push_back(feature("a-nose", SimplexKind::Point, {{"a", {{90, 120}}}}, {{94, 114}}));
         // Hopper's nose tip (82, 82) carried onto the canvas by her placement, then moved in canvas space.
         const Vec2 hopperNose = b.placement->apply(Vec2(82, 82));
-        s.project.features.push_back(feature("b-nose", SimplexKind::Point, {{"b", {{82, 82}}}}, {hopperNose + Vec2(6, 6)}));
+        s.project.features.push_back(
+            feature("b-nose", SimplexKind::Point, {{"b", {{82, 82}}}}, {hopperNose + Vec2(6, 6)}));
         addAnchors(s.project, "a", 180, 220);
         addAnchors(s.project, "b", 160, 188);
         BlendKey k;
@@ -216,8 +219,8 @@ std::vector<Scene> scenes()
         s.project.defaults.border = Border::Transparent;
         const Placement& pl = *s.project.images[0].placement;
         const Vec2 l = pl.apply(Vec2(69, 64)), r = pl.apply(Vec2(95, 63));
-        s.project.features.push_back(feature("eyes", SimplexKind::Line, {{"a", {{69, 64}, {95, 63}}}},
-                                             {l + Vec2(-6, -4), r + Vec2(6, -4)}));
+        s.project.features.push_back(
+            feature("eyes", SimplexKind::Line, {{"a", {{69, 64}, {95, 63}}}}, {l + Vec2(-6, -4), r + Vec2(6, -4)}));
         addAnchors(s.project, "a", 160, 188);
         out.push_back(std::move(s));
     }
@@ -286,7 +289,8 @@ TEST_P(GlScene, MatchesCpuTwinAndGoldenImages)
 
     const double exact = test::psnr(gl, cpu);
     EXPECT_GE(exact, kMinPsnrExact) << "GL (mipmaps, MSAA off) vs CPU; difference: "
-                                    << test::writeOutput(test::differenceImage(gl, cpu, 20.0), scene.name + ".gl_vs_cpu.diff")
+                                    << test::writeOutput(test::differenceImage(gl, cpu, 20.0),
+                                                         scene.name + ".gl_vs_cpu.diff")
                                     << ", GL: " << test::writeOutput(gl, scene.name + ".gl_exact")
                                     << ", CPU: " << test::writeOutput(cpu, scene.name + ".cpu");
 
@@ -332,11 +336,12 @@ TEST(GlRender, TransparentBorderKeepsAlpha)
 {
     SIMPLICIA_REQUIRE_GL();
     const std::vector<Scene> all = scenes();
-    const Scene& s = *std::find_if(all.begin(), all.end(), [](const Scene& x) { return x.name == "transparent_border"; });
+    const Scene& s =
+        *std::find_if(all.begin(), all.end(), [](const Scene& x) { return x.name == "transparent_border"; });
     for (const GlOptions& o : {exactOptions(), GlOptions{}}) {
         const Image gl = renderGl(s, o);
-        EXPECT_EQ(gl.at(1, 198).a, 0.0f);                 // a corner the rotated image does not reach
-        EXPECT_NEAR(gl.at(100, 100).a, 1.0f, 1e-6);        // inside the image
+        EXPECT_EQ(gl.at(1, 198).a, 0.0f);           // a corner the rotated image does not reach
+        EXPECT_NEAR(gl.at(100, 100).a, 1.0f, 1e-6); // inside the image
         int partial = 0;
         for (std::size_t i = 3; i < gl.rgba.size(); i += 4) {
             partial += gl.rgba[i] > 0.0f && gl.rgba[i] < 1.0f ? 1 : 0;
@@ -601,7 +606,8 @@ TEST(GlRender, PrepareDisplayFiltersForTheZoomAndLeavesTheFrame)
     EXPECT_EQ(params(), (std::array<GLint, 3>{GL_LINEAR_MIPMAP_LINEAR, GL_LINEAR, 1000}));
 
     const int w = ex->images.canvas.width, h = ex->images.canvas.height;
-    std::vector<float> level0(static_cast<std::size_t>(w) * h * 4), level1(static_cast<std::size_t>(w / 2) * (h / 2) * 4);
+    std::vector<float> level0(static_cast<std::size_t>(w) * h * 4),
+        level1(static_cast<std::size_t>(w / 2) * (h / 2) * 4);
     glBindTexture(GL_TEXTURE_2D, r.canvasTexture());
     glPixelStorei(GL_PACK_ALIGNMENT, 4);
     glGetTexImage(GL_TEXTURE_2D, 0, GL_RGBA, GL_FLOAT, level0.data());
@@ -612,7 +618,8 @@ TEST(GlRender, PrepareDisplayFiltersForTheZoomAndLeavesTheFrame)
         for (int x = 0; x < w / 2; ++x) {
             for (int c = 0; c < 4; ++c) {
                 const auto at = [&](int xx, int yy) { return level0[(static_cast<std::size_t>(yy) * w + xx) * 4 + c]; };
-                const double box = 0.25 * (at(2 * x, 2 * y) + at(2 * x + 1, 2 * y) + at(2 * x, 2 * y + 1) + at(2 * x + 1, 2 * y + 1));
+                const double box =
+                    0.25 * (at(2 * x, 2 * y) + at(2 * x + 1, 2 * y) + at(2 * x, 2 * y + 1) + at(2 * x + 1, 2 * y + 1));
                 worst = std::max(worst, std::abs(level1[(static_cast<std::size_t>(y) * (w / 2) + x) * 4 + c] - box));
             }
         }

@@ -16,7 +16,8 @@ namespace {
 
 Project exampleProject()
 {
-    auto loaded = loadProject(std::filesystem::path(SIMPLICIA_SOURCE_DIR) / "examples/hopper_caricature.simplicia.json");
+    auto loaded =
+        loadProject(std::filesystem::path(SIMPLICIA_SOURCE_DIR) / "examples/hopper_caricature.simplicia.json");
     EXPECT_TRUE(loaded.has_value()) << (loaded ? "" : loaded.error().message);
     return loaded ? loaded->project : Project{};
 }
@@ -181,8 +182,8 @@ TEST(Commands, DragCoalescesIntoOneStep)
 
     // The same drag id after endDrag() is a new step; so is another drag id.
     ASSERT_TRUE(history.execute(doc, MoveVertices({{{"nose", Role::Target, "", 1}, {1.0, 2.0}}}, 0.0, drag)));
-    ASSERT_TRUE(history.execute(doc, MoveVertices({{{"nose", Role::Target, "", 1}, {3.0, 2.0}}}, 0.0,
-                                                  history.newDragId())));
+    ASSERT_TRUE(
+        history.execute(doc, MoveVertices({{{"nose", Role::Target, "", 1}, {3.0, 2.0}}}, 0.0, history.newDragId())));
     EXPECT_EQ(history.undoCount(), 3u);
 }
 

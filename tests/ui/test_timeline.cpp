@@ -62,15 +62,17 @@ TEST(Timeline, EveryTimelineCommandUndoesAndRedoesExactly)
     commands.push_back(std::make_unique<SetKeyMotion>("nose", 2.0, Motion::Rigid, 2));
     commands.push_back(std::make_unique<DeleteKey>("nose", 2.0));
     commands.push_back(std::make_unique<AddKey>(kBlendTrack, 1.5));
-    commands.push_back(std::make_unique<SetBlendWeights>(
-        1.5, std::vector<std::pair<std::string, double>>{{"hopper", 0.25}, {"collins", 0.75}}));
+    commands.push_back(
+        std::make_unique<SetBlendWeights>(1.5, std::vector<std::pair<std::string, double>>{{"hopper", 0.25},
+                                                                                           {"collins", 0.75}}));
     commands.push_back(std::make_unique<MoveKey>(kBlendTrack, 1.5, 1.0));
     commands.push_back(std::make_unique<SetKeyInterp>(kBlendTrack, 1.0, Interp::Hold));
     commands.push_back(std::make_unique<DeleteKey>(kBlendTrack, 1.0));
     commands.push_back(std::make_unique<SetFps>(24.0));
     commands.push_back(std::make_unique<SetDuration>(5.0));
-    commands.push_back(std::make_unique<MoveVertices>(
-        std::vector<VertexMove>{{{"nose", Role::Target, "", 0}, {300.0, 310.0}}}, 2.5, 0, true));
+    commands.push_back(
+        std::make_unique<MoveVertices>(std::vector<VertexMove>{{{"nose", Role::Target, "", 0}, {300.0, 310.0}}}, 2.5, 0,
+                                       true));
     for (const auto& command : commands) {
         expectExactUndoRedo(doc, history, *command);
     }
@@ -341,7 +343,7 @@ TEST(Timeline, WithoutAutoKeyAMoveEditsTheKeyInEffect)
     expectExactUndoRedo(doc, history, MoveVertices({{ref, {123.0, 234.0}}}, 2.0, 0, false));
     const Feature& nose = feature(doc.project(), "nose");
     EXPECT_EQ(keyTimes(doc.project(), "nose"), (std::vector<double>{0.0, 1.5, 3.0})); // no new key
-    EXPECT_EQ(nose.target[1].points[0], Vec2(123.0, 234.0));                         // the key at 1.5 s
+    EXPECT_EQ(nose.target[1].points[0], Vec2(123.0, 234.0));                          // the key at 1.5 s
     EXPECT_EQ(nose.target[0], feature(before, "nose").target[0]);
     EXPECT_EQ(nose.target[2], feature(before, "nose").target[2]);
     // Before the first key, the first key is edited.

@@ -45,8 +45,8 @@ fs::path makeClip(const std::string& name, const std::string& args)
         return out;
     }
     const fs::path tmp = workDir() / (".tmp-" + std::to_string(::getpid()) + "-" + name);
-    const std::string command = std::string(SIMPLICIA_FFMPEG) + " -nostdin -v error -y " + args + " '" +
-                                tmp.string() + "'";
+    const std::string command =
+        std::string(SIMPLICIA_FFMPEG) + " -nostdin -v error -y " + args + " '" + tmp.string() + "'";
     if (std::system(command.c_str()) != 0) {
         ADD_FAILURE() << "ffmpeg failed: " << command;
         return out;
@@ -75,8 +75,8 @@ fs::path h264Clip()
 /// The same picture as VP9 in WebM (millisecond timestamps), no sound.
 fs::path vp9Clip()
 {
-    return makeClip("numbered.webm", numberedSource(60) +
-                                         " -c:v libvpx-vp9 -g 12 -deadline realtime -cpu-used 8 -b:v 400k");
+    return makeClip("numbered.webm",
+                    numberedSource(60) + " -c:v libvpx-vp9 -g 12 -deadline realtime -cpu-used 8 -b:v 400k");
 }
 
 /// The number a frame of the numbered clips shows.
@@ -205,8 +205,14 @@ void checkExactFrames(const fs::path& clip)
     }
 }
 
-TEST(VideoReader, H264FramesAreExactInAnyOrder) { checkExactFrames(h264Clip()); }
-TEST(VideoReader, Vp9FramesAreExactInAnyOrder) { checkExactFrames(vp9Clip()); }
+TEST(VideoReader, H264FramesAreExactInAnyOrder)
+{
+    checkExactFrames(h264Clip());
+}
+TEST(VideoReader, Vp9FramesAreExactInAnyOrder)
+{
+    checkExactFrames(vp9Clip());
+}
 // Written to a pipe, a WebM has no cues (no keyframe index), as a browser's recording: seeking still lands right.
 TEST(VideoReader, Vp9WithoutCuesFramesAreExactInAnyOrder)
 {
@@ -249,8 +255,9 @@ TEST(VideoReader, OtherContainersReadExactly)
 // at 67 ms, after 2 / 29.97 = 66.73 ms); the tolerance keeps frame k on picture k.
 TEST(VideoReader, NtscRateInMillisecondTimestampsIsExact)
 {
-    const std::string source = "-f lavfi -i \"nullsrc=s=160x120:r=30000/1001,trim=end_frame=45,format=yuv420p,"
-                               "geq=lum='if(lt(Y,24),if(mod(floor(N/pow(2,floor(X/20))),2),235,16),128)':cb=128:cr=128\"";
+    const std::string source =
+        "-f lavfi -i \"nullsrc=s=160x120:r=30000/1001,trim=end_frame=45,format=yuv420p,"
+        "geq=lum='if(lt(Y,24),if(mod(floor(N/pow(2,floor(X/20))),2),235,16),128)':cb=128:cr=128\"";
     for (const char* name : {"ntsc.webm", "ntsc.mp4"}) {
         SCOPED_TRACE(name);
         const std::string codec = std::string(name) == "ntsc.webm"
@@ -306,10 +313,10 @@ TEST(VideoReader, FrameEqualsTheSameFrameAsPng)
     EXPECT_EQ(maxAbsDifference(frame, *back), 0.0f);
     fs::remove(png);
 
-    const fs::path ffmpegPng = makeClip(
-        "frame17.png", "-i '" + h264Clip().string() +
-                           "' -vf \"select=eq(n\\,17)\" -fps_mode passthrough -frames:v 1 "
-                           "-sws_flags bilinear+accurate_rnd+full_chroma_int -pix_fmt rgba");
+    const fs::path ffmpegPng =
+        makeClip("frame17.png", "-i '" + h264Clip().string() +
+                                    "' -vf \"select=eq(n\\,17)\" -fps_mode passthrough -frames:v 1 "
+                                    "-sws_flags bilinear+accurate_rnd+full_chroma_int -pix_fmt rgba");
     auto theirs = readImage(ffmpegPng);
     ASSERT_TRUE(theirs) << theirs.error().message;
     EXPECT_EQ(frameNumber(*theirs), 17);
@@ -320,10 +327,10 @@ TEST(VideoReader, FrameEqualsTheSameFrameAsPng)
 // so every picture is some frame's; frame k shows the last picture at or before k / 50 s.
 TEST(VideoReader, VariableFrameRateIsSampledAtTheGuessedRate)
 {
-    const fs::path clip = makeClip(
-        "vfr.mp4", numberedSource(40, ",settb=1/1000,setpts='(if(lt(N,10),N/25,if(lt(N,20),0.4+(N-10)/50,"
-                                      "0.6+(N-20)/12.5)))/TB'") +
-                       " -fps_mode vfr -c:v libx264 -preset ultrafast -g 12");
+    const fs::path clip =
+        makeClip("vfr.mp4", numberedSource(40, ",settb=1/1000,setpts='(if(lt(N,10),N/25,if(lt(N,20),0.4+(N-10)/50,"
+                                               "0.6+(N-20)/12.5)))/TB'") +
+                                " -fps_mode vfr -c:v libx264 -preset ultrafast -g 12");
     VideoReader reader = openOrDie(clip);
     EXPECT_EQ(reader.frameRate().num, 50);
     EXPECT_EQ(reader.frameRate().den, 1);
@@ -404,8 +411,7 @@ TEST(VideoReader, RotationFromTheDisplayMatrix)
 {
     // ffmpeg's "rotate=90" tag writes a matrix that players (and ffmpeg's autorotate) apply as a quarter turn
     // counterclockwise: 270 degrees clockwise.
-    const fs::path clip = makeClip("rotated.mp4", "-i '" + h264Clip().string() +
-                                                      "' -c copy -metadata:s:v:0 rotate=90");
+    const fs::path clip = makeClip("rotated.mp4", "-i '" + h264Clip().string() + "' -c copy -metadata:s:v:0 rotate=90");
     VideoReader reader = openOrDie(clip);
     EXPECT_EQ(reader.rotation(), 270);
     EXPECT_EQ(reader.width(), 160) << "pictures are as stored";
@@ -416,10 +422,10 @@ TEST(VideoReader, RotationFromTheDisplayMatrix)
     // ffmpeg's upright picture is the stored one turned 270 degrees clockwise: stored (x, y) lands at (y, W-1-x).
     // ffmpeg turns the YUV picture before converting it, so its chroma is interpolated along the other axis: the
     // colours agree within 8/255 (4/255 measured).
-    const fs::path upright = makeClip(
-        "rotated5.png", "-i '" + clip.string() +
-                            "' -vf \"select=eq(n\\,5)\" -fps_mode passthrough -frames:v 1 "
-                            "-sws_flags bilinear+accurate_rnd+full_chroma_int -pix_fmt rgba");
+    const fs::path upright =
+        makeClip("rotated5.png", "-i '" + clip.string() +
+                                     "' -vf \"select=eq(n\\,5)\" -fps_mode passthrough -frames:v 1 "
+                                     "-sws_flags bilinear+accurate_rnd+full_chroma_int -pix_fmt rgba");
     auto theirs = readImage(upright);
     ASSERT_TRUE(theirs) << theirs.error().message;
     ASSERT_EQ(theirs->width, 120);
@@ -449,8 +455,8 @@ TEST(VideoReader, RotationFromTheDisplayMatrix)
 // same pixels saved as a 16-bit TIFF (max abs difference 0). Most values are then not multiples of 1/255.
 TEST(VideoReader, TenBitFootageKeepsItsPrecision)
 {
-    const fs::path clip = makeClip("numbered10.mp4", numberedSource(12) +
-                                                         " -c:v libx264 -preset ultrafast -pix_fmt yuv420p10le");
+    const fs::path clip =
+        makeClip("numbered10.mp4", numberedSource(12) + " -c:v libx264 -preset ultrafast -pix_fmt yuv420p10le");
     VideoReader reader = openOrDie(clip);
     Image frame;
     ASSERT_TRUE(reader.read(9, frame));
