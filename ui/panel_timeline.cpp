@@ -52,21 +52,6 @@ double snapToFrame(const Project& p, double t)
     return std::max(std::round(t * p.fps) / p.fps, 0.0);
 }
 
-const char* interpLabel(Interp i)
-{
-    switch (i) {
-    case Interp::Linear:
-        return "linear";
-    case Interp::Smooth:
-        return "smooth";
-    case Interp::Ease:
-        return "ease";
-    case Interp::Hold:
-        return "hold";
-    }
-    return "linear";
-}
-
 struct Axis {
     float x0 = 0.0f;
     float width = 1.0f;
@@ -96,7 +81,7 @@ void drawKeyMenu(Editor& e)
                                ? p.blend[ki].interp
                                : p.features[static_cast<std::size_t>(featureIndex(p, track))].target[ki].interp;
     for (Interp i : {Interp::Linear, Interp::Smooth, Interp::Ease, Interp::Hold}) {
-        if (ImGui::MenuItem(interpLabel(i), nullptr, current == i)) {
+        if (ImGui::MenuItem(interpName(i).data(), nullptr, current == i)) {
             runCommand(e, SetKeyInterp(track, e.keyMenuTime, i));
         }
     }
