@@ -101,7 +101,7 @@ void BM_Still1024Lines10(benchmark::State& state)
 {
     const Mapping mapping = state.range(0) == 0 ? Mapping::Forward : Mapping::Inverse;
     const Project p = stillProject(mapping);
-    const ProjectImages images{{gradientImage(1024, 1024)}, *p.canvas};
+    const ProjectImages images{{gradientImage(1024, 1024)}, *p.canvas, {}};
     for (auto _ : state) {
         Image out = renderFrameCpu(p, images, 0.0);
         benchmark::DoNotOptimize(out.rgba.data());
@@ -115,7 +115,7 @@ BENCHMARK(BM_Still1024Lines10)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->U
 void BM_Still1024Parts(benchmark::State& state)
 {
     const Project p = stillProject(Mapping::Forward);
-    const ProjectImages images{{gradientImage(1024, 1024)}, *p.canvas};
+    const ProjectImages images{{gradientImage(1024, 1024)}, *p.canvas, {}};
     const std::vector<ImageLayer> layers = frameLayers(p, 0.0);
     const GridKind kind = state.range(0) == 1 ? GridKind::Uniform : GridKind::Adaptive;
     if (state.range(0) < 2) {

@@ -256,7 +256,7 @@ Mapping benchMapping(std::int64_t arg)
 void BM_Still2048(benchmark::State& state)
 {
     const Project p = bigProject(benchMapping(state.range(0)));
-    const ProjectImages images{{noiseImage(2048)}, *p.canvas};
+    const ProjectImages images{{noiseImage(2048)}, *p.canvas, {}};
     FrameStats stats;
     for (auto _ : state) {
         Image out = renderFrameCpu(p, images, 1.0, &stats);
@@ -273,7 +273,7 @@ void BM_Sequence60(benchmark::State& state)
 {
     const bool cached = state.range(0) == 1;
     const Project p = bigProject(benchMapping(state.range(1)));
-    const ProjectImages images{{noiseImage(2048)}, *p.canvas};
+    const ProjectImages images{{noiseImage(2048)}, *p.canvas, {}};
     for (auto _ : state) {
         WarpCache cache(GridKind::Adaptive, 0.25, true);
         for (int k = 0; k < 60; ++k) {

@@ -71,7 +71,10 @@ Project projectFromImages(const std::vector<std::filesystem::path>& paths)
     p.baseDir = first.parent_path();
     for (const std::filesystem::path& path : paths) {
         ProjectImage img;
-        AddImage add(ProjectImage{imageIdForFile(path), "-", std::nullopt, {}});
+        ProjectImage probe;
+        probe.id = imageIdForFile(path);
+        probe.path = "-";
+        AddImage add(probe);
         img.id = add.resolvedId(p);
         const std::filesystem::path abs = std::filesystem::absolute(path, ec);
         const std::filesystem::path rel = abs.lexically_relative(p.baseDir);

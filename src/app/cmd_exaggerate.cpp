@@ -21,6 +21,7 @@ struct ExaggerateArgs {
     std::optional<double> factor;
     std::string regions;
     std::optional<double> at;
+    std::optional<double> expression;
     std::string interp = "ease";
     std::string image;
     bool quiet = false;
@@ -28,8 +29,11 @@ struct ExaggerateArgs {
 
 int runExaggerate(const ExaggerateArgs& args)
 {
-    if (!args.factor && args.regions.empty()) {
-        return badInput("exaggerate: give --factor K and/or --region GROUP=K,...");
+    if (!args.factor && args.regions.empty() && !args.expression) {
+        return badInput("exaggerate: give --factor K, --region GROUP=K,... and/or --expression E");
+    }
+    if (args.expression && !std::isfinite(*args.expression)) {
+        return badInput("--expression must be a finite number (1 keeps each frame's expression)");
     }
     auto factors = faces::exaggerateFactors(args.factor, args.regions);
     if (!factors) {
@@ -37,6 +41,7 @@ int runExaggerate(const ExaggerateArgs& args)
     }
     faces::ExaggerateOptions options = std::move(*factors);
     options.at = args.at;
+    options.expression = args.expression.value_or(1.0);
     options.imageId = args.image;
     options.interp = args.interp == "linear"   ? Interp::Linear
                      : args.interp == "smooth" ? Interp::Smooth
@@ -85,6 +90,8 @@ Runner addExaggerateCommand(CLI::App& app)
     cmd->add_option("-o,--output", args->output, "Project file to write")->required();
     cmd->add_option("--factor", args->factor, "K for every feature group (default 1 when --region is given)");
     cmd->add_option("--region", args->regions, "Per-group factors, e.g. eyes=2,nose=3,mouth=0.5");
+    cmd->add_option("--expression", args->expression,
+                    "Footage: scales each frame's expression, its deviation from the clip's average face (default 1)");
     cmd->add_option("--at", args->at,
                     "Write the exaggerated geometry as a key at time T (seconds), keeping earlier keys, so the "
                     "sequence grows into the caricature; the duration grows to T if shorter");

@@ -1,5 +1,6 @@
 // simplicia info PROJECT: validate (decoding every image in full) and summarise.
 #include "app/commands.h"
+#include "video/clip_frames.h"
 
 #include "core/forward_grid.h"
 #include "core/frame.h"
@@ -58,7 +59,11 @@ Runner addInfoCommand(CLI::App& app)
             std::fprintf(stderr, "simplicia: warning: %s\n", w.c_str());
         }
         const Project& p = loaded->project;
-        auto images = loadProjectImages(p);
+        auto footage = video::ClipFrames::open(p);
+        if (!footage) {
+            return badInput(*path + ": " + footage.error().message);
+        }
+        auto images = loadProjectImages(p, footage->get());
         if (!images) {
             return badInput(*path + ": " + images.error().message);
         }
@@ -77,6 +82,14 @@ Runner addInfoCommand(CLI::App& app)
             const Image& px = images->images[i];
             std::printf("  %-8s %dx%d  %s%s\n", img.id.c_str(), px.width, px.height, img.path.c_str(),
                         img.placement ? "  (placed)" : "");
+            if (img.video) {
+                std::printf("           footage: %lld frames at %g fps%s\n", static_cast<long long>(img.video->frames),
+                            img.video->fps, img.landmarkKeys.empty() ? "" : ", landmarks tracked");
+                for (const auto& [a, b] : img.video->lost) {
+                    std::printf("           face lost in frames %lld-%lld\n", static_cast<long long>(a),
+                                static_cast<long long>(b));
+                }
+            }
         }
         std::printf("features  %zu: %d point, %d line, %d triangle (%d anchors)\n", p.features.size(), counts[1],
                     counts[2], counts[3], anchors);

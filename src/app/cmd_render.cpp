@@ -146,7 +146,9 @@ Runner addRenderCommand(CLI::App& app)
     cmd->add_option("--preset", args->preset, "x264 preset for .mp4 (default medium)")
         ->check(CLI::IsMember(
             {"ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow", "slower", "veryslow"}));
-    cmd->add_option("--audio", args->audio, "Audio file to mux into .mp4 (AAC) or .webm (Opus), trimmed to the clip");
+    cmd->add_option("--audio", args->audio,
+                    "Audio file to mux into .mp4 (AAC) or .webm (Opus), trimmed to the clip (default: the footage's)");
+    cmd->add_flag("--no-audio", args->noAudio, "No sound, not even the footage's");
     cmd->add_option("--stmap", args->stmap, "Also write the warp as UV maps, e.g. DIR/uv_%04d.exr (docs/video.md)");
     cmd->add_option("--backend", args->backend, "Renderer: auto, gl or cpu (default auto, or $SIMPLICIA_BACKEND)")
         ->check(CLI::IsMember({"auto", "gl", "cpu"}));

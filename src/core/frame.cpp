@@ -18,6 +18,12 @@ Expected<Canvas> resolveCanvas(const Project& project)
     if (project.images.empty()) {
         return fail("project has no images");
     }
+    if (const std::optional<VideoClip>& video = project.images.front().video) {
+        Canvas c;
+        c.width = video->width;
+        c.height = video->height;
+        return c;
+    }
     auto info = readImageInfo(project.resolvedImagePath(project.images.front()));
     if (!info) {
         return std::unexpected(info.error());
@@ -28,7 +34,7 @@ Expected<Canvas> resolveCanvas(const Project& project)
     return c;
 }
 
-Expected<ProjectImages> loadProjectImages(const Project& project)
+Expected<ProjectImages> loadProjectImages(const Project& project, VideoFrameSource* videos)
 {
     ProjectImages out;
     auto canvas = resolveCanvas(project);
@@ -37,13 +43,50 @@ Expected<ProjectImages> loadProjectImages(const Project& project)
     }
     out.canvas = *canvas;
     for (const ProjectImage& img : project.images) {
+        if (img.video) {
+            if (videos == nullptr) {
+                return fail("image \"" + img.id + "\" is footage (" + img.path +
+                            "), which this command does not play: render it with `simplicia render`");
+            }
+            out.images.emplace_back();
+            out.frames.push_back(-1);
+            continue;
+        }
         auto decoded = readImage(project.resolvedImagePath(img));
         if (!decoded) {
             return fail("image \"" + img.id + "\": " + decoded.error().message);
         }
         out.images.push_back(std::move(*decoded));
+        out.frames.push_back(-1);
+    }
+    if (videos != nullptr) {
+        if (auto shown = showFramesAt(project, out, 0.0, *videos); !shown) {
+            return std::unexpected(shown.error());
+        }
     }
     return out;
+}
+
+Expected<void> showFramesAt(const Project& project, ProjectImages& images, double t, VideoFrameSource& videos)
+{
+    images.frames.resize(images.images.size(), -1);
+    for (std::size_t i = 0; i < project.images.size() && i < images.images.size(); ++i) {
+        const std::optional<VideoClip>& video = project.images[i].video;
+        if (!video) {
+            continue;
+        }
+        const std::int64_t k = video->frameAt(t);
+        if (images.frames[i] == k) {
+            continue;
+        }
+        auto frame = videos.frame(i, k);
+        if (!frame) {
+            return fail("image \"" + project.images[i].id + "\": " + frame.error().message);
+        }
+        images.images[i] = std::move(*frame);
+        images.frames[i] = k;
+    }
+    return {};
 }
 
 std::vector<double> blendWeights(const Project& project, double t)
@@ -97,7 +140,7 @@ std::vector<SimplexPair> imagePairs(const Project& project, std::size_t imageInd
         if (!f.sourceOn(id)) {
             continue;
         }
-        const std::vector<Vec2> src = sourceOnCanvas(project, f, id);
+        const std::vector<Vec2> src = sourceOnCanvas(project, f, id, t);
         const std::vector<Vec2> dst = evaluateTarget(project, f, t);
         SimplexPair pair;
         pair.source.kind = f.kind;
@@ -143,6 +186,15 @@ std::vector<std::string> flowDroppedFeatures(const Project& project, double t)
     return out;
 }
 
+bool sourcesMove(const Project& project, std::size_t imageIndex)
+{
+    const std::string& id = project.images[imageIndex].id;
+    return std::any_of(project.features.begin(), project.features.end(), [&](const Feature& f) {
+        const std::vector<SourceKey>* keys = f.sourceKeysOn(id);
+        return keys != nullptr && keys->size() > 1;
+    });
+}
+
 std::vector<double> clipSampleTimes(const Project& project)
 {
     std::vector<double> times;
@@ -161,6 +213,16 @@ std::vector<double> clipSampleTimes(const Project& project)
     }
     std::sort(times.begin(), times.end());
     times.erase(std::unique(times.begin(), times.end()), times.end());
+    // Tracks keyed on every frame (footage) would make every frame a sample: keep evenly spaced ones, the ends
+    // included.
+    constexpr std::size_t kMaxSamples = 32;
+    if (times.size() > kMaxSamples) {
+        std::vector<double> kept;
+        for (std::size_t i = 0; i < kMaxSamples; ++i) {
+            kept.push_back(times[i * (times.size() - 1) / (kMaxSamples - 1)]);
+        }
+        times = std::move(kept);
+    }
     return times;
 }
 

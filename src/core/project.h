@@ -30,6 +30,13 @@ struct Similarity {
     Vec2 t{0.0};
 
     Vec2 apply(Vec2 p) const { return Vec2(c * p.x - s * p.y + t.x, s * p.x + c * p.y + t.y); }
+    /// The inverse map (scale must not be 0).
+    Similarity inverse() const
+    {
+        const double d = c * c + s * s;
+        const double ic = c / d, is = -s / d;
+        return Similarity{ic, is, -Vec2(ic * t.x - is * t.y, is * t.x + ic * t.y)};
+    }
 };
 
 /// canvas point = R(rotate) * scale * image point + translate; rotate in degrees, clockwise on screen (y down).
@@ -46,11 +53,39 @@ struct Placement {
     bool operator==(const Placement&) const = default;
 };
 
+/// What a video image's footage is, as the file was when the project was made: its rate, frame count and displayed
+/// size (rotation applied). Kept in the project so that the model knows its frames without decoding; the footage
+/// is checked against it when it is opened. Frame k of the clip is shown from t = k / fps.
+struct VideoClip {
+    double fps = 0.0;
+    std::int64_t frames = 0;
+    int width = 0;
+    int height = 0;
+    /// Frames [first, last] where a tracked face was lost (written by `simplicia landmarks`; informative).
+    std::vector<std::pair<std::int64_t, std::int64_t>> lost;
+
+    /// The frame shown at project time t: floor(t * fps) (to within 1e-6 frames), clamped to the clip.
+    std::int64_t frameAt(double t) const;
+    bool operator==(const VideoClip&) const = default;
+};
+
+/// Points keyed over time on a video image (a feature's source, or the landmarks): image pixels from time t,
+/// linear to the next key.
+struct SourceKey {
+    double t = 0.0;
+    std::vector<Vec2> points;
+
+    bool operator==(const SourceKey&) const = default;
+};
+
 struct ProjectImage {
     std::string id;
     std::string path; ///< as written in the file (relative to the project's folder, or absolute)
     std::optional<Placement> placement;
-    std::vector<Vec2> landmarks; ///< image pixels, iBUG 68 order; empty when none
+    std::vector<Vec2> landmarks;    ///< image pixels, iBUG 68 order; empty when none
+    std::optional<VideoClip> video; ///< set: the image is footage, and its picture at t is the clip's frame at t
+    /// The landmarks keyed over time (footage tracked by `simplicia landmarks`); `landmarks` holds the first key's.
+    std::vector<SourceKey> landmarkKeys;
 
     bool operator==(const ProjectImage&) const = default;
 };
@@ -75,11 +110,23 @@ struct Feature {
     SimplexKind kind = SimplexKind::Point;
     std::string group;
     std::vector<int> landmarkIds;
-    std::vector<std::pair<std::string, std::vector<Vec2>>> source; ///< image id -> vertices, in file order
-    std::vector<GeometryKey> target;                               ///< empty: an anchor
+    /// image id -> vertices, in file order. For a source keyed over time, the vertices of its first key.
+    std::vector<std::pair<std::string, std::vector<Vec2>>> source;
+    /// image id -> keys (strictly increasing t), for the sources keyed over time; at most one entry per image, each
+    /// with an entry in `source` holding its first key's points.
+    std::vector<std::pair<std::string, std::vector<SourceKey>>> sourceKeys;
+    std::vector<GeometryKey> target; ///< empty: an anchor
     std::optional<WeightKernel> weight;
 
+    /// The source on the image (the first key's for a keyed one); nullptr if none.
     const std::vector<Vec2>* sourceOn(const std::string& imageId) const;
+    /// The keys of the source on the image; nullptr when that source is not keyed (or absent).
+    const std::vector<SourceKey>* sourceKeysOn(const std::string& imageId) const;
+    /// The source on the image at time t: linear between keys, held before the first and after the last; a source
+    /// that is not keyed at every t. Empty if none.
+    std::vector<Vec2> sourceAt(const std::string& imageId, double t) const;
+    /// Sets the keys of the source on `imageId` (non-empty), and its `source` entry to the first key's points.
+    void setSourceKeys(const std::string& imageId, std::vector<SourceKey> keys);
     bool operator==(const Feature&) const = default;
 };
 

@@ -125,6 +125,7 @@ public:
         }
         readTiming(root);
         readImages(root);
+        defaultTimingFromVideo(root);
         if (const Json* d = find(root, "defaults")) {
             readDefaults(*d);
         }
@@ -179,6 +180,79 @@ private:
         project.canvas = c;
     }
 
+    /// A project's fps and duration default to its first video's (the whole clip), when the file gives none.
+    void defaultTimingFromVideo(const Json& root)
+    {
+        const auto first = std::find_if(project.images.begin(), project.images.end(),
+                                        [](const ProjectImage& img) { return img.video.has_value(); });
+        if (first == project.images.end()) {
+            return;
+        }
+        const bool fpsGiven = find(root, "fps") != nullptr;
+        if (!fpsGiven) {
+            project.fps = first->video->fps;
+        }
+        if (find(root, "duration") == nullptr) {
+            project.duration = static_cast<double>(first->video->frames - 1) / first->video->fps;
+        }
+        checkFrameCount();
+    }
+
+    void checkFrameCount() const
+    {
+        // N = round(duration * fps) + 1, checked in doubles so that a huge product cannot overflow an integer.
+        const double frames = std::round(project.duration * project.fps) + 1.0;
+        if (!(frames <= static_cast<double>(kMaxFrames))) {
+            failAt("duration", formatNumber(project.duration) + " s at " + formatNumber(project.fps) + " fps is " +
+                                   formatNumber(frames) + " frames, over the limit of " + std::to_string(kMaxFrames) +
+                                   " frames");
+        }
+    }
+
+    static VideoClip videoAt(const Json& j, const std::string& path)
+    {
+        objectAt(j, path);
+        checkFields(j, path, {"fps", "frames", "width", "height", "lost"});
+        VideoClip v;
+        const std::string fpsPath = childPath(path, "fps");
+        v.fps = numberAt(required(j, path, "fps"), fpsPath);
+        if (!(v.fps > 0.0) || v.fps > 1000.0) {
+            failAt(fpsPath,
+                   "must be > 0 and at most 1000 (the footage's frames per second), not " + formatNumber(v.fps));
+        }
+        const std::string framesPath = childPath(path, "frames");
+        v.frames = integerAt(required(j, path, "frames"), framesPath);
+        if (v.frames < 1 || v.frames > kMaxFrames) {
+            failAt(framesPath, "must be 1.." + std::to_string(kMaxFrames) + " (the footage's frame count), not " +
+                                   std::to_string(v.frames));
+        }
+        v.width = sideAt(required(j, path, "width"), childPath(path, "width"));
+        v.height = sideAt(required(j, path, "height"), childPath(path, "height"));
+        if (static_cast<std::int64_t>(v.width) * v.height > kMaxPixels) {
+            failAt(path, std::to_string(v.width) + " x " + std::to_string(v.height) + " is over the limit of " +
+                             std::to_string(kMaxPixels) + " pixels");
+        }
+        if (const Json* l = find(j, "lost")) {
+            const std::string lp = childPath(path, "lost");
+            arrayAt(*l, lp);
+            for (std::size_t k = 0; k < l->size(); ++k) {
+                const std::string rp = indexPath(lp, k);
+                const Json& r = arrayAt((*l)[k], rp);
+                if (r.size() != 2) {
+                    failAt(rp, "must be [first, last] (a range of frames), not " + shortDump(r));
+                }
+                const std::int64_t a = integerAt(r[0], indexPath(rp, 0));
+                const std::int64_t b = integerAt(r[1], indexPath(rp, 1));
+                if (a < 0 || b < a || b >= v.frames) {
+                    failAt(rp, "frames " + std::to_string(a) + ".." + std::to_string(b) +
+                                   " are not a range within the clip's " + std::to_string(v.frames) + " frames");
+                }
+                v.lost.emplace_back(a, b);
+            }
+        }
+        return v;
+    }
+
     void readTiming(const Json& root)
     {
         if (const Json* f = find(root, "fps")) {
@@ -193,13 +267,7 @@ private:
                 failAt("duration", "must be >= 0 (seconds), not " + formatNumber(project.duration));
             }
         }
-        // N = round(duration * fps) + 1, checked in doubles so that a huge product cannot overflow an integer.
-        const double frames = std::round(project.duration * project.fps) + 1.0;
-        if (!(frames <= static_cast<double>(kMaxFrames))) {
-            failAt("duration", formatNumber(project.duration) + " s at " + formatNumber(project.fps) + " fps is " +
-                                   formatNumber(frames) + " frames, over the limit of " + std::to_string(kMaxFrames) +
-                                   " frames");
-        }
+        checkFrameCount();
     }
 
     void readImages(const Json& root)
@@ -215,7 +283,7 @@ private:
         for (std::size_t i = 0; i < images->size(); ++i) {
             const std::string path = indexPath("images", i);
             const Json& j = objectAt((*images)[i], path);
-            checkFields(j, path, {"id", "path", "placement", "landmarks"});
+            checkFields(j, path, {"id", "path", "placement", "landmarks", "video"});
             ProjectImage img;
             const std::string idPath = childPath(path, "id");
             img.id = nonEmptyStringAt(required(j, path, "id"), idPath);
@@ -232,15 +300,49 @@ private:
             if (const Json* p = find(j, "placement")) {
                 img.placement = placementAt(*p, childPath(path, "placement"));
             }
+            if (const Json* v = find(j, "video")) {
+                img.video = videoAt(*v, childPath(path, "video"));
+            }
             if (const Json* l = find(j, "landmarks")) {
-                const std::string lp = childPath(path, "landmarks");
-                arrayAt(*l, lp);
-                for (std::size_t k = 0; k < l->size(); ++k) {
-                    img.landmarks.push_back(coordinateAt((*l)[k], indexPath(lp, k)));
-                }
+                readLandmarks(*l, childPath(path, "landmarks"), img);
             }
             project.images.push_back(std::move(img));
         }
+    }
+
+    /// [[x, y], ...], or on a video image keyed over time: [{"t": 0, "points": [[x, y], ...]}, ...] with the same
+    /// count in every key.
+    static void readLandmarks(const Json& l, const std::string& path, ProjectImage& img)
+    {
+        arrayAt(l, path);
+        if (l.empty() || !l[0].is_object()) {
+            for (std::size_t k = 0; k < l.size(); ++k) {
+                img.landmarks.push_back(coordinateAt(l[k], indexPath(path, k)));
+            }
+            return;
+        }
+        if (!img.video) {
+            failAt(path, "landmarks keyed over time need a video image, and image " + quote(img.id) +
+                             " is a still (give them as [[x, y], ...])");
+        }
+        for (std::size_t i = 0; i < l.size(); ++i) {
+            const std::string kp = indexPath(path, i);
+            const Json& kj = objectAt(l[i], kp);
+            checkFields(kj, kp, {"t", "points"});
+            SourceKey key;
+            key.t = timeAt(kj, kp, i, i > 0 ? img.landmarkKeys.back().t : 0.0);
+            const std::string pp = childPath(kp, "points");
+            const Json& points = arrayAt(required(kj, kp, "points"), pp);
+            for (std::size_t k = 0; k < points.size(); ++k) {
+                key.points.push_back(coordinateAt(points[k], indexPath(pp, k)));
+            }
+            if (i > 0 && key.points.size() != img.landmarkKeys.front().points.size()) {
+                failAt(pp, "has " + std::to_string(key.points.size()) + " points, but the first key has " +
+                               std::to_string(img.landmarkKeys.front().points.size()));
+            }
+            img.landmarkKeys.push_back(std::move(key));
+        }
+        img.landmarks = img.landmarkKeys.front().points;
     }
 
     static Placement placementAt(const Json& j, const std::string& path)
@@ -380,16 +482,49 @@ private:
             if (project.image(item.key()) == nullptr) {
                 failAt(p, "unknown image " + quote(item.key()));
             }
-            std::vector<Vec2> verts = verticesAt(item.value(), p, f.kind);
-            Simplex s;
-            s.kind = f.kind;
-            std::copy(verts.begin(), verts.end(), s.v.begin());
-            const std::string_view problem = validateSource(s);
-            if (!problem.empty()) {
-                failAt(p, std::string(problem));
+            const Json& v = item.value();
+            if (v.is_array() && !v.empty() && v[0].is_object()) {
+                readSourceKeys(v, p, item.key(), f);
+                continue;
             }
+            std::vector<Vec2> verts = verticesAt(v, p, f.kind);
+            checkSource(verts, p, f.kind);
             f.source.emplace_back(item.key(), std::move(verts));
         }
+    }
+
+    static void checkSource(const std::vector<Vec2>& verts, const std::string& path, SimplexKind kind)
+    {
+        Simplex s;
+        s.kind = kind;
+        std::copy(verts.begin(), verts.end(), s.v.begin());
+        const std::string_view problem = validateSource(s);
+        if (!problem.empty()) {
+            failAt(path, std::string(problem));
+        }
+    }
+
+    /// A source keyed over time: [{"t": 0, "points": [...]}, ...], on a video image only.
+    void readSourceKeys(const Json& j, const std::string& path, const std::string& imageId, Feature& f) const
+    {
+        if (!project.image(imageId)->video) {
+            failAt(path, "a source keyed over time needs a video image, and image " + quote(imageId) +
+                             " is a still (give its vertices as [[x, y], ...])");
+        }
+        std::vector<SourceKey> keys;
+        keys.reserve(j.size());
+        for (std::size_t i = 0; i < j.size(); ++i) {
+            const std::string kp = indexPath(path, i);
+            const Json& kj = objectAt(j[i], kp);
+            checkFields(kj, kp, {"t", "points"});
+            SourceKey key;
+            key.t = timeAt(kj, kp, i, i > 0 ? keys.back().t : 0.0);
+            const std::string pp = childPath(kp, "points");
+            key.points = verticesAt(required(kj, kp, "points"), pp, f.kind);
+            checkSource(key.points, pp, f.kind);
+            keys.push_back(std::move(key));
+        }
+        f.setSourceKeys(imageId, std::move(keys));
     }
 
     void readTarget(const Json& j, const std::string& path, Feature& f)

@@ -77,7 +77,25 @@ Json projectJson(const Project& project)
                                   {"rotate", jsonNumber(p.rotate)},
                                   {"translate", pointJson(p.translate)}};
         }
-        if (!img.landmarks.empty()) {
+        if (img.video) {
+            const VideoClip& v = *img.video;
+            Json video{{"fps", jsonNumber(v.fps)}, {"frames", v.frames}, {"width", v.width}, {"height", v.height}};
+            if (!v.lost.empty()) {
+                Json lost = Json::array();
+                for (const auto& [a, b] : v.lost) {
+                    lost.push_back(Json::array({a, b}));
+                }
+                video["lost"] = std::move(lost);
+            }
+            j["video"] = std::move(video);
+        }
+        if (!img.landmarkKeys.empty()) {
+            Json keys = Json::array();
+            for (const SourceKey& key : img.landmarkKeys) {
+                keys.push_back(Json{{"t", jsonNumber(key.t)}, {"points", verticesJson(key.points)}});
+            }
+            j["landmarks"] = std::move(keys);
+        } else if (!img.landmarks.empty()) {
             j["landmarks"] = verticesJson(img.landmarks);
         }
         images.push_back(std::move(j));
@@ -103,7 +121,15 @@ Json projectJson(const Project& project)
         }
         Json source = Json::object();
         for (const auto& [id, verts] : f.source) {
-            source[id] = verticesJson(verts);
+            if (const std::vector<SourceKey>* keys = f.sourceKeysOn(id)) {
+                Json list = Json::array();
+                for (const SourceKey& key : *keys) {
+                    list.push_back(Json{{"t", jsonNumber(key.t)}, {"points", verticesJson(key.points)}});
+                }
+                source[id] = std::move(list);
+            } else {
+                source[id] = verticesJson(verts);
+            }
         }
         j["source"] = std::move(source);
         if (!f.target.empty()) {

@@ -9,26 +9,24 @@
 
 namespace simplicia {
 
-std::vector<Vec2> sourceOnCanvas(const Project& project, const Feature& feature, const std::string& imageId)
+std::vector<Vec2> sourceOnCanvas(const Project& project, const Feature& feature, const std::string& imageId, double t)
 {
-    const std::vector<Vec2>* src = feature.sourceOn(imageId);
     const ProjectImage* img = project.image(imageId);
-    if (!src || !img) {
+    if (!img) {
         return {};
     }
-    std::vector<Vec2> out;
-    out.reserve(src->size());
+    std::vector<Vec2> out = feature.sourceAt(imageId, t);
     const Placement placement = img->placement.value_or(Placement{});
-    for (const Vec2& p : *src) {
-        out.push_back(placement.apply(p));
+    for (Vec2& p : out) {
+        p = placement.apply(p);
     }
     return out;
 }
 
-std::vector<Vec2> keyGeometry(const Project& project, const Feature& feature, const GeometryKey& key)
+std::vector<Vec2> keyGeometry(const Project& project, const Feature& feature, const GeometryKey& key, double t)
 {
     if (!key.from.empty()) {
-        return sourceOnCanvas(project, feature, key.from);
+        return sourceOnCanvas(project, feature, key.from, t);
     }
     return key.points;
 }
@@ -294,10 +292,15 @@ double targetTurn(const Project& project, const Feature& feature, const std::vec
     }
     const std::size_t n = feature.target.size();
     std::vector<double> times(n);
-    std::vector<std::vector<Vec2>> geom(n);
     for (std::size_t k = 0; k < n; ++k) {
         times[k] = feature.target[k].t;
-        geom[k] = keyGeometry(project, feature, feature.target[k]);
+    }
+    // The turn sums the segments up to t: the keys after the one past t (a smooth segment's tangent) do not count.
+    const auto past = static_cast<std::size_t>(std::upper_bound(times.begin(), times.end(), t) - times.begin());
+    const std::size_t used = std::min(n, past + 2);
+    std::vector<std::vector<Vec2>> geom(n);
+    for (std::size_t k = 0; k < used; ++k) {
+        geom[k] = keyGeometry(project, feature, feature.target[k], t);
         if (geom[k].size() != verts) {
             return relativeAngle(feature.kind, source, evaluateTarget(project, feature, t));
         }
@@ -334,26 +337,53 @@ double targetTurn(const Project& project, const Feature& feature, const std::vec
     return whole;
 }
 
+namespace {
+
+// The keys a track's value at t depends on: the segment holding t and one key on either side (Catmull-Rom's
+// tangents), or the end key that holds. A window keeps a track of one key per video frame cheap to evaluate.
+std::pair<std::size_t, std::size_t> keyWindow(const std::vector<GeometryKey>& keys, double t)
+{
+    const std::size_t n = keys.size();
+    if (n <= 4) {
+        return {0, n};
+    }
+    if (t <= keys.front().t) {
+        return {0, 1};
+    }
+    if (t >= keys.back().t) {
+        return {n - 1, n};
+    }
+    const auto next =
+        std::upper_bound(keys.begin(), keys.end(), t, [](double value, const GeometryKey& k) { return value < k.t; });
+    const auto i = static_cast<std::size_t>(next - keys.begin()); // 1 <= i <= n - 1
+    return {i >= 2 ? i - 2 : 0, std::min(n, i + 2)};
+}
+
+} // namespace
+
 std::vector<Vec2> evaluateTarget(const Project& project, const Feature& feature, double t)
 {
     if (feature.target.empty()) {
         for (const ProjectImage& img : project.images) {
             if (feature.sourceOn(img.id)) {
-                return sourceOnCanvas(project, feature, img.id);
+                return sourceOnCanvas(project, feature, img.id, t);
             }
         }
         return {};
     }
-    const std::size_t n = feature.target.size();
+    const auto [lo, hi] = keyWindow(feature.target, t);
+    const std::vector<GeometryKey> window(feature.target.begin() + static_cast<std::ptrdiff_t>(lo),
+                                          feature.target.begin() + static_cast<std::ptrdiff_t>(hi));
+    const std::size_t n = window.size();
     std::vector<double> times(n);
     std::vector<std::vector<Vec2>> geom(n);
     std::vector<std::vector<double>> values(n);
     std::vector<Interp> interps(n);
     for (std::size_t k = 0; k < n; ++k) {
-        const GeometryKey& key = feature.target[k];
+        const GeometryKey& key = window[k];
         times[k] = key.t;
         interps[k] = key.interp;
-        geom[k] = keyGeometry(project, feature, key);
+        geom[k] = keyGeometry(project, feature, key, t);
         for (const Vec2& p : geom[k]) {
             values[k].push_back(p.x);
             values[k].push_back(p.y);
@@ -363,11 +393,11 @@ std::vector<Vec2> evaluateTarget(const Project& project, const Feature& feature,
     if (n >= 2 && t > times.front() && t < times.back() && feature.kind != SimplexKind::Point) {
         const std::size_t i = static_cast<std::size_t>(std::upper_bound(times.begin(), times.end(), t) - times.begin());
         const bool complete = std::all_of(geom.begin(), geom.end(), [&](const auto& g) { return g.size() == verts; });
-        if (feature.target[i].motion == Motion::Rigid && complete) {
+        if (window[i].motion == Motion::Rigid && complete) {
             if (feature.kind == SimplexKind::Line) {
-                return rigidLine(times, geom, feature.target, i, t);
+                return rigidLine(times, geom, window, i, t);
             }
-            if (auto tri = rigidTriangle(times, geom, feature.target, i, t)) {
+            if (auto tri = rigidTriangle(times, geom, window, i, t)) {
                 return *tri;
             }
         }

@@ -6,11 +6,14 @@
 
 namespace simplicia {
 
-/// The feature's source on `imageId` carried onto the canvas by that image's placement; empty if none.
-std::vector<Vec2> sourceOnCanvas(const Project& project, const Feature& feature, const std::string& imageId);
+/// The feature's source on `imageId` at time t (Feature::sourceAt: t matters only for a source keyed over time)
+/// carried onto the canvas by that image's placement; empty if none.
+std::vector<Vec2> sourceOnCanvas(const Project& project, const Feature& feature, const std::string& imageId,
+                                 double t = 0.0);
 
-/// The canvas vertices a key stands for (`points`, or `from` an image's source carried onto the canvas).
-std::vector<Vec2> keyGeometry(const Project& project, const Feature& feature, const GeometryKey& key);
+/// The canvas vertices a key stands for at time t (`points`, or `from` an image's source at t carried onto the
+/// canvas: a key `from` a video image follows the footage).
+std::vector<Vec2> keyGeometry(const Project& project, const Feature& feature, const GeometryKey& key, double t = 0.0);
 
 /// The feature's target vertices at t. An anchor (no keys) holds its source on the first listed image that has one.
 /// Before the first key and after the last the track holds. A segment whose key says `motion: rigid` (lines and

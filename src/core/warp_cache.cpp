@@ -106,7 +106,9 @@ WarpCache::Entry& WarpCache::update(const Project& project, const ProjectImages&
     const Placement placement = project.images[index].placement.value_or(Placement{});
     // The flow mapping composes its displacement by bilinear lookups, which need a rectilinear lattice.
     const bool flow = project.defaults.mapping == Mapping::Flow;
-    const GridKind kind = m_kind;
+    // Tracked footage moves its sources every frame: a lattice refined for one frame's field would be rebuilt for
+    // each, so such an image takes the uniform lattice, which depends on the image alone.
+    const GridKind kind = sourcesMove(project, index) ? GridKind::Uniform : m_kind;
     const GridOptions options{std::max(project.defaults.gridSpacing, m_minSpacing), project.defaults.border, kind,
                               m_tolerance};
     const bool sameLattice =

@@ -27,7 +27,8 @@ struct ExportOptions {
     std::optional<double> fps;      ///< overrides the project's
     int quality = video::kDefaultQuality;
     std::string preset = "medium"; ///< x264 preset
-    std::string audio;             ///< audio file to mux (.mp4, .webm)
+    std::string audio;             ///< audio file to mux (.mp4, .webm); default: the first video image's sound
+    bool noAudio = false;          ///< no sound, not even the footage's
     std::string stmap;             ///< UV maps: FILE.exr for a still, DIR/uv_%04d.exr for a sequence or video
     std::string backend = "auto";  ///< auto, gl or cpu (makeFrameRenderer)
     bool stats = false;            ///< a line per frame (triangles, folds, time) through ExportCallbacks::log

@@ -5,6 +5,7 @@
 #include "core/frame.h"
 #include "core/image_io.h"
 #include "export/frame_renderer.h"
+#include "video/clip_frames.h"
 #include "video/frame_ops.h"
 #include "video/stmap.h"
 
@@ -35,10 +36,11 @@ std::unexpected<ExportError> failedMidway(std::string message)
 /// The frames of one export: rendered by the backend, fitted to the output size; and the UV maps beside them.
 class FrameSource {
 public:
-    FrameSource(const ExportPlan& plan, const ProjectImages& images, FrameRenderer& backend,
+    FrameSource(const ExportPlan& plan, ProjectImages& images, VideoFrameSource& footage, FrameRenderer& backend,
                 const ExportCallbacks& callbacks)
         : m_plan(plan)
         , m_images(images)
+        , m_footage(footage)
         , m_backend(backend)
         , m_callbacks(callbacks)
     {}
@@ -59,9 +61,12 @@ public:
         }
     }
 
-    /// The frame at t, fitted to the output size.
-    Image frameAt(double t)
+    /// The frame at t, fitted to the output size; fails only when the footage cannot be decoded there.
+    Expected<Image> frameAt(double t)
     {
+        if (auto shown = showFramesAt(m_plan.project, m_images, t, m_footage); !shown) {
+            return std::unexpected(shown.error());
+        }
         const auto start = std::chrono::steady_clock::now();
         FrameStats stats;
         Image frame = m_backend.render(m_plan.project, m_images, t, &stats);
@@ -97,18 +102,22 @@ public:
 
 private:
     const ExportPlan& m_plan;
-    const ProjectImages& m_images;
+    ProjectImages& m_images;
+    VideoFrameSource& m_footage;
     FrameRenderer& m_backend;
     const ExportCallbacks& m_callbacks;
 };
 
 Result exportStill(const ExportPlan& plan, FrameSource& frames)
 {
-    const Image frame = frames.frameAt(plan.stillTime);
+    const Expected<Image> frame = frames.frameAt(plan.stillTime);
+    if (!frame) {
+        return refused(plan.source + ": " + frame.error().message);
+    }
     if (frames.cancelled()) {
         return ExportOutcome::Cancelled;
     }
-    if (auto written = writeImage(plan.options.output, frame); !written) {
+    if (auto written = writeImage(plan.options.output, *frame); !written) {
         return refused(written.error().message);
     }
     if (auto s = frames.writeStmap(0, plan.stillTime); !s) {
@@ -126,12 +135,15 @@ Result exportSequence(const ExportPlan& plan, FrameSource& frames)
             return ExportOutcome::Cancelled;
         }
         const double t = plan.project.frameTime(k);
-        const Image frame = frames.frameAt(t);
+        const Expected<Image> frame = frames.frameAt(t);
+        if (!frame) {
+            return failedMidway(plan.source + ": " + frame.error().message);
+        }
         if (frames.cancelled()) {
             return ExportOutcome::Cancelled; // the frame in progress is not written
         }
         // writeImage is atomic: a frame file is either complete or absent.
-        if (auto w = writeImage(plan.pattern->format(k), frame); !w) {
+        if (auto w = writeImage(plan.pattern->format(k), *frame); !w) {
             return failedMidway(w.error().message);
         }
         if (auto s = frames.writeStmap(k, t); !s) {
@@ -188,7 +200,11 @@ Result exportVideo(const ExportPlan& plan, FrameSource& frames, bool alpha)
             return stop(ExportOutcome::Cancelled);
         }
         const std::int64_t k = plan.first + (samples > 1 ? s * (count - 1) / (samples - 1) : 0);
-        if (auto e = enc.addPaletteSample(frames.frameAt(plan.project.frameTime(k))); !e) {
+        const Expected<Image> frame = frames.frameAt(plan.project.frameTime(k));
+        if (!frame) {
+            return stop(failedMidway(plan.source + ": " + frame.error().message));
+        }
+        if (auto e = enc.addPaletteSample(*frame); !e) {
             return stop(failedMidway(output + ": " + e.error().message));
         }
         frames.progress(s + 1, total);
@@ -198,7 +214,11 @@ Result exportVideo(const ExportPlan& plan, FrameSource& frames, bool alpha)
             return stop(ExportOutcome::Cancelled);
         }
         const double t = plan.project.frameTime(k);
-        if (auto e = enc.addFrame(frames.frameAt(t)); !e) {
+        const Expected<Image> frame = frames.frameAt(t);
+        if (!frame) {
+            return stop(failedMidway(plan.source + ": " + frame.error().message));
+        }
+        if (auto e = enc.addFrame(*frame); !e) {
             return stop(failedMidway(output + ": " + e.error().message));
         }
         if (auto s = frames.writeStmap(k, t); !s) {
@@ -233,11 +253,15 @@ Result runExport(const ExportPlan& plan, const ExportCallbacks& callbacks)
     if (!renderer) {
         return refused(renderer.error().message);
     }
-    auto images = loadProjectImages(plan.project);
+    auto footage = video::ClipFrames::open(plan.project);
+    if (!footage) {
+        return refused(plan.source + ": " + footage.error().message);
+    }
+    auto images = loadProjectImages(plan.project, footage->get());
     if (!images) {
         return refused(plan.source + ": " + images.error().message);
     }
-    FrameSource frames(plan, *images, **renderer, callbacks);
+    FrameSource frames(plan, *images, **footage, **renderer, callbacks);
     switch (plan.kind) {
     case OutputKind::Still:
         return exportStill(plan, frames);

@@ -240,6 +240,41 @@ Project landmarkProject(const std::string& imagePath, const std::string& imageId
     return p;
 }
 
+Project footageProject(const std::string& videoPath, const std::string& imageId, const VideoClip& clip,
+                       const std::vector<std::vector<Vec2>>& frames)
+{
+    std::vector<double> widths;
+    for (const std::vector<Vec2>& l : frames) {
+        widths.push_back(faceWidth(l));
+    }
+    std::nth_element(widths.begin(), widths.begin() + static_cast<std::ptrdiff_t>(widths.size() / 2), widths.end());
+    Project p = landmarkProject(videoPath, imageId, clip.width, clip.height, frames.front());
+    p.defaults.weight = faceKernel(widths[widths.size() / 2]);
+    p.fps = clip.fps;
+    p.duration = static_cast<double>(clip.frames - 1) / clip.fps;
+    ProjectImage& img = p.images.front();
+    img.video = clip;
+    for (std::size_t k = 0; k < frames.size(); ++k) {
+        img.landmarkKeys.push_back(SourceKey{static_cast<double>(k) / clip.fps, frames[k]});
+    }
+    for (Feature& f : p.features) {
+        if (f.landmarkIds.empty()) {
+            continue;
+        }
+        std::vector<SourceKey> keys;
+        keys.reserve(frames.size());
+        for (std::size_t k = 0; k < frames.size(); ++k) {
+            SourceKey key{static_cast<double>(k) / clip.fps, {}};
+            for (int id : f.landmarkIds) {
+                key.points.push_back(landmarkPoint(frames[k], id));
+            }
+            keys.push_back(std::move(key));
+        }
+        f.setSourceKeys(imageId, std::move(keys));
+    }
+    return p;
+}
+
 Project morphProject(const std::vector<std::string>& imagePaths, const std::vector<std::string>& imageIds,
                      int canvasWidth, int canvasHeight, const std::vector<std::vector<Vec2>>& landmarks,
                      double duration, double fps)
@@ -289,6 +324,67 @@ Project morphProject(const std::vector<std::string>& imagePaths, const std::vect
     return p;
 }
 
+namespace {
+
+double groupFactor(const Feature& f, const ExaggerateOptions& options)
+{
+    auto it = options.regions.find(f.group);
+    return it != options.regions.end() ? it->second : options.factor;
+}
+
+// The footage form of `exaggerate` (face_features.h): a target key per landmark key.
+void exaggerateClip(Project& project, const ProjectImage& image, const std::vector<Vec2>& mean,
+                    const ExaggerateOptions& options)
+{
+    const std::vector<SourceKey>& keys = image.landmarkKeys;
+    const std::size_t n = keys.size();
+    const std::vector<Vec2>& reference = keys.front().points;
+    // The head's pose comes from the points that expressions move least: brows, nose and eyes (17-47). The jaw and
+    // the mouth (0-16, 48-67) open and close with speech, and fitted with them the pose would take up part of it.
+    const auto stable = [](const std::vector<Vec2>& l) { return std::vector<Vec2>(l.begin() + 17, l.begin() + 48); };
+    const std::vector<Vec2> referenceStable = stable(reference);
+    // Each frame carried onto the first by that similarity, and the clip-average face A.
+    std::vector<Similarity> toReference(n);
+    std::vector<std::vector<Vec2>> aligned(n);
+    std::vector<Vec2> average(reference.size(), Vec2(0.0));
+    for (std::size_t f = 0; f < n; ++f) {
+        toReference[f] = fitSimilarity(stable(keys[f].points), referenceStable);
+        for (std::size_t i = 0; i < reference.size(); ++i) {
+            aligned[f].push_back(toReference[f].apply(keys[f].points[i]));
+            average[i] += aligned[f][i] / static_cast<double>(n);
+        }
+    }
+    const std::vector<Vec2> meanOnAverage = alignMean(mean, average);
+    std::vector<Similarity> fromReference(n);
+    for (std::size_t f = 0; f < n; ++f) {
+        fromReference[f] = toReference[f].inverse();
+    }
+    const Similarity toCanvas = image.placement.value_or(Placement{}).forward();
+    for (Feature& feature : project.features) {
+        if (feature.landmarkIds.empty() || options.keepGroups.count(feature.group) > 0 ||
+            feature.sourceOn(image.id) == nullptr) {
+            continue;
+        }
+        const double k = groupFactor(feature, options);
+        feature.target.clear();
+        for (std::size_t f = 0; f < n; ++f) {
+            // M + K (A - M) + E (a_f - A) per landmark id (landmarkPoint is affine in the 68 points).
+            const Similarity& back = fromReference[f];
+            GeometryKey key;
+            key.t = keys[f].t;
+            for (int id : feature.landmarkIds) {
+                const Vec2 m = landmarkPoint(meanOnAverage, id);
+                const Vec2 a = landmarkPoint(average, id);
+                const Vec2 own = landmarkPoint(aligned[f], id);
+                key.points.push_back(toCanvas.apply(back.apply(m + k * (a - m) + options.expression * (own - a))));
+            }
+            feature.target.push_back(std::move(key));
+        }
+    }
+}
+
+} // namespace
+
 Expected<void> exaggerate(Project& project, const std::vector<Vec2>& mean, const ExaggerateOptions& options)
 {
     const ProjectImage* image = nullptr;
@@ -320,6 +416,16 @@ Expected<void> exaggerate(Project& project, const std::vector<Vec2>& mean, const
     }
     if (options.at && (!std::isfinite(*options.at) || *options.at < 0.0)) {
         return fail("--at must be a time >= 0");
+    }
+    if (!image->landmarkKeys.empty()) {
+        if (options.at) {
+            return fail("--at is for stills: on footage every frame gets its own key");
+        }
+        exaggerateClip(project, *image, mean, options);
+        return {};
+    }
+    if (options.expression != 1.0) {
+        return fail("--expression is for footage (a still has one expression: use --factor or --region)");
     }
     const std::vector<Vec2> aligned = alignMean(mean, image->landmarks);
     const Similarity toCanvas = image->placement.value_or(Placement{}).forward();

@@ -62,8 +62,16 @@ Project morphProject(const std::vector<std::string>& imagePaths, const std::vect
                      int canvasWidth, int canvasHeight, const std::vector<std::vector<Vec2>>& landmarks,
                      double duration, double fps);
 
+/// A one-image project on footage from landmarks tracked on every frame (`frames[k]`, 68 points, frame k of
+/// `clip`): the image with its VideoClip and landmarks keyed at t = k / fps, face features whose sources are keyed
+/// likewise and whose targets are `from` the image (so each frame is unchanged), border anchors, the face kernel
+/// (from the median face width), the flow mapping; fps and duration the clip's.
+Project footageProject(const std::string& videoPath, const std::string& imageId, const VideoClip& clip,
+                       const std::vector<std::vector<Vec2>>& frames);
+
 struct ExaggerateOptions {
     double factor = 1.0;
+    double expression = 1.0;               ///< footage: scales each frame's deviation from the clip's own average face
     std::map<std::string, double> regions; ///< group -> factor, overriding `factor`
     std::set<std::string> keepGroups;      ///< groups left as they are (the editor's locked groups)
     std::string imageId;                   ///< the face to exaggerate; empty: the first image with landmarks
@@ -71,6 +79,11 @@ struct ExaggerateOptions {
     Interp interp = Interp::Ease;          ///< how the track arrives at the new key
 };
 
+/// On footage (an image with landmarks keyed over time) a target key per landmark key instead: each frame's
+/// landmarks L_f are carried by the similarity T_f that fits their brows, nose and eyes (17-47, which speech
+/// moves least) to the first key's, their average A is the
+/// person's clip-average shape, and frame f's target is T_f^-1 (M + K (A - M) + E (T_f L_f - A)), M the mean face
+/// aligned to A, E = `expression`: K exaggerates identity, E expression; with one frame this is the still formula.
 /// targets = mean + K (source - mean) for every feature vertex with a landmark id (K by the feature's group),
 /// where mean is `mean` (68 points, any frame) aligned to the image's landmarks by least-squares similarity;
 /// carried onto the canvas by the image's placement. Features without landmark ids or without a source on the

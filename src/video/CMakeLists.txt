@@ -5,6 +5,7 @@ add_library(simplicia_video STATIC
     video_encoder.cpp
     video_reader.cpp
     video_reader_convert.cpp
+    clip_frames.cpp
     audio_track.cpp
     frame_ops.cpp
     stmap.cpp

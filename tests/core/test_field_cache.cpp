@@ -318,7 +318,7 @@ TEST(WarpCache, BuildsOncePerClipAndMatchesTheDirectGrid)
     anchor.source = {{"a", {Vec2(10, 10)}}};
     p.features = {f, anchor};
     p.duration = 1;
-    const ProjectImages images{{Image(300, 200, glm::vec4(1.0f))}, *p.canvas};
+    const ProjectImages images{{Image(300, 200, glm::vec4(1.0f))}, *p.canvas, {}};
     WarpCache cache(GridKind::Uniform);
     for (double t : {0.0, 0.25, 0.5, 1.0}) {
         const auto layers = frameLayers(p, t);

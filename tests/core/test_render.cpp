@@ -94,7 +94,7 @@ TEST(Render, IdentityReproducesEightBitInputExactlyBothMappings)
                   feature("ln", SimplexKind::Line, {{200, 150}, {300, 170}}, {{200, 150}, {300, 170}}),
                   feature("tr", SimplexKind::Triangle, {{220, 300}, {300, 310}, {260, 360}},
                           {{220, 300}, {300, 310}, {260, 360}})};
-    ProjectImages images{{*tex}, *p.canvas};
+    ProjectImages images{{*tex}, *p.canvas, {}};
     for (Mapping m : {Mapping::Forward, Mapping::Inverse}) {
         p.defaults.mapping = m;
         const Image out = renderFrameCpu(p, images, 0.0);
@@ -111,7 +111,7 @@ TEST(Render, PlacementMovesThePictureExactly)
     const Image tex = test::random8BitImage(40, 30, 3);
     Project p = oneImageProject(80, 70);
     p.images[0].placement = Placement{1.0, 0.0, Vec2(10, 5)};
-    ProjectImages images{{tex}, *p.canvas};
+    ProjectImages images{{tex}, *p.canvas, {}};
     const Image out = renderFrameCpu(p, images, 0.0);
     for (int y = 0; y < tex.height; ++y) {
         for (int x = 0; x < tex.width; ++x) {
@@ -182,7 +182,7 @@ TEST(Render, ForwardAndInverseAgreeForMildWarp)
                   feature("pt", SimplexKind::Point, {{80, 110}}, {{83, 107}}),
                   feature("anchor", SimplexKind::Point, {{10, 10}})};
     p.defaults.gridSpacing = 2.0;
-    ProjectImages images{{tex}, *p.canvas};
+    ProjectImages images{{tex}, *p.canvas, {}};
     p.defaults.mapping = Mapping::Forward;
     const Image fwd = renderFrameCpu(p, images, 0.0);
     p.defaults.mapping = Mapping::Inverse;
@@ -243,7 +243,7 @@ TEST(Render, ClampBorderCoversCanvasWhenEdgesArePulledIn)
     p.canvas->background = {1, 0, 1, 1};
     // Shrink everything towards the centre: without a margin the background would show at the borders.
     p.features = {feature("t", SimplexKind::Triangle, {{0, 0}, {64, 0}, {0, 64}}, {{16, 16}, {48, 16}, {16, 48}})};
-    ProjectImages images{{tex}, *p.canvas};
+    ProjectImages images{{tex}, *p.canvas, {}};
     const Image out = renderFrameCpu(p, images, 0.0);
     for (int y = 0; y < 64; ++y) {
         for (int x = 0; x < 64; ++x) {

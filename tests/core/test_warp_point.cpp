@@ -24,8 +24,8 @@ GeometryKey key(double t, std::vector<Vec2> points)
 Project twoImageProject()
 {
     Project p;
-    ProjectImage a{"a", "a.png", std::nullopt, {}};
-    ProjectImage b{"b", "b.png", Placement{2.0, 0.0, Vec2(10, 0)}, {}};
+    ProjectImage a{"a", "a.png", std::nullopt, {}, std::nullopt, {}};
+    ProjectImage b{"b", "b.png", Placement{2.0, 0.0, Vec2(10, 0)}, {}, std::nullopt, {}};
     p.images = {a, b};
     p.duration = 2.0;
     Feature line;

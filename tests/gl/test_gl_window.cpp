@@ -52,7 +52,7 @@ TEST(GlWindow, HiddenWindowRendersLikeTheCpuTwin)
     k.points = {Vec2(36, 24)};
     f.target = {k};
     p.features = {f};
-    ProjectImages images{{test::coordinateImage(50, 40)}, *p.canvas};
+    ProjectImages images{{test::coordinateImage(50, 40)}, *p.canvas, {}};
     auto gl = (*renderer)->render(p, images, 0.0);
     ASSERT_TRUE(gl) << gl.error().message;
     EXPECT_GE(test::psnr(*gl, renderFrameCpu(p, images, 0.0)), 40.0);

@@ -26,7 +26,10 @@ Project generation(int g)
     Project p;
     p.fps = 30.0;
     p.duration = static_cast<double>(g);
-    p.images.push_back(ProjectImage{"me", "me.png", std::nullopt, {}});
+    ProjectImage me;
+    me.id = "me";
+    me.path = "me.png";
+    p.images.push_back(me);
     for (int i = 0; i < kFeatures; ++i) {
         Feature f;
         f.id = "feature-" + std::to_string(i);

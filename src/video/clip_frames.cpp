@@ -1,0 +1,80 @@
+#include "video/clip_frames.h"
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+namespace simplicia::video {
+
+namespace {
+
+std::string describe(const VideoClip& c)
+{
+    char text[128];
+    std::snprintf(text, sizeof text, "%dx%d, %lld frames at %.6g fps", c.width, c.height,
+                  static_cast<long long>(c.frames), c.fps);
+    return text;
+}
+
+} // namespace
+
+VideoClip describeClip(const VideoReader& reader)
+{
+    VideoClip clip;
+    clip.fps = reader.frameRate().value();
+    clip.frames = reader.frameCount();
+    const bool turned = reader.rotation() == 90 || reader.rotation() == 270;
+    clip.width = turned ? reader.height() : reader.width();
+    clip.height = turned ? reader.width() : reader.height();
+    return clip;
+}
+
+Expected<std::unique_ptr<ClipFrames>> ClipFrames::open(const Project& project)
+{
+    auto clips = std::unique_ptr<ClipFrames>(new ClipFrames());
+    clips->m_readers.resize(project.images.size());
+    for (std::size_t i = 0; i < project.images.size(); ++i) {
+        const ProjectImage& img = project.images[i];
+        if (!img.video) {
+            continue;
+        }
+        const std::string name = "image \"" + img.id + "\"";
+        auto reader = VideoReader::open(project.resolvedImagePath(img));
+        if (!reader) {
+            return fail(name + ": " + reader.error().message);
+        }
+        const VideoClip found = describeClip(*reader);
+        const VideoClip& recorded = *img.video;
+        if (found.width != recorded.width || found.height != recorded.height || found.frames != recorded.frames ||
+            std::abs(found.fps - recorded.fps) > 1e-6 * recorded.fps) {
+            return fail(name + ": " + img.path + " is " + describe(found) + ", but the project records " +
+                        describe(recorded) +
+                        " (the footage changed since the project was made: make the project again with "
+                        "`simplicia landmarks`, or set images[].video to the footage's values)");
+        }
+        clips->m_readers[i].emplace(std::move(*reader));
+    }
+    return clips;
+}
+
+Expected<Image> ClipFrames::frame(std::size_t imageIndex, std::int64_t k)
+{
+    if (imageIndex >= m_readers.size() || !m_readers[imageIndex]) {
+        return fail("image " + std::to_string(imageIndex) + " is not footage");
+    }
+    VideoReader& reader = *m_readers[imageIndex];
+    if (auto read = reader.read(k, m_decoded); !read) {
+        return std::unexpected(read.error());
+    }
+    if (reader.rotation() != 0) {
+        return turnClockwise(m_decoded, reader.rotation());
+    }
+    return m_decoded;
+}
+
+const VideoReader* ClipFrames::reader(std::size_t imageIndex) const
+{
+    return imageIndex < m_readers.size() && m_readers[imageIndex] ? &*m_readers[imageIndex] : nullptr;
+}
+
+} // namespace simplicia::video

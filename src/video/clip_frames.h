@@ -1,0 +1,36 @@
+#pragma once
+// A project's footage opened for rendering: the frames of its video images (core/frame_layers.h VideoFrameSource),
+// and the record a project keeps of a clip (core/project.h VideoClip). docs/video.md, "Footage in a project".
+#include "core/expected.h"
+#include "core/frame_layers.h"
+#include "core/project.h"
+#include "video/video_reader.h"
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+namespace simplicia::video {
+
+/// What a project records of footage: its rate, frame count and the size a player shows (rotation applied).
+VideoClip describeClip(const VideoReader& reader);
+
+class ClipFrames final : public VideoFrameSource {
+public:
+    /// Opens the footage of every video image of `project`. Errors are one line naming the image and its file:
+    /// the reader's (missing, truncated, no video stream, ...), or footage that no longer matches what the project
+    /// records (another rate, frame count or size: the file changed since the project was made).
+    static Expected<std::unique_ptr<ClipFrames>> open(const Project& project);
+
+    /// Frame k of image `imageIndex`, turned upright as its rotation metadata asks.
+    Expected<Image> frame(std::size_t imageIndex, std::int64_t k) override;
+
+    /// The reader of image `imageIndex` (nullptr for a still).
+    const VideoReader* reader(std::size_t imageIndex) const;
+
+private:
+    std::vector<std::optional<VideoReader>> m_readers; // by image index
+    Image m_decoded;
+};
+
+} // namespace simplicia::video
