@@ -70,6 +70,7 @@ add_library(simplicia_ui STATIC
     numeric_field.cpp
     file_browser.cpp
     panel_canvas.cpp
+    canvas_input.cpp
     clipboard_x11.cpp
     panel_export.cpp
     panel_face.cpp

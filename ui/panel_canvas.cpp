@@ -1,8 +1,8 @@
-// The canvas: the source image with its source simplices and the live result with its target simplices, side by
-// side or one at a time; pan, zoom, tools, handle drags.
+// The canvas panel: the source image with its source simplices and the live result with its target simplices,
+// side by side or one at a time, with the toolbar, the fitted view and the overlays (grid, folds, mirror axis, the
+// feature being placed). The mouse on the panes is canvas_input.cpp.
 #include "core/track.h"
-#include "core/warp_point.h"
-#include "ui/editor_state.h"
+#include "ui/canvas_internal.h"
 #include "ui/imgui_util.h"
 
 #define GLFW_INCLUDE_NONE
@@ -21,7 +21,6 @@ namespace simplicia::ui {
 namespace {
 
 constexpr double kHandleRadius = 6.0; // screen px
-constexpr double kHitRadius = 9.0;    // screen px
 constexpr ImU32 kSourceColor = IM_COL32(80, 200, 255, 255);
 constexpr ImU32 kTargetColor = IM_COL32(255, 170, 40, 255);
 constexpr ImU32 kSelectedColor = IM_COL32(255, 255, 255, 255);
@@ -74,21 +73,6 @@ const char* toolName(Tool t)
     return "";
 }
 
-int toolVertexCount(Tool t)
-{
-    return t == Tool::Point ? 1 : t == Tool::Line ? 2 : t == Tool::Triangle ? 3 : 0;
-}
-
-const std::string& shownImageId(const Editor& e)
-{
-    return e.doc.project().images[static_cast<std::size_t>(shownImageIndex(e))].id;
-}
-
-Placement shownPlacement(const Editor& e)
-{
-    return e.doc.project().images[static_cast<std::size_t>(shownImageIndex(e))].placement.value_or(Placement{});
-}
-
 /// The view fitFace / fitCanvas ask for: the shown image's face (its landmarks' box with room for the forehead and
 /// the hair, carried onto the canvas), else the whole canvas; the canvas too when the face fills it anyway.
 View fittedView(const Editor& e, Vec2 paneSize)
@@ -112,51 +96,6 @@ View fittedView(const Editor& e, Vec2 paneSize)
     const Vec2 centre(0.5 * (lo.x + hi.x), 0.5 * (lo.y + hi.y) - 0.12 * size.y);
     const View face = fitRectView(paneSize, centre - Vec2(0.5 * side), centre + Vec2(0.5 * side));
     return face.zoom > canvas.zoom ? face : canvas;
-}
-
-/// The vertices a pane shows for a feature: its source on the shown image, or its target at the editor's time.
-std::vector<Vec2> paneVertices(const Editor& e, const Feature& f, Pane pane)
-{
-    if (pane == Pane::Source) {
-        return sourceOnCanvas(e.doc.project(), f, shownImageId(e));
-    }
-    if (f.sourceOn(shownImageId(e)) == nullptr && f.source.empty()) {
-        return {};
-    }
-    return evaluateTarget(e.doc.project(), f, e.time);
-}
-
-std::optional<HandleHit> hitTest(const Editor& e, Pane pane, Vec2 rectMin, Vec2 mouse)
-{
-    std::optional<HandleHit> best;
-    double bestDist = kHitRadius;
-    const Project& p = e.doc.project();
-    // Selected features first, so that a selected handle wins over one beneath it.
-    for (int pass = 0; pass < 2; ++pass) {
-        for (const Feature& f : p.features) {
-            if (isSelected(e, f.id) != (pass == 0) || featureHidden(e, f) || featureLocked(e, f)) {
-                continue;
-            }
-            const std::vector<Vec2> verts = paneVertices(e, f, pane);
-            for (std::size_t v = 0; v < verts.size(); ++v) {
-                const double d = glm::length(e.view.toScreen(rectMin, verts[v]) - mouse);
-                if (d < bestDist) {
-                    bestDist = d;
-                    HandleHit hit;
-                    hit.pane = pane;
-                    hit.ref.featureId = f.id;
-                    hit.ref.role = pane == Pane::Source ? Role::Source : Role::Target;
-                    hit.ref.imageId = pane == Pane::Source ? shownImageId(e) : std::string();
-                    hit.ref.vertex = static_cast<int>(v);
-                    best = hit;
-                }
-            }
-        }
-        if (best) {
-            return best;
-        }
-    }
-    return best;
 }
 
 void drawSimplex(ImDrawList* dl, const std::vector<ImVec2>& pts, ImU32 color, float thickness)
@@ -250,226 +189,6 @@ void drawFeatures(Editor& e, ImDrawList* dl, Pane pane, Vec2 rectMin)
         if (selected || (e.hover && e.hover->ref.featureId == f.id)) {
             dl->AddText(ImVec2(pts[0].x + 9.0f, pts[0].y - 18.0f), color, f.id.c_str());
         }
-    }
-}
-
-/// The clicks of "Place on image": the selected feature's source on the shown image (a morph's second face).
-void placeSourceVertex(Editor& e, Vec2 canvasPoint)
-{
-    const int index = featureIndex(e.doc.project(), e.placingSourceFor);
-    if (index < 0) {
-        e.placingSourceFor.clear();
-        e.pending.clear();
-        return;
-    }
-    e.pending.push_back(canvasPoint);
-    const SimplexKind kind = e.doc.project().features[static_cast<std::size_t>(index)].kind;
-    if (static_cast<int>(e.pending.size()) < vertexCount(kind)) {
-        return;
-    }
-    const Placement placement = shownPlacement(e);
-    std::vector<Vec2> source;
-    for (const Vec2& c : e.pending) {
-        source.push_back(placement.applyInverse(c));
-    }
-    const std::string id = e.placingSourceFor;
-    e.pending.clear();
-    e.placingSourceFor.clear();
-    if (runCommand(e, SetSource(id, shownImageId(e), source))) {
-        e.status = "placed " + id + " on " + shownImageId(e);
-    }
-}
-
-void placeVertex(Editor& e, Vec2 canvasPoint)
-{
-    if (!e.placingSourceFor.empty()) {
-        placeSourceVertex(e, canvasPoint);
-        return;
-    }
-    e.pending.push_back(canvasPoint);
-    const int n = toolVertexCount(e.tool);
-    if (static_cast<int>(e.pending.size()) < n) {
-        return;
-    }
-    Feature f;
-    f.kind = e.tool == Tool::Point  ? SimplexKind::Point
-             : e.tool == Tool::Line ? SimplexKind::Line
-                                    : SimplexKind::Triangle;
-    const Placement placement = shownPlacement(e);
-    std::vector<Vec2> source;
-    for (const Vec2& c : e.pending) {
-        source.push_back(placement.applyInverse(c));
-    }
-    f.source = {{shownImageId(e), source}};
-    // The target starts where the warp already shows the source, so that the new pair changes the picture as
-    // little as a pair can (a target equal to the source would pin that part of the face back to the photo). On an
-    // animated project it does so at the playhead and at every key time of the clip, following the warp.
-    const Project& p = e.doc.project();
-    std::vector<double> times = {e.time};
-    for (const Feature& other : p.features) {
-        for (const GeometryKey& k : other.target) {
-            times.push_back(k.t);
-        }
-    }
-    std::sort(times.begin(), times.end());
-    times.erase(std::unique(times.begin(), times.end(),
-                            [](double a, double b) { return std::abs(a - b) <= kKeyTimeTolerance; }),
-                times.end());
-    for (double t : times) {
-        GeometryKey key;
-        key.t = std::abs(t - e.time) <= kKeyTimeTolerance ? e.time : t;
-        key.points = warpPoints(p, static_cast<std::size_t>(shownImageIndex(e)), key.t, e.pending);
-        f.target.push_back(key);
-    }
-    AddFeature add(f);
-    const std::string id = add.resolvedId(p);
-    e.pending.clear();
-    if (runCommand(e, add)) {
-        selectOnly(e, id);
-        e.status =
-            "added " + id +
-            (times.size() > 1 ? " (keyed at " + std::to_string(times.size()) + " times: its target follows the warp)"
-                              : std::string());
-    }
-}
-
-/// A press on a handle: the drag starts (Shift: the whole simplex), and the feature is selected (Ctrl toggles it).
-void startHandleDrag(Editor& e, Pane pane, Vec2 canvasPoint)
-{
-    const ImGuiIO& io = ImGui::GetIO();
-    e.drag = e.hover;
-    e.dragId = e.history.newDragId();
-    const Feature& f =
-        e.doc.project().features[static_cast<std::size_t>(featureIndex(e.doc.project(), e.hover->ref.featureId))];
-    const std::vector<Vec2> verts = paneVertices(e, f, pane);
-    e.dragGrab = verts[static_cast<std::size_t>(e.hover->ref.vertex)] - canvasPoint;
-    e.dragWhole = io.KeyShift;
-    e.dragStartPoint = canvasPoint;
-    e.dragStartVertices.clear();
-    for (const Vec2& v : verts) {
-        e.dragStartVertices.push_back(v);
-    }
-    if (io.KeyCtrl) {
-        if (isSelected(e, f.id)) {
-            std::erase(e.selection, f.id);
-        } else {
-            e.selection.push_back(f.id);
-        }
-    } else if (!isSelected(e, f.id)) {
-        selectOnly(e, f.id);
-    }
-}
-
-/// The dragged handle (or its whole simplex) to the mouse: one MoveVertices of the drag's undo step.
-void moveDraggedHandle(Editor& e, Vec2 canvasPoint)
-{
-    std::vector<VertexMove> moves;
-    const Placement placement = shownPlacement(e);
-    const auto toModel = [&](Vec2 c) { return e.drag->ref.role == Role::Source ? placement.applyInverse(c) : c; };
-    if (e.dragWhole) {
-        const Vec2 delta = canvasPoint - e.dragStartPoint;
-        for (std::size_t v = 0; v < e.dragStartVertices.size(); ++v) {
-            VertexRef ref = e.drag->ref;
-            ref.vertex = static_cast<int>(v);
-            moves.push_back({ref, toModel(e.dragStartVertices[v] + delta)});
-        }
-    } else {
-        moves.push_back({e.drag->ref, toModel(canvasPoint + e.dragGrab)});
-    }
-    runCommand(e, MoveVertices(moves, e.time, e.dragId, e.autoKey));
-}
-
-/// The box selection being dragged in this pane: drawn while the button is down; on release, the features whose
-/// shown vertices are all inside join the selection.
-void updateBoxSelection(Editor& e, Pane pane, Vec2 rectMin, Vec2 canvasPoint)
-{
-    const Vec2 lo = glm::min(*e.boxStart, canvasPoint);
-    const Vec2 hi = glm::max(*e.boxStart, canvasPoint);
-    if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
-        ImDrawList* dl = ImGui::GetWindowDrawList();
-        dl->AddRectFilled(im(e.view.toScreen(rectMin, lo)), im(e.view.toScreen(rectMin, hi)),
-                          IM_COL32(120, 160, 255, 40));
-        dl->AddRect(im(e.view.toScreen(rectMin, lo)), im(e.view.toScreen(rectMin, hi)), IM_COL32(120, 160, 255, 200));
-    } else {
-        // A feature is in the box when all its vertices shown in this pane are.
-        for (const Feature& f : e.doc.project().features) {
-            if (featureHidden(e, f) || featureLocked(e, f)) {
-                continue;
-            }
-            const std::vector<Vec2> verts = paneVertices(e, f, pane);
-            bool inside = !verts.empty() && glm::length(hi - lo) * e.view.zoom > 3.0;
-            for (const Vec2& v : verts) {
-                inside = inside && v.x >= lo.x && v.x <= hi.x && v.y >= lo.y && v.y <= hi.y;
-            }
-            if (inside && !isSelected(e, f.id)) {
-                e.selection.push_back(f.id);
-            }
-        }
-        e.boxStart.reset();
-    }
-}
-
-void handlePaneInput(Editor& e, Pane pane, Vec2 rectMin, bool hovered)
-{
-    const ImGuiIO& io = ImGui::GetIO();
-    const Vec2 mouse = vec(io.MousePos);
-    const Vec2 canvasPoint = e.view.toCanvas(rectMin, mouse);
-    const bool space = ImGui::IsKeyDown(GLFW_KEY_SPACE) && !io.WantTextInput;
-
-    if (hovered && io.MouseWheel != 0.0f) {
-        e.view = zoomAbout(e.view, mouse - rectMin, std::pow(1.15, static_cast<double>(io.MouseWheel)));
-        e.viewFitted = false;
-    }
-    if (hovered && !e.drag &&
-        (ImGui::IsMouseClicked(ImGuiMouseButton_Middle) || (space && ImGui::IsMouseClicked(ImGuiMouseButton_Left)))) {
-        e.panning = true;
-    }
-    if (e.panning) {
-        return; // drawCanvasPanel moves the view once for both panes
-    }
-    if (hovered && !e.drag) {
-        auto hit = e.showHandles ? hitTest(e, pane, rectMin, mouse) : std::nullopt;
-        if (hit) {
-            e.hover = hit;
-        } else if (e.hover && e.hover->pane == pane) {
-            e.hover.reset();
-        }
-    }
-    if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left) && !space) {
-        if (e.hover && featureIndex(e.doc.project(), e.hover->ref.featureId) < 0) {
-            e.hover.reset(); // deleted since it was found
-        }
-        if (e.hover && e.hover->pane == pane && e.pending.empty() && e.placingSourceFor.empty()) {
-            startHandleDrag(e, pane, canvasPoint);
-        } else if ((e.tool != Tool::Select || !e.placingSourceFor.empty()) && pane == Pane::Source) {
-            placeVertex(e, canvasPoint);
-        } else if (e.tool != Tool::Select) {
-            e.status = "place features on the source image (left pane)";
-        } else {
-            e.boxStart = canvasPoint;
-            e.boxPane = pane;
-            if (!io.KeyCtrl) {
-                e.selection.clear();
-            }
-        }
-    }
-    if (e.drag && e.drag->pane == pane) {
-        if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
-            if (ImGui::IsMouseDragging(ImGuiMouseButton_Left, 1.0f)) {
-                moveDraggedHandle(e, canvasPoint);
-            }
-            ImGui::SetMouseCursor(e.dragWhole ? ImGuiMouseCursor_ResizeAll : ImGuiMouseCursor_Hand);
-        } else {
-            e.history.endDrag();
-            e.drag.reset();
-        }
-    } else if (hovered && e.hover && e.hover->pane == pane) {
-        ImGui::SetMouseCursor(io.KeyShift ? ImGuiMouseCursor_ResizeAll : ImGuiMouseCursor_Hand);
-    } else if (hovered && e.tool != Tool::Select && pane == Pane::Source) {
-        ImGui::SetMouseCursor(ImGuiMouseCursor_TextInput); // the I-beam is ImGui 1.86's nearest to a crosshair
-    }
-    if (e.boxStart && e.boxPane == pane) {
-        updateBoxSelection(e, pane, rectMin, canvasPoint);
     }
 }
 
@@ -681,19 +400,7 @@ void drawCanvasPanel(Editor& e, Vec2 pos, Vec2 size)
             e.resultPaneMin = origin + Vec2(both ? paneSize.x + gap : 0.0, 0.0);
             drawPane(e, Pane::Result, e.resultPaneMin, paneSize);
         }
-        if (e.panning) {
-            if (ImGui::IsMouseDown(ImGuiMouseButton_Middle) || ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
-                e.view.offset -= vec(ImGui::GetIO().MouseDelta) / e.view.zoom;
-                e.viewFitted = false;
-                ImGui::SetMouseCursor(ImGuiMouseCursor_ResizeAll);
-            } else {
-                e.panning = false;
-            }
-        }
-        if (e.drag && !ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
-            e.history.endDrag();
-            e.drag.reset();
-        }
+        finishCanvasInput(e);
     }
     ImGui::End();
     ImGui::PopStyleVar();
