@@ -2,6 +2,7 @@
 // present) until it is closed. The actions, shortcuts, menu bar, prompts and pictures have files of their own.
 #include "ui/editor.h"
 
+#include "render/display.h"
 #include "render/window_context.h"
 #include "ui/editor_internal.h"
 #include "ui/imgui_util.h"
@@ -94,29 +95,12 @@ void drawFrame(Editor& e)
     logFrame(e);
 }
 
-/// Before ImGui draws: the default framebuffer, cleared. GlRenderer::draw leaves its own framebuffer bound, and
-/// only src/render includes GL headers (STYLE.md), so the three calls are looked up through GLFW.
-/// TODO(render): a `bindDefaultFramebuffer()` (or draw() restoring the binding) in simplicia_gl would replace this.
+/// Before ImGui draws: the default framebuffer (GlRenderer::draw leaves its own bound), cleared to the window
+/// colour, since the panels draw no background of their own.
 void prepareDefaultFramebuffer(int width, int height)
 {
-    using BindFramebuffer = void (*)(unsigned target, unsigned framebuffer);
-    using Viewport = void (*)(int x, int y, int w, int h);
-    using ClearColor = void (*)(float r, float g, float b, float a);
-    using Clear = void (*)(unsigned mask);
-    constexpr unsigned kFramebuffer = 0x8D40;    // GL_FRAMEBUFFER
-    constexpr unsigned kColorBufferBit = 0x4000; // GL_COLOR_BUFFER_BIT
-    static const auto bind = reinterpret_cast<BindFramebuffer>(glfwGetProcAddress("glBindFramebuffer"));
-    static const auto viewport = reinterpret_cast<Viewport>(glfwGetProcAddress("glViewport"));
-    static const auto clearColor = reinterpret_cast<ClearColor>(glfwGetProcAddress("glClearColor"));
-    static const auto clear = reinterpret_cast<Clear>(glfwGetProcAddress("glClear"));
-    if (bind == nullptr || viewport == nullptr || clearColor == nullptr || clear == nullptr) {
-        return;
-    }
-    bind(kFramebuffer, 0);
-    viewport(0, 0, width, height);
-    const ImVec4 bg = panelBackground(ImVec4(0.12f, 0.12f, 0.13f, 1.0f)); // the panels draw no background
-    clearColor(bg.x, bg.y, bg.z, 1.0f);
-    clear(kColorBufferBit);
+    const ImVec4 bg = panelBackground(ImVec4(0.12f, 0.12f, 0.13f, 1.0f));
+    display::bindDefaultFramebuffer(width, height, bg.x, bg.y, bg.z);
 }
 
 /// "name.simplicia.json* - Simplicia": the file and whether it has unsaved changes.
@@ -148,7 +132,7 @@ void handleDrops(Editor& e)
 
 /// SIMPLICIA_FRAME_LOG=PATH: one line per frame, for bench/editor_drag.sh (tab-separated: wall ms since start,
 /// dragging 0/1, frame, pictures (field + upload + draw of the warp), ui, present, field, upload, draw, ImGui's draw
-/// within present (waited for with glFinish, only when logging), in ms; ImGui's vertex and draw-list counts).
+/// within present (waited for with display::finish, only when logging), in ms; ImGui's vertex and draw-list counts).
 class FrameLog {
 public:
     FrameLog()
@@ -232,7 +216,7 @@ void buildPanels(Editor& e, WindowContext& window)
 }
 
 /// ImGui's draw into the default framebuffer and the swap. Returns ImGui's draw time when `waitForDraw` (the frame
-/// log splits present into ImGui's draw, waited for with glFinish, and the swap), else 0.
+/// log splits present into ImGui's draw, waited for with display::finish, and the swap), else 0.
 double present(WindowContext& window, Clock::time_point presentStart, bool waitForDraw)
 {
     ImGui::Render();
@@ -243,10 +227,7 @@ double present(WindowContext& window, Clock::time_point presentStart, bool waitF
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
     double imguiMs = 0.0;
     if (waitForDraw) {
-        static const auto finish = reinterpret_cast<void (*)()>(glfwGetProcAddress("glFinish"));
-        if (finish != nullptr) {
-            finish();
-        }
+        display::finish();
         imguiMs = msSince(presentStart);
     }
     window.swapBuffers();

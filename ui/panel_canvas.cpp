@@ -2,11 +2,9 @@
 // side by side or one at a time, with the toolbar, the fitted view and the overlays (grid, folds, mirror axis, the
 // feature being placed). The mouse on the panes is canvas_input.cpp.
 #include "core/track.h"
+#include "render/display.h"
 #include "ui/canvas_internal.h"
 #include "ui/imgui_util.h"
-
-#define GLFW_INCLUDE_NONE
-#include <GLFW/glfw3.h>
 
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
@@ -46,16 +44,10 @@ void fillAround(ImDrawList* dl, ImVec2 a, ImVec2 b, ImVec2 c0, ImVec2 c1, ImU32 
     fill(right, top, b.x, bottom);
 }
 
-/// ImGui draw callback: the next commands draw without blending (until ImDrawCallback_ResetRenderState). Looked up
-/// through GLFW, since only src/render includes GL headers (STYLE.md).
-void disableBlending(const ImDrawList*, const ImDrawCmd*)
+/// ImGui draw callback: the next commands draw without blending (until ImDrawCallback_ResetRenderState).
+void beginOpaqueImage(const ImDrawList*, const ImDrawCmd*)
 {
-    using Disable = void (*)(unsigned cap);
-    constexpr unsigned kBlend = 0x0BE2; // GL_BLEND
-    static const auto disable = reinterpret_cast<Disable>(glfwGetProcAddress("glDisable"));
-    if (disable != nullptr) {
-        disable(kBlend);
-    }
+    display::beginOpaqueImage();
 }
 
 const char* toolName(Tool t)
@@ -220,7 +212,7 @@ void drawPane(Editor& e, Pane pane, Vec2 rectMin, Vec2 rectSize)
             fillAround(dl, a, b, im(c0), im(c1), kPaneColor);
             const bool opaque = e.images->canvas.background.a >= 1.0;
             if (opaque) {
-                dl->AddCallback(disableBlending, nullptr);
+                dl->AddCallback(beginOpaqueImage, nullptr);
             }
             // GL's row 0 is at the bottom: flip v.
             dl->AddImage(reinterpret_cast<ImTextureID>(static_cast<std::uintptr_t>(tex)), im(c0), im(c1),

@@ -27,6 +27,7 @@ add_library(simplicia_gl STATIC
     gl_renderer.cpp
     gl_renderer_resources.cpp
     field_shader.cpp
+    display.cpp
     ${SIMPLICIA_SHADER_INC}
 )
 target_include_directories(simplicia_gl PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

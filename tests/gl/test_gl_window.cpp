@@ -4,6 +4,7 @@
 
 #ifdef SIMPLICIA_HAVE_GLFW
 #include "core/frame.h"
+#include "render/display.h"
 #include "render/gl.h"
 #include "render/window_context.h"
 
@@ -11,16 +12,22 @@
 
 using namespace simplicia;
 
+// Skips without a DISPLAY, and says so; ctest runs these tests a second time under Xvfb (gl.window_under_xvfb),
+// where SIMPLICIA_REQUIRE_WINDOW makes a missing display a failure.
+#define SIMPLICIA_NEED_DISPLAY()                                                                                       \
+    do {                                                                                                               \
+        const char* display = std::getenv("DISPLAY");                                                                  \
+        if (display == nullptr || display[0] == '\0') {                                                                \
+            if (std::getenv("SIMPLICIA_REQUIRE_WINDOW")) {                                                             \
+                FAIL() << "SIMPLICIA_REQUIRE_WINDOW is set but there is no DISPLAY";                                   \
+            }                                                                                                          \
+            GTEST_SKIP() << "no DISPLAY: the window context needs one (ctest's gl.window_under_xvfb runs it)";         \
+        }                                                                                                              \
+    } while (0)
+
 TEST(GlWindow, HiddenWindowRendersLikeTheCpuTwin)
 {
-    const char* display = std::getenv("DISPLAY");
-    if (display == nullptr || display[0] == '\0') {
-        // ctest runs this test a second time under Xvfb (gl.window_under_xvfb), where it must run.
-        if (std::getenv("SIMPLICIA_REQUIRE_WINDOW")) {
-            FAIL() << "SIMPLICIA_REQUIRE_WINDOW is set but there is no DISPLAY";
-        }
-        GTEST_SKIP() << "no DISPLAY: the window context needs one (ctest's gl.window_under_xvfb runs it)";
-    }
+    SIMPLICIA_NEED_DISPLAY();
     test::enableGlChecks();
     WindowOptions options;
     options.width = 64;
@@ -61,5 +68,45 @@ TEST(GlWindow, HiddenWindowRendersLikeTheCpuTwin)
     WindowContext moved(std::move(*window));
     EXPECT_EQ(window->window(), nullptr); // NOLINT(bugprone-use-after-move): empty after the move
     EXPECT_NE(moved.window(), nullptr);
+}
+// The editor's display calls (render/display.h): after a renderer's draw, the default framebuffer is bound again
+// and cleared to the colour asked for, and an opaque image is drawn with blending off.
+TEST(GlWindow, DisplayBindsAndClearsTheDefaultFramebuffer)
+{
+    SIMPLICIA_NEED_DISPLAY();
+    test::enableGlChecks();
+    WindowOptions options;
+    options.width = 32;
+    options.height = 24;
+    options.visible = false;
+    auto window = WindowContext::create(options);
+    ASSERT_TRUE(window) << window.error().message;
+    int width = 0;
+    int height = 0;
+    window->framebufferSize(width, height);
+    GLuint fbo = 0;
+    glGenFramebuffers(1, &fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    glEnable(GL_BLEND);
+
+    display::bindDefaultFramebuffer(width, height, 1.0f, 0.5f, 0.0f);
+    GLint bound = -1;
+    glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &bound);
+    EXPECT_EQ(bound, 0);
+    GLint viewport[4] = {};
+    glGetIntegerv(GL_VIEWPORT, viewport);
+    EXPECT_EQ(viewport[2], width);
+    EXPECT_EQ(viewport[3], height);
+    display::finish();
+    unsigned char pixel[4] = {};
+    glReadBuffer(GL_BACK);
+    glReadPixels(width / 2, height / 2, 1, 1, GL_RGBA, GL_UNSIGNED_BYTE, pixel);
+    EXPECT_EQ(pixel[0], 255);
+    EXPECT_NEAR(pixel[1], 128, 1); // 0.5 in 8 bits, either rounding
+    EXPECT_EQ(pixel[2], 0);
+
+    display::beginOpaqueImage();
+    EXPECT_EQ(glIsEnabled(GL_BLEND), GL_FALSE);
+    glDeleteFramebuffers(1, &fbo);
 }
 #endif
