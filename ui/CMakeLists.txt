@@ -2,7 +2,7 @@
 
 # The command layer (model changes with undo/redo), the canvas view transform, recovery and the export job. No
 # ImGui, and no GL of their own (the export job's library renders headless), so their tests need no display.
-add_library(simplicia_commands STATIC commands.cpp feature_commands.cpp timeline_commands.cpp curves.cpp export_job.cpp recovery.cpp view.cpp)
+add_library(simplicia_commands STATIC document.cpp history.cpp feature_commands.cpp timeline_commands.cpp curves.cpp export_job.cpp recovery.cpp view.cpp)
 target_include_directories(simplicia_commands PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(Threads REQUIRED)
 target_link_libraries(simplicia_commands PUBLIC simplicia_export simplicia_core Threads::Threads PRIVATE simplicia_warnings)

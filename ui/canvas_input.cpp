@@ -38,7 +38,7 @@ std::optional<HandleHit> hitTest(const Editor& e, Pane pane, Vec2 rectMin, Vec2 
             }
             const std::vector<Vec2> verts = paneVertices(e, f, pane);
             for (std::size_t v = 0; v < verts.size(); ++v) {
-                const double d = glm::length(e.view.toScreen(rectMin, verts[v]) - mouse);
+                const double d = glm::length(e.canvas.view.toScreen(rectMin, verts[v]) - mouse);
                 if (d < bestDist) {
                     bestDist = d;
                     HandleHit hit;
@@ -60,25 +60,25 @@ std::optional<HandleHit> hitTest(const Editor& e, Pane pane, Vec2 rectMin, Vec2 
 /// The clicks of "Place on image": the selected feature's source on the shown image (a morph's second face).
 void placeSourceVertex(Editor& e, Vec2 canvasPoint)
 {
-    const int index = featureIndex(e.doc.project(), e.placingSourceFor);
+    const int index = featureIndex(e.doc.project(), e.canvas.placingSourceFor);
     if (index < 0) {
-        e.placingSourceFor.clear();
-        e.pending.clear();
+        e.canvas.placingSourceFor.clear();
+        e.canvas.pending.clear();
         return;
     }
-    e.pending.push_back(canvasPoint);
+    e.canvas.pending.push_back(canvasPoint);
     const SimplexKind kind = e.doc.project().features[static_cast<std::size_t>(index)].kind;
-    if (static_cast<int>(e.pending.size()) < vertexCount(kind)) {
+    if (static_cast<int>(e.canvas.pending.size()) < vertexCount(kind)) {
         return;
     }
     const Placement placement = shownPlacement(e);
     std::vector<Vec2> source;
-    for (const Vec2& c : e.pending) {
+    for (const Vec2& c : e.canvas.pending) {
         source.push_back(placement.applyInverse(c));
     }
-    const std::string id = e.placingSourceFor;
-    e.pending.clear();
-    e.placingSourceFor.clear();
+    const std::string id = e.canvas.placingSourceFor;
+    e.canvas.pending.clear();
+    e.canvas.placingSourceFor.clear();
     if (runCommand(e, SetSource(id, shownImageId(e), source))) {
         e.status = "placed " + id + " on " + shownImageId(e);
     }
@@ -86,22 +86,22 @@ void placeSourceVertex(Editor& e, Vec2 canvasPoint)
 
 void placeVertex(Editor& e, Vec2 canvasPoint)
 {
-    if (!e.placingSourceFor.empty()) {
+    if (!e.canvas.placingSourceFor.empty()) {
         placeSourceVertex(e, canvasPoint);
         return;
     }
-    e.pending.push_back(canvasPoint);
-    const int n = toolVertexCount(e.tool);
-    if (static_cast<int>(e.pending.size()) < n) {
+    e.canvas.pending.push_back(canvasPoint);
+    const int n = toolVertexCount(e.canvas.tool);
+    if (static_cast<int>(e.canvas.pending.size()) < n) {
         return;
     }
     Feature f;
-    f.kind = e.tool == Tool::Point  ? SimplexKind::Point
-             : e.tool == Tool::Line ? SimplexKind::Line
-                                    : SimplexKind::Triangle;
+    f.kind = e.canvas.tool == Tool::Point  ? SimplexKind::Point
+             : e.canvas.tool == Tool::Line ? SimplexKind::Line
+                                           : SimplexKind::Triangle;
     const Placement placement = shownPlacement(e);
     std::vector<Vec2> source;
-    for (const Vec2& c : e.pending) {
+    for (const Vec2& c : e.canvas.pending) {
         source.push_back(placement.applyInverse(c));
     }
     f.source = {{shownImageId(e), source}};
@@ -122,12 +122,12 @@ void placeVertex(Editor& e, Vec2 canvasPoint)
     for (double t : times) {
         GeometryKey key;
         key.t = std::abs(t - e.time) <= kKeyTimeTolerance ? e.time : t;
-        key.points = warpPoints(p, static_cast<std::size_t>(shownImageIndex(e)), key.t, e.pending);
+        key.points = warpPoints(p, static_cast<std::size_t>(shownImageIndex(e)), key.t, e.canvas.pending);
         f.target.push_back(key);
     }
     AddFeature add(f);
     const std::string id = add.resolvedId(p);
-    e.pending.clear();
+    e.canvas.pending.clear();
     if (runCommand(e, add)) {
         selectOnly(e, id);
         e.status =
@@ -141,17 +141,18 @@ void placeVertex(Editor& e, Vec2 canvasPoint)
 void startHandleDrag(Editor& e, Pane pane, Vec2 canvasPoint)
 {
     const ImGuiIO& io = ImGui::GetIO();
-    e.drag = e.hover;
-    e.dragId = e.history.newDragId();
+    e.canvas.drag = e.canvas.hover;
+    e.canvas.dragId = e.history.newDragId();
     const Feature& f =
-        e.doc.project().features[static_cast<std::size_t>(featureIndex(e.doc.project(), e.hover->ref.featureId))];
+        e.doc.project()
+            .features[static_cast<std::size_t>(featureIndex(e.doc.project(), e.canvas.hover->ref.featureId))];
     const std::vector<Vec2> verts = paneVertices(e, f, pane);
-    e.dragGrab = verts[static_cast<std::size_t>(e.hover->ref.vertex)] - canvasPoint;
-    e.dragWhole = io.KeyShift;
-    e.dragStartPoint = canvasPoint;
-    e.dragStartVertices.clear();
+    e.canvas.dragGrab = verts[static_cast<std::size_t>(e.canvas.hover->ref.vertex)] - canvasPoint;
+    e.canvas.dragWhole = io.KeyShift;
+    e.canvas.dragStartPoint = canvasPoint;
+    e.canvas.dragStartVertices.clear();
     for (const Vec2& v : verts) {
-        e.dragStartVertices.push_back(v);
+        e.canvas.dragStartVertices.push_back(v);
     }
     if (io.KeyCtrl) {
         if (isSelected(e, f.id)) {
@@ -169,31 +170,34 @@ void moveDraggedHandle(Editor& e, Vec2 canvasPoint)
 {
     std::vector<VertexMove> moves;
     const Placement placement = shownPlacement(e);
-    const auto toModel = [&](Vec2 c) { return e.drag->ref.role == Role::Source ? placement.applyInverse(c) : c; };
-    if (e.dragWhole) {
-        const Vec2 delta = canvasPoint - e.dragStartPoint;
-        for (std::size_t v = 0; v < e.dragStartVertices.size(); ++v) {
-            VertexRef ref = e.drag->ref;
+    const auto toModel = [&](Vec2 c) {
+        return e.canvas.drag->ref.role == Role::Source ? placement.applyInverse(c) : c;
+    };
+    if (e.canvas.dragWhole) {
+        const Vec2 delta = canvasPoint - e.canvas.dragStartPoint;
+        for (std::size_t v = 0; v < e.canvas.dragStartVertices.size(); ++v) {
+            VertexRef ref = e.canvas.drag->ref;
             ref.vertex = static_cast<int>(v);
-            moves.push_back({ref, toModel(e.dragStartVertices[v] + delta)});
+            moves.push_back({ref, toModel(e.canvas.dragStartVertices[v] + delta)});
         }
     } else {
-        moves.push_back({e.drag->ref, toModel(canvasPoint + e.dragGrab)});
+        moves.push_back({e.canvas.drag->ref, toModel(canvasPoint + e.canvas.dragGrab)});
     }
-    runCommand(e, MoveVertices(moves, e.time, e.dragId, e.autoKey));
+    runCommand(e, MoveVertices(moves, e.time, e.canvas.dragId, e.timeline.autoKey));
 }
 
 /// The box selection being dragged in this pane: drawn while the button is down; on release, the features whose
 /// shown vertices are all inside join the selection.
 void updateBoxSelection(Editor& e, Pane pane, Vec2 rectMin, Vec2 canvasPoint)
 {
-    const Vec2 lo = glm::min(*e.boxStart, canvasPoint);
-    const Vec2 hi = glm::max(*e.boxStart, canvasPoint);
+    const Vec2 lo = glm::min(*e.canvas.boxStart, canvasPoint);
+    const Vec2 hi = glm::max(*e.canvas.boxStart, canvasPoint);
     if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
         ImDrawList* dl = ImGui::GetWindowDrawList();
-        dl->AddRectFilled(im(e.view.toScreen(rectMin, lo)), im(e.view.toScreen(rectMin, hi)),
+        dl->AddRectFilled(im(e.canvas.view.toScreen(rectMin, lo)), im(e.canvas.view.toScreen(rectMin, hi)),
                           IM_COL32(120, 160, 255, 40));
-        dl->AddRect(im(e.view.toScreen(rectMin, lo)), im(e.view.toScreen(rectMin, hi)), IM_COL32(120, 160, 255, 200));
+        dl->AddRect(im(e.canvas.view.toScreen(rectMin, lo)), im(e.canvas.view.toScreen(rectMin, hi)),
+                    IM_COL32(120, 160, 255, 200));
     } else {
         // A feature is in the box when all its vertices shown in this pane are.
         for (const Feature& f : e.doc.project().features) {
@@ -201,7 +205,7 @@ void updateBoxSelection(Editor& e, Pane pane, Vec2 rectMin, Vec2 canvasPoint)
                 continue;
             }
             const std::vector<Vec2> verts = paneVertices(e, f, pane);
-            bool inside = !verts.empty() && glm::length(hi - lo) * e.view.zoom > 3.0;
+            bool inside = !verts.empty() && glm::length(hi - lo) * e.canvas.view.zoom > 3.0;
             for (const Vec2& v : verts) {
                 inside = inside && v.x >= lo.x && v.x <= hi.x && v.y >= lo.y && v.y <= hi.y;
             }
@@ -209,7 +213,7 @@ void updateBoxSelection(Editor& e, Pane pane, Vec2 rectMin, Vec2 canvasPoint)
                 e.selection.push_back(f.id);
             }
         }
-        e.boxStart.reset();
+        e.canvas.boxStart.reset();
     }
 }
 
@@ -239,80 +243,81 @@ void handlePaneInput(Editor& e, Pane pane, Vec2 rectMin, bool hovered)
 {
     const ImGuiIO& io = ImGui::GetIO();
     const Vec2 mouse = vec(io.MousePos);
-    const Vec2 canvasPoint = e.view.toCanvas(rectMin, mouse);
+    const Vec2 canvasPoint = e.canvas.view.toCanvas(rectMin, mouse);
     const bool space = ImGui::IsKeyDown(GLFW_KEY_SPACE) && !io.WantTextInput;
 
     if (hovered && io.MouseWheel != 0.0f) {
-        e.view = zoomAbout(e.view, mouse - rectMin, std::pow(1.15, static_cast<double>(io.MouseWheel)));
-        e.viewFitted = false;
+        e.canvas.view = zoomAbout(e.canvas.view, mouse - rectMin, std::pow(1.15, static_cast<double>(io.MouseWheel)));
+        e.canvas.viewFitted = false;
     }
-    if (hovered && !e.drag &&
+    if (hovered && !e.canvas.drag &&
         (ImGui::IsMouseClicked(ImGuiMouseButton_Middle) || (space && ImGui::IsMouseClicked(ImGuiMouseButton_Left)))) {
-        e.panning = true;
+        e.canvas.panning = true;
     }
-    if (e.panning) {
+    if (e.canvas.panning) {
         return; // drawCanvasPanel moves the view once for both panes
     }
-    if (hovered && !e.drag) {
-        auto hit = e.showHandles ? hitTest(e, pane, rectMin, mouse) : std::nullopt;
+    if (hovered && !e.canvas.drag) {
+        auto hit = e.canvas.showHandles ? hitTest(e, pane, rectMin, mouse) : std::nullopt;
         if (hit) {
-            e.hover = hit;
-        } else if (e.hover && e.hover->pane == pane) {
-            e.hover.reset();
+            e.canvas.hover = hit;
+        } else if (e.canvas.hover && e.canvas.hover->pane == pane) {
+            e.canvas.hover.reset();
         }
     }
     if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left) && !space) {
-        if (e.hover && featureIndex(e.doc.project(), e.hover->ref.featureId) < 0) {
-            e.hover.reset(); // deleted since it was found
+        if (e.canvas.hover && featureIndex(e.doc.project(), e.canvas.hover->ref.featureId) < 0) {
+            e.canvas.hover.reset(); // deleted since it was found
         }
-        if (e.hover && e.hover->pane == pane && e.pending.empty() && e.placingSourceFor.empty()) {
+        if (e.canvas.hover && e.canvas.hover->pane == pane && e.canvas.pending.empty() &&
+            e.canvas.placingSourceFor.empty()) {
             startHandleDrag(e, pane, canvasPoint);
-        } else if ((e.tool != Tool::Select || !e.placingSourceFor.empty()) && pane == Pane::Source) {
+        } else if ((e.canvas.tool != Tool::Select || !e.canvas.placingSourceFor.empty()) && pane == Pane::Source) {
             placeVertex(e, canvasPoint);
-        } else if (e.tool != Tool::Select) {
+        } else if (e.canvas.tool != Tool::Select) {
             e.status = "place features on the source image (left pane)";
         } else {
-            e.boxStart = canvasPoint;
-            e.boxPane = pane;
+            e.canvas.boxStart = canvasPoint;
+            e.canvas.boxPane = pane;
             if (!io.KeyCtrl) {
                 e.selection.clear();
             }
         }
     }
-    if (e.drag && e.drag->pane == pane) {
+    if (e.canvas.drag && e.canvas.drag->pane == pane) {
         if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
             if (ImGui::IsMouseDragging(ImGuiMouseButton_Left, 1.0f)) {
                 moveDraggedHandle(e, canvasPoint);
             }
-            ImGui::SetMouseCursor(e.dragWhole ? ImGuiMouseCursor_ResizeAll : ImGuiMouseCursor_Hand);
+            ImGui::SetMouseCursor(e.canvas.dragWhole ? ImGuiMouseCursor_ResizeAll : ImGuiMouseCursor_Hand);
         } else {
             e.history.endDrag();
-            e.drag.reset();
+            e.canvas.drag.reset();
         }
-    } else if (hovered && e.hover && e.hover->pane == pane) {
+    } else if (hovered && e.canvas.hover && e.canvas.hover->pane == pane) {
         ImGui::SetMouseCursor(io.KeyShift ? ImGuiMouseCursor_ResizeAll : ImGuiMouseCursor_Hand);
-    } else if (hovered && e.tool != Tool::Select && pane == Pane::Source) {
+    } else if (hovered && e.canvas.tool != Tool::Select && pane == Pane::Source) {
         ImGui::SetMouseCursor(ImGuiMouseCursor_TextInput); // the I-beam is ImGui 1.86's nearest to a crosshair
     }
-    if (e.boxStart && e.boxPane == pane) {
+    if (e.canvas.boxStart && e.canvas.boxPane == pane) {
         updateBoxSelection(e, pane, rectMin, canvasPoint);
     }
 }
 
 void finishCanvasInput(Editor& e)
 {
-    if (e.panning) {
+    if (e.canvas.panning) {
         if (ImGui::IsMouseDown(ImGuiMouseButton_Middle) || ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
-            e.view.offset -= vec(ImGui::GetIO().MouseDelta) / e.view.zoom;
-            e.viewFitted = false;
+            e.canvas.view.offset -= vec(ImGui::GetIO().MouseDelta) / e.canvas.view.zoom;
+            e.canvas.viewFitted = false;
             ImGui::SetMouseCursor(ImGuiMouseCursor_ResizeAll);
         } else {
-            e.panning = false;
+            e.canvas.panning = false;
         }
     }
-    if (e.drag && !ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+    if (e.canvas.drag && !ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
         e.history.endDrag();
-        e.drag.reset();
+        e.canvas.drag.reset();
     }
 }
 

@@ -1,97 +1,24 @@
 #pragma once
-// The editor's command layer (STYLE.md: panels change the model only through commands). No GL, no ImGui: it links
-// simplicia_core only, so its tests need no display.
-//
-// A command is a value that knows how to turn one Project into the next. History::execute applies it to a copy,
-// checks that the result is a loadable project (the loader's own validation, by a save/parse round trip), and keeps
-// the project from before and after as the undo step. A Project holds no pixels (images are paths), so a step costs
-// a few kilobytes; this makes undo exact by construction: undo restores the very previous Project (operator==) and
-// redo the very next.
+// The editor's commands (STYLE.md: panels change the model only through commands): the feature commands
+// (feature_commands.cpp) and the timeline commands (timeline_commands.cpp), run through History (history.h) on the
+// Document (document.h). No GL, no ImGui: it links simplicia_core only, so its tests need no display.
 //
 // Coordinates: source vertices are in their image's pixels, target vertices on the canvas (ARCHITECTURE.md §1).
 #include "core/expected.h"
 #include "core/project.h"
+#include "ui/document.h"
+#include "ui/history.h"
 
 #include <cstddef>
 #include <cstdint>
-#include <deque>
 #include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace simplicia::ui {
-
-/// The project being edited, the file it came from (empty: never saved) and the state it was last saved in.
-class Document {
-public:
-    Document() = default;
-    Document(Project project, std::filesystem::path path);
-
-    const Project& project() const { return m_project; }
-    const std::filesystem::path& path() const { return m_path; }
-    void setPath(std::filesystem::path path) { m_path = std::move(path); }
-    /// True when the project differs from what was last loaded or saved.
-    bool dirty() const { return m_project != m_saved; }
-    /// The current project is what the file now holds.
-    void markSaved() { m_saved = m_project; }
-
-    /// Replaces the project (History uses this; panels go through commands).
-    void setProject(Project project) { m_project = std::move(project); }
-
-private:
-    Project m_project;
-    Project m_saved;
-    std::filesystem::path m_path;
-};
-
-/// Empty when the project would load; otherwise the loader's message ("JSON.PATH: what is wrong").
-Expected<void> validateProject(const Project& project);
-
-/// The project as a file in `folder` would hold it: each relative image path rewritten relative to `folder` (or
-/// made absolute where no relative path leads there), absolute paths kept, baseDir = `folder`. `rewritten`, when
-/// given, counts the paths that changed.
-Project withImagePathsFor(const Project& project, const std::filesystem::path& folder, int* rewritten = nullptr);
-
-/// An image id for a file: its name without extension, letters, digits, '-' and '_' kept, other characters as '_'
-/// ("grace hopper.jpg" -> "grace_hopper"); "image" when nothing is left. Not made unique.
-std::string imageIdForFile(const std::filesystem::path& file);
-
-/// Index of the feature with this id, or -1.
-int featureIndex(const Project& project, const std::string& id);
-/// The feature with this id, or nullptr.
-Feature* findFeature(Project& project, const std::string& id);
-
-/// One model change. apply() turns `project` into the next state or says why it cannot (leaving it unspecified:
-/// History applies to a copy).
-class Command {
-public:
-    virtual ~Command() = default;
-    /// Shown in the Edit menu: "Undo Move vertices".
-    virtual std::string name() const = 0;
-    virtual Expected<void> apply(Project& project) const = 0;
-    /// Non-zero: consecutive commands with the same drag id merge into one undo step.
-    virtual std::uint64_t dragId() const { return 0; }
-    /// True when apply() itself guarantees a loadable result, so History skips the save/parse round trip (which
-    /// costs about 2 ms for 50 features: too much for every mouse move of a drag).
-    virtual bool validatesItself() const { return false; }
-};
-
-/// A command that can be one step of a drag (a handle, a numeric field, a slider): it carries the drag id that
-/// merges consecutive commands of one drag into one undo step (0: a step of its own).
-class DragCommand : public Command {
-public:
-    std::uint64_t dragId() const final { return m_dragId; }
-
-protected:
-    explicit DragCommand(std::uint64_t dragId)
-        : m_dragId(dragId)
-    {}
-
-private:
-    std::uint64_t m_dragId;
-};
 
 /// Adds a feature (at `index`, or at the end). An empty or taken id is made unique from the kind's name.
 class AddFeature : public Command {
@@ -260,30 +187,60 @@ private:
 
 // --- Timeline: keys of the tracks, fps, duration -------------------------------------------------------------------
 //
-// A track is named by a feature id (its target track) or by kBlendTrack (the project's blend track; feature ids are
-// never empty). A key is named by its time: the key of the track within kKeyTimeTolerance of t.
+// A track is a TrackRef: a feature's target track or the project's blend track. A key is named by its time: the key
+// of the track within kKeyTimeTolerance of t.
 
-inline const std::string kBlendTrack;
+/// A timeline track: the target track of a feature, named by its id, or the project's blend track.
+class TrackRef {
+public:
+    /// The feature's target track. Implicit: a feature id names its track.
+    TrackRef(std::string featureId) // NOLINT(google-explicit-constructor)
+        : m_featureId(std::move(featureId))
+    {}
+    TrackRef(const char* featureId) // NOLINT(google-explicit-constructor)
+        : m_featureId(featureId)
+    {}
+    static TrackRef blend()
+    {
+        TrackRef track{std::string()};
+        track.m_blend = true;
+        return track;
+    }
+
+    bool isBlend() const { return m_blend; }
+    /// The feature whose target track this is; empty for the blend track.
+    const std::string& featureId() const { return m_featureId; }
+    /// For messages: "the blend track", "feature \"nose\"".
+    std::string describe() const;
+
+    bool operator==(const TrackRef&) const = default;
+
+private:
+    std::string m_featureId;
+    bool m_blend = false;
+};
+
+inline const TrackRef kBlendTrack = TrackRef::blend();
 inline constexpr double kKeyTimeTolerance = 1e-9; // s
 
 /// The key times of a track, in order (empty for an anchor, an unknown feature, or a project without blend keys).
-std::vector<double> keyTimes(const Project& project, const std::string& track);
+std::vector<double> keyTimes(const Project& project, const TrackRef& track);
 /// Index of the track's key at t (within kKeyTimeTolerance), or -1.
-int keyIndex(const Project& project, const std::string& track, double t);
+int keyIndex(const Project& project, const TrackRef& track, double t);
 /// The time the key at `from` can take nearest to `to` while the keys stay strictly ordered: at least one frame
 /// (1 / fps) from each neighbour, and at least 0. Returns `from` when the key has no room to move.
-double clampKeyTime(const Project& project, const std::string& track, double from, double to);
+double clampKeyTime(const Project& project, const TrackRef& track, double from, double to);
 
 /// Adds a key at t to a track: a target key holding the feature's evaluated target at t (so the picture does not
 /// change), or a blend key holding the blend weights at t. Fails if the track already has a key at t.
 class AddKey : public Command {
 public:
-    AddKey(std::string track, double t);
+    AddKey(TrackRef track, double t);
     std::string name() const override { return "Add key"; }
     Expected<void> apply(Project& project) const override;
 
 private:
-    std::string m_track;
+    TrackRef m_track;
     double m_t;
 };
 
@@ -291,12 +248,12 @@ private:
 /// `from`), interpolation and motion; or a blend key's weights and interpolation.
 struct KeyClip {
     bool blend = false;
-    std::string track;    ///< where it was copied from
-    GeometryKey geometry; ///< !blend
-    BlendKey weights;     ///< blend
+    TrackRef track = kBlendTrack; ///< where it was copied from
+    GeometryKey geometry;         ///< !blend
+    BlendKey weights;             ///< blend
 };
 /// The key of `track` at t as a clip; nullopt when there is none.
-std::optional<KeyClip> copyKey(const Project& project, const std::string& track, double t);
+std::optional<KeyClip> copyKey(const Project& project, const TrackRef& track, double t);
 
 /// Pastes a clip as the key at t of `track` (a key already there is replaced). A target key pastes onto a feature
 /// of the same vertex count (and, for `from` geometry, with a source on that image); a blend key onto the blend
@@ -304,12 +261,12 @@ std::optional<KeyClip> copyKey(const Project& project, const std::string& track,
 class PasteKey : public DragCommand {
 public:
     /// A paste onto several tracks passes one drag id to each, making them one undo step.
-    PasteKey(std::string track, double t, KeyClip clip, std::uint64_t dragId = 0);
+    PasteKey(TrackRef track, double t, KeyClip clip, std::uint64_t dragId = 0);
     std::string name() const override { return "Paste key"; }
     Expected<void> apply(Project& project) const override;
 
 private:
-    std::string m_track;
+    TrackRef m_track;
     double m_t;
     KeyClip m_clip;
 };
@@ -317,12 +274,12 @@ private:
 /// Deletes the key at t. Deleting a feature's last key makes it an anchor.
 class DeleteKey : public Command {
 public:
-    DeleteKey(std::string track, double t);
+    DeleteKey(TrackRef track, double t);
     std::string name() const override { return "Delete key"; }
     Expected<void> apply(Project& project) const override;
 
 private:
-    std::string m_track;
+    TrackRef m_track;
     double m_t;
 };
 
@@ -331,12 +288,12 @@ private:
 /// drag id: one undo step.
 class MoveKey : public DragCommand {
 public:
-    MoveKey(std::string track, double from, double to, std::uint64_t dragId = 0);
+    MoveKey(TrackRef track, double from, double to, std::uint64_t dragId = 0);
     std::string name() const override { return "Move key"; }
     Expected<void> apply(Project& project) const override;
 
 private:
-    std::string m_track;
+    TrackRef m_track;
     double m_from;
     double m_to;
 };
@@ -344,12 +301,12 @@ private:
 /// The interpolation of the segment arriving at the key at t (target or blend key).
 class SetKeyInterp : public Command {
 public:
-    SetKeyInterp(std::string track, double t, Interp interp);
+    SetKeyInterp(TrackRef track, double t, Interp interp);
     std::string name() const override { return "Set interpolation"; }
     Expected<void> apply(Project& project) const override;
 
 private:
-    std::string m_track;
+    TrackRef m_track;
     double m_t;
     Interp m_interp;
 };
@@ -399,46 +356,6 @@ public:
 
 private:
     double m_duration;
-};
-
-/// Undo/redo of commands, as pairs of whole projects (see the top of this file).
-class History {
-public:
-    explicit History(std::size_t limit = 1000);
-
-    /// Applies the command to the document's project. On success pushes an undo step (or, for the same non-zero
-    /// drag id as the last step and no endDrag() since, extends that step) and clears the redo list. On failure the
-    /// document is unchanged and the error says why.
-    Expected<void> execute(Document& document, const Command& command);
-    /// Ends the current drag: the next command starts a new undo step even with the same drag id.
-    void endDrag() { m_open = false; }
-
-    bool canUndo() const { return !m_undo.empty(); }
-    bool canRedo() const { return !m_redo.empty(); }
-    bool undo(Document& document);
-    bool redo(Document& document);
-    std::string undoName() const;
-    std::string redoName() const;
-    std::size_t undoCount() const { return m_undo.size(); }
-    std::size_t redoCount() const { return m_redo.size(); }
-    void clear();
-
-    /// A fresh drag id (never 0).
-    std::uint64_t newDragId() { return ++m_lastDragId; }
-
-private:
-    struct Step {
-        std::string name;
-        std::uint64_t dragId = 0;
-        Project before;
-        Project after;
-    };
-
-    std::deque<Step> m_undo;
-    std::vector<Step> m_redo;
-    std::size_t m_limit;
-    bool m_open = false;
-    std::uint64_t m_lastDragId = 0;
 };
 
 } // namespace simplicia::ui

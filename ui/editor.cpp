@@ -52,8 +52,8 @@ public:
     ~ImGuiSession()
     {
         // The renderers hold GL objects: release them while the context is current, before the window goes.
-        m_editor.resultRenderer.reset();
-        m_editor.sourceRenderer.reset();
+        m_editor.pictures.resultRenderer.reset();
+        m_editor.pictures.sourceRenderer.reset();
         m_editor.input.uninstall(m_editor.window);
         ImGui_ImplOpenGL3_Shutdown();
         ImGui_ImplGlfw_Shutdown();
@@ -71,7 +71,8 @@ private:
 void drawFrame(Editor& e)
 {
     // Undo can take an image away: keep the shown one valid before any panel indexes with it.
-    e.sourceImage = std::clamp(e.sourceImage, 0, std::max(static_cast<int>(e.doc.project().images.size()) - 1, 0));
+    e.canvas.sourceImage =
+        std::clamp(e.canvas.sourceImage, 0, std::max(static_cast<int>(e.doc.project().images.size()) - 1, 0));
     settleNumericFields(e); // before a shortcut (Ctrl+Z) acts on the history
     handleShortcuts(e);
     drawMenuBar(e);
@@ -168,9 +169,9 @@ public:
         }
         const ImDrawData* dd = ImGui::GetDrawData();
         std::fprintf(m_file, "%.2f\t%d\t%.2f\t%.2f\t%.2f\t%.2f\t%.2f\t%.2f\t%.2f\t%.2f\t%d\t%d\n", msSince(m_start),
-                     dragging ? 1 : 0, e.frameMs, drew ? e.warpMs : 0.0, e.uiMs, e.presentMs,
-                     drew ? e.timings.grid : 0.0, drew ? e.timings.upload : 0.0, drew ? e.timings.draw : 0.0, imguiMs,
-                     dd->TotalVtxCount, dd->CmdListsCount);
+                     dragging ? 1 : 0, e.frameMs, drew ? e.pictures.warpMs : 0.0, e.uiMs, e.presentMs,
+                     drew ? e.pictures.timings.grid : 0.0, drew ? e.pictures.timings.upload : 0.0,
+                     drew ? e.pictures.timings.draw : 0.0, imguiMs, dd->TotalVtxCount, dd->CmdListsCount);
     }
 
 private:
@@ -181,9 +182,9 @@ private:
 /// Waits for input, or polls while something moves (a drag, a pan, queued input, a capture, playback).
 void waitForEvents(Editor& e, WindowContext& window)
 {
-    if (e.drag || e.panning || !e.options.captureResult.empty() || e.input.pending()) {
+    if (e.canvas.drag || e.canvas.panning || !e.options.captureResult.empty() || e.input.pending()) {
         glfwPollEvents();
-    } else if (e.playing) {
+    } else if (e.timeline.playing) {
         glfwWaitEventsTimeout(0.25 / std::max(e.doc.project().fps, 4.0)); // wake for the next frame
     } else {
         glfwWaitEventsTimeout(0.05); // idle: do not spin a shared CPU
@@ -241,7 +242,7 @@ std::optional<int> captureResultDone(Editor& e)
     if (e.options.captureResult.empty()) {
         return std::nullopt;
     }
-    if (e.images && e.renderedProject) {
+    if (e.pictures.images && e.pictures.renderedProject) {
         auto ok = writeCapture(e, e.options.captureResult);
         if (!ok) {
             std::fprintf(stderr, "simplicia: --capture-result: %s\n", ok.error().message.c_str());
@@ -270,8 +271,8 @@ int runLoop(Editor& e, WindowContext& window)
         updatePlayback(e);
         autosave(e);
         const auto frameStart = Clock::now();
-        const bool dragging = e.drag.has_value();
-        const std::uint64_t drawsBefore = e.resultDraws;
+        const bool dragging = e.canvas.drag.has_value();
+        const std::uint64_t drawsBefore = e.pictures.resultDraws;
         try {
             refreshPictures(e);
         } catch (const std::exception& ex) {
@@ -288,7 +289,7 @@ int runLoop(Editor& e, WindowContext& window)
         }
         e.presentMs = msSince(presentStart);
         e.frameMs = msSince(frameStart); // the work of one frame, without the wait for events
-        frameLog.write(e, dragging, e.resultDraws != drawsBefore, imguiMs);
+        frameLog.write(e, dragging, e.pictures.resultDraws != drawsBefore, imguiMs);
         updateTitle(e);
         if (const std::optional<int> status = captureResultDone(e)) {
             return *status;
@@ -322,8 +323,8 @@ bool openStartInputs(Editor& e)
     // A never-saved project from a session that did not end (its autosave is untitled.simplicia.json) is
     // offered when this start has no project file either.
     if (e.doc.path().empty() && options.captureResult.empty()) {
-        e.recoveryOffer = readRecovery(recoveryPath({}), {}, Project{});
-        e.recoveryPromptPending = e.recoveryOffer.has_value();
+        e.recovery.offer = readRecovery(recoveryPath({}), {}, Project{});
+        e.recovery.promptPending = e.recovery.offer.has_value();
     }
     return true;
 }
@@ -353,8 +354,8 @@ int runEditor(const EditorOptions& options)
             std::fprintf(stderr, "simplicia: edit: %s\n", (!result ? result.error() : source.error()).message.c_str());
             return 2;
         }
-        e.resultRenderer = std::move(*result);
-        e.sourceRenderer = std::move(*source);
+        e.pictures.resultRenderer = std::move(*result);
+        e.pictures.sourceRenderer = std::move(*source);
         const ImGuiSession session(e);
         if (!openStartInputs(e)) {
             return 2;

@@ -45,22 +45,10 @@ void resetEditing(Editor& e)
 {
     e.history.clear();
     e.selection.clear();
-    e.pending.clear();
-    e.placingSourceFor.clear();
-    e.hover.reset();
-    e.drag.reset();
-    e.renderedProject.reset();
-    e.renderedSourceProject.reset();
-    e.sourceImage = 0;
-    e.fitPending = true;
-    e.fitWholeCanvas = false;
     e.time = 0.0;
-    e.playing = false;
-    e.selectedKey.reset();
-    e.keyDragId = 0;
-    e.renderedTime = -1.0;
-    e.hiddenGroups.clear();
-    e.lockedGroups.clear();
+    e.timeline.reset();
+    e.canvas.reset();
+    e.pictures.reset();
 }
 
 Project projectFromImages(const std::vector<std::filesystem::path>& paths)
@@ -84,20 +72,21 @@ Project projectFromImages(const std::vector<std::filesystem::path>& paths)
 void autosave(Editor& e)
 {
     const double now = std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
-    if (e.lastAutosave < 0.0) {
-        e.lastAutosave = now;
+    if (e.recovery.lastAutosave < 0.0) {
+        e.recovery.lastAutosave = now;
     }
-    if (!e.doc.dirty() || e.drag || e.keyDragId != 0 || e.recoveryOffer ||
-        (e.autosaved && *e.autosaved == e.doc.project()) || now - e.lastAutosave < autosaveInterval()) {
+    if (!e.doc.dirty() || e.canvas.drag || e.timeline.keyDragId != 0 || e.recovery.offer ||
+        (e.recovery.autosaved && *e.recovery.autosaved == e.doc.project()) ||
+        now - e.recovery.lastAutosave < autosaveInterval()) {
         return;
     }
-    e.lastAutosave = now;
+    e.recovery.lastAutosave = now;
     const std::filesystem::path file = recoveryPath(e.doc.path());
     if (auto ok = writeRecovery(e.doc.project(), file); !ok) {
         e.status = "autosave failed: " + ok.error().message;
         return;
     }
-    e.autosaved = e.doc.project();
+    e.recovery.autosaved = e.doc.project();
     testLog(e, "autosaved %s\n", file.string().c_str());
 }
 
@@ -140,11 +129,11 @@ Expected<void> tryOpen(Editor& e, const std::filesystem::path& path)
         }
         e.doc = Document(std::move(loaded->project), path);
         e.settings.addRecent(path);
-        e.recoveryOffer = readRecovery(recoveryPath(path), path, e.doc.project());
-        if (e.recoveryOffer && *e.recoveryOffer == e.doc.project()) {
-            e.recoveryOffer.reset();
+        e.recovery.offer = readRecovery(recoveryPath(path), path, e.doc.project());
+        if (e.recovery.offer && *e.recovery.offer == e.doc.project()) {
+            e.recovery.offer.reset();
         }
-        e.recoveryPromptPending = e.recoveryOffer.has_value();
+        e.recovery.promptPending = e.recovery.offer.has_value();
     } else {
         auto info = readImageInfo(path);
         if (!info) {
@@ -153,8 +142,8 @@ Expected<void> tryOpen(Editor& e, const std::filesystem::path& path)
         e.doc = Document(projectFromImages({path}), {});
     }
     resetEditing(e);
-    e.loadedImageList.clear();
-    e.images.reset();
+    e.pictures.loadedImageList.clear();
+    e.pictures.images.reset();
     e.status = "opened " + path.string();
     testLog(e, "opened %s\n", path.string().c_str());
     return {};
@@ -186,8 +175,8 @@ bool openFiles(Editor& e, const std::vector<std::filesystem::path>& paths)
     }
     e.doc = Document(projectFromImages(paths), {});
     resetEditing(e);
-    e.loadedImageList.clear();
-    e.images.reset();
+    e.pictures.loadedImageList.clear();
+    e.pictures.images.reset();
     e.status = "opened " + std::to_string(paths.size()) + " images as a new project";
     return true;
 }
@@ -219,12 +208,8 @@ Expected<void> trySave(Editor& e, const std::filesystem::path& path)
     }
     removeRecovery(recoveryPath(e.doc.path()));
     removeRecovery(recoveryPath(path));
-    e.autosaved.reset();
-    if (p.images != e.doc.project().images || p.baseDir != e.doc.project().baseDir) {
-        e.doc.setProject(std::move(p)); // the same pictures, named from the new folder
-    }
-    e.doc.setPath(path);
-    e.doc.markSaved();
+    e.recovery.autosaved.reset();
+    e.doc.markSavedAs(std::move(p), path); // the same pictures, named from the new folder
     e.settings.addRecent(path);
     saveSettings(e.settings);
     e.status = "saved " + path.string();
@@ -283,7 +268,7 @@ Expected<void> tryAddImageFile(Editor& e, const std::filesystem::path& path)
     if (auto ok = e.history.execute(e.doc, add); !ok) {
         return fail(add.name() + ": " + ok.error().message);
     }
-    e.sourceImage = static_cast<int>(e.doc.project().images.size()) - 1;
+    e.canvas.sourceImage = static_cast<int>(e.doc.project().images.size()) - 1;
     e.status = "added image " + id + " (" + img.path + ")";
     return {};
 }
@@ -358,8 +343,8 @@ void undoStatus(Editor& e, const char* verb, const std::string& step)
 
 void undo(Editor& e)
 {
-    e.drag.reset();
-    e.pending.clear();
+    e.canvas.drag.reset();
+    e.canvas.pending.clear();
     const std::string step = e.history.undoName();
     if (!e.history.undo(e.doc)) {
         e.status = "nothing to undo";
@@ -371,7 +356,7 @@ void undo(Editor& e)
 
 void redo(Editor& e)
 {
-    e.drag.reset();
+    e.canvas.drag.reset();
     const std::string step = e.history.redoName();
     if (!e.history.redo(e.doc)) {
         e.status = "nothing to redo";
@@ -404,7 +389,7 @@ void mirrorSelection(Editor& e)
     if (e.selection.empty()) {
         return;
     }
-    const double axis = e.mirrorAxis >= 0.0 ? e.mirrorAxis : 0.5 * canvasWidth(e);
+    const double axis = e.canvas.mirrorAxis >= 0.0 ? e.canvas.mirrorAxis : 0.5 * canvasWidth(e);
     runCommand(e, Mirror(e.selection, axis, true));
 }
 
@@ -415,18 +400,18 @@ bool isSelected(const Editor& e, const std::string& featureId)
 
 void selectOnly(Editor& e, const std::string& featureId)
 {
-    e.selectedKey.reset();
+    e.timeline.selectedKey.reset();
     e.selection = {featureId};
 }
 
 int canvasWidth(const Editor& e)
 {
-    return e.images ? e.images->canvas.width : 0;
+    return e.pictures.images ? e.pictures.images->canvas.width : 0;
 }
 
 int canvasHeight(const Editor& e)
 {
-    return e.images ? e.images->canvas.height : 0;
+    return e.pictures.images ? e.pictures.images->canvas.height : 0;
 }
 
 } // namespace simplicia::ui

@@ -76,14 +76,14 @@ void drawEditMenu(Editor& e)
             mirrorSelection(e);
         }
         ImGui::Separator();
-        if (ImGui::MenuItem("Copy key", "Ctrl+C", false, e.selectedKey.has_value())) {
+        if (ImGui::MenuItem("Copy key", "Ctrl+C", false, e.timeline.selectedKey.has_value())) {
             copySelectedKey(e);
         }
-        if (ImGui::MenuItem("Paste key at the playhead", "Ctrl+V", false, e.keyClip.has_value())) {
+        if (ImGui::MenuItem("Paste key at the playhead", "Ctrl+V", false, e.timeline.keyClip.has_value())) {
             pasteKey(e);
         }
         ImGui::Separator();
-        if (ImGui::MenuItem("Copy frame to the clipboard", "Ctrl+Shift+C", false, e.images.has_value())) {
+        if (ImGui::MenuItem("Copy frame to the clipboard", "Ctrl+Shift+C", false, e.pictures.images.has_value())) {
             copyFrameToClipboard(e);
         }
         ImGui::EndMenu();
@@ -93,14 +93,14 @@ void drawEditMenu(Editor& e)
 void drawViewMenu(Editor& e)
 {
     if (ImGui::BeginMenu("View")) {
-        if (ImGui::MenuItem("Side by side", "Tab", e.viewMode == ViewMode::SideBySide)) {
-            e.viewMode = ViewMode::SideBySide;
+        if (ImGui::MenuItem("Side by side", "Tab", e.canvas.viewMode == ViewMode::SideBySide)) {
+            e.canvas.viewMode = ViewMode::SideBySide;
         }
-        if (ImGui::MenuItem("Source only", nullptr, e.viewMode == ViewMode::Source)) {
-            e.viewMode = ViewMode::Source;
+        if (ImGui::MenuItem("Source only", nullptr, e.canvas.viewMode == ViewMode::Source)) {
+            e.canvas.viewMode = ViewMode::Source;
         }
-        if (ImGui::MenuItem("Result only", nullptr, e.viewMode == ViewMode::Result)) {
-            e.viewMode = ViewMode::Result;
+        if (ImGui::MenuItem("Result only", nullptr, e.canvas.viewMode == ViewMode::Result)) {
+            e.canvas.viewMode = ViewMode::Result;
         }
         ImGui::Separator();
         if (ImGui::MenuItem("Fit (the face when there is one)", "F")) {
@@ -113,9 +113,10 @@ void drawViewMenu(Editor& e)
             actualSize(e);
         }
         ImGui::Separator();
-        ImGui::MenuItem("Handles", "H", &e.showHandles);
-        if (ImGui::MenuItem("Grid", "G", &e.showGrid) || ImGui::MenuItem("Folded triangles", nullptr, &e.showFolds)) {
-            e.renderedProject.reset();
+        ImGui::MenuItem("Handles", "H", &e.canvas.showHandles);
+        if (ImGui::MenuItem("Grid", "G", &e.canvas.showGrid) ||
+            ImGui::MenuItem("Folded triangles", nullptr, &e.canvas.showFolds)) {
+            e.pictures.renderedProject.reset();
         }
         ImGui::EndMenu();
     }
@@ -138,8 +139,8 @@ void drawFaceMenu(Editor& e)
         if (ImGui::MenuItem("Reset to the face", nullptr, false, haveImages)) {
             resetExaggeration(e);
         }
-        if (ImGui::MenuItem("Exaggeration sliders", nullptr, e.faceSectionOpen)) {
-            e.faceSectionOpen = !e.faceSectionOpen;
+        if (ImGui::MenuItem("Exaggeration sliders", nullptr, e.face.sectionOpen)) {
+            e.face.sectionOpen = !e.face.sectionOpen;
         }
         ImGui::EndMenu();
     }

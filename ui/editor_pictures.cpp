@@ -24,17 +24,18 @@ namespace {
 void refreshImages(Editor& e)
 {
     const Project& p = e.doc.project();
-    if (e.images && p.images == e.loadedImageList && p.baseDir == e.loadedBaseDir) {
+    if (e.pictures.images && p.images == e.pictures.loadedImageList && p.baseDir == e.pictures.loadedBaseDir) {
         return;
     }
-    if (!e.images && p.images == e.loadedImageList && p.baseDir == e.loadedBaseDir && !e.loadedImageList.empty()) {
+    if (!e.pictures.images && p.images == e.pictures.loadedImageList && p.baseDir == e.pictures.loadedBaseDir &&
+        !e.pictures.loadedImageList.empty()) {
         return; // failed before; do not retry every frame
     }
-    e.loadedImageList = p.images;
-    e.loadedBaseDir = p.baseDir;
-    e.images.reset();
-    e.renderedProject.reset();
-    e.renderedSourceProject.reset();
+    e.pictures.loadedImageList = p.images;
+    e.pictures.loadedBaseDir = p.baseDir;
+    e.pictures.images.reset();
+    e.pictures.renderedProject.reset();
+    e.pictures.renderedSourceProject.reset();
     if (p.images.empty()) {
         return;
     }
@@ -43,23 +44,23 @@ void refreshImages(Editor& e)
         showError(e, "Cannot load the images: " + loaded.error().message);
         return;
     }
-    e.images = std::move(*loaded);
-    if (e.resultRenderer) {
-        e.resultRenderer->releaseTextures();
+    e.pictures.images = std::move(*loaded);
+    if (e.pictures.resultRenderer) {
+        e.pictures.resultRenderer->releaseTextures();
     }
-    if (e.sourceRenderer) {
-        e.sourceRenderer->releaseTextures();
+    if (e.pictures.sourceRenderer) {
+        e.pictures.sourceRenderer->releaseTextures();
     }
 }
 
 /// The grid and fold overlays for the current project (CPU: the same grid the renderer draws).
 void computeOverlays(Editor& e)
 {
-    e.gridLines.clear();
-    e.foldTriangles.clear();
-    e.foldMarks.clear();
+    e.pictures.gridLines.clear();
+    e.pictures.foldTriangles.clear();
+    e.pictures.foldMarks.clear();
     // Folds are outlined only when the renderer counted some: the CPU grid costs a full field evaluation.
-    if (!e.images || (!e.showGrid && !(e.showFolds && e.stats.folded > 0))) {
+    if (!e.pictures.images || (!e.canvas.showGrid && !(e.canvas.showFolds && e.pictures.stats.folded > 0))) {
         return;
     }
     const Project& p = e.doc.project();
@@ -67,48 +68,50 @@ void computeOverlays(Editor& e)
         return;
     }
     for (const ImageLayer& layer : frameLayers(p, e.time)) {
-        const Image& tex = e.images->images[static_cast<std::size_t>(layer.imageIndex)];
+        const Image& tex = e.pictures.images->images[static_cast<std::size_t>(layer.imageIndex)];
         const Placement placement =
             p.images[static_cast<std::size_t>(layer.imageIndex)].placement.value_or(Placement{});
         const TranslationField field(layer.pairs);
-        if (e.showGrid) {
+        if (e.canvas.showGrid) {
             // A coarser lattice for looking at: every line of a 4 px grid would be a grey fog.
             const double spacing = std::max(p.defaults.gridSpacing, 16.0);
             ForwardGrid grid;
             if (p.defaults.mapping == Mapping::Flow) {
-                grid = makeGridLattice(tex.width, tex.height, e.images->canvas.width, e.images->canvas.height,
-                                       placement, GridOptions{spacing, Border::Transparent}, 0);
+                grid = makeGridLattice(tex.width, tex.height, e.pictures.images->canvas.width,
+                                       e.pictures.images->canvas.height, placement,
+                                       GridOptions{spacing, Border::Transparent}, 0);
                 moveGridByFlow(grid, placement, layer.pairs);
             } else {
-                grid = buildForwardGrid(tex.width, tex.height, e.images->canvas.width, e.images->canvas.height,
-                                        placement, field, GridOptions{spacing, Border::Transparent});
+                grid = buildForwardGrid(tex.width, tex.height, e.pictures.images->canvas.width,
+                                        e.pictures.images->canvas.height, placement, field,
+                                        GridOptions{spacing, Border::Transparent});
             }
             const int stride = grid.cols + 1;
             for (int j = 0; j <= grid.rows; ++j) {
                 for (int i = 0; i <= grid.cols; ++i) {
                     const Vec2 a = grid.moved[static_cast<std::size_t>(j * stride + i)];
                     if (i < grid.cols) {
-                        e.gridLines.push_back(a);
-                        e.gridLines.push_back(grid.moved[static_cast<std::size_t>(j * stride + i + 1)]);
+                        e.pictures.gridLines.push_back(a);
+                        e.pictures.gridLines.push_back(grid.moved[static_cast<std::size_t>(j * stride + i + 1)]);
                     }
                     if (j < grid.rows) {
-                        e.gridLines.push_back(a);
-                        e.gridLines.push_back(grid.moved[static_cast<std::size_t>((j + 1) * stride + i)]);
+                        e.pictures.gridLines.push_back(a);
+                        e.pictures.gridLines.push_back(grid.moved[static_cast<std::size_t>((j + 1) * stride + i)]);
                     }
                 }
             }
         }
-        if (e.showFolds && e.stats.folded > 0) {
+        if (e.canvas.showFolds && e.pictures.stats.folded > 0) {
             // The renderer's own lattice (WarpCache, as GlRenderer builds it), so the outline matches the count.
-            if (e.overlayCache.clipWide() != (p.duration > 0.0)) {
-                e.overlayCache = WarpCache(GridKind::Adaptive, 0.25, p.duration > 0.0);
+            if (e.pictures.overlayCache.clipWide() != (p.duration > 0.0)) {
+                e.pictures.overlayCache = WarpCache(GridKind::Adaptive, 0.25, p.duration > 0.0);
             }
-            const ForwardGrid& grid = e.overlayCache.grid(p, *e.images, layer);
+            const ForwardGrid& grid = e.pictures.overlayCache.grid(p, *e.pictures.images, layer);
             for (std::size_t t = 0; t + 2 < grid.indices.size(); t += 3) {
-                if (isFolded(grid, t) && e.foldTriangles.size() < 3 * 200000) {
-                    e.foldTriangles.insert(e.foldTriangles.end(),
-                                           {grid.moved[grid.indices[t]], grid.moved[grid.indices[t + 1]],
-                                            grid.moved[grid.indices[t + 2]]});
+                if (isFolded(grid, t) && e.pictures.foldTriangles.size() < 3 * 200000) {
+                    e.pictures.foldTriangles.insert(e.pictures.foldTriangles.end(),
+                                                    {grid.moved[grid.indices[t]], grid.moved[grid.indices[t + 1]],
+                                                     grid.moved[grid.indices[t + 2]]});
                 }
             }
         }
@@ -116,21 +119,22 @@ void computeOverlays(Editor& e)
     // Folded triangles are often slivers a pixel wide: a ring marks each 24 px cell that has some.
     constexpr double kCell = 24.0;
     std::set<std::pair<long, long>> cells;
-    for (std::size_t i = 0; i + 2 < e.foldTriangles.size(); i += 3) {
-        const Vec2 c = (e.foldTriangles[i] + e.foldTriangles[i + 1] + e.foldTriangles[i + 2]) / 3.0;
+    for (std::size_t i = 0; i + 2 < e.pictures.foldTriangles.size(); i += 3) {
+        const Vec2 c =
+            (e.pictures.foldTriangles[i] + e.pictures.foldTriangles[i + 1] + e.pictures.foldTriangles[i + 2]) / 3.0;
         if (!std::isfinite(c.x) || !std::isfinite(c.y)) {
             continue;
         }
         const std::pair<long, long> cell(std::lround(std::floor(c.x / kCell)), std::lround(std::floor(c.y / kCell)));
         if (cells.insert(cell).second) {
-            e.foldMarks.push_back((Vec2(static_cast<double>(cell.first), static_cast<double>(cell.second)) + 0.5) *
-                                  kCell);
+            e.pictures.foldMarks.push_back(
+                (Vec2(static_cast<double>(cell.first), static_cast<double>(cell.second)) + 0.5) * kCell);
         }
     }
 }
 
-/// Triangles of the drag preview's uniform lattice (for the largest image): with the preview drawn at the shown
-/// zoom, a 1024^2 image with 50 features draws in about 5.4 ms on llvmpipe on two cores (bench/editor_drag.sh).
+/// Triangles of the drag preview's uniform lattice (for the largest image): few enough for a software rasteriser,
+/// bound by triangle setup, to redraw the result on every mouse move (bench/README.md, "Editor").
 constexpr double kPreviewTriangles = 8192.0;
 
 double previewSpacing(const ProjectImages& images)
@@ -147,7 +151,7 @@ double previewSpacing(const ProjectImages& images)
 void refreshPictures(Editor& e)
 {
     refreshImages(e);
-    if (!e.images || !e.resultRenderer || !e.sourceRenderer) {
+    if (!e.pictures.images || !e.pictures.resultRenderer || !e.pictures.sourceRenderer) {
         return;
     }
     const Project& p = e.doc.project();
@@ -157,49 +161,50 @@ void refreshPictures(Editor& e)
     // weighted sum over it, a source drag recomputes the dragged feature's columns only. The release draws the
     // project's own grid again (its adaptive lattice is rebuilt if the sources changed).
     const Project& shown = p;
-    const bool preview = e.drag.has_value();
-    if (!e.renderedProject || *e.renderedProject != shown || e.renderedPreview != preview || e.renderedTime != e.time) {
-        GlOptions options = e.resultRenderer->options();
+    const bool preview = e.canvas.drag.has_value();
+    if (!e.pictures.renderedProject || *e.pictures.renderedProject != shown || e.pictures.renderedPreview != preview ||
+        e.pictures.renderedTime != e.time) {
+        GlOptions options = e.pictures.resultRenderer->options();
         options.msaaSamples = preview ? 0 : kResultMsaa;
         options.mipmaps = !preview;
-        options.previewSpacing = preview ? previewSpacing(*e.images) : 0.0;
+        options.previewSpacing = preview ? previewSpacing(*e.pictures.images) : 0.0;
         // An animated project is drawn on the clip-wide lattice its export uses, so that a frame and its folds are
         // those of the exported clip (a lattice refined for the first frame drawn, often the unwarped start, is
         // too coarse for the caricature at the end).
         options.clipGrid = p.duration > 0.0;
-        // Drawn at the size it is shown (the canvas texture is shown at e.view.zoom), in steps of 1/8 so that a
+        // Drawn at the size it is shown (the canvas texture is shown at e.canvas.view.zoom), in steps of 1/8 so that a
         // zoom during a drag does not reallocate the framebuffers every frame.
-        options.previewScale = std::min(1.0, std::ceil(e.view.zoom * 8.0) / 8.0);
-        e.resultRenderer->setOptions(options);
-        e.renderedPreview = preview;
+        options.previewScale = std::min(1.0, std::ceil(e.canvas.view.zoom * 8.0) / 8.0);
+        e.pictures.resultRenderer->setOptions(options);
+        e.pictures.renderedPreview = preview;
         const auto start = Clock::now();
         FrameStats stats;
-        auto ok = e.resultRenderer->draw(shown, *e.images, e.time, &stats);
-        e.renderedProject = shown;
-        e.renderedTime = e.time;
+        auto ok = e.pictures.resultRenderer->draw(shown, *e.pictures.images, e.time, &stats);
+        e.pictures.renderedProject = shown;
+        e.pictures.renderedTime = e.time;
         if (!ok) {
             showError(e, "Cannot draw the result: " + ok.error().message);
         } else {
-            e.stats = stats;
-            e.mirrored = flowDroppedFeatures(shown, e.time);
-            e.timings = e.resultRenderer->lastTimings();
+            e.pictures.stats = stats;
+            e.pictures.mirrored = flowDroppedFeatures(shown, e.time);
+            e.pictures.timings = e.pictures.resultRenderer->lastTimings();
         }
         computeOverlays(e);
-        e.warpMs = msSince(start);
-        ++e.resultDraws;
+        e.pictures.warpMs = msSince(start);
+        ++e.pictures.resultDraws;
     }
-    e.sourceImage = std::clamp(e.sourceImage, 0, static_cast<int>(p.images.size()) - 1);
+    e.canvas.sourceImage = std::clamp(e.canvas.sourceImage, 0, static_cast<int>(p.images.size()) - 1);
     // The source pane: the chosen image alone, unwarped, placed on the canvas.
     Project src;
-    src.canvas = e.images->canvas;
+    src.canvas = e.pictures.images->canvas;
     src.images = p.images;
     src.baseDir = p.baseDir;
     src.defaults.gridSpacing = 64.0; // the identity warp is exact at any spacing
     src.defaults.border = p.defaults.border;
-    src.blend = {BlendKey{0.0, {{p.images[static_cast<std::size_t>(e.sourceImage)].id, 1.0}}, Interp::Linear}};
-    if (!e.renderedSourceProject || *e.renderedSourceProject != src) {
-        auto ok = e.sourceRenderer->draw(src, *e.images, 0.0, nullptr);
-        e.renderedSourceProject = src;
+    src.blend = {BlendKey{0.0, {{p.images[static_cast<std::size_t>(e.canvas.sourceImage)].id, 1.0}}, Interp::Linear}};
+    if (!e.pictures.renderedSourceProject || *e.pictures.renderedSourceProject != src) {
+        auto ok = e.pictures.sourceRenderer->draw(src, *e.pictures.images, 0.0, nullptr);
+        e.pictures.renderedSourceProject = src;
         if (!ok) {
             showError(e, "Cannot draw the source image: " + ok.error().message);
         }
@@ -208,14 +213,14 @@ void refreshPictures(Editor& e)
 
 Expected<void> writeCapture(Editor& e, const std::filesystem::path& path)
 {
-    if (!e.images || !e.resultRenderer) {
+    if (!e.pictures.images || !e.pictures.resultRenderer) {
         return fail("no picture to capture");
     }
-    const GlOptions shown = e.resultRenderer->options();
-    e.resultRenderer->setOptions(GlOptions{false, 0});
-    auto picture = e.resultRenderer->render(e.doc.project(), *e.images, e.time, nullptr);
-    e.resultRenderer->setOptions(shown);
-    e.renderedProject.reset(); // the canvas texture now holds the capture; draw the shown picture again
+    const GlOptions shown = e.pictures.resultRenderer->options();
+    e.pictures.resultRenderer->setOptions(GlOptions{false, 0});
+    auto picture = e.pictures.resultRenderer->render(e.doc.project(), *e.pictures.images, e.time, nullptr);
+    e.pictures.resultRenderer->setOptions(shown);
+    e.pictures.renderedProject.reset(); // the canvas texture now holds the capture; draw the shown picture again
     if (!picture) {
         return fail(picture.error().message);
     }
@@ -224,16 +229,16 @@ Expected<void> writeCapture(Editor& e, const std::filesystem::path& path)
 
 void copyFrameToClipboard(Editor& e)
 {
-    if (!e.images || !e.resultRenderer) {
+    if (!e.pictures.images || !e.pictures.resultRenderer) {
         showError(e, "Copy frame: no picture yet (open a project or an image)");
         return;
     }
     // The frame as `simplicia render` draws a still (the renderer's defaults: mipmaps, 4x MSAA), at the canvas size.
-    const GlOptions shown = e.resultRenderer->options();
-    e.resultRenderer->setOptions(GlOptions{});
-    auto picture = e.resultRenderer->render(e.doc.project(), *e.images, e.time, nullptr);
-    e.resultRenderer->setOptions(shown);
-    e.renderedProject.reset();
+    const GlOptions shown = e.pictures.resultRenderer->options();
+    e.pictures.resultRenderer->setOptions(GlOptions{});
+    auto picture = e.pictures.resultRenderer->render(e.doc.project(), *e.pictures.images, e.time, nullptr);
+    e.pictures.resultRenderer->setOptions(shown);
+    e.pictures.renderedProject.reset();
     if (!picture) {
         showError(e, "Copy frame: " + picture.error().message);
         return;

@@ -24,14 +24,14 @@ bool promptKey(int key)
 /// At start-up: the recovery file of a session that did not end, recovered (Enter, R) or discarded (Esc).
 void drawRecoveryPrompt(Editor& e)
 {
-    if (e.recoveryPromptPending) {
+    if (e.recovery.promptPending) {
         ImGui::OpenPopup("Recover unsaved changes");
-        e.recoveryPromptPending = false;
+        e.recovery.promptPending = false;
     }
     if (ImGui::BeginPopupModal("Recover unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
         if (e.doc.path().empty()) {
-            const std::size_t features = e.recoveryOffer ? e.recoveryOffer->features.size() : 0;
-            const std::size_t images = e.recoveryOffer ? e.recoveryOffer->images.size() : 0;
+            const std::size_t features = e.recovery.offer ? e.recovery.offer->features.size() : 0;
+            const std::size_t images = e.recovery.offer ? e.recovery.offer->images.size() : 0;
             ImGui::Text("A project that was never saved (%zu image%s, %zu feature%s) was autosaved to\n%s\n"
                         "by a session that did not end.",
                         images, images == 1 ? "" : "s", features, features == 1 ? "" : "s",
@@ -46,17 +46,17 @@ void drawRecoveryPrompt(Editor& e)
                              promptKey(GLFW_KEY_R);
         ImGui::SameLine();
         const bool discard = ImGui::Button("Discard (Esc)", ImVec2(150.0f, 0.0f)) || promptKey(GLFW_KEY_ESCAPE);
-        if (recover && e.recoveryOffer) {
+        if (recover && e.recovery.offer) {
             if (e.doc.path().empty()) {
                 // Whatever this start opened (nothing, or images) gives way to the recovered project.
                 e.doc = Document(Project{}, {});
                 resetEditing(e);
-                e.loadedImageList.clear();
-                e.images.reset();
+                e.pictures.loadedImageList.clear();
+                e.pictures.images.reset();
             }
-            e.doc.setProject(std::move(*e.recoveryOffer)); // saved state stays the file's: the document is dirty
+            e.doc.recover(std::move(*e.recovery.offer)); // saved state stays the file's: the document is dirty
             e.history.clear();
-            e.renderedProject.reset();
+            e.pictures.renderedProject.reset();
             e.status = "recovered unsaved changes";
             testLog(e, "recovered features %zu images %zu%s\n", e.doc.project().features.size(),
                     e.doc.project().images.size(), e.doc.dirty() ? " dirty" : "");
@@ -64,7 +64,7 @@ void drawRecoveryPrompt(Editor& e)
             removeRecovery(recoveryPath(e.doc.path()));
         }
         if (recover || discard) {
-            e.recoveryOffer.reset();
+            e.recovery.offer.reset();
             ImGui::CloseCurrentPopup();
         }
         ImGui::EndPopup();

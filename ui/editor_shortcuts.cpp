@@ -59,7 +59,7 @@ void handlePlainShortcut(Editor& e, int key, bool shift)
         }
         break;
     case GLFW_KEY_ENTER:
-        if (!e.exportOpen) { // the export dialog takes Enter
+        if (!e.exportDialog.open) { // the export dialog takes Enter
             togglePlay(e);
         }
         break;
@@ -79,49 +79,49 @@ void handlePlainShortcut(Editor& e, int key, bool shift)
         keySelection(e);
         break;
     case GLFW_KEY_O:
-        e.onionSkin = !e.onionSkin;
+        e.timeline.onionSkin = !e.timeline.onionSkin;
         break;
     case GLFW_KEY_C:
-        e.showCurves = !e.showCurves;
+        e.timeline.showCurves = !e.timeline.showCurves;
         break;
     case GLFW_KEY_ESCAPE:
-        e.pending.clear();
-        e.placingSourceFor.clear();
+        e.canvas.pending.clear();
+        e.canvas.placingSourceFor.clear();
         break;
     case GLFW_KEY_V:
-        e.tool = Tool::Select;
-        e.pending.clear();
+        e.canvas.tool = Tool::Select;
+        e.canvas.pending.clear();
         break;
     case GLFW_KEY_P:
-        e.tool = Tool::Point;
-        e.pending.clear();
+        e.canvas.tool = Tool::Point;
+        e.canvas.pending.clear();
         break;
     case GLFW_KEY_L:
-        e.tool = Tool::Line;
-        e.pending.clear();
+        e.canvas.tool = Tool::Line;
+        e.canvas.pending.clear();
         break;
     case GLFW_KEY_T:
-        e.tool = Tool::Triangle;
-        e.pending.clear();
+        e.canvas.tool = Tool::Triangle;
+        e.canvas.pending.clear();
         break;
     case GLFW_KEY_F:
         shift ? fitCanvas(e) : fitFace(e);
         break;
     case GLFW_KEY_H:
-        e.showHandles = !e.showHandles;
-        e.status = e.showHandles ? "handles shown (H hides them)" : "handles hidden (H shows them)";
+        e.canvas.showHandles = !e.canvas.showHandles;
+        e.status = e.canvas.showHandles ? "handles shown (H hides them)" : "handles hidden (H shows them)";
         break;
     case GLFW_KEY_1:
         actualSize(e);
         break;
     case GLFW_KEY_TAB:
-        e.viewMode = e.viewMode == ViewMode::SideBySide ? ViewMode::Source
-                     : e.viewMode == ViewMode::Source   ? ViewMode::Result
-                                                        : ViewMode::SideBySide;
+        e.canvas.viewMode = e.canvas.viewMode == ViewMode::SideBySide ? ViewMode::Source
+                            : e.canvas.viewMode == ViewMode::Source   ? ViewMode::Result
+                                                                      : ViewMode::SideBySide;
         break;
     case GLFW_KEY_G:
-        e.showGrid = !e.showGrid;
-        e.renderedProject.reset();
+        e.canvas.showGrid = !e.canvas.showGrid;
+        e.pictures.renderedProject.reset();
         break;
     default:
         break;

@@ -1,12 +1,13 @@
 #pragma once
-// The editor's state and the free functions that draw its panels (STYLE.md: one panel per file). Panels read the
-// Editor and change the model only through runCommand() (commands.h), which is what gives undo/redo.
+// The editor's state and the free functions that draw its panels (STYLE.md: one panel per file). The Editor holds
+// what every room shares (the document, its history, the playhead, the selection, messages) and one part per room
+// (editor_parts.h). Panels read the Editor and change the model only through runCommand() (commands.h), which is
+// what gives undo/redo.
 #include "core/frame.h"
 #include "render/gl_renderer.h"
 #include "ui/commands.h"
-#include "ui/curves.h"
 #include "ui/editor.h"
-#include "ui/export_job.h"
+#include "ui/editor_parts.h"
 #include "ui/input_queue.h"
 #include "ui/settings.h"
 #include "ui/test_log.h"
@@ -29,11 +30,6 @@ namespace simplicia::ui {
 
 struct Editor;
 
-enum class Tool { Select, Point, Line, Triangle };
-enum class ViewMode { SideBySide, Source, Result };
-/// Which picture a canvas pane shows: the source image with its sources, or the live result with its targets.
-enum class Pane { Source, Result };
-
 enum class BrowserMode { Open, SaveAs, AddImage };
 
 struct FileBrowserState {
@@ -49,10 +45,6 @@ struct FileBrowserState {
     std::filesystem::path confirmReplace; ///< Save as: the existing file a second Save replaces
 };
 
-/// What the export dialog asks before it starts: a project without duration (a one-frame video, or a still?),
-/// an output that exists (replace it?).
-enum class ExportQuestion { None, NoDuration, Replace };
-
 /// What the unsaved-changes prompt was asked for, done once the changes are saved or discarded.
 enum class AfterPrompt { None, Quit, Open };
 
@@ -61,12 +53,6 @@ enum class AfterPrompt { None, Quit, Open };
 struct HeldField {
     unsigned id = 0;                    ///< the ImGui item being typed into
     std::function<void(Editor&)> apply; ///< runs the command with the typed value
-};
-
-/// A vertex handle under the mouse or being dragged.
-struct HandleHit {
-    VertexRef ref;
-    Pane pane = Pane::Source;
 };
 
 struct Editor {
@@ -79,126 +65,29 @@ struct Editor {
     History history;
     double time = 0.0; ///< the time being edited and shown (the timeline's playhead), seconds
 
-    // Timeline (panel_timeline.cpp).
-    bool playing = false;
-    bool loop = true;
-    bool autoKey = true;           ///< moving a target at a time without a key adds one there
-    bool onionSkin = false;        ///< the previous and next keys' targets, faint, in the result pane
-    double playOrigin = 0.0;       ///< the time playback started from
-    double playStartSeconds = 0.0; ///< glfwGetTime() then; the playhead follows the wall clock
-    std::optional<std::pair<std::string, double>> selectedKey; ///< track (kBlendTrack: blend) and key time
-    std::optional<KeyClip> keyClip;                            ///< the key Ctrl+C copied
-    bool showCurves = false; ///< the timeline shows the warp and dissolve curves instead of the tracks
-    TimelineCurves curves;   ///< ... computed for this project and selection
-    std::optional<Project> curveProject;
-    std::vector<std::string> curveSelection;
-    std::string keyDragTrack;    ///< the key being dragged in time ...
-    double keyDragTime = 0.0;    ///< ... where it is now
-    std::uint64_t keyDragId = 0; ///< 0: no key drag
-    bool scrubbing = false;
-    std::string keyMenuTrack; ///< the key the right-click menu edits
-    double keyMenuTime = 0.0;
-    std::uint64_t timelineFieldDragId = 0;
-    double renderedTime = -1.0; ///< the time the result texture shows
-
-    // Autosave and recovery (recovery.h).
-    double lastAutosave = -1.0;           ///< steady-clock seconds of the last autosave (< 0: none yet)
-    std::optional<Project> autosaved;     ///< what the recovery file holds
-    std::optional<Project> recoveryOffer; ///< a recovered project the start-up prompt offers
-    bool recoveryPromptPending = false;
-    double loggedTime = -1.0; ///< --test-log: the playhead last printed
-
-    // Export (panel_export.cpp).
-    bool exportOpen = false;
-    bool exportStill = false; ///< the dialog exports the current frame
-    int exportFormat = 0;     ///< video: mp4, webm, gif, png sequence; still: png, jpg, tif, exr
-    char exportPath[1024] = {};
-    int exportWidth = 0;
-    int exportHeight = 0;
-    double exportFps = 0.0;
-    int exportQuality = 75;
-    std::unique_ptr<ExportJob> exportJob;
-    bool exportReported = false;                          ///< the finished job's result went to the status bar
-    std::int64_t exportLogged = -1;                       ///< --test-log: the progress last printed
-    ExportQuestion exportQuestion = ExportQuestion::None; ///< asked in place of the Export button
-    int exportQuestionFrame = 0;            ///< the ImGui frame it was asked in (its keys answer from the next one)
-    bool exportConfirmedNoDuration = false; ///< a one-frame video of a project without duration was asked for
-    std::filesystem::path exportConfirmedReplace; ///< the existing output the user chose to replace
-    std::string exportNoticeLogged;               ///< --test-log: the size notice last printed
-    std::shared_ptr<struct FoldScan> foldScan;    ///< the clip's folded triangles per frame (panel_export.cpp)
-    bool foldScanLogged = false;
-
-    // The clipboard (clipboard_x11.h): the frame Ctrl+Shift+C copied, offered until another client takes it.
+    // The rooms, each its own state (editor_parts.h).
+    TimelineState timeline;
+    CanvasState canvas;
+    Pictures pictures;
+    ExportDialogState exportDialog;
+    FaceState face;
+    RecoveryState recovery;
+    /// The frame Ctrl+Shift+C copied (clipboard_x11.h), offered until another client takes it.
     std::shared_ptr<class ImageClipboard> clipboard;
 
-    // Faces (panel_face.cpp).
-    std::shared_ptr<struct FaceDetectJob> faceJob; ///< "Detect face" running in the background
-    std::optional<std::vector<Vec2>> meanFace;     ///< dlib's mean face, read once
-    std::string meanFaceError;                     ///< why it could not be read (names libdlib-data)
-    bool faceSectionOpen = false;                  ///< the Properties panel's Face section is unfolded
-    bool faceKeyAtPlayhead = true;                 ///< the sliders key at the playhead (animated projects)
+    // The loop's timings (editor.cpp, shown in the status bar and written by SIMPLICIA_FRAME_LOG).
+    double frameMs = 0.0;   ///< one frame's work: pictures, panels, present (not the wait for input)
+    double uiMs = 0.0;      ///< building the panels (includes the commands a drag runs)
+    double presentMs = 0.0; ///< ImGui's draw and the buffer swap
 
-    // Pictures. The result renderer draws the live warp; the source renderer draws the chosen image unwarped.
-    std::unique_ptr<GlRenderer> resultRenderer;
-    std::unique_ptr<GlRenderer> sourceRenderer;
-    std::optional<ProjectImages> images;       ///< decoded images of the project (nullopt: none or failed)
-    std::vector<ProjectImage> loadedImageList; ///< what `images` was decoded from
-    std::filesystem::path loadedBaseDir;
-    std::optional<Project> renderedProject;       ///< what the result texture shows
-    bool renderedPreview = false;                 ///< ... drawn as a drag preview (no MSAA)
-    std::optional<Project> renderedSourceProject; ///< what the source texture shows
-    FrameStats stats;
-    std::vector<std::string> mirrored; ///< flow mapping: features that drop out of the shown frame (their map mirrors)
-    GlTimings timings;
-    double warpMs = 0.0;
-    double frameMs = 0.0;          ///< one frame's work: pictures, panels, present (not the wait for input)
-    double uiMs = 0.0;             ///< building the panels (includes the commands a drag runs)
-    double presentMs = 0.0;        ///< ImGui's draw and the buffer swap
-    std::uint64_t resultDraws = 0; ///< how many times the result was drawn (for SIMPLICIA_FRAME_LOG)
-
-    // Overlays, computed with the result when they are on.
-    bool showHandles = true;
-    bool showGrid = false;
-    bool showFolds = true;
-    std::vector<Vec2> gridLines;     ///< pairs of canvas points
-    std::vector<Vec2> foldTriangles; ///< triples of canvas points
-    std::vector<Vec2> foldMarks;     ///< centres of the 24 px canvas cells with folded triangles (ringed)
-    WarpCache overlayCache;          ///< the renderer's lattice, for outlining folded triangles
-
-    // Canvas interaction.
-    Tool tool = Tool::Select;
-    ViewMode viewMode = ViewMode::SideBySide;
-    View view;
-    bool fitPending = true;      ///< fit the view at the next draw ...
-    bool fitWholeCanvas = false; ///< ... to the whole canvas (Shift+F), else to the face when there is one (F)
-    bool viewFitted = false;     ///< the view is a fit (a new pane size, as Tab gives, fits it again) ...
-    Vec2 fittedPaneSize{0.0};    ///< ... of a pane this size; zoom, pan and 1:1 end it
-    Vec2 paneSize{0.0};
-    Vec2 sourcePaneMin{-1.0}; ///< screen top-left of each pane this frame (-1: not shown)
-    Vec2 resultPaneMin{-1.0};
-    int sourceImage = 0; ///< index into project.images shown in the source pane
-    std::vector<std::string> selection;
-    std::set<std::string> hiddenGroups; ///< groups whose simplices the canvas does not show (view state, not saved)
-    std::set<std::string> lockedGroups; ///< groups whose handles the canvas does not let move or select
-    std::vector<Vec2> pending;          ///< canvas points of the feature being placed
-    std::string placingSourceFor;       ///< non-empty: the clicks place this feature's source on the shown image
-    std::optional<HandleHit> hover;
-    std::optional<HandleHit> drag;
-    std::uint64_t dragId = 0;
-    Vec2 dragGrab{0.0};                  ///< handle position minus the mouse, in canvas pixels
-    bool dragWhole = false;              ///< Shift+drag: the handle's whole simplex moves
-    Vec2 dragStartPoint{0.0};            ///< canvas point where a whole-simplex drag started
-    std::vector<Vec2> dragStartVertices; ///< the simplex's vertices then (image pixels for a source)
-    std::optional<Vec2> boxStart;        ///< canvas point where a box selection started
-    Pane boxPane = Pane::Source;
+    // Numeric fields (numeric_field.cpp) and the properties panel's text fields.
     std::uint64_t widgetDragId = 0;     ///< the undo step of the numeric field being dragged (0: none)
     unsigned widgetActiveId = 0;        ///< ... and its ImGui item: another item starts another step
     std::optional<HeldField> heldField; ///< a value being typed into a numeric field
     char idField[256] = {};             ///< the properties panel's id and group fields
     char groupField[256] = {};
-    std::string fieldsShow; ///< the feature id and group the fields were filled from
-    bool panning = false;
-    double mirrorAxis = -1.0; ///< canvas x; < 0: the canvas centre
+    std::string fieldsShow;             ///< the feature id and group the fields were filled from
+    std::vector<std::string> selection; ///< the selected features' ids
 
     // Messages, files, closing.
     std::string error; ///< shown in a popup until dismissed
@@ -246,20 +135,20 @@ void duplicateSelection(Editor& e);
 void mirrorSelection(Editor& e);
 bool isSelected(const Editor& e, const std::string& featureId);
 void selectOnly(Editor& e, const std::string& featureId);
-/// e.sourceImage clamped to the project's images (a command in this frame may have removed one); 0 without images.
+/// e.canvas.sourceImage clamped to the project's images (a command in this frame may have removed one); 0 without images.
 inline int shownImageIndex(const Editor& e)
 {
     const int n = static_cast<int>(e.doc.project().images.size());
-    return e.sourceImage < 0 || e.sourceImage >= n ? 0 : e.sourceImage;
+    return e.canvas.sourceImage < 0 || e.canvas.sourceImage >= n ? 0 : e.canvas.sourceImage;
 }
 /// Hidden features are not drawn on the canvas; locked ones are drawn but cannot be dragged or box-selected there.
 inline bool featureHidden(const Editor& e, const Feature& f)
 {
-    return e.hiddenGroups.count(f.group) > 0;
+    return e.canvas.hiddenGroups.count(f.group) > 0;
 }
 inline bool featureLocked(const Editor& e, const Feature& f)
 {
-    return e.lockedGroups.count(f.group) > 0;
+    return e.canvas.lockedGroups.count(f.group) > 0;
 }
 /// The canvas size (0 x 0 without images).
 int canvasWidth(const Editor& e);

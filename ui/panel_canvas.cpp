@@ -71,7 +71,7 @@ View fittedView(const Editor& e, Vec2 paneSize)
 {
     const View canvas = fitView(paneSize, canvasWidth(e), canvasHeight(e));
     const ProjectImage& img = e.doc.project().images[static_cast<std::size_t>(shownImageIndex(e))];
-    if (e.fitWholeCanvas || img.landmarks.size() != 68) {
+    if (e.canvas.fitWholeCanvas || img.landmarks.size() != 68) {
         return canvas;
     }
     const Placement placement = img.placement.value_or(Placement{});
@@ -138,7 +138,7 @@ void drawOnionSkin(const Editor& e, ImDrawList* dl, Vec2 rectMin)
             }
             std::vector<ImVec2> pts;
             for (const Vec2& v : keyGeometry(p, f, *key)) {
-                pts.push_back(im(e.view.toScreen(rectMin, v)));
+                pts.push_back(im(e.canvas.view.toScreen(rectMin, v)));
             }
             drawSimplex(dl, pts, color, 1.0f);
             for (const ImVec2& c : pts) {
@@ -151,7 +151,7 @@ void drawOnionSkin(const Editor& e, ImDrawList* dl, Vec2 rectMin)
 void drawFeatures(Editor& e, ImDrawList* dl, Pane pane, Vec2 rectMin)
 {
     const Project& p = e.doc.project();
-    if (pane == Pane::Result && e.onionSkin) {
+    if (pane == Pane::Result && e.timeline.onionSkin) {
         drawOnionSkin(e, dl, rectMin);
     }
     for (const Feature& f : p.features) {
@@ -170,15 +170,16 @@ void drawFeatures(Editor& e, ImDrawList* dl, Pane pane, Vec2 rectMin)
         const ImU32 color = selected ? kSelectedColor : base;
         std::vector<ImVec2> pts;
         for (const Vec2& v : verts) {
-            pts.push_back(im(e.view.toScreen(rectMin, v)));
+            pts.push_back(im(e.canvas.view.toScreen(rectMin, v)));
         }
         drawSimplex(dl, pts, color, selected ? 2.5f : 1.5f);
         for (std::size_t v = 0; v < pts.size(); ++v) {
-            const bool hovered = e.hover && e.hover->pane == pane && e.hover->ref.featureId == f.id &&
-                                 e.hover->ref.vertex == static_cast<int>(v);
+            const bool hovered = e.canvas.hover && e.canvas.hover->pane == pane &&
+                                 e.canvas.hover->ref.featureId == f.id &&
+                                 e.canvas.hover->ref.vertex == static_cast<int>(v);
             drawHandle(dl, pts[v], pane, selected ? kSelectedColor : base, hovered);
         }
-        if (selected || (e.hover && e.hover->ref.featureId == f.id)) {
+        if (selected || (e.canvas.hover && e.canvas.hover->ref.featureId == f.id)) {
             dl->AddText(ImVec2(pts[0].x + 9.0f, pts[0].y - 18.0f), color, f.id.c_str());
         }
     }
@@ -195,22 +196,23 @@ void drawPane(Editor& e, Pane pane, Vec2 rectMin, Vec2 rectSize)
     const ImVec2 a = im(rectMin);
     const ImVec2 b = im(rectMin + rectSize);
     dl->PushClipRect(a, b, true);
-    const unsigned tex = !e.images              ? 0u
-                         : pane == Pane::Source ? e.sourceRenderer->canvasTexture()
-                                                : e.resultRenderer->canvasTexture();
+    const unsigned tex = !e.pictures.images     ? 0u
+                         : pane == Pane::Source ? e.pictures.sourceRenderer->canvasTexture()
+                                                : e.pictures.resultRenderer->canvasTexture();
     if (tex == 0) {
         dl->AddRectFilled(a, b, kPaneColor); // no picture (yet): the whole pane
     }
-    if (e.images) {
-        const Vec2 c0 = e.view.toScreen(rectMin, Vec2(0.0));
-        const Vec2 c1 = e.view.toScreen(rectMin, Vec2(canvasWidth(e), canvasHeight(e)));
+    if (e.pictures.images) {
+        const Vec2 c0 = e.canvas.view.toScreen(rectMin, Vec2(0.0));
+        const Vec2 c1 = e.canvas.view.toScreen(rectMin, Vec2(canvasWidth(e), canvasHeight(e)));
         if (tex != 0) {
             // Filtered for the zoom it is shown at (mipmaps when zoomed well out).
-            (pane == Pane::Source ? *e.sourceRenderer : *e.resultRenderer).prepareDisplay(e.view.zoom);
-            // llvmpipe pays for every pixel ImGui fills (a blended full-window layer costs ~7 ms at 1600x1000 on two
-            // cores), so the pane's grey goes only around the picture, and an opaque picture is drawn unblended.
+            (pane == Pane::Source ? *e.pictures.sourceRenderer : *e.pictures.resultRenderer)
+                .prepareDisplay(e.canvas.view.zoom);
+            // A software rasteriser pays for every pixel ImGui fills (bench/README.md, "Editor"), so the pane's grey
+            // goes only around the picture, and an opaque picture is drawn unblended.
             fillAround(dl, a, b, im(c0), im(c1), kPaneColor);
-            const bool opaque = e.images->canvas.background.a >= 1.0;
+            const bool opaque = e.pictures.images->canvas.background.a >= 1.0;
             if (opaque) {
                 dl->AddCallback(beginOpaqueImage, nullptr);
             }
@@ -223,26 +225,28 @@ void drawPane(Editor& e, Pane pane, Vec2 rectMin, Vec2 rectSize)
         }
         dl->AddRect(im(c0), im(c1), IM_COL32(90, 90, 90, 255));
         if (pane == Pane::Result) {
-            for (std::size_t i = 0; i + 1 < e.gridLines.size(); i += 2) {
-                dl->AddLine(im(e.view.toScreen(rectMin, e.gridLines[i])),
-                            im(e.view.toScreen(rectMin, e.gridLines[i + 1])), IM_COL32(255, 255, 255, 70));
+            for (std::size_t i = 0; i + 1 < e.pictures.gridLines.size(); i += 2) {
+                dl->AddLine(im(e.canvas.view.toScreen(rectMin, e.pictures.gridLines[i])),
+                            im(e.canvas.view.toScreen(rectMin, e.pictures.gridLines[i + 1])),
+                            IM_COL32(255, 255, 255, 70));
             }
-            for (std::size_t i = 0; i + 2 < e.foldTriangles.size(); i += 3) {
-                dl->AddTriangleFilled(im(e.view.toScreen(rectMin, e.foldTriangles[i])),
-                                      im(e.view.toScreen(rectMin, e.foldTriangles[i + 1])),
-                                      im(e.view.toScreen(rectMin, e.foldTriangles[i + 2])), IM_COL32(255, 0, 0, 170));
+            for (std::size_t i = 0; i + 2 < e.pictures.foldTriangles.size(); i += 3) {
+                dl->AddTriangleFilled(im(e.canvas.view.toScreen(rectMin, e.pictures.foldTriangles[i])),
+                                      im(e.canvas.view.toScreen(rectMin, e.pictures.foldTriangles[i + 1])),
+                                      im(e.canvas.view.toScreen(rectMin, e.pictures.foldTriangles[i + 2])),
+                                      IM_COL32(255, 0, 0, 170));
             }
             // Rings around where folds are, and a note in the corner: a fold of slivers is easy to miss.
-            const float ring = std::max(9.0f, static_cast<float>(12.0 * e.view.zoom));
-            for (const Vec2& m : e.foldMarks) {
-                const ImVec2 c = im(e.view.toScreen(rectMin, m));
+            const float ring = std::max(9.0f, static_cast<float>(12.0 * e.canvas.view.zoom));
+            for (const Vec2& m : e.pictures.foldMarks) {
+                const ImVec2 c = im(e.canvas.view.toScreen(rectMin, m));
                 dl->AddCircle(c, ring, IM_COL32(0, 0, 0, 200), 16, 4.0f);
                 dl->AddCircle(c, ring, IM_COL32(255, 40, 40, 255), 16, 2.0f);
             }
-            if (e.stats.folded > 0 && e.showFolds) {
+            if (e.pictures.stats.folded > 0 && e.canvas.showFolds) {
                 char note[96];
                 std::snprintf(note, sizeof note, "%lld folded triangles (ringed in red)",
-                              static_cast<long long>(e.stats.folded));
+                              static_cast<long long>(e.pictures.stats.folded));
                 const ImVec2 at(a.x + 8.0f, a.y + 8.0f);
                 const ImVec2 size = ImGui::CalcTextSize(note);
                 dl->AddRectFilled(ImVec2(at.x - 4.0f, at.y - 2.0f), ImVec2(at.x + size.x + 4.0f, at.y + size.y + 2.0f),
@@ -250,18 +254,18 @@ void drawPane(Editor& e, Pane pane, Vec2 rectMin, Vec2 rectSize)
                 dl->AddText(at, IM_COL32(255, 255, 255, 255), note);
             }
         }
-        if (pane == Pane::Source && e.mirrorAxis >= 0.0) {
-            const double x = e.view.toScreen(rectMin, Vec2(e.mirrorAxis, 0.0)).x;
+        if (pane == Pane::Source && e.canvas.mirrorAxis >= 0.0) {
+            const double x = e.canvas.view.toScreen(rectMin, Vec2(e.canvas.mirrorAxis, 0.0)).x;
             dl->AddLine(ImVec2(static_cast<float>(x), a.y), ImVec2(static_cast<float>(x), b.y),
                         IM_COL32(255, 80, 200, 160), 1.0f);
         }
-        if (e.showHandles) {
+        if (e.canvas.showHandles) {
             drawFeatures(e, dl, pane, rectMin);
         }
-        if (pane == Pane::Source && !e.pending.empty()) {
+        if (pane == Pane::Source && !e.canvas.pending.empty()) {
             std::vector<ImVec2> pts;
-            for (const Vec2& v : e.pending) {
-                pts.push_back(im(e.view.toScreen(rectMin, v)));
+            for (const Vec2& v : e.canvas.pending) {
+                pts.push_back(im(e.canvas.view.toScreen(rectMin, v)));
             }
             pts.push_back(ImGui::GetIO().MousePos);
             for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
@@ -294,9 +298,9 @@ void drawToolbar(Editor& e)
         if (i > 0) {
             ImGui::SameLine();
         }
-        if (ImGui::RadioButton(toolName(kTools[i]), e.tool == kTools[i])) {
-            e.tool = kTools[i];
-            e.pending.clear();
+        if (ImGui::RadioButton(toolName(kTools[i]), e.canvas.tool == kTools[i])) {
+            e.canvas.tool = kTools[i];
+            e.canvas.pending.clear();
         }
         tooltip(kTips[i]);
     }
@@ -312,10 +316,10 @@ void drawToolbar(Editor& e)
     tooltip("One canvas pixel per screen pixel (1)");
     ImGui::SameLine();
     const char* modes[] = {"Side by side", "Source", "Result"};
-    int mode = static_cast<int>(e.viewMode);
+    int mode = static_cast<int>(e.canvas.viewMode);
     ImGui::SetNextItemWidth(120.0f);
     if (ImGui::Combo("##mode", &mode, modes, 3)) {
-        e.viewMode = static_cast<ViewMode>(mode);
+        e.canvas.viewMode = static_cast<ViewMode>(mode);
     }
     tooltip("What the canvas shows (Tab)");
     const Project& p = e.doc.project();
@@ -324,8 +328,8 @@ void drawToolbar(Editor& e)
         ImGui::SetNextItemWidth(100.0f);
         if (ImGui::BeginCombo("##image", p.images[static_cast<std::size_t>(shownImageIndex(e))].id.c_str())) {
             for (std::size_t i = 0; i < p.images.size(); ++i) {
-                if (ImGui::Selectable(p.images[i].id.c_str(), static_cast<int>(i) == e.sourceImage)) {
-                    e.sourceImage = static_cast<int>(i);
+                if (ImGui::Selectable(p.images[i].id.c_str(), static_cast<int>(i) == e.canvas.sourceImage)) {
+                    e.canvas.sourceImage = static_cast<int>(i);
                 }
             }
             ImGui::EndCombo();
@@ -334,9 +338,9 @@ void drawToolbar(Editor& e)
     }
     ImGui::SameLine(0.0f, 24.0f);
     ImGui::SetNextItemWidth(90.0f);
-    double axis = e.mirrorAxis >= 0.0 ? e.mirrorAxis : 0.5 * canvasWidth(e);
+    double axis = e.canvas.mirrorAxis >= 0.0 ? e.canvas.mirrorAxis : 0.5 * canvasWidth(e);
     if (ImGui::DragScalar("mirror x", ImGuiDataType_Double, &axis, 0.5f, nullptr, nullptr, "%.1f")) {
-        e.mirrorAxis = std::max(axis, 0.0);
+        e.canvas.mirrorAxis = std::max(axis, 0.0);
     }
     tooltip("The vertical axis x = a that Mirror (Ctrl+M) reflects the selection across (shown in magenta)");
 }
@@ -345,20 +349,20 @@ void drawToolbar(Editor& e)
 
 void fitFace(Editor& e)
 {
-    e.fitPending = true;
-    e.fitWholeCanvas = false;
+    e.canvas.fitPending = true;
+    e.canvas.fitWholeCanvas = false;
 }
 
 void fitCanvas(Editor& e)
 {
-    e.fitPending = true;
-    e.fitWholeCanvas = true;
+    e.canvas.fitPending = true;
+    e.canvas.fitWholeCanvas = true;
 }
 
 void actualSize(Editor& e)
 {
-    e.view = actualSizeView(e.view, e.paneSize);
-    e.viewFitted = false;
+    e.canvas.view = actualSizeView(e.canvas.view, e.canvas.paneSize);
+    e.canvas.viewFitted = false;
 }
 
 void drawCanvasPanel(Editor& e, Vec2 pos, Vec2 size)
@@ -370,27 +374,27 @@ void drawCanvasPanel(Editor& e, Vec2 pos, Vec2 size)
         const Vec2 origin = vec(ImGui::GetCursorScreenPos());
         const Vec2 avail = vec(ImGui::GetContentRegionAvail());
         const double gap = 4.0;
-        const bool both = e.viewMode == ViewMode::SideBySide;
+        const bool both = e.canvas.viewMode == ViewMode::SideBySide;
         const Vec2 paneSize(both ? std::floor((avail.x - gap) / 2.0) : avail.x, std::max(avail.y, 50.0));
-        e.paneSize = paneSize;
-        if (e.viewFitted && paneSize != e.fittedPaneSize) {
-            e.fitPending = true; // another view mode, or a resized window: the fit follows the pane
+        e.canvas.paneSize = paneSize;
+        if (e.canvas.viewFitted && paneSize != e.canvas.fittedPaneSize) {
+            e.canvas.fitPending = true; // another view mode, or a resized window: the fit follows the pane
         }
-        if (e.fitPending && e.images) {
-            e.view = fittedView(e, paneSize);
-            e.fitPending = false;
-            e.viewFitted = true;
-            e.fittedPaneSize = paneSize;
+        if (e.canvas.fitPending && e.pictures.images) {
+            e.canvas.view = fittedView(e, paneSize);
+            e.canvas.fitPending = false;
+            e.canvas.viewFitted = true;
+            e.canvas.fittedPaneSize = paneSize;
         }
-        e.sourcePaneMin = Vec2(-1.0);
-        e.resultPaneMin = Vec2(-1.0);
-        if (both || e.viewMode == ViewMode::Source) {
-            e.sourcePaneMin = origin;
+        e.canvas.sourcePaneMin = Vec2(-1.0);
+        e.canvas.resultPaneMin = Vec2(-1.0);
+        if (both || e.canvas.viewMode == ViewMode::Source) {
+            e.canvas.sourcePaneMin = origin;
             drawPane(e, Pane::Source, origin, paneSize);
         }
-        if (both || e.viewMode == ViewMode::Result) {
-            e.resultPaneMin = origin + Vec2(both ? paneSize.x + gap : 0.0, 0.0);
-            drawPane(e, Pane::Result, e.resultPaneMin, paneSize);
+        if (both || e.canvas.viewMode == ViewMode::Result) {
+            e.canvas.resultPaneMin = origin + Vec2(both ? paneSize.x + gap : 0.0, 0.0);
+            drawPane(e, Pane::Result, e.canvas.resultPaneMin, paneSize);
         }
         finishCanvasInput(e);
     }

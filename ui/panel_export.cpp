@@ -79,9 +79,9 @@ std::string sequenceFile(const std::string& pattern, long long k)
 /// The file an export would replace: the output, or a PNG sequence's first frame. Empty when there is none.
 std::filesystem::path existingOutput(const Editor& e)
 {
-    const bool sequence = !e.exportStill && e.exportFormat == 3;
-    const std::filesystem::path file =
-        sequence ? std::filesystem::path(sequenceFile(e.exportPath, 0)) : std::filesystem::path(e.exportPath);
+    const bool sequence = !e.exportDialog.still && e.exportDialog.format == 3;
+    const std::filesystem::path file = sequence ? std::filesystem::path(sequenceFile(e.exportDialog.path, 0))
+                                                : std::filesystem::path(e.exportDialog.path);
     std::error_code ec;
     return std::filesystem::exists(file, ec) ? file : std::filesystem::path();
 }
@@ -89,9 +89,9 @@ std::filesystem::path existingOutput(const Editor& e)
 /// The encoded size of a video format that pads odd sizes (H.264 and VP9 in yuv420p), else the size itself.
 void encodedSize(const Editor& e, int& width, int& height)
 {
-    width = e.exportWidth > 0 ? e.exportWidth : canvasWidth(e);
-    height = e.exportHeight > 0 ? e.exportHeight : canvasHeight(e);
-    if (!e.exportStill && (e.exportFormat == 0 || e.exportFormat == 1)) {
+    width = e.exportDialog.width > 0 ? e.exportDialog.width : canvasWidth(e);
+    height = e.exportDialog.height > 0 ? e.exportDialog.height : canvasHeight(e);
+    if (!e.exportDialog.still && (e.exportDialog.format == 0 || e.exportDialog.format == 1)) {
         width = (width + 1) / 2 * 2;
         height = (height + 1) / 2 * 2;
     }
@@ -121,22 +121,23 @@ namespace {
 void advanceFoldScan(Editor& e, double budgetMs)
 {
     Project wanted = e.doc.project();
-    wanted.fps = e.exportFps > 0.0 ? e.exportFps : wanted.fps;
-    if (!e.images || wanted.defaults.mapping == Mapping::Inverse) {
-        e.foldScan.reset(); // no grid to fold (the inverse mapping draws per pixel)
+    wanted.fps = e.exportDialog.fps > 0.0 ? e.exportDialog.fps : wanted.fps;
+    if (!e.pictures.images || wanted.defaults.mapping == Mapping::Inverse) {
+        e.exportDialog.foldScan.reset(); // no grid to fold (the inverse mapping draws per pixel)
         return;
     }
-    if (!e.foldScan || e.foldScan->project != wanted || e.foldScan->project.baseDir != wanted.baseDir) {
-        e.foldScan = std::make_shared<FoldScan>();
-        e.foldScan->project = std::move(wanted);
-        e.foldScanLogged = false;
+    if (!e.exportDialog.foldScan || e.exportDialog.foldScan->project != wanted ||
+        e.exportDialog.foldScan->project.baseDir != wanted.baseDir) {
+        e.exportDialog.foldScan = std::make_shared<FoldScan>();
+        e.exportDialog.foldScan->project = std::move(wanted);
+        e.exportDialog.foldScanLogged = false;
     }
-    FoldScan& scan = *e.foldScan;
+    FoldScan& scan = *e.exportDialog.foldScan;
     const auto start = std::chrono::steady_clock::now();
     while (!scan.done()) {
         std::int64_t folded = 0;
         for (const ImageLayer& layer : frameLayers(scan.project, scan.project.frameTime(scan.next))) {
-            folded += countFoldedTriangles(scan.cache.grid(scan.project, *e.images, layer));
+            folded += countFoldedTriangles(scan.cache.grid(scan.project, *e.pictures.images, layer));
         }
         scan.folds.push_back(folded);
         ++scan.next;
@@ -178,20 +179,20 @@ std::string frameRanges(const std::vector<std::int64_t>& folds, std::size_t maxR
 /// The fold warning of the dialog: how many frames of the clip fold, which, and how badly.
 void drawFoldWarning(Editor& e)
 {
-    if (e.exportStill) {
-        if (e.stats.folded > 0) {
+    if (e.exportDialog.still) {
+        if (e.pictures.stats.folded > 0) {
             ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.35f, 1.0f),
                                "This frame has %lld folded triangles (ringed in red "
                                "in the result pane).",
-                               static_cast<long long>(e.stats.folded));
+                               static_cast<long long>(e.pictures.stats.folded));
         }
         return;
     }
     advanceFoldScan(e, 6.0);
-    if (!e.foldScan) {
+    if (!e.exportDialog.foldScan) {
         return;
     }
-    const FoldScan& scan = *e.foldScan;
+    const FoldScan& scan = *e.exportDialog.foldScan;
     if (!scan.done()) {
         ImGui::TextDisabled("Looking for folds: frame %lld of %lld...", static_cast<long long>(scan.next),
                             static_cast<long long>(scan.project.frameCount()));
@@ -200,8 +201,8 @@ void drawFoldWarning(Editor& e)
     const auto folding = std::count_if(scan.folds.begin(), scan.folds.end(), [](std::int64_t f) { return f > 0; });
     const auto worst = std::max_element(scan.folds.begin(), scan.folds.end());
     const std::string ranges = frameRanges(scan.folds, 6);
-    if (!e.foldScanLogged) {
-        e.foldScanLogged = true;
+    if (!e.exportDialog.foldScanLogged) {
+        e.exportDialog.foldScanLogged = true;
         logExport(e, "folds " + std::to_string(folding) + " of " + std::to_string(scan.folds.size()) + " frames" +
                          (folding > 0 ? ": " + ranges : std::string()));
     }
@@ -227,59 +228,60 @@ void drawFoldWarning(Editor& e)
 /// that exists (replace it?).
 void startExport(Editor& e)
 {
-    if (!e.exportStill && !(e.doc.project().duration > 0.0) && !e.exportConfirmedNoDuration) {
-        e.exportQuestion = ExportQuestion::NoDuration;
-        e.exportQuestionFrame = ImGui::GetFrameCount();
+    if (!e.exportDialog.still && !(e.doc.project().duration > 0.0) && !e.exportDialog.confirmedNoDuration) {
+        e.exportDialog.question = ExportQuestion::NoDuration;
+        e.exportDialog.questionFrame = ImGui::GetFrameCount();
         logExport(e, "question no-duration");
         return;
     }
     const std::filesystem::path existing = existingOutput(e);
-    if (!existing.empty() && e.exportConfirmedReplace != existing) {
-        e.exportQuestion = ExportQuestion::Replace;
-        e.exportQuestionFrame = ImGui::GetFrameCount();
+    if (!existing.empty() && e.exportDialog.confirmedReplace != existing) {
+        e.exportDialog.question = ExportQuestion::Replace;
+        e.exportDialog.questionFrame = ImGui::GetFrameCount();
         logExport(e, "question replace " + existing.string());
         return;
     }
-    e.exportQuestion = ExportQuestion::None;
+    e.exportDialog.question = ExportQuestion::None;
     ExportRequest request;
-    request.output = e.exportPath;
-    request.width = e.exportWidth == canvasWidth(e) && e.exportHeight == canvasHeight(e) ? 0 : e.exportWidth;
-    request.height = request.width == 0 ? 0 : e.exportHeight;
-    request.fps = e.exportFps == e.doc.project().fps ? 0.0 : e.exportFps;
-    request.quality = e.exportQuality;
-    request.still = e.exportStill;
+    request.output = e.exportDialog.path;
+    request.width =
+        e.exportDialog.width == canvasWidth(e) && e.exportDialog.height == canvasHeight(e) ? 0 : e.exportDialog.width;
+    request.height = request.width == 0 ? 0 : e.exportDialog.height;
+    request.fps = e.exportDialog.fps == e.doc.project().fps ? 0.0 : e.exportDialog.fps;
+    request.quality = e.exportDialog.quality;
+    request.still = e.exportDialog.still;
     request.time = e.time;
     std::error_code ec;
-    if (request.output.has_parent_path() && !e.exportStill && e.exportFormat == 3) {
+    if (request.output.has_parent_path() && !e.exportDialog.still && e.exportDialog.format == 3) {
         std::filesystem::create_directories(request.output.parent_path(), ec);
     }
-    if (!e.exportJob) {
-        e.exportJob = std::make_unique<ExportJob>();
+    if (!e.exportDialog.job) {
+        e.exportDialog.job = std::make_unique<ExportJob>();
     }
     std::string error;
-    if (!e.exportJob->start(e.doc.project(), request, error)) {
+    if (!e.exportDialog.job->start(e.doc.project(), request, error)) {
         showError(e, "Cannot export: " + error);
     } else {
-        e.exportReported = false;
+        e.exportDialog.reported = false;
         e.status = "exporting " + request.output.string();
-        logExport(e, std::string("started ") + (e.exportStill ? "still " : "video ") + request.output.string());
+        logExport(e, std::string("started ") + (e.exportDialog.still ? "still " : "video ") + request.output.string());
     }
 }
 
 /// A key answering the dialog's question: not in the frame it was asked (the Enter that asked it).
 bool answerKey(const Editor& e, int key)
 {
-    return ImGui::GetFrameCount() > e.exportQuestionFrame && ImGui::IsKeyPressed(key, false);
+    return ImGui::GetFrameCount() > e.exportDialog.questionFrame && ImGui::IsKeyPressed(key, false);
 }
 
 /// The question in place of the Export button; true while one is asked.
 bool drawQuestion(Editor& e)
 {
-    if (e.exportQuestion == ExportQuestion::None) {
+    if (e.exportDialog.question == ExportQuestion::None) {
         return false;
     }
     const ImVec4 ask(1.0f, 0.8f, 0.3f, 1.0f);
-    if (e.exportQuestion == ExportQuestion::NoDuration) {
+    if (e.exportDialog.question == ExportQuestion::NoDuration) {
         ImGui::TextColored(ask, "The project has no duration (0 s), so its clip is one frame.");
         ImGui::TextUnformatted("Set a duration in the timeline for an animation. Export now:");
         const bool still =
@@ -290,19 +292,19 @@ bool drawQuestion(Editor& e)
         ImGui::SameLine();
         const bool cancel = ImGui::Button("Cancel (Esc)", ImVec2(110.0f, 0.0f)) || answerKey(e, GLFW_KEY_ESCAPE);
         if (still) {
-            e.exportQuestion = ExportQuestion::None;
+            e.exportDialog.question = ExportQuestion::None;
             openExport(e, true); // the dialog becomes Export frame, PNG
             startExport(e);
-            if (e.exportJob && e.exportJob->running()) {
-                e.status =
-                    "the project has no duration: exporting the frame as a PNG still, " + std::string(e.exportPath);
+            if (e.exportDialog.job && e.exportDialog.job->running()) {
+                e.status = "the project has no duration: exporting the frame as a PNG still, " +
+                           std::string(e.exportDialog.path);
             }
         } else if (video) {
-            e.exportQuestion = ExportQuestion::None;
-            e.exportConfirmedNoDuration = true;
+            e.exportDialog.question = ExportQuestion::None;
+            e.exportDialog.confirmedNoDuration = true;
             startExport(e);
         } else if (cancel) {
-            e.exportQuestion = ExportQuestion::None;
+            e.exportDialog.question = ExportQuestion::None;
         }
         return true;
     }
@@ -312,10 +314,10 @@ bool drawQuestion(Editor& e)
     ImGui::SameLine();
     const bool cancel = ImGui::Button("Cancel (Esc)", ImVec2(110.0f, 0.0f)) || answerKey(e, GLFW_KEY_ESCAPE);
     if (replace) {
-        e.exportConfirmedReplace = existing;
+        e.exportDialog.confirmedReplace = existing;
         startExport(e);
     } else if (cancel) {
-        e.exportQuestion = ExportQuestion::None;
+        e.exportDialog.question = ExportQuestion::None;
     }
     return true;
 }
@@ -328,87 +330,87 @@ void openExport(Editor& e, bool still)
         showError(e, "Nothing to export: the project has no image");
         return;
     }
-    if (!e.exportOpen || e.exportStill != still) {
-        e.exportStill = still;
-        e.exportFormat = 0;
+    if (!e.exportDialog.open || e.exportDialog.still != still) {
+        e.exportDialog.still = still;
+        e.exportDialog.format = 0;
         const std::string out = defaultOutput(e, still, 0);
-        std::snprintf(e.exportPath, sizeof e.exportPath, "%s", out.c_str());
-        e.exportWidth = canvasWidth(e);
-        e.exportHeight = canvasHeight(e);
-        e.exportFps = e.doc.project().fps;
+        std::snprintf(e.exportDialog.path, sizeof e.exportDialog.path, "%s", out.c_str());
+        e.exportDialog.width = canvasWidth(e);
+        e.exportDialog.height = canvasHeight(e);
+        e.exportDialog.fps = e.doc.project().fps;
     }
-    e.exportOpen = true;
-    logExport(e, std::string("dialog opened ") + (still ? "still " : "video ") + e.exportPath);
-    e.exportQuestion = ExportQuestion::None;
-    e.exportConfirmedNoDuration = false;
-    e.exportConfirmedReplace.clear();
+    e.exportDialog.open = true;
+    logExport(e, std::string("dialog opened ") + (still ? "still " : "video ") + e.exportDialog.path);
+    e.exportDialog.question = ExportQuestion::None;
+    e.exportDialog.confirmedNoDuration = false;
+    e.exportDialog.confirmedReplace.clear();
 }
 
 void drawExportDialog(Editor& e)
 {
-    ExportJob* job = e.exportJob.get();
-    if (job != nullptr && job->finished() && !e.exportReported) {
-        e.exportReported = true;
+    ExportJob* job = e.exportDialog.job.get();
+    if (job != nullptr && job->finished() && !e.exportDialog.reported) {
+        e.exportDialog.reported = true;
         const std::string r = job->result();
-        e.status = r.empty() ? std::string("exported ") + e.exportPath : "export: " + r;
+        e.status = r.empty() ? std::string("exported ") + e.exportDialog.path : "export: " + r;
         testLog(e, "export done %s\n", r.empty() ? "ok" : r.c_str());
         if (!r.empty() && r != "cancelled") {
             showError(e, "Export failed: " + r);
         }
     }
-    if (!e.exportOpen) {
+    if (!e.exportDialog.open) {
         return;
     }
     ImGui::SetNextWindowSize(ImVec2(560.0f, 0.0f), ImGuiCond_Appearing);
     ImGui::SetNextWindowPos(ImGui::GetMainViewport()->GetCenter(), ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
-    const char* title = e.exportStill ? "Export frame###export" : "Export video###export";
-    if (ImGui::Begin(title, &e.exportOpen, ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_AlwaysAutoResize)) {
+    const char* title = e.exportDialog.still ? "Export frame###export" : "Export video###export";
+    if (ImGui::Begin(title, &e.exportDialog.open, ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_AlwaysAutoResize)) {
         const bool busy = job != nullptr && job->running();
-        const bool asking = e.exportQuestion != ExportQuestion::None;
+        const bool asking = e.exportDialog.question != ExportQuestion::None;
         ImGui::BeginDisabled(busy || asking);
-        const auto& formats = e.exportStill ? kStillFormats : kVideoFormats;
-        const int before = e.exportFormat;
+        const auto& formats = e.exportDialog.still ? kStillFormats : kVideoFormats;
+        const int before = e.exportDialog.format;
         ImGui::SetNextItemWidth(200.0f);
-        ImGui::Combo("format", &e.exportFormat, formats, 4);
-        if (e.exportFormat != before) {
-            const std::string out = defaultOutput(e, e.exportStill, e.exportFormat);
-            std::snprintf(e.exportPath, sizeof e.exportPath, "%s", out.c_str());
+        ImGui::Combo("format", &e.exportDialog.format, formats, 4);
+        if (e.exportDialog.format != before) {
+            const std::string out = defaultOutput(e, e.exportDialog.still, e.exportDialog.format);
+            std::snprintf(e.exportDialog.path, sizeof e.exportDialog.path, "%s", out.c_str());
         }
         ImGui::SetNextItemWidth(440.0f);
-        ImGui::InputText("path", e.exportPath, sizeof e.exportPath);
+        ImGui::InputText("path", e.exportDialog.path, sizeof e.exportDialog.path);
         tooltip("A PNG sequence is a pattern DIR/frame_%04d.png (numbered by frame)");
-        int size[2] = {e.exportWidth, e.exportHeight};
+        int size[2] = {e.exportDialog.width, e.exportDialog.height};
         ImGui::SetNextItemWidth(200.0f);
         if (ImGui::InputInt2("size (px)", size)) {
-            e.exportWidth = std::clamp(size[0], 0, 16384);
-            e.exportHeight = std::clamp(size[1], 0, 16384);
+            e.exportDialog.width = std::clamp(size[0], 0, 16384);
+            e.exportDialog.height = std::clamp(size[1], 0, 16384);
         }
         tooltip("The canvas is scaled to fit and letterboxed; 0 x 0: the canvas size");
         int encodedW = 0;
         int encodedH = 0;
         encodedSize(e, encodedW, encodedH);
-        const int askedW = e.exportWidth > 0 ? e.exportWidth : canvasWidth(e);
-        const int askedH = e.exportHeight > 0 ? e.exportHeight : canvasHeight(e);
+        const int askedW = e.exportDialog.width > 0 ? e.exportDialog.width : canvasWidth(e);
+        const int askedH = e.exportDialog.height > 0 ? e.exportDialog.height : canvasHeight(e);
         if (encodedW != askedW || encodedH != askedH) {
             ImGui::TextColored(
                 ImVec4(1.0f, 0.8f, 0.3f, 1.0f),
                 "%d x %d is encoded as %d x %d: %s in yuv420p needs even sizes (a padding row or column).", askedW,
-                askedH, encodedW, encodedH, e.exportFormat == 0 ? "H.264" : "VP9");
+                askedH, encodedW, encodedH, e.exportDialog.format == 0 ? "H.264" : "VP9");
             char note[96];
             std::snprintf(note, sizeof note, "notice even %dx%d %dx%d", askedW, askedH, encodedW, encodedH);
-            if (e.exportNoticeLogged != note) {
-                e.exportNoticeLogged = note;
+            if (e.exportDialog.noticeLogged != note) {
+                e.exportDialog.noticeLogged = note;
                 logExport(e, note);
             }
         }
-        if (e.exportStill) {
+        if (e.exportDialog.still) {
             ImGui::Text("frame %lld, t = %.3f s", static_cast<long long>(currentFrame(e)), e.time);
         } else {
             ImGui::SetNextItemWidth(200.0f);
-            ImGui::InputDouble("fps", &e.exportFps, 0.0, 0.0, "%.3f");
-            e.exportFps = std::clamp(e.exportFps, 0.0, 1000.0);
+            ImGui::InputDouble("fps", &e.exportDialog.fps, 0.0, 0.0, "%.3f");
+            e.exportDialog.fps = std::clamp(e.exportDialog.fps, 0.0, 1000.0);
             ImGui::SetNextItemWidth(200.0f);
-            ImGui::SliderInt("quality", &e.exportQuality, 0, 100);
+            ImGui::SliderInt("quality", &e.exportDialog.quality, 0, 100);
             tooltip("0-100, 100 best (for MP4: CRF = round(51 - 0.41 q))");
             if (!(e.doc.project().duration > 0.0)) {
                 ImGui::TextColored(ImVec4(1.0f, 0.8f, 0.3f, 1.0f),
@@ -421,8 +423,8 @@ void drawExportDialog(Editor& e)
         if (busy) {
             const std::int64_t total = job->total();
             const std::int64_t done = job->done();
-            if (testLogging(e) && done != e.exportLogged) {
-                e.exportLogged = done;
+            if (testLogging(e) && done != e.exportDialog.logged) {
+                e.exportDialog.logged = done;
                 testLog(e, "export progress %lld/%lld\n", static_cast<long long>(done), static_cast<long long>(total));
             }
             const float fraction =
@@ -448,16 +450,16 @@ void drawExportDialog(Editor& e)
             }
             ImGui::SameLine();
             if (ImGui::Button("Close (Esc)", ImVec2(120.0f, 0.0f))) {
-                e.exportOpen = false;
+                e.exportDialog.open = false;
             }
         }
         // Esc closes the dialog (an export goes on: the status bar reports it), unless it answers a question or
         // leaves a text field.
         if (!asking && ImGui::IsWindowFocused(ImGuiFocusedFlags_RootAndChildWindows) && !ImGui::GetIO().WantTextInput &&
             ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) {
-            e.exportOpen = false;
+            e.exportDialog.open = false;
         }
-        if (!e.exportOpen) {
+        if (!e.exportDialog.open) {
             logExport(e, "dialog closed");
         }
     }

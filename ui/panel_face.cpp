@@ -84,15 +84,15 @@ void runDetection(FaceDetectJob& job)
 /// The mean face, read once from the model (a few ms: it is at the start of the file).
 const std::vector<Vec2>* meanFace(Editor& e)
 {
-    if (!e.meanFace && e.meanFaceError.empty()) {
+    if (!e.face.meanFace && e.face.meanFaceError.empty()) {
         auto mean = faces::readMeanShape(faces::modelPath());
         if (mean) {
-            e.meanFace = std::move(*mean);
+            e.face.meanFace = std::move(*mean);
         } else {
-            e.meanFaceError = mean.error().message;
+            e.face.meanFaceError = mean.error().message;
         }
     }
-    return e.meanFace ? &*e.meanFace : nullptr;
+    return e.face.meanFace ? &*e.face.meanFace : nullptr;
 }
 
 /// The image whose face the sliders exaggerate: the shown one when it has landmarks, else the first that has.
@@ -123,16 +123,16 @@ bool exaggerateFace(Editor& e, double factor, std::map<std::string, double> regi
     const std::vector<Vec2>* mean = meanFace(e);
     const ProjectImage* image = faceImage(e);
     if (mean == nullptr || image == nullptr) {
-        showError(e, mean == nullptr ? "Exaggerate: " + e.meanFaceError
+        showError(e, mean == nullptr ? "Exaggerate: " + e.face.meanFaceError
                                      : std::string("Exaggerate: no image has landmarks; use Face > Detect face first"));
         return false;
     }
     faces::ExaggerateOptions o;
     o.factor = factor;
     o.regions = std::move(regions);
-    o.imageId = image->id;         // a copy: the command replaces the project `image` points into
-    o.keepGroups = e.lockedGroups; // locked groups keep their targets
-    if (e.faceKeyAtPlayhead && e.doc.project().duration > 0.0) {
+    o.imageId = image->id;                // a copy: the command replaces the project `image` points into
+    o.keepGroups = e.canvas.lockedGroups; // locked groups keep their targets
+    if (e.face.keyAtPlayhead && e.doc.project().duration > 0.0) {
         o.at = e.time;
     }
     if (!runCommand(e, ExaggerateFace(*mean, o, dragId))) {
@@ -150,8 +150,8 @@ constexpr double kSliderMax = 8.0;
 
 /// A group's factor means something when its targets are nearly an exaggeration of the face: target = mean +
 /// K (source - mean) up to this fraction of the group's spread about the mean (RMS). A morph's targets, on their way
-/// to another face, are far from any K (0.29 for every group halfway from Grace Hopper to Eileen Collins, with
-/// 40-90 % residual), and a hand-dragged vertex or two stay well within it.
+/// to another face, are far from any K (ui/README.md, "Faces", gives a morph's residuals), and a hand-dragged vertex
+/// or two stay well within it.
 constexpr double kMeaningfulResidual = 0.2;
 
 /// The groups whose factor at t is an exaggeration of image `imageId`'s face, by the residual of estimateFactors'
@@ -211,7 +211,7 @@ double overallFactor(const Editor& e, const std::map<std::string, double>& facto
     double sum = 0.0;
     int n = 0;
     for (const auto& [group, k] : factors) {
-        if (!group.empty() && e.lockedGroups.count(group) == 0) {
+        if (!group.empty() && e.canvas.lockedGroups.count(group) == 0) {
             sum += k;
             ++n;
         }
@@ -223,12 +223,12 @@ double overallFactor(const Editor& e, const std::map<std::string, double>& facto
 
 void startFaceDetection(Editor& e)
 {
-    if (e.faceJob && !e.faceJob->done) {
+    if (e.face.job && !e.face.job->done) {
         e.status = "Detect face: already running";
         return;
     }
     const Project& p = e.doc.project();
-    if (p.images.empty() || !e.images || e.images->images.size() != p.images.size()) {
+    if (p.images.empty() || !e.pictures.images || e.pictures.images->images.size() != p.images.size()) {
         showError(e, "Detect face: open a portrait first (File > Open, or drop an image on the window)");
         return;
     }
@@ -237,21 +237,21 @@ void startFaceDetection(Editor& e)
         job->imageIds.push_back(p.images[i].id);
         job->imagePaths.push_back(p.images[i].path);
     }
-    job->images = e.images->images;
+    job->images = e.pictures.images->images;
     job->canvasWidth = canvasWidth(e);
     job->canvasHeight = canvasHeight(e);
     FaceDetectJob* raw = job.get();
     job->thread = std::jthread([raw] { runDetection(*raw); });
-    e.faceJob = std::move(job);
+    e.face.job = std::move(job);
     e.status = "Detecting faces...";
 }
 
 void pollFaceDetection(Editor& e)
 {
-    if (!e.faceJob || !e.faceJob->done) {
+    if (!e.face.job || !e.face.job->done) {
         return;
     }
-    std::shared_ptr<FaceDetectJob> job = std::move(e.faceJob);
+    std::shared_ptr<FaceDetectJob> job = std::move(e.face.job);
     job->thread.join();
     if (!job->error.empty()) {
         showError(e, "Detect face: " + job->error);
@@ -294,9 +294,9 @@ void pollFaceDetection(Editor& e)
                   static_cast<long long>(faceFeatures), ids.size(), ids.size() == 1 ? "" : "s", job->seconds,
                   missing.empty() ? "" : "; no face on ", missing.c_str());
     e.status = buf;
-    e.faceSectionOpen = true;
-    if (e.viewFitted && !e.fitWholeCanvas) {
-        e.fitPending = true; // the fit was the canvas for want of a face: now there is one
+    e.face.sectionOpen = true;
+    if (e.canvas.viewFitted && !e.canvas.fitWholeCanvas) {
+        e.canvas.fitPending = true; // the fit was the canvas for want of a face: now there is one
     }
     testLog(e, "face detected %zu images features %lld (was %zu features)\n", ids.size(),
             static_cast<long long>(faceFeatures), before);
@@ -304,7 +304,7 @@ void pollFaceDetection(Editor& e)
 
 bool faceDetectionRunning(const Editor& e)
 {
-    return e.faceJob && !e.faceJob->done;
+    return e.face.job && !e.face.job->done;
 }
 
 void stepExaggeration(Editor& e, double delta)
@@ -312,11 +312,11 @@ void stepExaggeration(Editor& e, double delta)
     const std::vector<Vec2>* mean = meanFace(e);
     const ProjectImage* image = faceImage(e);
     if (mean == nullptr || image == nullptr || !hasFaceFeatures(e.doc.project(), image->id)) {
-        showError(e, mean == nullptr ? "Exaggerate: " + e.meanFaceError
+        showError(e, mean == nullptr ? "Exaggerate: " + e.face.meanFaceError
                                      : std::string("Exaggerate: no face features; use Face > Detect face first"));
         return;
     }
-    e.faceSectionOpen = true; // the sliders show where the step went
+    e.face.sectionOpen = true; // the sliders show where the step went
     // From the face's factor; from 1 (the face itself) when the targets are no exaggeration of it (a morph's).
     const double now = currentExaggeration(e).value_or(1.0);
     // Steps land on multiples of 0.5, so K goes 1, 1.5, 2, ... from wherever it was, within the sliders' range.
@@ -350,7 +350,7 @@ std::optional<double> currentExaggeration(Editor& e)
     }
     const double all = overallFactor(e, factors);
     factors[""] = all;
-    if (meaningfulGroups(e.doc.project(), *mean, image->id, e.time, factors, e.lockedGroups).count("") == 0) {
+    if (meaningfulGroups(e.doc.project(), *mean, image->id, e.time, factors, e.canvas.lockedGroups).count("") == 0) {
         return std::nullopt;
     }
     return all;
@@ -365,9 +365,9 @@ void resetExaggeration(Editor& e)
 
 void drawFaceSection(Editor& e)
 {
-    ImGui::SetNextItemOpen(e.faceSectionOpen, ImGuiCond_Always);
-    e.faceSectionOpen = ImGui::CollapsingHeader("Face");
-    if (!e.faceSectionOpen) {
+    ImGui::SetNextItemOpen(e.face.sectionOpen, ImGuiCond_Always);
+    e.face.sectionOpen = ImGui::CollapsingHeader("Face");
+    if (!e.face.sectionOpen) {
         return;
     }
     const bool running = faceDetectionRunning(e);
@@ -381,7 +381,7 @@ void drawFaceSection(Editor& e)
             "Detecting again replaces the face features.");
     const std::vector<Vec2>* mean = meanFace(e);
     if (mean == nullptr) {
-        ImGui::TextWrapped("%s", e.meanFaceError.c_str());
+        ImGui::TextWrapped("%s", e.face.meanFaceError.c_str());
         return;
     }
     const ProjectImage* image = faceImage(e);
@@ -393,7 +393,7 @@ void drawFaceSection(Editor& e)
     const Project& p = e.doc.project();
     const bool animated = p.duration > 0.0;
     if (animated) {
-        ImGui::Checkbox("Key at the playhead", &e.faceKeyAtPlayhead);
+        ImGui::Checkbox("Key at the playhead", &e.face.keyAtPlayhead);
         tooltip("On: the sliders write a key at the playhead, so the clip can grow into the caricature.\n"
                 "Off: they set the face features' targets for the whole clip (their keys are replaced).");
     }
@@ -401,7 +401,8 @@ void drawFaceSection(Editor& e)
     if (!factors.empty()) {
         factors[""] = overallFactor(e, factors);
     }
-    const std::set<std::string> meaningful = meaningfulGroups(p, *mean, imageId, e.time, factors, e.lockedGroups);
+    const std::set<std::string> meaningful =
+        meaningfulGroups(p, *mean, imageId, e.time, factors, e.canvas.lockedGroups);
     if (testLogging(e)) { // the sliders' values, "-" for a group without a factor
         std::string line = "face sliders";
         for (const auto& [group, k] : factors) {
@@ -418,7 +419,7 @@ void drawFaceSection(Editor& e)
         testLogChanged(e, "face sliders", line + "\n");
     }
     ImGui::Text("Exaggeration of '%s'%s", imageId.c_str(),
-                animated && e.faceKeyAtPlayhead ? (" at " + std::to_string(e.time).substr(0, 5) + " s").c_str() : "");
+                animated && e.face.keyAtPlayhead ? (" at " + std::to_string(e.time).substr(0, 5) + " s").c_str() : "");
     tooltip("K = 1 is the face itself, 0 the average face, above 1 a caricature (target = mean + K (source - mean)).\n"
             "Ctrl+] and Ctrl+[ step it by 0.5. The sliders replace hand-made target edits of the face features;\n"
             "groups locked in the Features panel keep theirs.");
@@ -427,7 +428,7 @@ void drawFaceSection(Editor& e)
         ImGui::TextDisabled("The face features' targets here are no exaggeration of '%s' (in a morph they move "
                             "towards another face), so the sliders show no factor. Moving one sets its targets to "
                             "an exaggeration of this face%s.",
-                            imageId.c_str(), animated && e.faceKeyAtPlayhead ? ", keyed at the playhead" : "");
+                            imageId.c_str(), animated && e.face.keyAtPlayhead ? ", keyed at the playhead" : "");
         ImGui::PopTextWrapPos();
     }
     const auto slider = [&](const char* label, const std::string& group) {
@@ -459,7 +460,7 @@ void drawFaceSection(Editor& e)
     ImGui::Indent();
     for (const char* g : kGroups) {
         if (factors.count(g)) {
-            const bool locked = e.lockedGroups.count(g) > 0;
+            const bool locked = e.canvas.lockedGroups.count(g) > 0;
             ImGui::BeginDisabled(locked);
             slider(g, g);
             ImGui::EndDisabled();

@@ -17,8 +17,8 @@ void drawGroupHeader(Editor& e, const std::string& group, std::string& groupLog)
 {
     const Project& p = e.doc.project();
     ImGui::PushID(("group:" + group).c_str());
-    const bool hidden = e.hiddenGroups.count(group) > 0;
-    const bool locked = e.lockedGroups.count(group) > 0;
+    const bool hidden = e.canvas.hiddenGroups.count(group) > 0;
+    const bool locked = e.canvas.lockedGroups.count(group) > 0;
     ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
     const float width = std::max(ImGui::GetContentRegionAvail().x - 96.0f, 40.0f);
     if (ImGui::Selectable(group.empty() ? "(no group)" : group.c_str(), false, 0, ImVec2(width, 0.0f))) {
@@ -30,7 +30,7 @@ void drawGroupHeader(Editor& e, const std::string& group, std::string& groupLog)
                 e.selection.push_back(f.id);
             }
         }
-        e.selectedKey.reset();
+        e.timeline.selectedKey.reset();
     }
     ImGui::PopStyleColor();
     tooltip("Click selects the group (Ctrl+click adds it to the selection)");
@@ -38,9 +38,9 @@ void drawGroupHeader(Editor& e, const std::string& group, std::string& groupLog)
     const ImVec2 hidePos = ImGui::GetCursorScreenPos();
     if (ImGui::SmallButton(hidden ? "show" : "hide")) {
         if (hidden) {
-            e.hiddenGroups.erase(group);
+            e.canvas.hiddenGroups.erase(group);
         } else {
-            e.hiddenGroups.insert(group);
+            e.canvas.hiddenGroups.insert(group);
         }
     }
     tooltip(hidden ? "Show this group's simplices on the canvas again"
@@ -49,9 +49,9 @@ void drawGroupHeader(Editor& e, const std::string& group, std::string& groupLog)
     const ImVec2 lockPos = ImGui::GetCursorScreenPos();
     if (ImGui::SmallButton(locked ? "unlock" : "lock")) {
         if (locked) {
-            e.lockedGroups.erase(group);
+            e.canvas.lockedGroups.erase(group);
         } else {
-            e.lockedGroups.insert(group);
+            e.canvas.lockedGroups.insert(group);
         }
     }
     tooltip(locked ? "Let this group's handles be dragged and box-selected again"

@@ -85,7 +85,7 @@ void vertexEditor(Editor& e, const Feature& f, Role role, const std::string& ima
         const bool changed = ImGui::DragScalarN(label, ImGuiDataType_Double, xy, 2, 0.25f, nullptr, nullptr, "%.2f");
         const VertexMove move{VertexRef{f.id, role, imageId, static_cast<int>(v)}, Vec2(xy[0], xy[1])};
         const double t = e.time;
-        const bool autoKey = e.autoKey;
+        const bool autoKey = e.timeline.autoKey;
         numericField(e, changed, [move, t, autoKey](Editor& editor, std::uint64_t step) {
             // A value typed back to where the vertex is: no command (with auto-key it would add a key).
             if (vertexPosition(editor.doc.project(), move.ref, t) != std::optional<Vec2>(move.position)) {
@@ -148,8 +148,8 @@ void featureEditor(Editor& e, const Feature& f)
         if (f.sourceOn(shown) == nullptr) {
             const std::string label = "Place on " + shown;
             if (ImGui::Button(label.c_str())) {
-                e.placingSourceFor = f.id;
-                e.pending.clear();
+                e.canvas.placingSourceFor = f.id;
+                e.canvas.pending.clear();
             }
             tooltip("Click the feature's vertices on the image shown in the source pane (the same feature on each "
                     "face of a morph)");
@@ -160,7 +160,7 @@ void featureEditor(Editor& e, const Feature& f)
                 return;
             }
         }
-        if (e.placingSourceFor == f.id) {
+        if (e.canvas.placingSourceFor == f.id) {
             ImGui::SameLine();
             ImGui::TextDisabled("click %d vertices (Esc cancels)", vertexCount(f.kind));
         }

@@ -11,24 +11,25 @@ void drawStatusBar(Editor& e, Vec2 pos, Vec2 size)
         const Project& p = e.doc.project();
         ImGui::Text("frame %5.1f ms (ui %.1f, present %.1f) | warp %5.1f ms (field %.1f, upload %.1f, draw %.1f) | "
                     "%zu features |",
-                    e.frameMs, e.uiMs, e.presentMs, e.warpMs, e.timings.grid, e.timings.upload, e.timings.draw,
-                    p.features.size());
+                    e.frameMs, e.uiMs, e.presentMs, e.pictures.warpMs, e.pictures.timings.grid,
+                    e.pictures.timings.upload, e.pictures.timings.draw, p.features.size());
         ImGui::SameLine();
-        if (e.stats.folded > 0) {
+        if (e.pictures.stats.folded > 0) {
             // A fold is a flaw in the picture: it is not said in the grey of the timings.
             ImGui::TextColored(ImVec4(1.0f, 0.35f, 0.3f, 1.0f), "FOLDED: %lld of %lld triangles",
-                               static_cast<long long>(e.stats.folded), static_cast<long long>(e.stats.triangles));
+                               static_cast<long long>(e.pictures.stats.folded),
+                               static_cast<long long>(e.pictures.stats.triangles));
             tooltip("Parts of the picture are folded over (ringed in red in the result pane): lower the exaggeration "
                     "there, widen the kernel (mu), or add a pair that holds the region");
         } else {
-            ImGui::Text("no folds (%lld triangles)", static_cast<long long>(e.stats.triangles));
+            ImGui::Text("no folds (%lld triangles)", static_cast<long long>(e.pictures.stats.triangles));
         }
         ImGui::SameLine();
-        ImGui::Text("| zoom %.0f%%%s", 100.0 * e.view.zoom, e.doc.dirty() ? " | modified" : "");
-        if (!e.mirrored.empty()) {
+        ImGui::Text("| zoom %.0f%%%s", 100.0 * e.canvas.view.zoom, e.doc.dirty() ? " | modified" : "");
+        if (!e.pictures.mirrored.empty()) {
             // Named as folds are counted: these pairs have no real logarithm, so the flow leaves them out.
             std::string names;
-            for (const std::string& id : e.mirrored) {
+            for (const std::string& id : e.pictures.mirrored) {
                 names += (names.empty() ? "" : ", ") + id;
             }
             ImGui::SameLine();

@@ -67,38 +67,39 @@ void drawKeyMenu(Editor& e)
         return;
     }
     const Project& p = e.doc.project();
-    const std::string& track = e.keyMenuTrack;
-    const int k = keyIndex(p, track, e.keyMenuTime);
+    const TrackRef& track = e.timeline.keyMenuTrack;
+    const int k = keyIndex(p, track, e.timeline.keyMenuTime);
     if (k < 0) {
         ImGui::CloseCurrentPopup();
         ImGui::EndPopup();
         return;
     }
     const auto ki = static_cast<std::size_t>(k);
-    ImGui::TextDisabled("%s key at %g s", track.empty() ? "blend" : track.c_str(), e.keyMenuTime);
+    ImGui::TextDisabled("%s key at %g s", track.isBlend() ? "blend" : track.featureId().c_str(),
+                        e.timeline.keyMenuTime);
     ImGui::Separator();
-    const Interp current = track.empty()
-                               ? p.blend[ki].interp
-                               : p.features[static_cast<std::size_t>(featureIndex(p, track))].target[ki].interp;
+    const Interp current =
+        track.isBlend() ? p.blend[ki].interp
+                        : p.features[static_cast<std::size_t>(featureIndex(p, track.featureId()))].target[ki].interp;
     for (Interp i : {Interp::Linear, Interp::Smooth, Interp::Ease, Interp::Hold}) {
         if (ImGui::MenuItem(interpName(i).data(), nullptr, current == i)) {
-            runCommand(e, SetKeyInterp(track, e.keyMenuTime, i));
+            runCommand(e, SetKeyInterp(track, e.timeline.keyMenuTime, i));
         }
     }
-    if (!track.empty()) {
-        const Feature& f = p.features[static_cast<std::size_t>(featureIndex(p, track))];
+    if (!track.isBlend()) {
+        const Feature& f = p.features[static_cast<std::size_t>(featureIndex(p, track.featureId()))];
         const GeometryKey& key = f.target[ki];
         ImGui::Separator();
         if (ImGui::MenuItem("vertex motion", nullptr, key.motion == Motion::Vertex)) {
-            runCommand(e, SetKeyMotion(track, e.keyMenuTime, Motion::Vertex, key.spin));
+            runCommand(e, SetKeyMotion(track.featureId(), e.timeline.keyMenuTime, Motion::Vertex, key.spin));
         }
         if (ImGui::MenuItem("rigid motion", nullptr, key.motion == Motion::Rigid, f.kind != SimplexKind::Point)) {
-            runCommand(e, SetKeyMotion(track, e.keyMenuTime, Motion::Rigid, key.spin));
+            runCommand(e, SetKeyMotion(track.featureId(), e.timeline.keyMenuTime, Motion::Rigid, key.spin));
         }
         int spin = key.spin;
         ImGui::SetNextItemWidth(100.0f);
         if (ImGui::InputInt("spin (turns)", &spin) && spin != key.spin) {
-            runCommand(e, SetKeyMotion(track, e.keyMenuTime, key.motion, spin));
+            runCommand(e, SetKeyMotion(track.featureId(), e.timeline.keyMenuTime, key.motion, spin));
         }
         tooltip("Extra whole turns of a rigid segment arriving at this key");
     } else {
@@ -113,30 +114,30 @@ void drawKeyMenu(Editor& e)
                 changed = true;
             }
             if (ImGui::IsItemActivated()) {
-                e.timelineFieldDragId = e.history.newDragId();
+                e.timeline.fieldDragId = e.history.newDragId();
             }
             if (ImGui::IsItemDeactivated()) {
                 e.history.endDrag();
             }
         }
         if (changed) {
-            runCommand(e, SetBlendWeights(e.keyMenuTime, weights, e.timelineFieldDragId));
+            runCommand(e, SetBlendWeights(e.timeline.keyMenuTime, weights, e.timeline.fieldDragId));
         }
     }
     ImGui::Separator();
     if (ImGui::MenuItem("Copy key", "Ctrl+C")) {
-        e.selectedKey = std::make_pair(track, e.keyMenuTime);
+        e.timeline.selectedKey = std::make_pair(track, e.timeline.keyMenuTime);
         copySelectedKey(e);
     }
     if (ImGui::MenuItem("Delete key", "Del")) {
-        runCommand(e, DeleteKey(track, e.keyMenuTime));
-        e.selectedKey.reset();
+        runCommand(e, DeleteKey(track, e.timeline.keyMenuTime));
+        e.timeline.selectedKey.reset();
     }
     ImGui::EndPopup();
 }
 
 /// One track row's keys: diamonds with their click, drag and right-click.
-void drawKeys(Editor& e, const std::string& track, const Axis& axis, float y, bool& menuRequested)
+void drawKeys(Editor& e, const TrackRef& track, const Axis& axis, float y, bool& menuRequested)
 {
     const Project& p = e.doc.project();
     ImDrawList* dl = ImGui::GetWindowDrawList();
@@ -149,32 +150,32 @@ void drawKeys(Editor& e, const std::string& track, const Axis& axis, float y, bo
         ImGui::InvisibleButton("##key", ImVec2(2.0f * kDiamond + 2.0f, 2.0f * kDiamond + 2.0f));
         const bool hovered = ImGui::IsItemHovered();
         if (ImGui::IsItemActivated()) {
-            if (track != kBlendTrack) {
-                selectOnly(e, track); // a key's feature is selected with it, so Ctrl+V pastes back onto it
+            if (!track.isBlend()) {
+                selectOnly(e, track.featureId()); // a key's feature is selected with it, so Ctrl+V pastes back onto it
             }
-            e.selectedKey = std::make_pair(track, t); // after selectOnly, which clears it
-            e.keyDragTrack = track;
-            e.keyDragTime = t;
-            e.keyDragId = e.history.newDragId();
+            e.timeline.selectedKey = std::make_pair(track, t); // after selectOnly, which clears it
+            e.timeline.keyDragTrack = track;
+            e.timeline.keyDragTime = t;
+            e.timeline.keyDragId = e.history.newDragId();
         }
-        if (ImGui::IsItemActive() && e.keyDragId != 0 && e.keyDragTrack == track &&
+        if (ImGui::IsItemActive() && e.timeline.keyDragId != 0 && e.timeline.keyDragTrack == track &&
             ImGui::IsMouseDragging(ImGuiMouseButton_Left, 2.0f)) {
             const double want = snapToFrame(p, axis.t(ImGui::GetIO().MousePos.x));
-            const double to = clampKeyTime(p, track, e.keyDragTime, want);
-            if (std::abs(to - e.keyDragTime) > kKeyTimeTolerance &&
-                runCommand(e, MoveKey(track, e.keyDragTime, to, e.keyDragId))) {
-                e.keyDragTime = to;
-                e.selectedKey = std::make_pair(track, to);
+            const double to = clampKeyTime(p, track, e.timeline.keyDragTime, want);
+            if (std::abs(to - e.timeline.keyDragTime) > kKeyTimeTolerance &&
+                runCommand(e, MoveKey(track, e.timeline.keyDragTime, to, e.timeline.keyDragId))) {
+                e.timeline.keyDragTime = to;
+                e.timeline.selectedKey = std::make_pair(track, to);
             }
         }
         if (ImGui::IsItemDeactivated()) {
             e.history.endDrag();
-            e.keyDragId = 0;
+            e.timeline.keyDragId = 0;
         }
         if (ImGui::IsItemClicked(ImGuiMouseButton_Right)) {
-            e.selectedKey = std::make_pair(track, t);
-            e.keyMenuTrack = track;
-            e.keyMenuTime = t;
+            e.timeline.selectedKey = std::make_pair(track, t);
+            e.timeline.keyMenuTrack = track;
+            e.timeline.keyMenuTime = t;
             menuRequested = true;
         }
         if (hovered) {
@@ -182,8 +183,8 @@ void drawKeys(Editor& e, const std::string& track, const Axis& axis, float y, bo
                               static_cast<long long>(std::llround(t * p.fps)));
         }
         ImGui::PopID();
-        const bool selected =
-            e.selectedKey && e.selectedKey->first == track && std::abs(e.selectedKey->second - t) <= kKeyTimeTolerance;
+        const bool selected = e.timeline.selectedKey && e.timeline.selectedKey->first == track &&
+                              std::abs(e.timeline.selectedKey->second - t) <= kKeyTimeTolerance;
         const ImU32 fill = selected  ? IM_COL32(255, 200, 40, 255)
                            : hovered ? IM_COL32(230, 230, 230, 255)
                                      : IM_COL32(170, 170, 190, 255);
@@ -201,13 +202,13 @@ void drawKeys(Editor& e, const std::string& track, const Axis& axis, float y, bo
 void drawCurves(Editor& e, const Axis& axis, ImVec2 origin, ImVec2 size)
 {
     const Project& p = e.doc.project();
-    if (!e.curveProject || *e.curveProject != p || e.curveSelection != e.selection) {
+    if (!e.timeline.curveProject || *e.timeline.curveProject != p || e.timeline.curveSelection != e.selection) {
         const int samples = std::clamp(static_cast<int>(axis.width / 3.0f), 2, 600);
-        e.curves = timelineCurves(p, e.selection, samples);
-        e.curveProject = p;
-        e.curveSelection = e.selection;
+        e.timeline.curves = timelineCurves(p, e.selection, samples);
+        e.timeline.curveProject = p;
+        e.timeline.curveSelection = e.selection;
     }
-    const TimelineCurves& c = e.curves;
+    const TimelineCurves& c = e.timeline.curves;
     ImDrawList* dl = ImGui::GetWindowDrawList();
     const float gap = 6.0f;
     const float laneHeight = std::max((size.y - gap) * 0.5f, 20.0f);
@@ -278,17 +279,17 @@ void seekFrame(Editor& e, std::int64_t k)
     const Project& p = e.doc.project();
     const std::int64_t n = std::max<std::int64_t>(p.frameCount(), 1);
     e.time = p.frameTime(std::clamp<std::int64_t>(k, 0, n - 1));
-    if (e.playing) {
-        e.playOrigin = e.time;
-        e.playStartSeconds = wallSeconds();
+    if (e.timeline.playing) {
+        e.timeline.playOrigin = e.time;
+        e.timeline.playStartSeconds = wallSeconds();
     }
 }
 
 void togglePlay(Editor& e)
 {
     const Project& p = e.doc.project();
-    if (e.playing) {
-        e.playing = false;
+    if (e.timeline.playing) {
+        e.timeline.playing = false;
         return;
     }
     if (p.duration <= 0.0) {
@@ -298,29 +299,29 @@ void togglePlay(Editor& e)
     if (currentFrame(e) >= p.frameCount() - 1) {
         e.time = 0.0; // at the end: play from the start
     }
-    e.playing = true;
-    e.playOrigin = e.time;
-    e.playStartSeconds = wallSeconds();
+    e.timeline.playing = true;
+    e.timeline.playOrigin = e.time;
+    e.timeline.playStartSeconds = wallSeconds();
 }
 
 void updatePlayback(Editor& e)
 {
-    if (!e.playing) {
+    if (!e.timeline.playing) {
         return;
     }
     const Project& p = e.doc.project();
     if (!(p.duration > 0.0) || !(p.fps > 0.0)) {
-        e.playing = false;
+        e.timeline.playing = false;
         return;
     }
     // The playhead is where the wall clock says: a slow frame skips frames, it never slows the clip.
-    double t = e.playOrigin + (wallSeconds() - e.playStartSeconds);
+    double t = e.timeline.playOrigin + (wallSeconds() - e.timeline.playStartSeconds);
     const double period = p.duration + 1.0 / p.fps; // the last frame is shown for one frame too
     if (t >= period) {
-        if (e.loop) {
+        if (e.timeline.loop) {
             t = std::fmod(t, period);
         } else {
-            e.playing = false;
+            e.timeline.playing = false;
             e.time = p.duration;
             return;
         }
@@ -346,11 +347,11 @@ void keySelection(Editor& e)
 
 bool deleteSelectedKey(Editor& e)
 {
-    if (!e.selectedKey) {
+    if (!e.timeline.selectedKey) {
         return false;
     }
-    const auto [track, t] = *e.selectedKey;
-    e.selectedKey.reset();
+    const auto [track, t] = *e.timeline.selectedKey;
+    e.timeline.selectedKey.reset();
     if (keyIndex(e.doc.project(), track, t) < 0) {
         return false;
     }
@@ -360,30 +361,30 @@ bool deleteSelectedKey(Editor& e)
 
 bool copySelectedKey(Editor& e)
 {
-    if (!e.selectedKey) {
+    if (!e.timeline.selectedKey) {
         return false;
     }
-    const auto& [track, t] = *e.selectedKey;
-    e.keyClip = copyKey(e.doc.project(), track, t);
-    if (!e.keyClip) {
+    const auto& [track, t] = *e.timeline.selectedKey;
+    e.timeline.keyClip = copyKey(e.doc.project(), track, t);
+    if (!e.timeline.keyClip) {
         return false;
     }
     char buf[256];
     std::snprintf(buf, sizeof buf, "Copied the key of %s at %.3f s (Ctrl+V pastes it at the playhead)",
-                  track.empty() ? "the blend" : ("\"" + track + "\"").c_str(), t);
+                  track.isBlend() ? "the blend" : ("\"" + track.featureId() + "\"").c_str(), t);
     e.status = buf;
-    testLog(e, "copied key %s %.6f\n", track.empty() ? "(blend)" : track.c_str(), t);
+    testLog(e, "copied key %s %.6f\n", track.isBlend() ? "(blend)" : track.featureId().c_str(), t);
     return true;
 }
 
 void pasteKey(Editor& e)
 {
-    if (!e.keyClip) {
+    if (!e.timeline.keyClip) {
         e.status = "Nothing to paste: select a key and Ctrl+C first";
         return;
     }
-    std::vector<std::string> tracks;
-    if (e.keyClip->blend) {
+    std::vector<TrackRef> tracks;
+    if (e.timeline.keyClip->blend) {
         tracks.push_back(kBlendTrack);
     } else {
         for (const std::string& id : e.selection) {
@@ -392,17 +393,17 @@ void pasteKey(Editor& e)
             }
         }
         if (tracks.empty()) {
-            tracks.push_back(e.keyClip->track);
+            tracks.push_back(e.timeline.keyClip->track);
         }
     }
     const std::uint64_t step = e.history.newDragId();
     int pasted = 0;
-    for (const std::string& track : tracks) {
-        pasted += runCommand(e, PasteKey(track, e.time, *e.keyClip, step)) ? 1 : 0;
+    for (const TrackRef& track : tracks) {
+        pasted += runCommand(e, PasteKey(track, e.time, *e.timeline.keyClip, step)) ? 1 : 0;
     }
     e.history.endDrag();
     if (pasted > 0) {
-        e.selectedKey = std::make_pair(tracks.front(), e.time);
+        e.timeline.selectedKey = std::make_pair(tracks.front(), e.time);
         char buf[128];
         std::snprintf(buf, sizeof buf, "Pasted the key on %d track%s at %.3f s", pasted, pasted == 1 ? "" : "s",
                       e.time);
@@ -417,7 +418,7 @@ namespace {
 void drawTransport(Editor& e)
 {
     const Project& p = e.doc.project();
-    if (ImGui::Button(e.playing ? "Pause" : "Play", ImVec2(60.0f, 0.0f))) {
+    if (ImGui::Button(e.timeline.playing ? "Pause" : "Play", ImVec2(60.0f, 0.0f))) {
         togglePlay(e);
     }
     tooltip("Play / pause at the project's fps (Enter)");
@@ -432,15 +433,15 @@ void drawTransport(Editor& e)
     }
     tooltip("Last frame (End)");
     ImGui::SameLine();
-    ImGui::Checkbox("loop", &e.loop);
+    ImGui::Checkbox("loop", &e.timeline.loop);
     ImGui::SameLine();
-    ImGui::Checkbox("auto-key", &e.autoKey);
+    ImGui::Checkbox("auto-key", &e.timeline.autoKey);
     tooltip("On: moving a target at a time without a key adds a key there. Off: the move edits the key in "
             "effect");
     ImGui::SameLine();
-    ImGui::Checkbox("onion skin", &e.onionSkin);
+    ImGui::Checkbox("onion skin", &e.timeline.onionSkin);
     ImGui::SameLine();
-    ImGui::Checkbox("curves", &e.showCurves);
+    ImGui::Checkbox("curves", &e.timeline.showCurves);
     tooltip("Show the warp and the dissolve as curves over time instead of the key tracks (C)");
     tooltip("Draw each feature's previous (green) and next (red) key faintly in the result pane (O)");
     ImGui::SameLine();
@@ -504,31 +505,31 @@ std::pair<ImVec2, ImVec2> drawRuler(Editor& e, const Axis& axis, ImVec2 origin)
     ImGui::InvisibleButton("##ruler", ImVec2(r1.x - r0.x, kRulerHeight));
     tooltip("Click or drag to scrub");
     if (ImGui::IsItemActive()) {
-        e.scrubbing = true;
+        e.timeline.scrubbing = true;
         const double t = snapToFrame(q, axis.t(ImGui::GetIO().MousePos.x));
         seekFrame(e, static_cast<std::int64_t>(std::llround(t * q.fps)));
     } else {
-        e.scrubbing = false;
+        e.timeline.scrubbing = false;
     }
     return {r0, r1};
 }
 
 /// One track's row at height y: its name (click selects the feature), its keys, and its lane (a double-click adds
 /// a key, a click deselects the key).
-void drawTrackRow(Editor& e, const std::string& track, std::size_t row, const Axis& axis, ImVec2 c0, float y,
-                  float width, bool& menuRequested)
+void drawTrackRow(Editor& e, const TrackRef& track, std::size_t row, const Axis& axis, ImVec2 c0, float y, float width,
+                  bool& menuRequested)
 {
     ImDrawList* cdl = ImGui::GetWindowDrawList();
-    const bool selected = !track.empty() && isSelected(e, track);
+    const bool selected = !track.isBlend() && isSelected(e, track.featureId());
     const ImU32 bg =
         selected ? IM_COL32(60, 70, 95, 255) : (row % 2 == 0 ? IM_COL32(36, 36, 40, 255) : IM_COL32(42, 42, 46, 255));
     cdl->AddRectFilled(ImVec2(c0.x, y), ImVec2(c0.x + width, y + kRowHeight), bg);
     ImGui::SetCursorScreenPos(ImVec2(c0.x + 4.0f, y + 1.0f));
     ImGui::PushID(static_cast<int>(row));
-    if (ImGui::Selectable(track.empty() ? "(blend)" : track.c_str(), selected, 0,
+    if (ImGui::Selectable(track.isBlend() ? "(blend)" : track.featureId().c_str(), selected, 0,
                           ImVec2(kNamesWidth - 8.0f, kRowHeight - 2.0f)) &&
-        !track.empty()) {
-        selectOnly(e, track);
+        !track.isBlend()) {
+        selectOnly(e, track.featureId());
     }
     // The keys first, so that they take the mouse before the lane under them.
     drawKeys(e, track, axis, y, menuRequested);
@@ -538,10 +539,10 @@ void drawTrackRow(Editor& e, const std::string& track, std::size_t row, const Ax
     if (ImGui::IsItemHovered() && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) {
         const double t = snapToFrame(e.doc.project(), axis.t(ImGui::GetIO().MousePos.x));
         if (keyIndex(e.doc.project(), track, t) < 0 && runCommand(e, AddKey(track, t))) {
-            e.selectedKey = std::make_pair(track, t);
+            e.timeline.selectedKey = std::make_pair(track, t);
         }
     } else if (ImGui::IsItemClicked(ImGuiMouseButton_Left)) {
-        e.selectedKey.reset();
+        e.timeline.selectedKey.reset();
     }
     ImGui::PopID();
 }
@@ -555,7 +556,7 @@ void drawTracks(Editor& e, const Axis& axis, ImVec2 childSize)
     if (ImGui::BeginChild("##tracks", childSize, false)) {
         ImDrawList* cdl = ImGui::GetWindowDrawList();
         const ImVec2 c0 = ImGui::GetCursorScreenPos();
-        std::vector<std::string> tracks;
+        std::vector<TrackRef> tracks;
         if (q.images.size() > 1 || !q.blend.empty()) {
             tracks.push_back(kBlendTrack);
         }
@@ -607,7 +608,7 @@ void drawTimelinePanel(Editor& e, Vec2 pos, Vec2 size)
         const ImVec2 rowsOrigin(origin.x, origin.y + kRulerHeight + 2.0f);
         ImGui::SetCursorScreenPos(rowsOrigin);
         const ImVec2 childSize(avail, std::max(ImGui::GetContentRegionAvail().y, kRowHeight));
-        if (e.showCurves) {
+        if (e.timeline.showCurves) {
             drawCurves(e, axis, rowsOrigin, childSize);
         } else {
             drawTracks(e, axis, childSize);

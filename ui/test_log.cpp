@@ -59,8 +59,9 @@ void logFrame(Editor& e)
     // The panes' screen rectangles, for tests that click on canvas points.
     char line[512];
     std::snprintf(line, sizeof line, "view source %.3f %.3f %.6f %.6f %.9f\nview result %.3f %.3f %.6f %.6f %.9f\n",
-                  e.sourcePaneMin.x, e.sourcePaneMin.y, e.view.offset.x, e.view.offset.y, e.view.zoom,
-                  e.resultPaneMin.x, e.resultPaneMin.y, e.view.offset.x, e.view.offset.y, e.view.zoom);
+                  e.canvas.sourcePaneMin.x, e.canvas.sourcePaneMin.y, e.canvas.view.offset.x, e.canvas.view.offset.y,
+                  e.canvas.view.zoom, e.canvas.resultPaneMin.x, e.canvas.resultPaneMin.y, e.canvas.view.offset.x,
+                  e.canvas.view.offset.y, e.canvas.view.zoom);
     testLogChanged(e, "#view", line);
     std::string selection;
     for (const std::string& id : e.selection) {
@@ -68,14 +69,14 @@ void logFrame(Editor& e)
     }
     std::snprintf(line, sizeof line, "history undo %zu redo %zu\n", e.history.undoCount(), e.history.redoCount());
     testLogChanged(e, "#history", line);
-    std::snprintf(line, sizeof line, "folds %lld\n", static_cast<long long>(e.stats.folded));
+    std::snprintf(line, sizeof line, "folds %lld\n", static_cast<long long>(e.pictures.stats.folded));
     testLogChanged(e, "#folds", line);
     testLogChanged(e, "#selection", "selection " + (selection.empty() ? std::string("-") : selection) + "\n");
-    testLogChanged(e, "#handles", std::string("handles ") + (e.showHandles ? "on" : "off") + "\n");
-    if (e.time != e.loggedTime) {
-        e.loggedTime = e.time;
+    testLogChanged(e, "#handles", std::string("handles ") + (e.canvas.showHandles ? "on" : "off") + "\n");
+    if (e.time != e.timeline.loggedTime) {
+        e.timeline.loggedTime = e.time;
         testLog(e, "time %.6f frame %lld%s\n", e.time, static_cast<long long>(currentFrame(e)),
-                e.playing ? " playing" : "");
+                e.timeline.playing ? " playing" : "");
     }
 }
 

@@ -15,34 +15,24 @@ namespace simplicia::ui {
 
 namespace {
 
-bool isBlend(const std::string& track)
-{
-    return track.empty();
-}
-
 /// The times of the track's keys, or an error naming the unknown track.
-Expected<std::vector<double>> trackTimes(const Project& project, const std::string& track)
+Expected<std::vector<double>> trackTimes(const Project& project, const TrackRef& track)
 {
     std::vector<double> out;
-    if (isBlend(track)) {
+    if (track.isBlend()) {
         for (const BlendKey& k : project.blend) {
             out.push_back(k.t);
         }
         return out;
     }
-    const int i = featureIndex(project, track);
+    const int i = featureIndex(project, track.featureId());
     if (i < 0) {
-        return fail("no feature \"" + track + "\"");
+        return fail("no feature \"" + track.featureId() + "\"");
     }
     for (const GeometryKey& k : project.features[static_cast<std::size_t>(i)].target) {
         out.push_back(k.t);
     }
     return out;
-}
-
-std::string trackName(const std::string& track)
-{
-    return isBlend(track) ? std::string("the blend track") : "feature \"" + track + "\"";
 }
 
 std::string timeText(double t)
@@ -52,7 +42,7 @@ std::string timeText(double t)
     return buf;
 }
 
-Expected<std::size_t> findKey(const Project& project, const std::string& track, double t)
+Expected<std::size_t> findKey(const Project& project, const TrackRef& track, double t)
 {
     auto times = trackTimes(project, track);
     if (!times) {
@@ -63,7 +53,7 @@ Expected<std::size_t> findKey(const Project& project, const std::string& track, 
             return i;
         }
     }
-    return fail(trackName(track) + " has no key at " + timeText(t));
+    return fail(track.describe() + " has no key at " + timeText(t));
 }
 
 bool validTime(double t)
@@ -73,19 +63,24 @@ bool validTime(double t)
 
 } // namespace
 
-std::vector<double> keyTimes(const Project& project, const std::string& track)
+std::string TrackRef::describe() const
+{
+    return m_blend ? std::string("the blend track") : "feature \"" + m_featureId + "\"";
+}
+
+std::vector<double> keyTimes(const Project& project, const TrackRef& track)
 {
     auto times = trackTimes(project, track);
     return times ? *times : std::vector<double>{};
 }
 
-int keyIndex(const Project& project, const std::string& track, double t)
+int keyIndex(const Project& project, const TrackRef& track, double t)
 {
     auto i = findKey(project, track, t);
     return i ? static_cast<int>(*i) : -1;
 }
 
-double clampKeyTime(const Project& project, const std::string& track, double from, double to)
+double clampKeyTime(const Project& project, const TrackRef& track, double from, double to)
 {
     const std::vector<double> times = keyTimes(project, track);
     const int i = keyIndex(project, track, from);
@@ -108,7 +103,7 @@ double clampKeyTime(const Project& project, const std::string& track, double fro
     return std::clamp(to, lo, hi);
 }
 
-AddKey::AddKey(std::string track, double t)
+AddKey::AddKey(TrackRef track, double t)
     : m_track(std::move(track))
     , m_t(t)
 {}
@@ -123,10 +118,10 @@ Expected<void> AddKey::apply(Project& project) const
         return fail(times.error().message);
     }
     if (keyIndex(project, m_track, m_t) >= 0) {
-        return fail(trackName(m_track) + " already has a key at " + timeText(m_t));
+        return fail(m_track.describe() + " already has a key at " + timeText(m_t));
     }
     const auto at = static_cast<std::ptrdiff_t>(std::upper_bound(times->begin(), times->end(), m_t) - times->begin());
-    if (isBlend(m_track)) {
+    if (m_track.isBlend()) {
         if (project.images.empty()) {
             return fail("a blend key needs an image");
         }
@@ -139,7 +134,7 @@ Expected<void> AddKey::apply(Project& project) const
         project.blend.insert(project.blend.begin() + at, std::move(key));
         return {};
     }
-    Feature* f = findFeature(project, m_track);
+    Feature* f = findFeature(project, m_track.featureId());
     GeometryKey key;
     key.t = m_t;
     key.points = evaluateTarget(project, *f, m_t);
@@ -147,7 +142,7 @@ Expected<void> AddKey::apply(Project& project) const
     return {};
 }
 
-std::optional<KeyClip> copyKey(const Project& project, const std::string& track, double t)
+std::optional<KeyClip> copyKey(const Project& project, const TrackRef& track, double t)
 {
     auto at = findKey(project, track, t);
     if (!at) {
@@ -155,16 +150,17 @@ std::optional<KeyClip> copyKey(const Project& project, const std::string& track,
     }
     KeyClip clip;
     clip.track = track;
-    clip.blend = isBlend(track);
+    clip.blend = track.isBlend();
     if (clip.blend) {
         clip.weights = project.blend[*at];
     } else {
-        clip.geometry = project.features[static_cast<std::size_t>(featureIndex(project, track))].target[*at];
+        clip.geometry =
+            project.features[static_cast<std::size_t>(featureIndex(project, track.featureId()))].target[*at];
     }
     return clip;
 }
 
-PasteKey::PasteKey(std::string track, double t, KeyClip clip, std::uint64_t dragId)
+PasteKey::PasteKey(TrackRef track, double t, KeyClip clip, std::uint64_t dragId)
     : DragCommand(dragId)
     , m_track(std::move(track))
     , m_t(t)
@@ -180,7 +176,7 @@ Expected<void> PasteKey::apply(Project& project) const
     if (!times) {
         return fail(times.error().message);
     }
-    if (m_clip.blend != isBlend(m_track)) {
+    if (m_clip.blend != m_track.isBlend()) {
         return fail(m_clip.blend ? "a blend key pastes onto the blend track only"
                                  : "a feature's key pastes onto a feature's track, not the blend track");
     }
@@ -196,7 +192,7 @@ Expected<void> PasteKey::apply(Project& project) const
         }
         return {};
     }
-    Feature* f = findFeature(project, m_track);
+    Feature* f = findFeature(project, m_track.featureId());
     GeometryKey key = m_clip.geometry;
     if (key.from.empty() && key.points.size() != static_cast<std::size_t>(vertexCount(f->kind))) {
         return fail("the copied key has " + std::to_string(key.points.size()) + " vertices; feature \"" + f->id +
@@ -220,7 +216,7 @@ Expected<void> PasteKey::apply(Project& project) const
     return {};
 }
 
-DeleteKey::DeleteKey(std::string track, double t)
+DeleteKey::DeleteKey(TrackRef track, double t)
     : m_track(std::move(track))
     , m_t(t)
 {}
@@ -232,16 +228,16 @@ Expected<void> DeleteKey::apply(Project& project) const
         return fail(i.error().message);
     }
     const auto at = static_cast<std::ptrdiff_t>(*i);
-    if (isBlend(m_track)) {
+    if (m_track.isBlend()) {
         project.blend.erase(project.blend.begin() + at);
     } else {
-        Feature* f = findFeature(project, m_track);
+        Feature* f = findFeature(project, m_track.featureId());
         f->target.erase(f->target.begin() + at);
     }
     return {};
 }
 
-MoveKey::MoveKey(std::string track, double from, double to, std::uint64_t dragId)
+MoveKey::MoveKey(TrackRef track, double from, double to, std::uint64_t dragId)
     : DragCommand(dragId)
     , m_track(std::move(track))
     , m_from(from)
@@ -262,15 +258,15 @@ Expected<void> MoveKey::apply(Project& project) const
     if ((k > 0 && !(times[k - 1] < m_to)) || (k + 1 < times.size() && !(m_to < times[k + 1]))) {
         return fail("a key cannot pass its neighbours (keys stay in time order)");
     }
-    if (isBlend(m_track)) {
+    if (m_track.isBlend()) {
         project.blend[k].t = m_to;
     } else {
-        findFeature(project, m_track)->target[k].t = m_to;
+        findFeature(project, m_track.featureId())->target[k].t = m_to;
     }
     return {};
 }
 
-SetKeyInterp::SetKeyInterp(std::string track, double t, Interp interp)
+SetKeyInterp::SetKeyInterp(TrackRef track, double t, Interp interp)
     : m_track(std::move(track))
     , m_t(t)
     , m_interp(interp)
@@ -282,10 +278,10 @@ Expected<void> SetKeyInterp::apply(Project& project) const
     if (!i) {
         return fail(i.error().message);
     }
-    if (isBlend(m_track)) {
+    if (m_track.isBlend()) {
         project.blend[*i].interp = m_interp;
     } else {
-        findFeature(project, m_track)->target[*i].interp = m_interp;
+        findFeature(project, m_track.featureId())->target[*i].interp = m_interp;
     }
     return {};
 }
@@ -299,10 +295,7 @@ SetKeyMotion::SetKeyMotion(std::string featureId, double t, Motion motion, int s
 
 Expected<void> SetKeyMotion::apply(Project& project) const
 {
-    if (isBlend(m_featureId)) {
-        return fail("blend keys have no motion");
-    }
-    auto i = findKey(project, m_featureId, m_t);
+    auto i = findKey(project, TrackRef(m_featureId), m_t); // a feature's key: the blend track has no motion
     if (!i) {
         return fail(i.error().message);
     }

@@ -47,11 +47,10 @@ struct GlOptions {
     int msaaSamples = 4; ///< multisampling of the warp pass; 0 or 1 is off. Clamped to what the driver has.
     FramebufferFormat format = FramebufferFormat::Rgba8;
     bool clipGrid = false; ///< build each image's adaptive grid for the whole clip (WarpCache clipWide), for exports
-    /// Cpu by default, as measured (bench/gl BM_GlFieldEval, llvmpipe on 2 cores): with the sources fixed (playing,
-    /// dragging a target) the cached CPU field costs ~8 ms a frame for 1024^2 / 50 features where the shader's
-    /// field pass costs ~100 ms (the full kernel per vertex per pair, every frame); when the sources change every
-    /// frame the two are even (the CPU lattice build dominates both); on the small animated example they are within
-    /// noise. A real GPU may well reverse this: Auto measures on the machine at hand.
+    /// Cpu by default: with the sources fixed (playing, dragging a target) the cached CPU field is a weighted sum
+    /// per vertex where the shader pays the full kernel per vertex per pair every frame, and with the sources
+    /// changing the CPU lattice build dominates both (bench/README.md, "Field in the vertex shader", on llvmpipe).
+    /// A real GPU may well reverse this: Auto measures on the machine at hand.
     FieldEval fieldEval = FieldEval::Cpu;
     /// > 0: draw on a uniform lattice of this spacing (px of the image, at least the project's) with its own field
     /// cache instead of the project's grid: the editor's preview while a handle is dragged (fewer triangles:

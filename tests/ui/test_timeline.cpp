@@ -291,7 +291,7 @@ TEST(Timeline, MotionAndInterp)
     // Rigid motion of a point is refused, as the format says.
     Document pupils(morph(), "");
     EXPECT_FALSE(history.execute(pupils, SetKeyMotion("left-pupil", 3.0, Motion::Rigid)).has_value());
-    EXPECT_FALSE(history.execute(pupils, SetKeyMotion(kBlendTrack, 3.0, Motion::Vertex)).has_value());
+    EXPECT_FALSE(history.execute(pupils, SetKeyMotion("", 3.0, Motion::Vertex)).has_value()); // no feature
     EXPECT_FALSE(history.execute(pupils, SetKeyMotion("nose", 3.0, Motion::Rigid, 2000000)).has_value());
 }
 
@@ -350,6 +350,28 @@ TEST(Timeline, WithoutAutoKeyAMoveEditsTheKeyInEffect)
     Document early(animated(), "");
     ASSERT_TRUE(history.execute(early, MoveVertices({{ref, {5.0, 6.0}}}, 0.0, 0, false)).has_value());
     EXPECT_EQ(feature(early.project(), "nose").target[0].points[0], Vec2(5.0, 6.0));
+}
+
+// A track is a feature's or the blend's, never a string that means the blend when empty: an empty feature id is a
+// feature that does not exist.
+TEST(Timeline, TrackRefNamesAFeatureTrackOrTheBlendTrack)
+{
+    EXPECT_TRUE(kBlendTrack.isBlend());
+    EXPECT_FALSE(TrackRef("nose").isBlend());
+    EXPECT_FALSE(TrackRef("").isBlend());
+    EXPECT_NE(TrackRef(""), kBlendTrack);
+    EXPECT_EQ(TrackRef("nose"), TrackRef(std::string("nose")));
+    EXPECT_EQ(kBlendTrack.describe(), "the blend track");
+    EXPECT_EQ(TrackRef("nose").describe(), "feature \"nose\"");
+
+    Document doc(morph(), "");
+    History history;
+    EXPECT_FALSE(keyTimes(doc.project(), kBlendTrack).empty());
+    EXPECT_TRUE(keyTimes(doc.project(), TrackRef("")).empty());
+    auto added = history.execute(doc, AddKey(TrackRef(""), 1.0));
+    ASSERT_FALSE(added.has_value());
+    EXPECT_NE(added.error().message.find("no feature"), std::string::npos) << added.error().message;
+    EXPECT_TRUE(history.execute(doc, AddKey(kBlendTrack, 1.0)).has_value());
 }
 
 } // namespace
