@@ -1,6 +1,6 @@
 // The Face section (Properties panel) and the Face menu's actions: "Detect face" finds the 68 landmarks of every
-// image in a background thread (dlib, about 0.5 s for the model the first time and 0.2-1 s per image) and adds
-// the editable face features (faces::addFaceFeatures) as one undo step; the exaggeration sliders set the face
+// image in a background thread (dlib: the model loads once, docs/faces.md gives the times) and adds the editable
+// face features (faces::addFaceFeatures) as one undo step; the exaggeration sliders set the face
 // features' targets to mean + K (source - mean) (faces::exaggerate), keyed at the playhead or for the whole clip.
 // The sliders show the factors the project has at the playhead (faces::estimateFactors), so undo, keys and
 // playback move them too. Without dlib (SIMPLICIA_HAVE_FACES unset) the section says how to get it.

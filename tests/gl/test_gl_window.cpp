@@ -25,15 +25,24 @@ using namespace simplicia;
         }                                                                                                              \
     } while (0)
 
+namespace {
+
+Expected<WindowContext> hiddenWindow(int width, int height)
+{
+    WindowOptions options;
+    options.width = width;
+    options.height = height;
+    options.visible = false;
+    return WindowContext::create(options);
+}
+
+} // namespace
+
 TEST(GlWindow, HiddenWindowRendersLikeTheCpuTwin)
 {
     SIMPLICIA_NEED_DISPLAY();
     test::enableGlChecks();
-    WindowOptions options;
-    options.width = 64;
-    options.height = 48;
-    options.visible = false;
-    auto window = WindowContext::create(options);
+    auto window = hiddenWindow(64, 48);
     ASSERT_TRUE(window) << window.error().message;
     std::printf("[ context  ] %s\n", window->description().c_str());
     GLint profile = 0;
@@ -69,17 +78,14 @@ TEST(GlWindow, HiddenWindowRendersLikeTheCpuTwin)
     EXPECT_EQ(window->window(), nullptr); // NOLINT(bugprone-use-after-move): empty after the move
     EXPECT_NE(moved.window(), nullptr);
 }
-// The editor's display calls (render/display.h): after a renderer's draw, the default framebuffer is bound again
-// and cleared to the colour asked for, and an opaque image is drawn with blending off.
+
+// The editor's display calls (render/display.h): with another framebuffer bound, the default one is bound again,
+// with the viewport, and cleared to the colour asked for; an opaque image is drawn with blending off.
 TEST(GlWindow, DisplayBindsAndClearsTheDefaultFramebuffer)
 {
     SIMPLICIA_NEED_DISPLAY();
     test::enableGlChecks();
-    WindowOptions options;
-    options.width = 32;
-    options.height = 24;
-    options.visible = false;
-    auto window = WindowContext::create(options);
+    auto window = hiddenWindow(32, 24);
     ASSERT_TRUE(window) << window.error().message;
     int width = 0;
     int height = 0;
