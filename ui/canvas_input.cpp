@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <utility>
 
 namespace simplicia::ui {
 
@@ -141,19 +142,16 @@ void placeVertex(Editor& e, Vec2 canvasPoint)
 void startHandleDrag(Editor& e, Pane pane, Vec2 canvasPoint)
 {
     const ImGuiIO& io = ImGui::GetIO();
-    e.canvas.drag = e.canvas.hover;
-    e.canvas.dragId = e.history.newDragId();
+    HandleDrag drag;
+    drag.handle = *e.canvas.hover;
+    drag.id = e.history.newDragId();
     const Feature& f =
-        e.doc.project()
-            .features[static_cast<std::size_t>(featureIndex(e.doc.project(), e.canvas.hover->ref.featureId))];
-    const std::vector<Vec2> verts = paneVertices(e, f, pane);
-    e.canvas.dragGrab = verts[static_cast<std::size_t>(e.canvas.hover->ref.vertex)] - canvasPoint;
-    e.canvas.dragWhole = io.KeyShift;
-    e.canvas.dragStartPoint = canvasPoint;
-    e.canvas.dragStartVertices.clear();
-    for (const Vec2& v : verts) {
-        e.canvas.dragStartVertices.push_back(v);
-    }
+        e.doc.project().features[static_cast<std::size_t>(featureIndex(e.doc.project(), drag.handle.ref.featureId))];
+    drag.startVertices = paneVertices(e, f, pane);
+    drag.grab = drag.startVertices[static_cast<std::size_t>(drag.handle.ref.vertex)] - canvasPoint;
+    drag.whole = io.KeyShift;
+    drag.startPoint = canvasPoint;
+    e.canvas.drag = std::move(drag);
     if (io.KeyCtrl) {
         if (isSelected(e, f.id)) {
             std::erase(e.selection, f.id);
@@ -168,22 +166,21 @@ void startHandleDrag(Editor& e, Pane pane, Vec2 canvasPoint)
 /// The dragged handle (or its whole simplex) to the mouse: one MoveVertices of the drag's undo step.
 void moveDraggedHandle(Editor& e, Vec2 canvasPoint)
 {
+    const HandleDrag& drag = *e.canvas.drag;
     std::vector<VertexMove> moves;
     const Placement placement = shownPlacement(e);
-    const auto toModel = [&](Vec2 c) {
-        return e.canvas.drag->ref.role == Role::Source ? placement.applyInverse(c) : c;
-    };
-    if (e.canvas.dragWhole) {
-        const Vec2 delta = canvasPoint - e.canvas.dragStartPoint;
-        for (std::size_t v = 0; v < e.canvas.dragStartVertices.size(); ++v) {
-            VertexRef ref = e.canvas.drag->ref;
+    const auto toModel = [&](Vec2 c) { return drag.handle.ref.role == Role::Source ? placement.applyInverse(c) : c; };
+    if (drag.whole) {
+        const Vec2 delta = canvasPoint - drag.startPoint;
+        for (std::size_t v = 0; v < drag.startVertices.size(); ++v) {
+            VertexRef ref = drag.handle.ref;
             ref.vertex = static_cast<int>(v);
-            moves.push_back({ref, toModel(e.canvas.dragStartVertices[v] + delta)});
+            moves.push_back({ref, toModel(drag.startVertices[v] + delta)});
         }
     } else {
-        moves.push_back({e.canvas.drag->ref, toModel(canvasPoint + e.canvas.dragGrab)});
+        moves.push_back({drag.handle.ref, toModel(canvasPoint + drag.grab)});
     }
-    runCommand(e, MoveVertices(moves, e.time, e.canvas.dragId, e.timeline.autoKey));
+    runCommand(e, MoveVertices(moves, e.time, drag.id, e.timeline.autoKey));
 }
 
 /// The box selection being dragged in this pane: drawn while the button is down; on release, the features whose
@@ -284,12 +281,12 @@ void handlePaneInput(Editor& e, Pane pane, Vec2 rectMin, bool hovered)
             }
         }
     }
-    if (e.canvas.drag && e.canvas.drag->pane == pane) {
+    if (e.canvas.drag && e.canvas.drag->handle.pane == pane) {
         if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
             if (ImGui::IsMouseDragging(ImGuiMouseButton_Left, 1.0f)) {
                 moveDraggedHandle(e, canvasPoint);
             }
-            ImGui::SetMouseCursor(e.canvas.dragWhole ? ImGuiMouseCursor_ResizeAll : ImGuiMouseCursor_Hand);
+            ImGui::SetMouseCursor(e.canvas.drag->whole ? ImGuiMouseCursor_ResizeAll : ImGuiMouseCursor_Hand);
         } else {
             e.history.endDrag();
             e.canvas.drag.reset();

@@ -75,7 +75,7 @@ void autosave(Editor& e)
     if (e.recovery.lastAutosave < 0.0) {
         e.recovery.lastAutosave = now;
     }
-    if (!e.doc.dirty() || e.canvas.drag || e.timeline.keyDragId != 0 || e.recovery.offer ||
+    if (!e.doc.dirty() || e.canvas.drag || e.timeline.keyDrag || e.recovery.offer ||
         (e.recovery.autosaved && *e.recovery.autosaved == e.doc.project()) ||
         now - e.recovery.lastAutosave < autosaveInterval()) {
         return;

@@ -36,6 +36,13 @@ struct HandleHit {
     Pane pane = Pane::Source;
 };
 
+/// A key being dragged in time.
+struct KeyDrag {
+    TrackRef track = kBlendTrack;
+    double time = 0.0;    ///< where the key is now
+    std::uint64_t id = 0; ///< the drag's undo step
+};
+
 /// The timeline (panel_timeline.cpp): playback, the selected and the copied key, a key dragged in time, the key
 /// menu and the curve view.
 struct TimelineState {
@@ -51,9 +58,7 @@ struct TimelineState {
     TimelineCurves curves;   ///< ... computed for this project and selection
     std::optional<Project> curveProject;
     std::vector<std::string> curveSelection;
-    TrackRef keyDragTrack = kBlendTrack; ///< the key being dragged in time ...
-    double keyDragTime = 0.0;            ///< ... where it is now
-    std::uint64_t keyDragId = 0;         ///< 0: no key drag
+    std::optional<KeyDrag> keyDrag;
     bool scrubbing = false;
     TrackRef keyMenuTrack = kBlendTrack; ///< the key the right-click menu edits
     double keyMenuTime = 0.0;
@@ -65,8 +70,18 @@ struct TimelineState {
     {
         playing = false;
         selectedKey.reset();
-        keyDragId = 0;
+        keyDrag.reset();
     }
+};
+
+/// A handle being dragged: which one, the drag's undo step, and where the drag started.
+struct HandleDrag {
+    HandleHit handle;
+    std::uint64_t id = 0;            ///< the drag's undo step
+    Vec2 grab{0.0};                  ///< handle position minus the mouse, in canvas pixels
+    bool whole = false;              ///< Shift+drag: the handle's whole simplex moves
+    Vec2 startPoint{0.0};            ///< canvas point where the drag started
+    std::vector<Vec2> startVertices; ///< the simplex's vertices then (image pixels for a source)
 };
 
 /// The canvas (panel_canvas.cpp, canvas_input.cpp): the view of both panes, what they show, the tools and what
@@ -93,13 +108,8 @@ struct CanvasState {
     std::vector<Vec2> pending;    ///< canvas points of the feature being placed
     std::string placingSourceFor; ///< non-empty: the clicks place this feature's source on the shown image
     std::optional<HandleHit> hover;
-    std::optional<HandleHit> drag;
-    std::uint64_t dragId = 0;
-    Vec2 dragGrab{0.0};                  ///< handle position minus the mouse, in canvas pixels
-    bool dragWhole = false;              ///< Shift+drag: the handle's whole simplex moves
-    Vec2 dragStartPoint{0.0};            ///< canvas point where a whole-simplex drag started
-    std::vector<Vec2> dragStartVertices; ///< the simplex's vertices then (image pixels for a source)
-    std::optional<Vec2> boxStart;        ///< canvas point where a box selection started
+    std::optional<HandleDrag> drag;
+    std::optional<Vec2> boxStart; ///< canvas point where a box selection started
     Pane boxPane = Pane::Source;
     bool panning = false;
 

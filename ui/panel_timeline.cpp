@@ -154,23 +154,21 @@ void drawKeys(Editor& e, const TrackRef& track, const Axis& axis, float y, bool&
                 selectOnly(e, track.featureId()); // a key's feature is selected with it, so Ctrl+V pastes back onto it
             }
             e.timeline.selectedKey = std::make_pair(track, t); // after selectOnly, which clears it
-            e.timeline.keyDragTrack = track;
-            e.timeline.keyDragTime = t;
-            e.timeline.keyDragId = e.history.newDragId();
+            e.timeline.keyDrag = KeyDrag{track, t, e.history.newDragId()};
         }
-        if (ImGui::IsItemActive() && e.timeline.keyDragId != 0 && e.timeline.keyDragTrack == track &&
+        if (ImGui::IsItemActive() && e.timeline.keyDrag && e.timeline.keyDrag->track == track &&
             ImGui::IsMouseDragging(ImGuiMouseButton_Left, 2.0f)) {
             const double want = snapToFrame(p, axis.t(ImGui::GetIO().MousePos.x));
-            const double to = clampKeyTime(p, track, e.timeline.keyDragTime, want);
-            if (std::abs(to - e.timeline.keyDragTime) > kKeyTimeTolerance &&
-                runCommand(e, MoveKey(track, e.timeline.keyDragTime, to, e.timeline.keyDragId))) {
-                e.timeline.keyDragTime = to;
+            const KeyDrag drag = *e.timeline.keyDrag;
+            const double to = clampKeyTime(p, track, drag.time, want);
+            if (std::abs(to - drag.time) > kKeyTimeTolerance && runCommand(e, MoveKey(track, drag.time, to, drag.id))) {
+                e.timeline.keyDrag->time = to;
                 e.timeline.selectedKey = std::make_pair(track, to);
             }
         }
         if (ImGui::IsItemDeactivated()) {
             e.history.endDrag();
-            e.timeline.keyDragId = 0;
+            e.timeline.keyDrag.reset();
         }
         if (ImGui::IsItemClicked(ImGuiMouseButton_Right)) {
             e.timeline.selectedKey = std::make_pair(track, t);
