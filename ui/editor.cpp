@@ -2,6 +2,7 @@
 // present) until it is closed. The actions, shortcuts, menu bar, prompts and pictures have files of their own.
 #include "ui/editor.h"
 
+#include "render/display.h"
 #include "render/window_context.h"
 #include "ui/editor_internal.h"
 #include "ui/imgui_util.h"
@@ -51,8 +52,8 @@ public:
     ~ImGuiSession()
     {
         // The renderers hold GL objects: release them while the context is current, before the window goes.
-        m_editor.resultRenderer.reset();
-        m_editor.sourceRenderer.reset();
+        m_editor.pictures.resultRenderer.reset();
+        m_editor.pictures.sourceRenderer.reset();
         m_editor.input.uninstall(m_editor.window);
         ImGui_ImplOpenGL3_Shutdown();
         ImGui_ImplGlfw_Shutdown();
@@ -70,7 +71,8 @@ private:
 void drawFrame(Editor& e)
 {
     // Undo can take an image away: keep the shown one valid before any panel indexes with it.
-    e.sourceImage = std::clamp(e.sourceImage, 0, std::max(static_cast<int>(e.doc.project().images.size()) - 1, 0));
+    e.canvas.sourceImage =
+        std::clamp(e.canvas.sourceImage, 0, std::max(static_cast<int>(e.doc.project().images.size()) - 1, 0));
     settleNumericFields(e); // before a shortcut (Ctrl+Z) acts on the history
     handleShortcuts(e);
     drawMenuBar(e);
@@ -94,29 +96,12 @@ void drawFrame(Editor& e)
     logFrame(e);
 }
 
-/// Before ImGui draws: the default framebuffer, cleared. GlRenderer::draw leaves its own framebuffer bound, and
-/// only src/render includes GL headers (STYLE.md), so the three calls are looked up through GLFW.
-/// TODO(render): a `bindDefaultFramebuffer()` (or draw() restoring the binding) in simplicia_gl would replace this.
+/// Before ImGui draws: the default framebuffer (GlRenderer::draw leaves its own bound), cleared to the window
+/// colour, since the panels draw no background of their own.
 void prepareDefaultFramebuffer(int width, int height)
 {
-    using BindFramebuffer = void (*)(unsigned target, unsigned framebuffer);
-    using Viewport = void (*)(int x, int y, int w, int h);
-    using ClearColor = void (*)(float r, float g, float b, float a);
-    using Clear = void (*)(unsigned mask);
-    constexpr unsigned kFramebuffer = 0x8D40;    // GL_FRAMEBUFFER
-    constexpr unsigned kColorBufferBit = 0x4000; // GL_COLOR_BUFFER_BIT
-    static const auto bind = reinterpret_cast<BindFramebuffer>(glfwGetProcAddress("glBindFramebuffer"));
-    static const auto viewport = reinterpret_cast<Viewport>(glfwGetProcAddress("glViewport"));
-    static const auto clearColor = reinterpret_cast<ClearColor>(glfwGetProcAddress("glClearColor"));
-    static const auto clear = reinterpret_cast<Clear>(glfwGetProcAddress("glClear"));
-    if (bind == nullptr || viewport == nullptr || clearColor == nullptr || clear == nullptr) {
-        return;
-    }
-    bind(kFramebuffer, 0);
-    viewport(0, 0, width, height);
-    const ImVec4 bg = panelBackground(ImVec4(0.12f, 0.12f, 0.13f, 1.0f)); // the panels draw no background
-    clearColor(bg.x, bg.y, bg.z, 1.0f);
-    clear(kColorBufferBit);
+    const ImVec4 bg = panelBackground(ImVec4(0.12f, 0.12f, 0.13f, 1.0f));
+    display::bindDefaultFramebuffer(width, height, bg.x, bg.y, bg.z);
 }
 
 /// "name.simplicia.json* - Simplicia": the file and whether it has unsaved changes.
@@ -148,7 +133,7 @@ void handleDrops(Editor& e)
 
 /// SIMPLICIA_FRAME_LOG=PATH: one line per frame, for bench/editor_drag.sh (tab-separated: wall ms since start,
 /// dragging 0/1, frame, pictures (field + upload + draw of the warp), ui, present, field, upload, draw, ImGui's draw
-/// within present (waited for with glFinish, only when logging), in ms; ImGui's vertex and draw-list counts).
+/// within present (waited for with display::finish, only when logging), in ms; ImGui's vertex and draw-list counts).
 class FrameLog {
 public:
     FrameLog()
@@ -184,9 +169,9 @@ public:
         }
         const ImDrawData* dd = ImGui::GetDrawData();
         std::fprintf(m_file, "%.2f\t%d\t%.2f\t%.2f\t%.2f\t%.2f\t%.2f\t%.2f\t%.2f\t%.2f\t%d\t%d\n", msSince(m_start),
-                     dragging ? 1 : 0, e.frameMs, drew ? e.warpMs : 0.0, e.uiMs, e.presentMs,
-                     drew ? e.timings.grid : 0.0, drew ? e.timings.upload : 0.0, drew ? e.timings.draw : 0.0, imguiMs,
-                     dd->TotalVtxCount, dd->CmdListsCount);
+                     dragging ? 1 : 0, e.frameMs, drew ? e.pictures.warpMs : 0.0, e.uiMs, e.presentMs,
+                     drew ? e.pictures.timings.grid : 0.0, drew ? e.pictures.timings.upload : 0.0,
+                     drew ? e.pictures.timings.draw : 0.0, imguiMs, dd->TotalVtxCount, dd->CmdListsCount);
     }
 
 private:
@@ -197,9 +182,9 @@ private:
 /// Waits for input, or polls while something moves (a drag, a pan, queued input, a capture, playback).
 void waitForEvents(Editor& e, WindowContext& window)
 {
-    if (e.drag || e.panning || !e.options.captureResult.empty() || e.input.pending()) {
+    if (e.canvas.drag || e.canvas.panning || !e.options.captureResult.empty() || e.input.pending()) {
         glfwPollEvents();
-    } else if (e.playing) {
+    } else if (e.timeline.playing) {
         glfwWaitEventsTimeout(0.25 / std::max(e.doc.project().fps, 4.0)); // wake for the next frame
     } else {
         glfwWaitEventsTimeout(0.05); // idle: do not spin a shared CPU
@@ -232,7 +217,7 @@ void buildPanels(Editor& e, WindowContext& window)
 }
 
 /// ImGui's draw into the default framebuffer and the swap. Returns ImGui's draw time when `waitForDraw` (the frame
-/// log splits present into ImGui's draw, waited for with glFinish, and the swap), else 0.
+/// log splits present into ImGui's draw, waited for with display::finish, and the swap), else 0.
 double present(WindowContext& window, Clock::time_point presentStart, bool waitForDraw)
 {
     ImGui::Render();
@@ -243,10 +228,7 @@ double present(WindowContext& window, Clock::time_point presentStart, bool waitF
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
     double imguiMs = 0.0;
     if (waitForDraw) {
-        static const auto finish = reinterpret_cast<void (*)()>(glfwGetProcAddress("glFinish"));
-        if (finish != nullptr) {
-            finish();
-        }
+        display::finish();
         imguiMs = msSince(presentStart);
     }
     window.swapBuffers();
@@ -260,7 +242,7 @@ std::optional<int> captureResultDone(Editor& e)
     if (e.options.captureResult.empty()) {
         return std::nullopt;
     }
-    if (e.images && e.renderedProject) {
+    if (e.pictures.images && e.pictures.renderedProject) {
         auto ok = writeCapture(e, e.options.captureResult);
         if (!ok) {
             std::fprintf(stderr, "simplicia: --capture-result: %s\n", ok.error().message.c_str());
@@ -289,8 +271,8 @@ int runLoop(Editor& e, WindowContext& window)
         updatePlayback(e);
         autosave(e);
         const auto frameStart = Clock::now();
-        const bool dragging = e.drag.has_value();
-        const std::uint64_t drawsBefore = e.resultDraws;
+        const bool dragging = e.canvas.drag.has_value();
+        const std::uint64_t drawsBefore = e.pictures.resultDraws;
         try {
             refreshPictures(e);
         } catch (const std::exception& ex) {
@@ -307,7 +289,7 @@ int runLoop(Editor& e, WindowContext& window)
         }
         e.presentMs = msSince(presentStart);
         e.frameMs = msSince(frameStart); // the work of one frame, without the wait for events
-        frameLog.write(e, dragging, e.resultDraws != drawsBefore, imguiMs);
+        frameLog.write(e, dragging, e.pictures.resultDraws != drawsBefore, imguiMs);
         updateTitle(e);
         if (const std::optional<int> status = captureResultDone(e)) {
             return *status;
@@ -341,8 +323,8 @@ bool openStartInputs(Editor& e)
     // A never-saved project from a session that did not end (its autosave is untitled.simplicia.json) is
     // offered when this start has no project file either.
     if (e.doc.path().empty() && options.captureResult.empty()) {
-        e.recoveryOffer = readRecovery(recoveryPath({}), {}, Project{});
-        e.recoveryPromptPending = e.recoveryOffer.has_value();
+        e.recovery.offer = readRecovery(recoveryPath({}), {}, Project{});
+        e.recovery.promptPending = e.recovery.offer.has_value();
     }
     return true;
 }
@@ -372,8 +354,8 @@ int runEditor(const EditorOptions& options)
             std::fprintf(stderr, "simplicia: edit: %s\n", (!result ? result.error() : source.error()).message.c_str());
             return 2;
         }
-        e.resultRenderer = std::move(*result);
-        e.sourceRenderer = std::move(*source);
+        e.pictures.resultRenderer = std::move(*result);
+        e.pictures.sourceRenderer = std::move(*source);
         const ImGuiSession session(e);
         if (!openStartInputs(e)) {
             return 2;

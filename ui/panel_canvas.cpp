@@ -1,12 +1,10 @@
-// The canvas: the source image with its source simplices and the live result with its target simplices, side by
-// side or one at a time; pan, zoom, tools, handle drags.
+// The canvas panel: the source image with its source simplices and the live result with its target simplices,
+// side by side or one at a time, with the toolbar, the fitted view and the overlays (grid, folds, mirror axis, the
+// feature being placed). The mouse on the panes is canvas_input.cpp.
 #include "core/track.h"
-#include "core/warp_point.h"
-#include "ui/editor_state.h"
+#include "render/display.h"
+#include "ui/canvas_internal.h"
 #include "ui/imgui_util.h"
-
-#define GLFW_INCLUDE_NONE
-#include <GLFW/glfw3.h>
 
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
@@ -21,7 +19,6 @@ namespace simplicia::ui {
 namespace {
 
 constexpr double kHandleRadius = 6.0; // screen px
-constexpr double kHitRadius = 9.0;    // screen px
 constexpr ImU32 kSourceColor = IM_COL32(80, 200, 255, 255);
 constexpr ImU32 kTargetColor = IM_COL32(255, 170, 40, 255);
 constexpr ImU32 kSelectedColor = IM_COL32(255, 255, 255, 255);
@@ -47,16 +44,10 @@ void fillAround(ImDrawList* dl, ImVec2 a, ImVec2 b, ImVec2 c0, ImVec2 c1, ImU32 
     fill(right, top, b.x, bottom);
 }
 
-/// ImGui draw callback: the next commands draw without blending (until ImDrawCallback_ResetRenderState). Looked up
-/// through GLFW, since only src/render includes GL headers (STYLE.md).
-void disableBlending(const ImDrawList*, const ImDrawCmd*)
+/// ImGui draw callback: the next commands draw without blending (until ImDrawCallback_ResetRenderState).
+void beginOpaqueImage(const ImDrawList*, const ImDrawCmd*)
 {
-    using Disable = void (*)(unsigned cap);
-    constexpr unsigned kBlend = 0x0BE2; // GL_BLEND
-    static const auto disable = reinterpret_cast<Disable>(glfwGetProcAddress("glDisable"));
-    if (disable != nullptr) {
-        disable(kBlend);
-    }
+    display::beginOpaqueImage();
 }
 
 const char* toolName(Tool t)
@@ -74,28 +65,13 @@ const char* toolName(Tool t)
     return "";
 }
 
-int toolVertexCount(Tool t)
-{
-    return t == Tool::Point ? 1 : t == Tool::Line ? 2 : t == Tool::Triangle ? 3 : 0;
-}
-
-const std::string& shownImageId(const Editor& e)
-{
-    return e.doc.project().images[static_cast<std::size_t>(shownImageIndex(e))].id;
-}
-
-Placement shownPlacement(const Editor& e)
-{
-    return e.doc.project().images[static_cast<std::size_t>(shownImageIndex(e))].placement.value_or(Placement{});
-}
-
 /// The view fitFace / fitCanvas ask for: the shown image's face (its landmarks' box with room for the forehead and
 /// the hair, carried onto the canvas), else the whole canvas; the canvas too when the face fills it anyway.
 View fittedView(const Editor& e, Vec2 paneSize)
 {
     const View canvas = fitView(paneSize, canvasWidth(e), canvasHeight(e));
     const ProjectImage& img = e.doc.project().images[static_cast<std::size_t>(shownImageIndex(e))];
-    if (e.fitWholeCanvas || img.landmarks.size() != 68) {
+    if (e.canvas.fitWholeCanvas || img.landmarks.size() != 68) {
         return canvas;
     }
     const Placement placement = img.placement.value_or(Placement{});
@@ -112,51 +88,6 @@ View fittedView(const Editor& e, Vec2 paneSize)
     const Vec2 centre(0.5 * (lo.x + hi.x), 0.5 * (lo.y + hi.y) - 0.12 * size.y);
     const View face = fitRectView(paneSize, centre - Vec2(0.5 * side), centre + Vec2(0.5 * side));
     return face.zoom > canvas.zoom ? face : canvas;
-}
-
-/// The vertices a pane shows for a feature: its source on the shown image, or its target at the editor's time.
-std::vector<Vec2> paneVertices(const Editor& e, const Feature& f, Pane pane)
-{
-    if (pane == Pane::Source) {
-        return sourceOnCanvas(e.doc.project(), f, shownImageId(e));
-    }
-    if (f.sourceOn(shownImageId(e)) == nullptr && f.source.empty()) {
-        return {};
-    }
-    return evaluateTarget(e.doc.project(), f, e.time);
-}
-
-std::optional<HandleHit> hitTest(const Editor& e, Pane pane, Vec2 rectMin, Vec2 mouse)
-{
-    std::optional<HandleHit> best;
-    double bestDist = kHitRadius;
-    const Project& p = e.doc.project();
-    // Selected features first, so that a selected handle wins over one beneath it.
-    for (int pass = 0; pass < 2; ++pass) {
-        for (const Feature& f : p.features) {
-            if (isSelected(e, f.id) != (pass == 0) || featureHidden(e, f) || featureLocked(e, f)) {
-                continue;
-            }
-            const std::vector<Vec2> verts = paneVertices(e, f, pane);
-            for (std::size_t v = 0; v < verts.size(); ++v) {
-                const double d = glm::length(e.view.toScreen(rectMin, verts[v]) - mouse);
-                if (d < bestDist) {
-                    bestDist = d;
-                    HandleHit hit;
-                    hit.pane = pane;
-                    hit.ref.featureId = f.id;
-                    hit.ref.role = pane == Pane::Source ? Role::Source : Role::Target;
-                    hit.ref.imageId = pane == Pane::Source ? shownImageId(e) : std::string();
-                    hit.ref.vertex = static_cast<int>(v);
-                    best = hit;
-                }
-            }
-        }
-        if (best) {
-            return best;
-        }
-    }
-    return best;
 }
 
 void drawSimplex(ImDrawList* dl, const std::vector<ImVec2>& pts, ImU32 color, float thickness)
@@ -207,7 +138,7 @@ void drawOnionSkin(const Editor& e, ImDrawList* dl, Vec2 rectMin)
             }
             std::vector<ImVec2> pts;
             for (const Vec2& v : keyGeometry(p, f, *key)) {
-                pts.push_back(im(e.view.toScreen(rectMin, v)));
+                pts.push_back(im(e.canvas.view.toScreen(rectMin, v)));
             }
             drawSimplex(dl, pts, color, 1.0f);
             for (const ImVec2& c : pts) {
@@ -220,7 +151,7 @@ void drawOnionSkin(const Editor& e, ImDrawList* dl, Vec2 rectMin)
 void drawFeatures(Editor& e, ImDrawList* dl, Pane pane, Vec2 rectMin)
 {
     const Project& p = e.doc.project();
-    if (pane == Pane::Result && e.onionSkin) {
+    if (pane == Pane::Result && e.timeline.onionSkin) {
         drawOnionSkin(e, dl, rectMin);
     }
     for (const Feature& f : p.features) {
@@ -239,237 +170,18 @@ void drawFeatures(Editor& e, ImDrawList* dl, Pane pane, Vec2 rectMin)
         const ImU32 color = selected ? kSelectedColor : base;
         std::vector<ImVec2> pts;
         for (const Vec2& v : verts) {
-            pts.push_back(im(e.view.toScreen(rectMin, v)));
+            pts.push_back(im(e.canvas.view.toScreen(rectMin, v)));
         }
         drawSimplex(dl, pts, color, selected ? 2.5f : 1.5f);
         for (std::size_t v = 0; v < pts.size(); ++v) {
-            const bool hovered = e.hover && e.hover->pane == pane && e.hover->ref.featureId == f.id &&
-                                 e.hover->ref.vertex == static_cast<int>(v);
+            const bool hovered = e.canvas.hover && e.canvas.hover->pane == pane &&
+                                 e.canvas.hover->ref.featureId == f.id &&
+                                 e.canvas.hover->ref.vertex == static_cast<int>(v);
             drawHandle(dl, pts[v], pane, selected ? kSelectedColor : base, hovered);
         }
-        if (selected || (e.hover && e.hover->ref.featureId == f.id)) {
+        if (selected || (e.canvas.hover && e.canvas.hover->ref.featureId == f.id)) {
             dl->AddText(ImVec2(pts[0].x + 9.0f, pts[0].y - 18.0f), color, f.id.c_str());
         }
-    }
-}
-
-/// The clicks of "Place on image": the selected feature's source on the shown image (a morph's second face).
-void placeSourceVertex(Editor& e, Vec2 canvasPoint)
-{
-    const int index = featureIndex(e.doc.project(), e.placingSourceFor);
-    if (index < 0) {
-        e.placingSourceFor.clear();
-        e.pending.clear();
-        return;
-    }
-    e.pending.push_back(canvasPoint);
-    const SimplexKind kind = e.doc.project().features[static_cast<std::size_t>(index)].kind;
-    if (static_cast<int>(e.pending.size()) < vertexCount(kind)) {
-        return;
-    }
-    const Placement placement = shownPlacement(e);
-    std::vector<Vec2> source;
-    for (const Vec2& c : e.pending) {
-        source.push_back(placement.applyInverse(c));
-    }
-    const std::string id = e.placingSourceFor;
-    e.pending.clear();
-    e.placingSourceFor.clear();
-    if (runCommand(e, SetSource(id, shownImageId(e), source))) {
-        e.status = "placed " + id + " on " + shownImageId(e);
-    }
-}
-
-void placeVertex(Editor& e, Vec2 canvasPoint)
-{
-    if (!e.placingSourceFor.empty()) {
-        placeSourceVertex(e, canvasPoint);
-        return;
-    }
-    e.pending.push_back(canvasPoint);
-    const int n = toolVertexCount(e.tool);
-    if (static_cast<int>(e.pending.size()) < n) {
-        return;
-    }
-    Feature f;
-    f.kind = e.tool == Tool::Point  ? SimplexKind::Point
-             : e.tool == Tool::Line ? SimplexKind::Line
-                                    : SimplexKind::Triangle;
-    const Placement placement = shownPlacement(e);
-    std::vector<Vec2> source;
-    for (const Vec2& c : e.pending) {
-        source.push_back(placement.applyInverse(c));
-    }
-    f.source = {{shownImageId(e), source}};
-    // The target starts where the warp already shows the source, so that the new pair changes the picture as
-    // little as a pair can (a target equal to the source would pin that part of the face back to the photo). On an
-    // animated project it does so at the playhead and at every key time of the clip, following the warp.
-    const Project& p = e.doc.project();
-    std::vector<double> times = {e.time};
-    for (const Feature& other : p.features) {
-        for (const GeometryKey& k : other.target) {
-            times.push_back(k.t);
-        }
-    }
-    std::sort(times.begin(), times.end());
-    times.erase(std::unique(times.begin(), times.end(),
-                            [](double a, double b) { return std::abs(a - b) <= kKeyTimeTolerance; }),
-                times.end());
-    for (double t : times) {
-        GeometryKey key;
-        key.t = std::abs(t - e.time) <= kKeyTimeTolerance ? e.time : t;
-        key.points = warpPoints(p, static_cast<std::size_t>(shownImageIndex(e)), key.t, e.pending);
-        f.target.push_back(key);
-    }
-    AddFeature add(f);
-    const std::string id = add.resolvedId(p);
-    e.pending.clear();
-    if (runCommand(e, add)) {
-        selectOnly(e, id);
-        e.status =
-            "added " + id +
-            (times.size() > 1 ? " (keyed at " + std::to_string(times.size()) + " times: its target follows the warp)"
-                              : std::string());
-    }
-}
-
-/// A press on a handle: the drag starts (Shift: the whole simplex), and the feature is selected (Ctrl toggles it).
-void startHandleDrag(Editor& e, Pane pane, Vec2 canvasPoint)
-{
-    const ImGuiIO& io = ImGui::GetIO();
-    e.drag = e.hover;
-    e.dragId = e.history.newDragId();
-    const Feature& f =
-        e.doc.project().features[static_cast<std::size_t>(featureIndex(e.doc.project(), e.hover->ref.featureId))];
-    const std::vector<Vec2> verts = paneVertices(e, f, pane);
-    e.dragGrab = verts[static_cast<std::size_t>(e.hover->ref.vertex)] - canvasPoint;
-    e.dragWhole = io.KeyShift;
-    e.dragStartPoint = canvasPoint;
-    e.dragStartVertices.clear();
-    for (const Vec2& v : verts) {
-        e.dragStartVertices.push_back(v);
-    }
-    if (io.KeyCtrl) {
-        if (isSelected(e, f.id)) {
-            std::erase(e.selection, f.id);
-        } else {
-            e.selection.push_back(f.id);
-        }
-    } else if (!isSelected(e, f.id)) {
-        selectOnly(e, f.id);
-    }
-}
-
-/// The dragged handle (or its whole simplex) to the mouse: one MoveVertices of the drag's undo step.
-void moveDraggedHandle(Editor& e, Vec2 canvasPoint)
-{
-    std::vector<VertexMove> moves;
-    const Placement placement = shownPlacement(e);
-    const auto toModel = [&](Vec2 c) { return e.drag->ref.role == Role::Source ? placement.applyInverse(c) : c; };
-    if (e.dragWhole) {
-        const Vec2 delta = canvasPoint - e.dragStartPoint;
-        for (std::size_t v = 0; v < e.dragStartVertices.size(); ++v) {
-            VertexRef ref = e.drag->ref;
-            ref.vertex = static_cast<int>(v);
-            moves.push_back({ref, toModel(e.dragStartVertices[v] + delta)});
-        }
-    } else {
-        moves.push_back({e.drag->ref, toModel(canvasPoint + e.dragGrab)});
-    }
-    runCommand(e, MoveVertices(moves, e.time, e.dragId, e.autoKey));
-}
-
-/// The box selection being dragged in this pane: drawn while the button is down; on release, the features whose
-/// shown vertices are all inside join the selection.
-void updateBoxSelection(Editor& e, Pane pane, Vec2 rectMin, Vec2 canvasPoint)
-{
-    const Vec2 lo = glm::min(*e.boxStart, canvasPoint);
-    const Vec2 hi = glm::max(*e.boxStart, canvasPoint);
-    if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
-        ImDrawList* dl = ImGui::GetWindowDrawList();
-        dl->AddRectFilled(im(e.view.toScreen(rectMin, lo)), im(e.view.toScreen(rectMin, hi)),
-                          IM_COL32(120, 160, 255, 40));
-        dl->AddRect(im(e.view.toScreen(rectMin, lo)), im(e.view.toScreen(rectMin, hi)), IM_COL32(120, 160, 255, 200));
-    } else {
-        // A feature is in the box when all its vertices shown in this pane are.
-        for (const Feature& f : e.doc.project().features) {
-            if (featureHidden(e, f) || featureLocked(e, f)) {
-                continue;
-            }
-            const std::vector<Vec2> verts = paneVertices(e, f, pane);
-            bool inside = !verts.empty() && glm::length(hi - lo) * e.view.zoom > 3.0;
-            for (const Vec2& v : verts) {
-                inside = inside && v.x >= lo.x && v.x <= hi.x && v.y >= lo.y && v.y <= hi.y;
-            }
-            if (inside && !isSelected(e, f.id)) {
-                e.selection.push_back(f.id);
-            }
-        }
-        e.boxStart.reset();
-    }
-}
-
-void handlePaneInput(Editor& e, Pane pane, Vec2 rectMin, bool hovered)
-{
-    const ImGuiIO& io = ImGui::GetIO();
-    const Vec2 mouse = vec(io.MousePos);
-    const Vec2 canvasPoint = e.view.toCanvas(rectMin, mouse);
-    const bool space = ImGui::IsKeyDown(GLFW_KEY_SPACE) && !io.WantTextInput;
-
-    if (hovered && io.MouseWheel != 0.0f) {
-        e.view = zoomAbout(e.view, mouse - rectMin, std::pow(1.15, static_cast<double>(io.MouseWheel)));
-        e.viewFitted = false;
-    }
-    if (hovered && !e.drag &&
-        (ImGui::IsMouseClicked(ImGuiMouseButton_Middle) || (space && ImGui::IsMouseClicked(ImGuiMouseButton_Left)))) {
-        e.panning = true;
-    }
-    if (e.panning) {
-        return; // drawCanvasPanel moves the view once for both panes
-    }
-    if (hovered && !e.drag) {
-        auto hit = e.showHandles ? hitTest(e, pane, rectMin, mouse) : std::nullopt;
-        if (hit) {
-            e.hover = hit;
-        } else if (e.hover && e.hover->pane == pane) {
-            e.hover.reset();
-        }
-    }
-    if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left) && !space) {
-        if (e.hover && featureIndex(e.doc.project(), e.hover->ref.featureId) < 0) {
-            e.hover.reset(); // deleted since it was found
-        }
-        if (e.hover && e.hover->pane == pane && e.pending.empty() && e.placingSourceFor.empty()) {
-            startHandleDrag(e, pane, canvasPoint);
-        } else if ((e.tool != Tool::Select || !e.placingSourceFor.empty()) && pane == Pane::Source) {
-            placeVertex(e, canvasPoint);
-        } else if (e.tool != Tool::Select) {
-            e.status = "place features on the source image (left pane)";
-        } else {
-            e.boxStart = canvasPoint;
-            e.boxPane = pane;
-            if (!io.KeyCtrl) {
-                e.selection.clear();
-            }
-        }
-    }
-    if (e.drag && e.drag->pane == pane) {
-        if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
-            if (ImGui::IsMouseDragging(ImGuiMouseButton_Left, 1.0f)) {
-                moveDraggedHandle(e, canvasPoint);
-            }
-            ImGui::SetMouseCursor(e.dragWhole ? ImGuiMouseCursor_ResizeAll : ImGuiMouseCursor_Hand);
-        } else {
-            e.history.endDrag();
-            e.drag.reset();
-        }
-    } else if (hovered && e.hover && e.hover->pane == pane) {
-        ImGui::SetMouseCursor(io.KeyShift ? ImGuiMouseCursor_ResizeAll : ImGuiMouseCursor_Hand);
-    } else if (hovered && e.tool != Tool::Select && pane == Pane::Source) {
-        ImGui::SetMouseCursor(ImGuiMouseCursor_TextInput); // the I-beam is ImGui 1.86's nearest to a crosshair
-    }
-    if (e.boxStart && e.boxPane == pane) {
-        updateBoxSelection(e, pane, rectMin, canvasPoint);
     }
 }
 
@@ -484,24 +196,25 @@ void drawPane(Editor& e, Pane pane, Vec2 rectMin, Vec2 rectSize)
     const ImVec2 a = im(rectMin);
     const ImVec2 b = im(rectMin + rectSize);
     dl->PushClipRect(a, b, true);
-    const unsigned tex = !e.images              ? 0u
-                         : pane == Pane::Source ? e.sourceRenderer->canvasTexture()
-                                                : e.resultRenderer->canvasTexture();
+    const unsigned tex = !e.pictures.images     ? 0u
+                         : pane == Pane::Source ? e.pictures.sourceRenderer->canvasTexture()
+                                                : e.pictures.resultRenderer->canvasTexture();
     if (tex == 0) {
         dl->AddRectFilled(a, b, kPaneColor); // no picture (yet): the whole pane
     }
-    if (e.images) {
-        const Vec2 c0 = e.view.toScreen(rectMin, Vec2(0.0));
-        const Vec2 c1 = e.view.toScreen(rectMin, Vec2(canvasWidth(e), canvasHeight(e)));
+    if (e.pictures.images) {
+        const Vec2 c0 = e.canvas.view.toScreen(rectMin, Vec2(0.0));
+        const Vec2 c1 = e.canvas.view.toScreen(rectMin, Vec2(canvasWidth(e), canvasHeight(e)));
         if (tex != 0) {
             // Filtered for the zoom it is shown at (mipmaps when zoomed well out).
-            (pane == Pane::Source ? *e.sourceRenderer : *e.resultRenderer).prepareDisplay(e.view.zoom);
-            // llvmpipe pays for every pixel ImGui fills (a blended full-window layer costs ~7 ms at 1600x1000 on two
-            // cores), so the pane's grey goes only around the picture, and an opaque picture is drawn unblended.
+            (pane == Pane::Source ? *e.pictures.sourceRenderer : *e.pictures.resultRenderer)
+                .prepareDisplay(e.canvas.view.zoom);
+            // A software rasteriser pays for every pixel ImGui fills (bench/README.md, "Editor"), so the pane's grey
+            // goes only around the picture, and an opaque picture is drawn unblended.
             fillAround(dl, a, b, im(c0), im(c1), kPaneColor);
-            const bool opaque = e.images->canvas.background.a >= 1.0;
+            const bool opaque = e.pictures.images->canvas.background.a >= 1.0;
             if (opaque) {
-                dl->AddCallback(disableBlending, nullptr);
+                dl->AddCallback(beginOpaqueImage, nullptr);
             }
             // GL's row 0 is at the bottom: flip v.
             dl->AddImage(reinterpret_cast<ImTextureID>(static_cast<std::uintptr_t>(tex)), im(c0), im(c1),
@@ -512,26 +225,28 @@ void drawPane(Editor& e, Pane pane, Vec2 rectMin, Vec2 rectSize)
         }
         dl->AddRect(im(c0), im(c1), IM_COL32(90, 90, 90, 255));
         if (pane == Pane::Result) {
-            for (std::size_t i = 0; i + 1 < e.gridLines.size(); i += 2) {
-                dl->AddLine(im(e.view.toScreen(rectMin, e.gridLines[i])),
-                            im(e.view.toScreen(rectMin, e.gridLines[i + 1])), IM_COL32(255, 255, 255, 70));
+            for (std::size_t i = 0; i + 1 < e.pictures.gridLines.size(); i += 2) {
+                dl->AddLine(im(e.canvas.view.toScreen(rectMin, e.pictures.gridLines[i])),
+                            im(e.canvas.view.toScreen(rectMin, e.pictures.gridLines[i + 1])),
+                            IM_COL32(255, 255, 255, 70));
             }
-            for (std::size_t i = 0; i + 2 < e.foldTriangles.size(); i += 3) {
-                dl->AddTriangleFilled(im(e.view.toScreen(rectMin, e.foldTriangles[i])),
-                                      im(e.view.toScreen(rectMin, e.foldTriangles[i + 1])),
-                                      im(e.view.toScreen(rectMin, e.foldTriangles[i + 2])), IM_COL32(255, 0, 0, 170));
+            for (std::size_t i = 0; i + 2 < e.pictures.foldTriangles.size(); i += 3) {
+                dl->AddTriangleFilled(im(e.canvas.view.toScreen(rectMin, e.pictures.foldTriangles[i])),
+                                      im(e.canvas.view.toScreen(rectMin, e.pictures.foldTriangles[i + 1])),
+                                      im(e.canvas.view.toScreen(rectMin, e.pictures.foldTriangles[i + 2])),
+                                      IM_COL32(255, 0, 0, 170));
             }
             // Rings around where folds are, and a note in the corner: a fold of slivers is easy to miss.
-            const float ring = std::max(9.0f, static_cast<float>(12.0 * e.view.zoom));
-            for (const Vec2& m : e.foldMarks) {
-                const ImVec2 c = im(e.view.toScreen(rectMin, m));
+            const float ring = std::max(9.0f, static_cast<float>(12.0 * e.canvas.view.zoom));
+            for (const Vec2& m : e.pictures.foldMarks) {
+                const ImVec2 c = im(e.canvas.view.toScreen(rectMin, m));
                 dl->AddCircle(c, ring, IM_COL32(0, 0, 0, 200), 16, 4.0f);
                 dl->AddCircle(c, ring, IM_COL32(255, 40, 40, 255), 16, 2.0f);
             }
-            if (e.stats.folded > 0 && e.showFolds) {
+            if (e.pictures.stats.folded > 0 && e.canvas.showFolds) {
                 char note[96];
                 std::snprintf(note, sizeof note, "%lld folded triangles (ringed in red)",
-                              static_cast<long long>(e.stats.folded));
+                              static_cast<long long>(e.pictures.stats.folded));
                 const ImVec2 at(a.x + 8.0f, a.y + 8.0f);
                 const ImVec2 size = ImGui::CalcTextSize(note);
                 dl->AddRectFilled(ImVec2(at.x - 4.0f, at.y - 2.0f), ImVec2(at.x + size.x + 4.0f, at.y + size.y + 2.0f),
@@ -539,18 +254,18 @@ void drawPane(Editor& e, Pane pane, Vec2 rectMin, Vec2 rectSize)
                 dl->AddText(at, IM_COL32(255, 255, 255, 255), note);
             }
         }
-        if (pane == Pane::Source && e.mirrorAxis >= 0.0) {
-            const double x = e.view.toScreen(rectMin, Vec2(e.mirrorAxis, 0.0)).x;
+        if (pane == Pane::Source && e.canvas.mirrorAxis >= 0.0) {
+            const double x = e.canvas.view.toScreen(rectMin, Vec2(e.canvas.mirrorAxis, 0.0)).x;
             dl->AddLine(ImVec2(static_cast<float>(x), a.y), ImVec2(static_cast<float>(x), b.y),
                         IM_COL32(255, 80, 200, 160), 1.0f);
         }
-        if (e.showHandles) {
+        if (e.canvas.showHandles) {
             drawFeatures(e, dl, pane, rectMin);
         }
-        if (pane == Pane::Source && !e.pending.empty()) {
+        if (pane == Pane::Source && !e.canvas.pending.empty()) {
             std::vector<ImVec2> pts;
-            for (const Vec2& v : e.pending) {
-                pts.push_back(im(e.view.toScreen(rectMin, v)));
+            for (const Vec2& v : e.canvas.pending) {
+                pts.push_back(im(e.canvas.view.toScreen(rectMin, v)));
             }
             pts.push_back(ImGui::GetIO().MousePos);
             for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
@@ -583,9 +298,9 @@ void drawToolbar(Editor& e)
         if (i > 0) {
             ImGui::SameLine();
         }
-        if (ImGui::RadioButton(toolName(kTools[i]), e.tool == kTools[i])) {
-            e.tool = kTools[i];
-            e.pending.clear();
+        if (ImGui::RadioButton(toolName(kTools[i]), e.canvas.tool == kTools[i])) {
+            e.canvas.tool = kTools[i];
+            e.canvas.pending.clear();
         }
         tooltip(kTips[i]);
     }
@@ -601,10 +316,10 @@ void drawToolbar(Editor& e)
     tooltip("One canvas pixel per screen pixel (1)");
     ImGui::SameLine();
     const char* modes[] = {"Side by side", "Source", "Result"};
-    int mode = static_cast<int>(e.viewMode);
+    int mode = static_cast<int>(e.canvas.viewMode);
     ImGui::SetNextItemWidth(120.0f);
     if (ImGui::Combo("##mode", &mode, modes, 3)) {
-        e.viewMode = static_cast<ViewMode>(mode);
+        e.canvas.viewMode = static_cast<ViewMode>(mode);
     }
     tooltip("What the canvas shows (Tab)");
     const Project& p = e.doc.project();
@@ -613,8 +328,8 @@ void drawToolbar(Editor& e)
         ImGui::SetNextItemWidth(100.0f);
         if (ImGui::BeginCombo("##image", p.images[static_cast<std::size_t>(shownImageIndex(e))].id.c_str())) {
             for (std::size_t i = 0; i < p.images.size(); ++i) {
-                if (ImGui::Selectable(p.images[i].id.c_str(), static_cast<int>(i) == e.sourceImage)) {
-                    e.sourceImage = static_cast<int>(i);
+                if (ImGui::Selectable(p.images[i].id.c_str(), static_cast<int>(i) == e.canvas.sourceImage)) {
+                    e.canvas.sourceImage = static_cast<int>(i);
                 }
             }
             ImGui::EndCombo();
@@ -623,9 +338,9 @@ void drawToolbar(Editor& e)
     }
     ImGui::SameLine(0.0f, 24.0f);
     ImGui::SetNextItemWidth(90.0f);
-    double axis = e.mirrorAxis >= 0.0 ? e.mirrorAxis : 0.5 * canvasWidth(e);
+    double axis = e.canvas.mirrorAxis >= 0.0 ? e.canvas.mirrorAxis : 0.5 * canvasWidth(e);
     if (ImGui::DragScalar("mirror x", ImGuiDataType_Double, &axis, 0.5f, nullptr, nullptr, "%.1f")) {
-        e.mirrorAxis = std::max(axis, 0.0);
+        e.canvas.mirrorAxis = std::max(axis, 0.0);
     }
     tooltip("The vertical axis x = a that Mirror (Ctrl+M) reflects the selection across (shown in magenta)");
 }
@@ -634,20 +349,20 @@ void drawToolbar(Editor& e)
 
 void fitFace(Editor& e)
 {
-    e.fitPending = true;
-    e.fitWholeCanvas = false;
+    e.canvas.fitPending = true;
+    e.canvas.fitWholeCanvas = false;
 }
 
 void fitCanvas(Editor& e)
 {
-    e.fitPending = true;
-    e.fitWholeCanvas = true;
+    e.canvas.fitPending = true;
+    e.canvas.fitWholeCanvas = true;
 }
 
 void actualSize(Editor& e)
 {
-    e.view = actualSizeView(e.view, e.paneSize);
-    e.viewFitted = false;
+    e.canvas.view = actualSizeView(e.canvas.view, e.canvas.paneSize);
+    e.canvas.viewFitted = false;
 }
 
 void drawCanvasPanel(Editor& e, Vec2 pos, Vec2 size)
@@ -659,41 +374,29 @@ void drawCanvasPanel(Editor& e, Vec2 pos, Vec2 size)
         const Vec2 origin = vec(ImGui::GetCursorScreenPos());
         const Vec2 avail = vec(ImGui::GetContentRegionAvail());
         const double gap = 4.0;
-        const bool both = e.viewMode == ViewMode::SideBySide;
+        const bool both = e.canvas.viewMode == ViewMode::SideBySide;
         const Vec2 paneSize(both ? std::floor((avail.x - gap) / 2.0) : avail.x, std::max(avail.y, 50.0));
-        e.paneSize = paneSize;
-        if (e.viewFitted && paneSize != e.fittedPaneSize) {
-            e.fitPending = true; // another view mode, or a resized window: the fit follows the pane
+        e.canvas.paneSize = paneSize;
+        if (e.canvas.viewFitted && paneSize != e.canvas.fittedPaneSize) {
+            e.canvas.fitPending = true; // another view mode, or a resized window: the fit follows the pane
         }
-        if (e.fitPending && e.images) {
-            e.view = fittedView(e, paneSize);
-            e.fitPending = false;
-            e.viewFitted = true;
-            e.fittedPaneSize = paneSize;
+        if (e.canvas.fitPending && e.pictures.images) {
+            e.canvas.view = fittedView(e, paneSize);
+            e.canvas.fitPending = false;
+            e.canvas.viewFitted = true;
+            e.canvas.fittedPaneSize = paneSize;
         }
-        e.sourcePaneMin = Vec2(-1.0);
-        e.resultPaneMin = Vec2(-1.0);
-        if (both || e.viewMode == ViewMode::Source) {
-            e.sourcePaneMin = origin;
+        e.canvas.sourcePaneMin = Vec2(-1.0);
+        e.canvas.resultPaneMin = Vec2(-1.0);
+        if (both || e.canvas.viewMode == ViewMode::Source) {
+            e.canvas.sourcePaneMin = origin;
             drawPane(e, Pane::Source, origin, paneSize);
         }
-        if (both || e.viewMode == ViewMode::Result) {
-            e.resultPaneMin = origin + Vec2(both ? paneSize.x + gap : 0.0, 0.0);
-            drawPane(e, Pane::Result, e.resultPaneMin, paneSize);
+        if (both || e.canvas.viewMode == ViewMode::Result) {
+            e.canvas.resultPaneMin = origin + Vec2(both ? paneSize.x + gap : 0.0, 0.0);
+            drawPane(e, Pane::Result, e.canvas.resultPaneMin, paneSize);
         }
-        if (e.panning) {
-            if (ImGui::IsMouseDown(ImGuiMouseButton_Middle) || ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
-                e.view.offset -= vec(ImGui::GetIO().MouseDelta) / e.view.zoom;
-                e.viewFitted = false;
-                ImGui::SetMouseCursor(ImGuiMouseCursor_ResizeAll);
-            } else {
-                e.panning = false;
-            }
-        }
-        if (e.drag && !ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
-            e.history.endDrag();
-            e.drag.reset();
-        }
+        finishCanvasInput(e);
     }
     ImGui::End();
     ImGui::PopStyleVar();
