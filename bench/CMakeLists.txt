@@ -12,3 +12,9 @@ target_link_libraries(simplicia_bench_perf PRIVATE simplicia_core simplicia_warn
 
 add_executable(simplicia_bench_video_reader bench_video_reader.cpp)
 target_link_libraries(simplicia_bench_video_reader PRIVATE simplicia_video simplicia_core simplicia_warnings)
+
+if(TARGET simplicia_faces)
+    add_executable(simplicia_bench_face_tracker bench_face_tracker.cpp)
+    target_link_libraries(simplicia_bench_face_tracker PRIVATE simplicia_faces simplicia_video simplicia_core
+        simplicia_warnings)
+endif()

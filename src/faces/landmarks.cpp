@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <system_error>
@@ -145,23 +146,35 @@ const std::vector<Vec2>& LandmarkDetector::meanShape() const
     return m_impl->mean;
 }
 
-std::vector<DetectedFace> LandmarkDetector::detect(const Image& image) const
+struct GreyFrame::Impl {
+    dlib::array2d<unsigned char> grey;
+};
+
+GreyFrame::GreyFrame(const Image& image)
+    : m_impl(std::make_unique<Impl>())
 {
-    dlib::array2d<unsigned char> grey = toGrey(image);
-    std::vector<dlib::rect_detection> found;
-    m_impl->detector(grey, found);
-    if (found.empty()) {
-        // Small faces (under about 80 px): look again at twice the size.
-        dlib::array2d<unsigned char> up;
-        dlib::pyramid_up(grey, up, dlib::pyramid_down<2>());
-        m_impl->detector(up, found);
-        for (dlib::rect_detection& d : found) {
-            const dlib::rectangle& r = d.rect;
-            d.rect = dlib::rectangle(r.left() / 2, r.top() / 2, r.right() / 2, r.bottom() / 2);
-        }
-    }
-    // The HOG detector reports anything above a score of 0; weak hits (a round mission patch on a space suit
-    // scores 0.003 where faces score above 1) are dropped unless nothing else is found.
+    m_impl->grey = toGrey(image);
+}
+GreyFrame::GreyFrame(GreyFrame&&) noexcept = default;
+GreyFrame& GreyFrame::operator=(GreyFrame&&) noexcept = default;
+GreyFrame::~GreyFrame() = default;
+
+int GreyFrame::width() const
+{
+    return static_cast<int>(m_impl->grey.nc());
+}
+
+int GreyFrame::height() const
+{
+    return static_cast<int>(m_impl->grey.nr());
+}
+
+namespace {
+
+/// The HOG detector reports anything above a score of 0; weak hits (a round mission patch on a space suit
+/// scores 0.003 where faces score above 1) are dropped unless nothing else is found.
+std::vector<dlib::rectangle> confidentBoxes(const std::vector<dlib::rect_detection>& found)
+{
     double best = 0.0;
     for (const dlib::rect_detection& d : found) {
         best = std::max(best, d.detection_confidence);
@@ -172,21 +185,110 @@ std::vector<DetectedFace> LandmarkDetector::detect(const Image& image) const
             boxes.push_back(d.rect);
         }
     }
-    std::vector<DetectedFace> faces;
-    for (const dlib::rectangle& r : boxes) {
-        DetectedFace face;
-        face.box = FaceBox{static_cast<double>(r.left()), static_cast<double>(r.top()),
-                           static_cast<double>(r.right() + 1), static_cast<double>(r.bottom() + 1)};
-        const dlib::full_object_detection shape = m_impl->predictor(grey, r);
-        for (unsigned long i = 0; i < shape.num_parts(); ++i) {
-            const dlib::point& p = shape.part(i);
-            face.landmarks.emplace_back(static_cast<double>(p.x()) + 0.5, static_cast<double>(p.y()) + 0.5);
+    return boxes;
+}
+
+FaceBox toFaceBox(const dlib::rectangle& r)
+{
+    return FaceBox{static_cast<double>(r.left()), static_cast<double>(r.top()), static_cast<double>(r.right() + 1),
+                   static_cast<double>(r.bottom() + 1)};
+}
+
+dlib::rectangle toRectangle(const FaceBox& b)
+{
+    return dlib::rectangle(std::lround(b.left), std::lround(b.top), std::lround(b.right) - 1,
+                           std::lround(b.bottom) - 1);
+}
+
+std::vector<Vec2> landmarksOf(const dlib::full_object_detection& shape)
+{
+    std::vector<Vec2> out;
+    out.reserve(shape.num_parts());
+    for (unsigned long i = 0; i < shape.num_parts(); ++i) {
+        const dlib::point& p = shape.part(i);
+        out.emplace_back(static_cast<double>(p.x()) + 0.5, static_cast<double>(p.y()) + 0.5);
+    }
+    return out;
+}
+
+} // namespace
+
+std::vector<DetectedFace> LandmarkDetector::detect(const Image& image) const
+{
+    return detect(GreyFrame(image));
+}
+
+std::vector<DetectedFace> LandmarkDetector::detect(const GreyFrame& frame, bool upsample) const
+{
+    const dlib::array2d<unsigned char>& grey = frame.m_impl->grey;
+    std::vector<dlib::rect_detection> found;
+    m_impl->detector(grey, found);
+    if (found.empty() && upsample) {
+        // Small faces (under about 80 px): look again at twice the size.
+        dlib::array2d<unsigned char> up;
+        dlib::pyramid_up(grey, up, dlib::pyramid_down<2>());
+        m_impl->detector(up, found);
+        for (dlib::rect_detection& d : found) {
+            const dlib::rectangle& r = d.rect;
+            d.rect = dlib::rectangle(r.left() / 2, r.top() / 2, r.right() / 2, r.bottom() / 2);
         }
+    }
+    std::vector<DetectedFace> faces;
+    for (const dlib::rectangle& r : confidentBoxes(found)) {
+        DetectedFace face;
+        face.box = toFaceBox(r);
+        face.landmarks = landmarksOf(m_impl->predictor(grey, r));
         faces.push_back(std::move(face));
     }
     std::stable_sort(faces.begin(), faces.end(),
                      [](const DetectedFace& a, const DetectedFace& b) { return a.box.area() > b.box.area(); });
     return faces;
+}
+
+std::vector<FaceBox> LandmarkDetector::findFaces(const GreyFrame& frame, const FaceBox& region, double scale) const
+{
+    const dlib::array2d<unsigned char>& grey = frame.m_impl->grey;
+    const long left = std::clamp<long>(std::lround(region.left), 0, grey.nc());
+    const long top = std::clamp<long>(std::lround(region.top), 0, grey.nr());
+    const long right = std::clamp<long>(std::lround(region.right), 0, grey.nc());
+    const long bottom = std::clamp<long>(std::lround(region.bottom), 0, grey.nr());
+    if (right - left < 8 || bottom - top < 8) {
+        return {};
+    }
+    const dlib::rectangle crop(left, top, right - 1, bottom - 1);
+    scale = std::clamp(scale, 0.05, 1.0);
+    const long outW = std::max<long>(8, std::lround(static_cast<double>(crop.width()) * scale));
+    const long outH = std::max<long>(8, std::lround(static_cast<double>(crop.height()) * scale));
+    std::vector<dlib::rect_detection> found;
+    double sx = 1.0;
+    double sy = 1.0;
+    if (outW == static_cast<long>(crop.width()) && outH == static_cast<long>(crop.height())) {
+        dlib::array2d<unsigned char> part(outH, outW);
+        dlib::assign_image(part, dlib::sub_image(grey, crop));
+        m_impl->detector(part, found);
+    } else {
+        dlib::array2d<unsigned char> part(outH, outW);
+        dlib::resize_image(dlib::sub_image(grey, crop), part);
+        // resize_image puts the first and last output pixels on the first and last input pixels.
+        sx = static_cast<double>(crop.width() - 1) / static_cast<double>(std::max<long>(outW - 1, 1));
+        sy = static_cast<double>(crop.height() - 1) / static_cast<double>(std::max<long>(outH - 1, 1));
+        m_impl->detector(part, found);
+    }
+    std::vector<FaceBox> out;
+    for (const dlib::rectangle& r : confidentBoxes(found)) {
+        // Pixel r.left() of the search maps to frame pixel left + sx r.left(); the box's far edge is one pixel on.
+        out.push_back(FaceBox{static_cast<double>(left) + sx * static_cast<double>(r.left()),
+                              static_cast<double>(top) + sy * static_cast<double>(r.top()),
+                              static_cast<double>(left) + sx * static_cast<double>(r.right() + 1),
+                              static_cast<double>(top) + sy * static_cast<double>(r.bottom() + 1)});
+    }
+    std::stable_sort(out.begin(), out.end(), [](const FaceBox& a, const FaceBox& b) { return a.area() > b.area(); });
+    return out;
+}
+
+std::vector<Vec2> LandmarkDetector::fit(const GreyFrame& frame, const FaceBox& box) const
+{
+    return landmarksOf(m_impl->predictor(frame.m_impl->grey, toRectangle(box)));
 }
 
 Expected<FaceInFile> detectFaceInFile(const LandmarkDetector& detector, const std::filesystem::path& image,

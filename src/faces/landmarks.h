@@ -37,6 +37,24 @@ struct DetectedFace {
     std::vector<Vec2> landmarks;
 };
 
+/// A frame in the form the detector reads (8-bit luma of the premultiplied colour over black), made once per frame
+/// when it is searched and fitted several times (the face tracker).
+class GreyFrame {
+public:
+    explicit GreyFrame(const Image& image);
+    GreyFrame(GreyFrame&&) noexcept;
+    GreyFrame& operator=(GreyFrame&&) noexcept;
+    ~GreyFrame();
+
+    int width() const;
+    int height() const;
+
+private:
+    friend class LandmarkDetector;
+    struct Impl;
+    std::unique_ptr<Impl> m_impl;
+};
+
 /// dlib's mean face shape (the model's initial shape), 68 points in the unit box of a detection, read from the
 /// start of the model's stream without loading the rest. Fails with a message naming libdlib-data when the model
 /// is missing.
@@ -54,6 +72,18 @@ public:
     /// Every frontal face in the image, largest first (the image is upsampled once when none is found at 1:1).
     /// Detections with a HOG score under 0.3 are dropped unless they are all there is.
     std::vector<DetectedFace> detect(const Image& image) const;
+
+    /// The same on a converted frame; `upsample` false skips the second look at twice the size (4x the time).
+    std::vector<DetectedFace> detect(const GreyFrame& frame, bool upsample = true) const;
+
+    /// Detector boxes only (no landmarks), largest first, of the faces inside `region` (image pixels, clipped to
+    /// the frame), searched at `scale` times the frame's size (<= 1: a smaller, faster search; the detector's
+    /// window is 80 px, so a face must be over 80 / scale px wide to be found). The same confidence rule as detect.
+    std::vector<FaceBox> findFaces(const GreyFrame& frame, const FaceBox& region, double scale) const;
+
+    /// The shape predictor's 68 landmarks for a face in `box` (image pixels, rounded to whole pixels as dlib's
+    /// detector boxes are); the points are dlib's whole pixels, centres at +0.5 as detect gives them.
+    std::vector<Vec2> fit(const GreyFrame& frame, const FaceBox& box) const;
 
     /// The model's mean shape (as readMeanShape).
     const std::vector<Vec2>& meanShape() const;

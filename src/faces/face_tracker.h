@@ -1,0 +1,83 @@
+#pragma once
+// Tracking one face through footage (docs/faces.md, "Tracking footage"): frames are pushed in order, each gets the
+// face's 68 landmarks, fitted by the shape predictor in a box carried over from the previous frame, checked now
+// and then by the HOG detector around it, and filtered in time (One-Euro) to sub-pixel positions.
+// No video here: the caller decodes the frames.
+#include "core/image.h"
+#include "faces/landmarks.h"
+#include "faces/one_euro.h"
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+namespace simplicia::faces {
+
+struct TrackOptions {
+    /// The face followed: the faceIndex-th largest (0 = the largest) at the first frame where that many are found.
+    int faceIndex = 0;
+    /// The landmarks' filter. Defaults measured on synthetic footage (docs/faces.md): still points hold within
+    /// 0.1 px RMS, moving ones lag under a pixel at 8 px/frame.
+    OneEuroParams filter{0.8, 0.04, 1.0};
+    /// The detector checks the tracked face every this many frames (besides whenever a fit looks implausible).
+    int checkEvery = 10;
+    /// Consecutive checks that miss the face (while its fits still look plausible) before it counts as lost.
+    int missesToLose = 3;
+};
+
+struct TrackedFrame {
+    /// 68 points, filtered, image pixels with pixel centres at i + 0.5 (as LandmarkDetector::detect). Empty
+    /// before the face is first found; held at the last fit while it is lost.
+    std::vector<Vec2> landmarks;
+    bool found = false;      ///< the face was fitted in this frame (false: held, or not yet found)
+    bool redetected = false; ///< the HOG detector ran on this frame
+};
+
+class FaceTracker {
+public:
+    /// `detector` must outlive the tracker; `fps` is the footage's rate (> 0), the filter's sampling rate.
+    FaceTracker(const LandmarkDetector& detector, double fps, TrackOptions options = {});
+
+    /// The next frame (0, 1, 2, ...), all of the same size.
+    TrackedFrame push(const Image& frame);
+    TrackedFrame push(const GreyFrame& frame);
+
+    std::int64_t framesPushed() const { return m_frame; }
+    /// Frames where the detector ran (the expensive part), for speed reports.
+    std::int64_t detections() const { return m_detections; }
+
+private:
+    struct Similar {
+        Vec2 centre{0.0}; ///< where the mean shape's centre lands
+        double scale = 0.0;
+        double angle = 0.0; ///< radians
+    };
+    Similar pose(const std::vector<Vec2>& landmarks) const;
+    FaceBox boxFor(const std::vector<Vec2>& landmarks) const;
+    bool plausible(const std::vector<Vec2>& previous, const std::vector<Vec2>& next) const;
+    std::optional<FaceBox> match(const std::vector<FaceBox>& boxes, const FaceBox& tracked, double radius) const;
+    TrackedFrame emit(const std::vector<Vec2>* fitted, bool redetected);
+
+    const LandmarkDetector* m_detector;
+    double m_fps;
+    TrackOptions m_options;
+    std::int64_t m_frame = 0;
+    std::int64_t m_detections = 0;
+
+    bool m_tracking = false;        ///< the last frame's fit was accepted
+    bool m_everFound = false;
+    std::vector<Vec2> m_raw;        ///< the last accepted fit, unfiltered
+    FaceBox m_lastBox;              ///< the box of the last accepted fit
+    std::int64_t m_lastFound = -1;  ///< frame of the last accepted fit
+    std::int64_t m_lastCheck = -1;  ///< frame of the last detector check that found the face
+    int m_misses = 0;
+
+    std::vector<OneEuroFilter> m_filters;
+    std::vector<Vec2> m_filtered;
+};
+
+/// Gives frames before the first found one that frame's landmarks (a clip whose face appears late starts with it).
+/// False when no frame has landmarks.
+bool backFill(std::vector<TrackedFrame>& frames);
+
+} // namespace simplicia::faces

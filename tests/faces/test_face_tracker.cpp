@@ -1,0 +1,376 @@
+// The face tracker and its One-Euro filter (docs/faces.md, "Tracking footage"), on synthetic footage made in-process
+// from a portrait (tracking_footage.h), where the true landmark positions are known. Errors are RMS over the 68
+// points and the frames of the 2D distance to the truth, in pixels. Needs dlib's model, as test_faces.cpp.
+#include "faces/face_tracker.h"
+#include "faces/one_euro.h"
+#include "tracking_footage.h"
+
+#include "core/image_io.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+namespace simplicia::faces {
+namespace {
+
+const std::filesystem::path kSource = SIMPLICIA_SOURCE_DIR;
+
+const LandmarkDetector& detector()
+{
+    static auto d = LandmarkDetector::load(modelPath());
+    if (!d) {
+        ADD_FAILURE() << d.error().message;
+        std::abort();
+    }
+    return *d;
+}
+
+constexpr double kFps = 30.0;
+constexpr double kNoise = 2.0 / 255.0; // a clean camera's noise, before 8-bit quantisation
+
+/// Eileen Collins at 640x480, her face about 150 px wide (the portrait at 1.6x), a little above the middle.
+/// (dlib's landmarks on her face agree with themselves within 1 px RMS across scales and shifts; on Grace Hopper's,
+/// glasses and wrinkles, they move by 3 to 20 px with the detector's box, which would measure dlib, not tracking.)
+test::FootageMaker& subject()
+{
+    static test::FootageMaker maker(detector(), kSource / "examples", "faces/eileen_collins.jpg", 640, 480, 1.6,
+                                    Vec2(320.0, 220.0));
+    return maker;
+}
+
+struct Footage {
+    std::vector<Image> frames;
+    std::vector<std::vector<Vec2>> truth;
+};
+
+/// 2 s of the moving, talking head (60 frames), with noise.
+const Footage& movingFootage()
+{
+    static Footage f = [] {
+        Footage out;
+        for (int k = 0; k < 60; ++k) {
+            std::vector<Vec2> truth;
+            const Image clean = subject().render(test::movingPose(k / kFps), &truth);
+            out.frames.push_back(test::withNoise(clean, kNoise, static_cast<unsigned>(k + 1)));
+            out.truth.push_back(std::move(truth));
+        }
+        return out;
+    }();
+    return f;
+}
+
+/// 2 s of the still head: the same picture with fresh noise in each frame.
+const Footage& stillFootage()
+{
+    static Footage f = [] {
+        Footage out;
+        std::vector<Vec2> truth;
+        const Image clean = subject().render(test::HeadPose{}, &truth);
+        for (int k = 0; k < 60; ++k) {
+            out.frames.push_back(test::withNoise(clean, kNoise, static_cast<unsigned>(1000 + k)));
+            out.truth.push_back(truth);
+        }
+        return out;
+    }();
+    return f;
+}
+
+struct Errors {
+    double rms = 0.0;        ///< against the truth
+    double jitter = 0.0;     ///< about each point's own mean over the clip
+    int found = 0;
+    int detections = 0;
+};
+
+Errors track(const Footage& footage, TrackOptions options = {})
+{
+    FaceTracker tracker(detector(), kFps, options);
+    std::vector<std::vector<Vec2>> out;
+    Errors e;
+    for (const Image& frame : footage.frames) {
+        TrackedFrame t = tracker.push(frame);
+        e.found += t.found ? 1 : 0;
+        out.push_back(std::move(t.landmarks));
+    }
+    e.detections = static_cast<int>(tracker.detections());
+    double sum = 0.0;
+    int count = 0;
+    for (std::size_t k = 0; k < out.size(); ++k) {
+        test::addSquares(out[k], footage.truth[k], sum, count);
+    }
+    e.rms = count > 0 ? std::sqrt(sum / count) : INFINITY;
+    std::vector<Vec2> mean(static_cast<std::size_t>(kLandmarkCount), Vec2(0.0));
+    for (const auto& lm : out) {
+        for (std::size_t i = 0; i < lm.size(); ++i) {
+            mean[i] += lm[i] / static_cast<double>(out.size());
+        }
+    }
+    sum = 0.0;
+    count = 0;
+    for (const auto& lm : out) {
+        test::addSquares(lm, mean, sum, count);
+    }
+    e.jitter = count > 0 ? std::sqrt(sum / count) : INFINITY;
+    return e;
+}
+
+/// Unfiltered tracking: a cutoff so high that the filter passes its input.
+TrackOptions unfiltered()
+{
+    TrackOptions o;
+    o.filter = OneEuroParams{1e9, 0.0, 1.0};
+    return o;
+}
+
+TEST(OneEuro, FirstSamplePassesAndAStillPointStays)
+{
+    OneEuroFilter f({1.0, 0.01, 1.0}, 30.0);
+    EXPECT_EQ(f.filter(Vec2(3.25, -1.5)), Vec2(3.25, -1.5));
+    for (int i = 0; i < 10; ++i) {
+        EXPECT_NEAR(f.filter(Vec2(3.25, -1.5)).x, 3.25, 1e-12);
+    }
+}
+
+TEST(OneEuro, WithoutBetaItIsTheExponentialLowPass)
+{
+    // alpha = 1 / (1 + tau rate), tau = 1 / (2 pi fc): at fc = 1 Hz and 30 Hz, alpha = 0.17312.
+    OneEuroFilter f({1.0, 0.0, 1.0}, 30.0);
+    f.filter(Vec2(0.0));
+    const double alpha = 1.0 / (1.0 + 30.0 / (2.0 * std::numbers::pi));
+    double expect = 0.0;
+    for (int i = 0; i < 5; ++i) {
+        expect += alpha * (10.0 - expect);
+        EXPECT_NEAR(f.filter(Vec2(10.0, 0.0)).x, expect, 1e-12);
+    }
+}
+
+TEST(OneEuro, BetaCutsTheLagOfAMovingPoint)
+{
+    // A point moving at 90 px/s (3 px a frame): after a second, the lag of the plain low-pass is about
+    // speed / (2 pi fc) = 14 px; with beta = 0.05 the cutoff rises to about 5.5 Hz and the lag to under 3 px.
+    OneEuroFilter plain({1.0, 0.0, 1.0}, 30.0);
+    OneEuroFilter fast({1.0, 0.05, 1.0}, 30.0);
+    double lagPlain = 0.0;
+    double lagFast = 0.0;
+    for (int i = 0; i <= 30; ++i) {
+        const Vec2 x(3.0 * i, 0.0);
+        lagPlain = x.x - plain.filter(x).x;
+        lagFast = x.x - fast.filter(x).x;
+    }
+    EXPECT_GT(lagPlain, 10.0);
+    EXPECT_LT(lagFast, 3.0);
+}
+
+TEST(FaceTracker, FirstFrameIsTheDetectorsLandmarks)
+{
+    // The convention of LandmarkDetector::detect (pixel centres at i + 0.5): the first fit passes the filter as is.
+    const Image& frame = stillFootage().frames[0];
+    const std::vector<DetectedFace> faces = detector().detect(frame);
+    ASSERT_EQ(faces.size(), 1u);
+    FaceTracker tracker(detector(), kFps);
+    const TrackedFrame t = tracker.push(frame);
+    EXPECT_TRUE(t.found);
+    EXPECT_TRUE(t.redetected);
+    EXPECT_EQ(t.landmarks, faces[0].landmarks);
+}
+
+TEST(FaceTracker, StillFootageHoldsWithinAQuarterPixel)
+{
+    // Done-when of the feature: on still footage the landmarks hold within a quarter pixel RMS (about their own
+    // mean). Against the truth the error is the shape predictor's own on this face under noise, which the filter
+    // cannot remove: 1.5 px allows twice the value measured (docs/faces.md).
+    const Errors raw = track(stillFootage(), unfiltered());
+    const Errors filtered = track(stillFootage());
+    std::printf("still: raw jitter %.3f px, rms %.3f px; filtered jitter %.3f px, rms %.3f px; %d detections\n",
+                raw.jitter, raw.rms, filtered.jitter, filtered.rms, filtered.detections);
+    EXPECT_EQ(filtered.found, 60);
+    EXPECT_LE(filtered.jitter, 0.25);
+    EXPECT_LT(filtered.jitter, raw.jitter); // the filter is what holds them
+    EXPECT_LE(filtered.rms, 1.5);
+}
+
+TEST(FaceTracker, MovingTalkingHeadIsFollowed)
+{
+    // A head moving up to 3.1 px a frame and a mouth opening 8 px: the filter must not add lag beyond a fraction
+    // of the predictor's own error (filtered within 115 % of unfiltered) and the error stays under 3 px RMS
+    // (about twice the measured value, docs/faces.md).
+    const Errors raw = track(movingFootage(), unfiltered());
+    const Errors filtered = track(movingFootage());
+    std::printf("moving: raw rms %.3f px, filtered rms %.3f px; %d detections in 60 frames\n", raw.rms, filtered.rms,
+                filtered.detections);
+    EXPECT_EQ(filtered.found, 60);
+    EXPECT_LE(filtered.rms, 3.0);
+    EXPECT_LE(filtered.rms, 1.15 * raw.rms);
+    // Tracking, not detecting: the first frame, then a check every 10 frames (and whenever a fit looks wrong).
+    EXPECT_LE(filtered.detections, 12);
+}
+
+Vec2 centroid(const std::vector<Vec2>& points)
+{
+    Vec2 sum(0.0);
+    for (Vec2 p : points) {
+        sum += p;
+    }
+    return points.empty() ? Vec2(NAN) : sum / static_cast<double>(points.size());
+}
+
+/// Eileen Collins, her face about 90 px wide, moving on the left; from frame `enters` on, Grace Hopper at half size
+/// (face about 110 px, the larger) on the right.
+Footage twoFaces(int frames, int enters)
+{
+    static test::FootageMaker small(detector(), kSource / "examples", "faces/eileen_collins.jpg", 640, 480, 0.95,
+                                    Vec2(170.0, 240.0));
+    auto intruder = readImage(kSource / "examples/faces/grace_hopper.jpg");
+    EXPECT_TRUE(intruder);
+    Footage out;
+    for (int k = 0; k < frames; ++k) {
+        std::vector<Vec2> truth;
+        Image frame = small.render(test::movingPose(k / kFps), &truth);
+        if (k >= enters && intruder) {
+            test::paste(frame, *intruder, 0.5, Vec2(370.0, 90.0));
+        }
+        out.frames.push_back(test::withNoise(frame, kNoise, static_cast<unsigned>(k + 7)));
+        out.truth.push_back(std::move(truth));
+    }
+    return out;
+}
+
+TEST(FaceTracker, StaysOnItsPersonWhenALargerFaceEnters)
+{
+    const Footage footage = twoFaces(24, 8);
+    // The footage is what it should be: from frame 8 the detector's largest face is the newcomer's, on the right.
+    const std::vector<DetectedFace> faces = detector().detect(footage.frames[12]);
+    ASSERT_EQ(faces.size(), 2u);
+    ASSERT_GT(centroid(faces[0].landmarks).x, 320.0);
+    for (const int checkEvery : {1, 10}) {
+        // Every frame checked by the detector (the choice among detections made 24 times), and the default.
+        TrackOptions options;
+        options.checkEvery = checkEvery;
+        FaceTracker tracker(detector(), kFps, options);
+        for (std::size_t k = 0; k < footage.frames.size(); ++k) {
+            const TrackedFrame t = tracker.push(footage.frames[k]);
+            ASSERT_TRUE(t.found) << "frame " << k << ", checked every " << checkEvery;
+            // On her face (about 90 px wide): the centroid within 5 px of the truth's.
+            const Vec2 d = centroid(t.landmarks) - centroid(footage.truth[k]);
+            EXPECT_LT(std::hypot(d.x, d.y), 5.0) << "frame " << k << ", checked every " << checkEvery;
+        }
+    }
+}
+
+TEST(FaceTracker, FaceIndexPicksBySizeAtTheFirstFrame)
+{
+    const Footage footage = twoFaces(3, 0);
+    for (const int index : {0, 1}) {
+        TrackOptions options;
+        options.faceIndex = index;
+        FaceTracker tracker(detector(), kFps, options);
+        TrackedFrame t;
+        for (const Image& frame : footage.frames) {
+            t = tracker.push(frame);
+        }
+        ASSERT_TRUE(t.found);
+        // 0: the larger face (Grace Hopper's, right of x = 320); 1: Eileen Collins's, on the left.
+        EXPECT_EQ(centroid(t.landmarks).x > 320.0, index == 0) << "face " << index;
+    }
+}
+
+TEST(FaceTracker, ReportsALostFaceHoldsItAndFindsItAgain)
+{
+    // 3 empty frames, the still face for 15, 12 empty frames, the face again for 6.
+    const Image empty = test::withNoise(Image(640, 480, glm::vec4(0.35f, 0.33f, 0.3f, 1.0f)), kNoise, 5);
+    std::vector<const Image*> clip;
+    for (int k = 0; k < 3; ++k) {
+        clip.push_back(&empty);
+    }
+    for (int k = 0; k < 15; ++k) {
+        clip.push_back(&stillFootage().frames[static_cast<std::size_t>(k)]);
+    }
+    for (int k = 0; k < 12; ++k) {
+        clip.push_back(&empty);
+    }
+    for (int k = 15; k < 21; ++k) {
+        clip.push_back(&stillFootage().frames[static_cast<std::size_t>(k)]);
+    }
+    FaceTracker tracker(detector(), kFps);
+    std::vector<TrackedFrame> out;
+    for (const Image* frame : clip) {
+        out.push_back(tracker.push(*frame));
+    }
+    const std::vector<Vec2>& truth = stillFootage().truth[0];
+    for (int k = 0; k < 3; ++k) {
+        EXPECT_FALSE(out[k].found) << k;
+        EXPECT_TRUE(out[k].landmarks.empty()) << k;
+    }
+    for (int k = 3; k < 18; ++k) {
+        EXPECT_TRUE(out[k].found) << k;
+    }
+    // Gone at frame 18: noticed at the next check (frame 13 + 10 at the latest, the face was checked at 3) and
+    // lost after 3 missed checks, that is by frame 25; from then on held, detector on every frame.
+    int lostAt = -1;
+    for (int k = 18; k < 30; ++k) {
+        if (!out[k].found) {
+            lostAt = k;
+            break;
+        }
+    }
+    ASSERT_GE(lostAt, 18);
+    EXPECT_LE(lostAt, 25);
+    for (int k = lostAt; k < 30; ++k) {
+        EXPECT_FALSE(out[k].found) << k;
+        EXPECT_TRUE(out[k].redetected) << k;
+        EXPECT_EQ(out[k].landmarks, out[static_cast<std::size_t>(lostAt - 1)].landmarks) << k;
+    }
+    // Back at once, within 1.5 px RMS of the truth (as on still footage).
+    for (int k = 30; k < 36; ++k) {
+        EXPECT_TRUE(out[k].found) << k;
+        double sum = 0.0;
+        int count = 0;
+        test::addSquares(out[k].landmarks, truth, sum, count);
+        EXPECT_LT(std::sqrt(sum / count), 1.5) << k;
+    }
+    // The frames before the face first shows take its first landmarks.
+    ASSERT_TRUE(backFill(out));
+    for (int k = 0; k < 3; ++k) {
+        EXPECT_EQ(out[k].landmarks, out[3].landmarks) << k;
+    }
+    std::vector<TrackedFrame> none(2);
+    EXPECT_FALSE(backFill(none));
+}
+
+} // namespace
+} // namespace simplicia::faces
+namespace simplicia::faces {
+double rmsOf(const std::vector<Vec2>& a, const std::vector<Vec2>& b, int from) {
+    double sum = 0; int n = 0;
+    for (int i = from; i < 68; ++i) { Vec2 d = a[i] - b[i]; sum += d.x*d.x + d.y*d.y; ++n; }
+    return std::sqrt(sum / n);
+}
+TEST(FaceTrackerDebug, DISABLED_Scales)
+{
+    const char* env = std::getenv("FACE");
+    std::string face = env ? env : "faces/grace_hopper.jpg";
+    double base = std::getenv("BASE") ? std::atof(std::getenv("BASE")) : 1.0;
+    for (double sc0 : {1.0, 0.9, 0.8, 0.75, 0.7, 0.6}) {
+        double sc = sc0 * base;
+        test::FootageMaker m(detector(), kSource / "examples", face, 640, 640, sc, Vec2(60.0, 15.0));
+        std::vector<Vec2> truth;
+        Image clean = m.render(test::HeadPose{}, &truth);
+        const auto faces = detector().detect(clean);
+        std::printf("scale %.2f box %.0f rms %.2f inner %.2f", sc, faces[0].box.right - faces[0].box.left, rmsOf(faces[0].landmarks, truth, 0), rmsOf(faces[0].landmarks, truth, 17));
+        GreyFrame g(clean);
+        std::vector<Vec2> L = faces[0].landmarks;
+        for (int it = 0; it < 3; ++it) {
+            const Similarity S = fitSimilarity(detector().meanShape(), L);
+            const double k = std::hypot(S.c, S.s);
+            const Vec2 c = S.apply(Vec2(0.5, 0.5));
+            FaceBox b{c.x - 0.5 * k, c.y - 0.5 * k, c.x + 0.5 * k, c.y + 0.5 * k};
+            L = detector().fit(g, b);
+            std::printf(" | %.0f: %.2f %.2f", b.right - b.left, rmsOf(L, truth, 0), rmsOf(L, truth, 17));
+        }
+        std::printf("\n");
+    }
+}
+}
