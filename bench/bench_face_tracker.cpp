@@ -5,9 +5,11 @@
 #include "faces/face_tracker.h"
 #include "video/video_reader.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -74,6 +76,7 @@ int main(int argc, char** argv)
         }
     }
     const double total = seconds(start, Clock::now());
+
     const auto n = static_cast<double>(reader.frameCount());
     std::printf("%s: %dx%d, %lld frames at %.3f fps\n", argv[1], reader.width(), reader.height(),
                 static_cast<long long>(reader.frameCount()), reader.frameRate().value());
@@ -82,6 +85,37 @@ int main(int argc, char** argv)
                 "frames (first %lld)\n",
                 decode / n * 1e3, track / n * 1e3, static_cast<long long>(tracker.detections()),
                 static_cast<long long>(notFound), static_cast<long long>(firstMiss));
+    // The parts, on the first frame, median of 9 runs each: what a tracked frame, a check and a lost frame cost.
+    if (auto r = reader.read(0, frame); !r) {
+        std::fprintf(stderr, "%s\n", r.error().message.c_str());
+        return 1;
+    }
+    const auto median = [](const auto& run) {
+        std::vector<double> ms;
+        for (int i = 0; i < 9; ++i) {
+            const auto t0 = Clock::now();
+            run();
+            ms.push_back(seconds(t0, Clock::now()) * 1e3);
+        }
+        std::sort(ms.begin(), ms.end());
+        return ms[ms.size() / 2];
+    };
+    const faces::GreyFrame grey(frame);
+    const std::vector<faces::DetectedFace> first = detector->detect(grey);
+    const double greyMs = median([&] { const faces::GreyFrame g(frame); });
+    const double detectMs = median([&] { (void)detector->detect(grey); });
+    const faces::FaceBox all{0.0, 0.0, static_cast<double>(frame.width), static_cast<double>(frame.height)};
+    const double fullMs = median([&] { (void)detector->findFaces(grey, all, 1.0); });
+    if (!first.empty()) {
+        const faces::FaceBox b = first[0].box;
+        const double w = b.right - b.left;
+        const faces::FaceBox region{b.left - 0.75 * w, b.top - 0.75 * w, b.right + 0.75 * w, b.bottom + 0.75 * w};
+        const double regionMs = median([&] { (void)detector->findFaces(grey, region, std::min(1.0, 100.0 / w)); });
+        const double fitMs = median([&] { (void)detector->fit(grey, b); });
+        std::printf("parts (frame 0, face box %.0f px): grey %.2f ms, one fit %.2f ms, check around the face %.1f ms, "
+                    "whole frame at 1:1 %.1f ms, first detection (detect) %.1f ms\n",
+                    w, greyMs, fitMs, regionMs, fullMs, detectMs);
+    }
     if (csv != nullptr) {
         std::fclose(csv);
     }

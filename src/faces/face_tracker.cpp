@@ -4,6 +4,8 @@
 #include "faces/face_features.h"
 
 #include <algorithm>
+#include <array>
+#include <utility>
 #include <cmath>
 #include <numbers>
 
@@ -35,6 +37,18 @@ constexpr double kKeepFitOverlap = 0.6;
 // second lost (a person who left the frame comes back elsewhere; another person across the frame is not them).
 constexpr double kReacquireWidths = 2.0;
 constexpr double kReacquireGrowth = 1.0;
+
+// Several fits of a frame are made, in the box and in boxes shifted by this fraction of its side around it: the shape
+// predictor's answer moves by a pixel or so with its box (its points are whole pixels, and its cascade's features
+// are pixels at offsets from them), and the mean of 5 fits shimmers half as much as one (0.29 against 0.58 px RMS
+// on still footage, docs/faces.md).
+constexpr double kFitSpread = 0.03;
+
+// Before the first face, frames are also searched at twice their size (small faces) every this many frames.
+constexpr std::int64_t kUpsampleEvery = 5;
+
+// The parts of the face whose points share a speed for the filter: [first, last) in iBUG order.
+constexpr std::array<std::pair<int, int>, 5> kParts = {{{0, 17}, {17, 27}, {27, 36}, {36, 48}, {48, 68}}};
 
 double width(const FaceBox& b)
 {
@@ -89,6 +103,7 @@ FaceTracker::FaceTracker(const LandmarkDetector& detector, double fps, TrackOpti
     m_options.checkEvery = std::max(1, m_options.checkEvery);
     m_options.missesToLose = std::max(1, m_options.missesToLose);
     m_filters.assign(static_cast<std::size_t>(kLandmarkCount), OneEuroFilter(m_options.filter, m_fps));
+    m_partFilters.assign(kParts.size(), OneEuroFilter(m_options.filter, m_fps));
 }
 
 FaceTracker::Similar FaceTracker::pose(const std::vector<Vec2>& landmarks) const
@@ -158,6 +173,32 @@ std::optional<FaceBox> FaceTracker::match(const std::vector<FaceBox>& boxes, con
     return best;
 }
 
+std::vector<Vec2> FaceTracker::fitIn(const GreyFrame& frame, const FaceBox& box) const
+{
+    const int n = std::max(1, m_options.fits);
+    if (n == 1) {
+        return m_detector->fit(frame, box);
+    }
+    std::vector<Vec2> sum(static_cast<std::size_t>(kLandmarkCount), Vec2(0.0));
+    const double side = width(box);
+    for (int k = 0; k < n; ++k) {
+        FaceBox b = box;
+        if (k > 0) {
+            const double a = 2.0 * std::numbers::pi * (k - 1) / (n - 1);
+            const Vec2 d = kFitSpread * side * Vec2(std::cos(a), std::sin(a));
+            b = FaceBox{box.left + d.x, box.top + d.y, box.right + d.x, box.bottom + d.y};
+        }
+        const std::vector<Vec2> one = m_detector->fit(frame, b);
+        for (std::size_t i = 0; i < sum.size(); ++i) {
+            sum[i] += one[i];
+        }
+    }
+    for (Vec2& p : sum) {
+        p /= static_cast<double>(n);
+    }
+    return sum;
+}
+
 TrackedFrame FaceTracker::emit(const std::vector<Vec2>* fitted, bool redetected)
 {
     TrackedFrame out;
@@ -168,9 +209,20 @@ TrackedFrame FaceTracker::emit(const std::vector<Vec2>* fitted, bool redetected)
         m_lastFound = m_frame;
         m_tracking = true;
         m_everFound = true;
+        // Each part of the face (jaw, brows, nose, eyes, mouth) is filtered at the speed of its centroid: a part
+        // moves as one, and the mean of its points is 3 to 4.5 times less noisy than any of them.
         m_filtered.resize(m_raw.size());
-        for (std::size_t i = 0; i < m_raw.size(); ++i) {
-            m_filtered[i] = m_filters[i].filter(m_raw[i]);
+        for (std::size_t g = 0; g < kParts.size(); ++g) {
+            Vec2 mean(0.0);
+            for (int i = kParts[g].first; i < kParts[g].second; ++i) {
+                mean += m_raw[static_cast<std::size_t>(i)];
+            }
+            m_partFilters[g].filter(mean / static_cast<double>(kParts[g].second - kParts[g].first));
+            const double speed = m_partFilters[g].speed();
+            for (int i = kParts[g].first; i < kParts[g].second; ++i) {
+                const auto k = static_cast<std::size_t>(i);
+                m_filtered[k] = m_filters[k].filter(m_raw[k], speed);
+            }
         }
         out.found = true;
     }
@@ -187,9 +239,11 @@ TrackedFrame FaceTracker::push(const Image& frame)
 TrackedFrame FaceTracker::push(const GreyFrame& frame)
 {
     if (!m_everFound) {
-        // Until the face is found: the detector on the whole frame, as for a still.
+        // Until the face is found: the detector on the whole frame, as for a still, but its second look at twice
+        // the size (for faces under 80 px; 4 times the cost) only every kUpsampleEvery frames, so that footage
+        // without a face is searched at tracking speed.
         ++m_detections;
-        std::vector<DetectedFace> faces = m_detector->detect(frame);
+        std::vector<DetectedFace> faces = m_detector->detect(frame, m_frame % kUpsampleEvery == 0);
         const auto index = static_cast<std::size_t>(m_options.faceIndex);
         if (faces.size() <= index) {
             return emit(nullptr, true);
@@ -209,8 +263,11 @@ TrackedFrame FaceTracker::push(const GreyFrame& frame)
         if (!found) {
             return emit(nullptr, true);
         }
-        const std::vector<Vec2> fitted = m_detector->fit(frame, *found);
+        const std::vector<Vec2> fitted = fitIn(frame, *found);
         for (OneEuroFilter& f : m_filters) {
+            f.reset();
+        }
+        for (OneEuroFilter& f : m_partFilters) {
             f.reset();
         }
         m_lastCheck = m_frame;
@@ -219,7 +276,7 @@ TrackedFrame FaceTracker::push(const GreyFrame& frame)
     }
 
     // Tracking: fit in the box the last fit gives.
-    std::vector<Vec2> fitted = m_detector->fit(frame, boxFor(m_raw));
+    std::vector<Vec2> fitted = fitIn(frame, boxFor(m_raw));
     const bool ok = plausible(m_raw, fitted);
     if (ok && m_misses == 0 && m_frame - m_lastCheck < m_options.checkEvery) {
         return emit(&fitted, false);
@@ -236,7 +293,7 @@ TrackedFrame FaceTracker::push(const GreyFrame& frame)
         m_misses = 0;
         m_lastCheck = m_frame;
         if (!ok || overlap(boxFor(fitted), *found) < kKeepFitOverlap) {
-            fitted = m_detector->fit(frame, *found);
+            fitted = fitIn(frame, *found);
         }
         return emit(&fitted, true);
     }

@@ -16,13 +16,16 @@ namespace simplicia::faces {
 struct TrackOptions {
     /// The face followed: the faceIndex-th largest (0 = the largest) at the first frame where that many are found.
     int faceIndex = 0;
-    /// The landmarks' filter. Defaults measured on synthetic footage (docs/faces.md): still points hold within
-    /// 0.1 px RMS, moving ones lag under a pixel at 8 px/frame.
-    OneEuroParams filter{0.8, 0.04, 1.0};
+    /// The landmarks' filter, each point's cutoff driven by the speed of its part of the face (jaw, brows, nose,
+    /// eyes, mouth). Defaults chosen by measurement on synthetic footage (docs/faces.md, "Tracking footage").
+    OneEuroParams filter{0.5, 0.8, 1.0};
     /// The detector checks the tracked face every this many frames (besides whenever a fit looks implausible).
     int checkEvery = 10;
     /// Consecutive checks that miss the face (while its fits still look plausible) before it counts as lost.
     int missesToLose = 3;
+    /// Shape-predictor fits a frame, in the tracked box and in boxes shifted by 3 % of its side around it, averaged
+    /// (each costs about a millisecond on a 150 px face).
+    int fits = 5;
 };
 
 struct TrackedFrame {
@@ -53,6 +56,7 @@ private:
         double angle = 0.0; ///< radians
     };
     Similar pose(const std::vector<Vec2>& landmarks) const;
+    std::vector<Vec2> fitIn(const GreyFrame& frame, const FaceBox& box) const;
     FaceBox boxFor(const std::vector<Vec2>& landmarks) const;
     bool plausible(const std::vector<Vec2>& previous, const std::vector<Vec2>& next) const;
     std::optional<FaceBox> match(const std::vector<FaceBox>& boxes, const FaceBox& tracked, double radius) const;
@@ -72,7 +76,8 @@ private:
     std::int64_t m_lastCheck = -1;  ///< frame of the last detector check that found the face
     int m_misses = 0;
 
-    std::vector<OneEuroFilter> m_filters;
+    std::vector<OneEuroFilter> m_filters;     ///< one a landmark
+    std::vector<OneEuroFilter> m_partFilters; ///< one a part of the face, for its speed
     std::vector<Vec2> m_filtered;
 };
 

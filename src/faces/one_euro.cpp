@@ -19,18 +19,30 @@ double OneEuroFilter::alpha(double cutoff) const
 
 Vec2 OneEuroFilter::filter(Vec2 x)
 {
+    return filter(x, -1.0);
+}
+
+Vec2 OneEuroFilter::filter(Vec2 x, double speed)
+{
     if (!m_started) {
         m_started = true;
         m_x = x;
         m_dx = Vec2(0.0);
         return x;
     }
-    const Vec2 rawSpeed = (x - m_x) * m_rate;
-    m_dx += alpha(m_params.dCutoff) * (rawSpeed - m_dx);
-    const double speed = std::hypot(m_dx.x, m_dx.y);
+    const Vec2 rawVelocity = (x - m_x) * m_rate;
+    m_dx += alpha(m_params.dCutoff) * (rawVelocity - m_dx);
+    if (speed < 0.0) {
+        speed = this->speed();
+    }
     const double cutoff = m_params.minCutoff + m_params.beta * speed;
     m_x += alpha(cutoff) * (x - m_x);
     return m_x;
+}
+
+double OneEuroFilter::speed() const
+{
+    return std::hypot(m_dx.x, m_dx.y);
 }
 
 } // namespace simplicia::faces

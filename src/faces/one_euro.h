@@ -19,6 +19,11 @@ public:
 
     /// The filtered point for the next sample; the first sample after construction or reset() passes through.
     Vec2 filter(Vec2 x);
+    /// The same with the cutoff driven by `speed` (px/s) instead of the point's own speed estimate: points that move
+    /// together (a face's parts) share the speed of their mean, which is far less noisy than each one's.
+    Vec2 filter(Vec2 x, double speed);
+    /// The point's speed estimate (px/s, low-passed at dCutoff) after the last sample.
+    double speed() const;
     /// Forget the past: the next sample starts the filter afresh (a face found again somewhere else).
     void reset() { m_started = false; }
     bool started() const { return m_started; }

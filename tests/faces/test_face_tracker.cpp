@@ -179,9 +179,10 @@ TEST(FaceTracker, FirstFrameIsTheDetectorsLandmarks)
 
 TEST(FaceTracker, StillFootageHoldsWithinAQuarterPixel)
 {
-    // Done-when of the feature: on still footage the landmarks hold within a quarter pixel RMS (about their own
-    // mean). Against the truth the error is the shape predictor's own on this face under noise, which the filter
-    // cannot remove: 1.5 px allows twice the value measured (docs/faces.md).
+    // On still footage the landmarks must hold within a quarter pixel RMS about their own mean (measured 0.15 px;
+    // unfiltered 0.29). Against the truth the error is mostly the shape predictor's own bias on this face at this
+    // size (the portrait's landmarks were found at 1:1, the footage shows it at 1.6x), which no filter removes:
+    // measured 0.95 px; that bias reached 1.4 px over the scales 0.6x to 1.9x of the portrait, hence 1.5 px.
     const Errors raw = track(stillFootage(), unfiltered());
     const Errors filtered = track(stillFootage());
     std::printf("still: raw jitter %.3f px, rms %.3f px; filtered jitter %.3f px, rms %.3f px; %d detections\n",
@@ -194,15 +195,16 @@ TEST(FaceTracker, StillFootageHoldsWithinAQuarterPixel)
 
 TEST(FaceTracker, MovingTalkingHeadIsFollowed)
 {
-    // A head moving up to 3.1 px a frame and a mouth opening 8 px: the filter must not add lag beyond a fraction
-    // of the predictor's own error (filtered within 115 % of unfiltered) and the error stays under 3 px RMS
-    // (about twice the measured value, docs/faces.md).
+    // A head moving up to 3.1 px a frame and a mouth opening 8 px: measured 1.09 px RMS filtered, 1.06 unfiltered.
+    // The filter must not add lag beyond a fraction of the predictor's own error (filtered within 115 % of
+    // unfiltered: a filter tuned for stillness alone, minCutoff 0.5 Hz and beta 0.1, gives 165 %), and the error
+    // stays under 2 px RMS (the predictor's bias on this face, as above, and its noise).
     const Errors raw = track(movingFootage(), unfiltered());
     const Errors filtered = track(movingFootage());
     std::printf("moving: raw rms %.3f px, filtered rms %.3f px; %d detections in 60 frames\n", raw.rms, filtered.rms,
                 filtered.detections);
     EXPECT_EQ(filtered.found, 60);
-    EXPECT_LE(filtered.rms, 3.0);
+    EXPECT_LE(filtered.rms, 2.0);
     EXPECT_LE(filtered.rms, 1.15 * raw.rms);
     // Tracking, not detecting: the first frame, then a check every 10 frames (and whenever a fit looks wrong).
     EXPECT_LE(filtered.detections, 12);
@@ -340,37 +342,31 @@ TEST(FaceTracker, ReportsALostFaceHoldsItAndFindsItAgain)
     EXPECT_FALSE(backFill(none));
 }
 
-} // namespace
-} // namespace simplicia::faces
-namespace simplicia::faces {
-double rmsOf(const std::vector<Vec2>& a, const std::vector<Vec2>& b, int from) {
-    double sum = 0; int n = 0;
-    for (int i = from; i < 68; ++i) { Vec2 d = a[i] - b[i]; sum += d.x*d.x + d.y*d.y; ++n; }
-    return std::sqrt(sum / n);
-}
-TEST(FaceTrackerDebug, DISABLED_Scales)
+/// How the defaults were chosen (docs/faces.md, "Tracking footage"): errors on the still and the moving footage for
+/// a grid of filter parameters and fits a frame. Not run by default (a measurement, not a check):
+/// simplicia_faces_tests --gtest_also_run_disabled_tests --gtest_filter='*ChoosingTheDefaults'
+TEST(FaceTracker, DISABLED_ChoosingTheDefaults)
 {
-    const char* env = std::getenv("FACE");
-    std::string face = env ? env : "faces/grace_hopper.jpg";
-    double base = std::getenv("BASE") ? std::atof(std::getenv("BASE")) : 1.0;
-    for (double sc0 : {1.0, 0.9, 0.8, 0.75, 0.7, 0.6}) {
-        double sc = sc0 * base;
-        test::FootageMaker m(detector(), kSource / "examples", face, 640, 640, sc, Vec2(60.0, 15.0));
-        std::vector<Vec2> truth;
-        Image clean = m.render(test::HeadPose{}, &truth);
-        const auto faces = detector().detect(clean);
-        std::printf("scale %.2f box %.0f rms %.2f inner %.2f", sc, faces[0].box.right - faces[0].box.left, rmsOf(faces[0].landmarks, truth, 0), rmsOf(faces[0].landmarks, truth, 17));
-        GreyFrame g(clean);
-        std::vector<Vec2> L = faces[0].landmarks;
-        for (int it = 0; it < 3; ++it) {
-            const Similarity S = fitSimilarity(detector().meanShape(), L);
-            const double k = std::hypot(S.c, S.s);
-            const Vec2 c = S.apply(Vec2(0.5, 0.5));
-            FaceBox b{c.x - 0.5 * k, c.y - 0.5 * k, c.x + 0.5 * k, c.y + 0.5 * k};
-            L = detector().fit(g, b);
-            std::printf(" | %.0f: %.2f %.2f", b.right - b.left, rmsOf(L, truth, 0), rmsOf(L, truth, 17));
+    for (const int fits : {1, 3, 5}) {
+        TrackOptions raw = unfiltered();
+        raw.fits = fits;
+        const Errors rs = track(stillFootage(), raw);
+        const Errors rm = track(movingFootage(), raw);
+        std::printf("fits %d unfiltered: still jitter %.3f rms %.3f | moving rms %.3f\n", fits, rs.jitter, rs.rms,
+                    rm.rms);
+        for (const double minCutoff : {0.3, 0.5, 1.0, 2.0}) {
+            for (const double beta : {0.1, 0.4, 0.8, 1.5}) {
+                TrackOptions o;
+                o.fits = fits;
+                o.filter = OneEuroParams{minCutoff, beta, 1.0};
+                const Errors s = track(stillFootage(), o);
+                const Errors m = track(movingFootage(), o);
+                std::printf("fits %d minCutoff %.1f beta %.1f: still jitter %.3f rms %.3f | moving rms %.3f\n", fits,
+                            minCutoff, beta, s.jitter, s.rms, m.rms);
+            }
         }
-        std::printf("\n");
     }
 }
-}
+
+} // namespace
+} // namespace simplicia::faces
