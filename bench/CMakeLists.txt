@@ -18,3 +18,10 @@ if(TARGET simplicia_faces)
     target_link_libraries(simplicia_bench_face_tracker PRIVATE simplicia_faces simplicia_video simplicia_core
         simplicia_warnings)
 endif()
+if(TARGET simplicia_faces)
+    # The defaults' measurement renders the face tests' synthetic footage (tests/faces/tracking_footage.h).
+    add_executable(simplicia_bench_tracker_defaults bench_tracker_defaults.cpp)
+    target_link_libraries(simplicia_bench_tracker_defaults PRIVATE simplicia_faces simplicia_core simplicia_warnings)
+    target_include_directories(simplicia_bench_tracker_defaults PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+    target_compile_definitions(simplicia_bench_tracker_defaults PRIVATE SIMPLICIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

@@ -28,102 +28,34 @@ const LandmarkDetector& detector()
     return *d;
 }
 
-constexpr double kFps = 30.0;
-constexpr double kNoise = 2.0 / 255.0; // a clean camera's noise, before 8-bit quantisation
+using test::Footage;
+using test::kFps;
+using test::unfiltered;
 
-/// Eileen Collins at 640x480, her face about 150 px wide (the portrait at 1.6x), a little above the middle.
-/// (dlib's landmarks on her face agree with themselves within 1 px RMS across scales and shifts; on Grace Hopper's,
-/// glasses and wrinkles, they move by 3 to 20 px with the detector's box, which would measure dlib, not tracking.)
 test::FootageMaker& subject()
 {
-    static test::FootageMaker maker(detector(), kSource / "examples", "faces/eileen_collins.jpg", 640, 480, 1.6,
-                                    Vec2(320.0, 220.0));
+    static test::FootageMaker maker = test::trackingSubject(detector(), kSource);
     return maker;
 }
 
-struct Footage {
-    std::vector<Image> frames;
-    std::vector<std::vector<Vec2>> truth;
-};
-
-/// 2 s of the moving, talking head (60 frames), with noise.
 const Footage& movingFootage()
 {
-    static Footage f = [] {
-        Footage out;
-        for (int k = 0; k < 60; ++k) {
-            std::vector<Vec2> truth;
-            const Image clean = subject().render(test::movingPose(k / kFps), &truth);
-            out.frames.push_back(test::withNoise(clean, kNoise, static_cast<unsigned>(k + 1)));
-            out.truth.push_back(std::move(truth));
-        }
-        return out;
-    }();
+    static const Footage f = test::movingFootage(subject());
     return f;
 }
 
-/// 2 s of the still head: the same picture with fresh noise in each frame.
 const Footage& stillFootage()
 {
-    static Footage f = [] {
-        Footage out;
-        std::vector<Vec2> truth;
-        const Image clean = subject().render(test::HeadPose{}, &truth);
-        for (int k = 0; k < 60; ++k) {
-            out.frames.push_back(test::withNoise(clean, kNoise, static_cast<unsigned>(1000 + k)));
-            out.truth.push_back(truth);
-        }
-        return out;
-    }();
+    static const Footage f = test::stillFootage(subject());
     return f;
 }
 
-struct Errors {
-    double rms = 0.0;        ///< against the truth
-    double jitter = 0.0;     ///< about each point's own mean over the clip
-    int found = 0;
-    int detections = 0;
-};
-
-Errors track(const Footage& footage, TrackOptions options = {})
+test::TrackErrors track(const Footage& footage, TrackOptions options = {})
 {
-    FaceTracker tracker(detector(), kFps, options);
-    std::vector<std::vector<Vec2>> out;
-    Errors e;
-    for (const Image& frame : footage.frames) {
-        TrackedFrame t = tracker.push(frame);
-        e.found += t.found ? 1 : 0;
-        out.push_back(std::move(t.landmarks));
-    }
-    e.detections = static_cast<int>(tracker.detections());
-    double sum = 0.0;
-    int count = 0;
-    for (std::size_t k = 0; k < out.size(); ++k) {
-        test::addSquares(out[k], footage.truth[k], sum, count);
-    }
-    e.rms = count > 0 ? std::sqrt(sum / count) : INFINITY;
-    std::vector<Vec2> mean(static_cast<std::size_t>(kLandmarkCount), Vec2(0.0));
-    for (const auto& lm : out) {
-        for (std::size_t i = 0; i < lm.size(); ++i) {
-            mean[i] += lm[i] / static_cast<double>(out.size());
-        }
-    }
-    sum = 0.0;
-    count = 0;
-    for (const auto& lm : out) {
-        test::addSquares(lm, mean, sum, count);
-    }
-    e.jitter = count > 0 ? std::sqrt(sum / count) : INFINITY;
-    return e;
+    return test::trackFootage(detector(), footage, options);
 }
 
-/// Unfiltered tracking: a cutoff so high that the filter passes its input.
-TrackOptions unfiltered()
-{
-    TrackOptions o;
-    o.filter = OneEuroParams{1e9, 0.0, 1.0};
-    return o;
-}
+constexpr double kNoise = test::kNoise;
 
 TEST(OneEuro, FirstSamplePassesAndAStillPointStays)
 {
@@ -183,8 +115,8 @@ TEST(FaceTracker, StillFootageHoldsWithinAQuarterPixel)
     // unfiltered 0.29). Against the truth the error is mostly the shape predictor's own bias on this face at this
     // size (the portrait's landmarks were found at 1:1, the footage shows it at 1.6x), which no filter removes:
     // measured 0.95 px; that bias reached 1.4 px over the scales 0.6x to 1.9x of the portrait, hence 1.5 px.
-    const Errors raw = track(stillFootage(), unfiltered());
-    const Errors filtered = track(stillFootage());
+    const test::TrackErrors raw = track(stillFootage(), unfiltered());
+    const test::TrackErrors filtered = track(stillFootage());
     std::printf("still: raw jitter %.3f px, rms %.3f px; filtered jitter %.3f px, rms %.3f px; %d detections\n",
                 raw.jitter, raw.rms, filtered.jitter, filtered.rms, filtered.detections);
     EXPECT_EQ(filtered.found, 60);
@@ -199,8 +131,8 @@ TEST(FaceTracker, MovingTalkingHeadIsFollowed)
     // The filter must not add lag beyond a fraction of the predictor's own error (filtered within 115 % of
     // unfiltered: a filter tuned for stillness alone, minCutoff 0.5 Hz and beta 0.1, gives 165 %), and the error
     // stays under 2 px RMS (the predictor's bias on this face, as above, and its noise).
-    const Errors raw = track(movingFootage(), unfiltered());
-    const Errors filtered = track(movingFootage());
+    const test::TrackErrors raw = track(movingFootage(), unfiltered());
+    const test::TrackErrors filtered = track(movingFootage());
     std::printf("moving: raw rms %.3f px, filtered rms %.3f px; %d detections in 60 frames\n", raw.rms, filtered.rms,
                 filtered.detections);
     EXPECT_EQ(filtered.found, 60);
@@ -340,32 +272,6 @@ TEST(FaceTracker, ReportsALostFaceHoldsItAndFindsItAgain)
     }
     std::vector<TrackedFrame> none(2);
     EXPECT_FALSE(backFill(none));
-}
-
-/// How the defaults were chosen (docs/faces.md, "Tracking footage"): errors on the still and the moving footage for
-/// a grid of filter parameters and fits a frame. Not run by default (a measurement, not a check):
-/// simplicia_faces_tests --gtest_also_run_disabled_tests --gtest_filter='*ChoosingTheDefaults'
-TEST(FaceTracker, DISABLED_ChoosingTheDefaults)
-{
-    for (const int fits : {1, 3, 5}) {
-        TrackOptions raw = unfiltered();
-        raw.fits = fits;
-        const Errors rs = track(stillFootage(), raw);
-        const Errors rm = track(movingFootage(), raw);
-        std::printf("fits %d unfiltered: still jitter %.3f rms %.3f | moving rms %.3f\n", fits, rs.jitter, rs.rms,
-                    rm.rms);
-        for (const double minCutoff : {0.3, 0.5, 1.0, 2.0}) {
-            for (const double beta : {0.1, 0.4, 0.8, 1.5}) {
-                TrackOptions o;
-                o.fits = fits;
-                o.filter = OneEuroParams{minCutoff, beta, 1.0};
-                const Errors s = track(stillFootage(), o);
-                const Errors m = track(movingFootage(), o);
-                std::printf("fits %d minCutoff %.1f beta %.1f: still jitter %.3f rms %.3f | moving rms %.3f\n", fits,
-                            minCutoff, beta, s.jitter, s.rms, m.rms);
-            }
-        }
-    }
 }
 
 } // namespace

@@ -6,6 +6,7 @@
 #include "core/image_io.h"
 #include "core/warp_point.h"
 #include "faces/face_features.h"
+#include "faces/face_tracker.h"
 #include "faces/landmarks.h"
 
 #include <algorithm>
@@ -193,6 +194,96 @@ inline void addSquares(const std::vector<Vec2>& a, const std::vector<Vec2>& b, d
         sum += d.x * d.x + d.y * d.y;
         ++count;
     }
+}
+
+inline constexpr double kFps = 30.0;
+inline constexpr double kNoise = 2.0 / 255.0; ///< a clean camera's noise, before 8-bit quantisation
+
+/// The tracking tests' subject: Eileen Collins at 640x480, her face about 150 px wide (the portrait at 1.6x), a
+/// little above the middle. dlib's landmarks on her face agree with themselves within 1.4 px RMS across scales
+/// and shifts; on Grace Hopper's (glasses, wrinkles) they move by 3 to 20 px with the detector's box, which would
+/// measure dlib, not tracking. `source` is the repository.
+inline FootageMaker trackingSubject(const LandmarkDetector& detector, const std::filesystem::path& source)
+{
+    return FootageMaker(detector, source / "examples", "faces/eileen_collins.jpg", 640, 480, 1.6, Vec2(320.0, 220.0));
+}
+
+struct Footage {
+    std::vector<Image> frames;
+    std::vector<std::vector<Vec2>> truth;
+};
+
+/// 2 s of the moving, talking head (movingPose, 60 frames at 30 fps), with noise.
+inline Footage movingFootage(FootageMaker& maker)
+{
+    Footage out;
+    for (int k = 0; k < 60; ++k) {
+        std::vector<Vec2> truth;
+        const Image clean = maker.render(movingPose(k / kFps), &truth);
+        out.frames.push_back(withNoise(clean, kNoise, static_cast<unsigned>(k + 1)));
+        out.truth.push_back(std::move(truth));
+    }
+    return out;
+}
+
+/// 2 s of the still head: the same picture with fresh noise in each frame.
+inline Footage stillFootage(FootageMaker& maker)
+{
+    Footage out;
+    std::vector<Vec2> truth;
+    const Image clean = maker.render(HeadPose{}, &truth);
+    for (int k = 0; k < 60; ++k) {
+        out.frames.push_back(withNoise(clean, kNoise, static_cast<unsigned>(1000 + k)));
+        out.truth.push_back(truth);
+    }
+    return out;
+}
+
+struct TrackErrors {
+    double rms = 0.0;    ///< against the truth, over the 68 points and the frames
+    double jitter = 0.0; ///< each point's distance from its own mean over the clip, RMS
+    int found = 0;
+    int detections = 0;
+};
+
+inline TrackErrors trackFootage(const LandmarkDetector& detector, const Footage& footage, const TrackOptions& options)
+{
+    FaceTracker tracker(detector, kFps, options);
+    std::vector<std::vector<Vec2>> out;
+    TrackErrors e;
+    for (const Image& frame : footage.frames) {
+        TrackedFrame t = tracker.push(frame);
+        e.found += t.found ? 1 : 0;
+        out.push_back(std::move(t.landmarks));
+    }
+    e.detections = static_cast<int>(tracker.detections());
+    double sum = 0.0;
+    int count = 0;
+    for (std::size_t k = 0; k < out.size(); ++k) {
+        addSquares(out[k], footage.truth[k], sum, count);
+    }
+    e.rms = count > 0 ? std::sqrt(sum / count) : INFINITY;
+    std::vector<Vec2> mean(static_cast<std::size_t>(kLandmarkCount), Vec2(0.0));
+    for (const auto& lm : out) {
+        for (std::size_t i = 0; i < lm.size() && i < mean.size(); ++i) {
+            mean[i] += lm[i] / static_cast<double>(out.size());
+        }
+    }
+    sum = 0.0;
+    count = 0;
+    for (const auto& lm : out) {
+        addSquares(lm, mean, sum, count);
+    }
+    e.jitter = count > 0 ? std::sqrt(sum / count) : INFINITY;
+    return e;
+}
+
+/// Unfiltered tracking: a cutoff so high that the filter passes its input.
+inline TrackOptions unfiltered()
+{
+    TrackOptions o;
+    o.filter = OneEuroParams{1e9, 0.0, 1.0};
+    return o;
 }
 
 } // namespace simplicia::faces::test
