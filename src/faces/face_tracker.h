@@ -68,12 +68,12 @@ private:
     std::int64_t m_frame = 0;
     std::int64_t m_detections = 0;
 
-    bool m_tracking = false;        ///< the last frame's fit was accepted
+    bool m_tracking = false; ///< the last frame's fit was accepted
     bool m_everFound = false;
-    std::vector<Vec2> m_raw;        ///< the last accepted fit, unfiltered
-    FaceBox m_lastBox;              ///< the box of the last accepted fit
-    std::int64_t m_lastFound = -1;  ///< frame of the last accepted fit
-    std::int64_t m_lastCheck = -1;  ///< frame of the last detector check that found the face
+    std::vector<Vec2> m_raw;       ///< the last accepted fit, unfiltered
+    FaceBox m_lastBox;             ///< the box of the last accepted fit
+    std::int64_t m_lastFound = -1; ///< frame of the last accepted fit
+    std::int64_t m_lastCheck = -1; ///< frame of the last detector check that found the face
     int m_misses = 0;
 
     std::vector<OneEuroFilter> m_filters;     ///< one a landmark
