@@ -99,7 +99,7 @@ TEST(OneEuro, BetaCutsTheLagOfAMovingPoint)
 TEST(FaceTracker, FirstFrameIsTheDetectorsLandmarks)
 {
     // The convention of LandmarkDetector::detect (pixel centres at i + 0.5): the first fit passes the filter as is.
-    const Image& frame = stillFootage().frames[0];
+    const Image frame = test::withNoise(subject().render(test::HeadPose{}), kNoise, 1);
     const std::vector<DetectedFace> faces = detector().detect(frame);
     ASSERT_EQ(faces.size(), 1u);
     FaceTracker tracker(detector(), kFps);
