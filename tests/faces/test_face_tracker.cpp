@@ -96,6 +96,40 @@ TEST(OneEuro, BetaCutsTheLagOfAMovingPoint)
     EXPECT_LT(lagFast, 3.0);
 }
 
+double overlap(const FaceBox& a, const FaceBox& b)
+{
+    const double w = std::min(a.right, b.right) - std::max(a.left, b.left);
+    const double h = std::min(a.bottom, b.bottom) - std::max(a.top, b.top);
+    return w > 0.0 && h > 0.0 ? w * h / (a.area() + b.area() - w * h) : 0.0;
+}
+
+TEST(LandmarkDetector, FitAndRegionSearchAgreeWithDetect)
+{
+    const Image frame = test::withNoise(subject().render(test::HeadPose{}), kNoise, 2);
+    const GreyFrame grey(frame);
+    const std::vector<DetectedFace> faces = detector().detect(grey);
+    ASSERT_EQ(faces.size(), 1u);
+    const FaceBox box = faces[0].box;
+    // The shape predictor in the detector's own box gives detect's landmarks exactly (the box survives the trip
+    // through FaceBox's half-open edges).
+    EXPECT_EQ(detector().fit(grey, box), faces[0].landmarks);
+    // The whole frame at 1:1 finds the same box; a region around the face searched at 2/3 of the size finds it
+    // back in frame pixels, overlapping by at least 0.7 (the HOG pyramid's steps are a sixth of a size apart, and
+    // resampling moves the box by a pixel or two).
+    const FaceBox all{0.0, 0.0, 640.0, 480.0};
+    const std::vector<FaceBox> full = detector().findFaces(grey, all, 1.0);
+    ASSERT_EQ(full.size(), 1u);
+    EXPECT_EQ(full[0].left, box.left);
+    EXPECT_EQ(full[0].bottom, box.bottom);
+    const double w = box.right - box.left;
+    const FaceBox region{box.left - 0.75 * w, box.top - 0.75 * w, box.right + 0.75 * w, box.bottom + 0.75 * w};
+    const std::vector<FaceBox> around = detector().findFaces(grey, region, 100.0 / w);
+    ASSERT_EQ(around.size(), 1u);
+    EXPECT_GE(overlap(around[0], box), 0.7) << around[0].left << " " << around[0].top << " " << around[0].right;
+    // A region away from the face finds nothing.
+    EXPECT_TRUE(detector().findFaces(grey, FaceBox{0.0, 0.0, 120.0, 120.0}, 1.0).empty());
+}
+
 TEST(FaceTracker, FirstFrameIsTheDetectorsLandmarks)
 {
     // The convention of LandmarkDetector::detect (pixel centres at i + 0.5): the first fit passes the filter as is.
