@@ -8,7 +8,10 @@ if(TARGET simplicia_face_commands)
     target_include_directories(simplicia_faces_tests PRIVATE ${PROJECT_SOURCE_DIR})
 endif()
 target_include_directories(simplicia_faces_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+# One tracking test sends its footage through H.264 with the ffmpeg command-line tool, as tests/video does.
+find_program(SIMPLICIA_FFMPEG ffmpeg REQUIRED)
 target_compile_definitions(simplicia_faces_tests PRIVATE
+    SIMPLICIA_FFMPEG="${SIMPLICIA_FFMPEG}"
     SIMPLICIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SIMPLICIA_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
 gtest_discover_tests(simplicia_faces_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

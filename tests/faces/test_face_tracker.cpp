@@ -12,6 +12,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <string>
 
 namespace simplicia::faces {
 namespace {
@@ -174,6 +176,74 @@ TEST(FaceTracker, MovingTalkingHeadIsFollowed)
     EXPECT_LE(filtered.rms, 1.15 * raw.rms);
     // Tracking, not detecting: the first frame, then a check every 10 frames (and whenever a fit looks wrong).
     EXPECT_LE(filtered.detections, 12);
+}
+
+/// The frames through H.264 and back with the ffmpeg command-line tool (8-bit RGB in, libx264 CRF 23 4:2:0, 8-bit
+/// RGB out), as a camera's footage is.
+std::vector<Image> throughH264(const std::vector<Image>& frames)
+{
+    const std::filesystem::path dir = std::filesystem::path(SIMPLICIA_TEST_OUTPUT_DIR) / "face_tracker_h264";
+    std::filesystem::create_directories(dir);
+    const int w = frames.front().width;
+    const int h = frames.front().height;
+    {
+        std::ofstream raw(dir / "in.rgb", std::ios::binary);
+        std::vector<char> row(static_cast<std::size_t>(w) * 3);
+        for (const Image& f : frames) {
+            for (int y = 0; y < h; ++y) {
+                for (int x = 0; x < w; ++x) {
+                    for (int c = 0; c < 3; ++c) {
+                        const float v = std::clamp(f.rgba[f.index(x, y) + static_cast<std::size_t>(c)], 0.0f, 1.0f);
+                        row[static_cast<std::size_t>(x * 3 + c)] = static_cast<char>(std::lround(v * 255.0f));
+                    }
+                }
+                raw.write(row.data(), static_cast<std::streamsize>(row.size()));
+            }
+        }
+    }
+    const std::string size = std::to_string(w) + "x" + std::to_string(h);
+    const std::string encode = std::string(SIMPLICIA_FFMPEG) + " -loglevel error -y -f rawvideo -pix_fmt rgb24 -s " +
+                               size + " -r 30 -i '" + (dir / "in.rgb").string() +
+                               "' -c:v libx264 -crf 23 -pix_fmt yuv420p '" + (dir / "clip.mp4").string() + "'";
+    const std::string decode = std::string(SIMPLICIA_FFMPEG) + " -loglevel error -y -i '" +
+                               (dir / "clip.mp4").string() + "' -f rawvideo -pix_fmt rgb24 '" +
+                               (dir / "out.rgb").string() + "'";
+    if (std::system(encode.c_str()) != 0 || std::system(decode.c_str()) != 0) {
+        ADD_FAILURE() << "ffmpeg failed: " << encode << " / " << decode;
+        return {};
+    }
+    std::ifstream raw(dir / "out.rgb", std::ios::binary);
+    std::vector<Image> out;
+    std::vector<unsigned char> row(static_cast<std::size_t>(w) * 3);
+    for (std::size_t k = 0; k < frames.size(); ++k) {
+        Image f(w, h);
+        for (int y = 0; y < h; ++y) {
+            if (!raw.read(reinterpret_cast<char*>(row.data()), static_cast<std::streamsize>(row.size()))) {
+                ADD_FAILURE() << "the decoded clip is short: frame " << k;
+                return {};
+            }
+            for (int x = 0; x < w; ++x) {
+                const std::size_t i = static_cast<std::size_t>(x) * 3;
+                f.set(x, y, glm::vec4(row[i] / 255.0f, row[i + 1] / 255.0f, row[i + 2] / 255.0f, 1.0f));
+            }
+        }
+        out.push_back(std::move(f));
+    }
+    return out;
+}
+
+TEST(FaceTracker, FollowsTheHeadThroughH264)
+{
+    // One short clip (1 s of the moving head) through a real encoder: blocking and chroma subsampling on top of the
+    // noise. Measured 1.08 px RMS against the truth on 3 s of this footage (docs/faces.md); the bound is the moving
+    // test's, 2 px.
+    test::Footage footage = test::movingFootage(subject(), 30);
+    footage.frames = throughH264(footage.frames);
+    ASSERT_EQ(footage.frames.size(), 30u);
+    const test::TrackErrors e = track(footage);
+    std::printf("through H.264: rms %.3f px, %d detections in 30 frames\n", e.rms, e.detections);
+    EXPECT_EQ(e.found, 30);
+    EXPECT_LE(e.rms, 2.0);
 }
 
 Vec2 centroid(const std::vector<Vec2>& points)

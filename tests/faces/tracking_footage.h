@@ -213,11 +213,11 @@ struct Footage {
     std::vector<std::vector<Vec2>> truth;
 };
 
-/// 2 s of the moving, talking head (movingPose, 60 frames at 30 fps), with noise.
-inline Footage movingFootage(FootageMaker& maker)
+/// `frames` frames (2 s by default) of the moving, talking head (movingPose at 30 fps), with noise.
+inline Footage movingFootage(FootageMaker& maker, int frames = 60)
 {
     Footage out;
-    for (int k = 0; k < 60; ++k) {
+    for (int k = 0; k < frames; ++k) {
         std::vector<Vec2> truth;
         const Image clean = maker.render(movingPose(k / kFps), &truth);
         out.frames.push_back(withNoise(clean, kNoise, static_cast<unsigned>(k + 1)));
