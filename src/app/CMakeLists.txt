@@ -17,7 +17,7 @@ if(TARGET simplicia_gl)
 endif()
 # Faces (issue 8): `simplicia landmarks`, `exaggerate`, `morph`, when simplicia_faces is built (dlib).
 if(TARGET simplicia_faces)
-    target_sources(simplicia PRIVATE cmd_landmarks.cpp cmd_exaggerate.cpp cmd_morph.cpp)
+    target_sources(simplicia PRIVATE cmd_landmarks.cpp cmd_landmarks_video.cpp cmd_exaggerate.cpp cmd_morph.cpp)
     target_link_libraries(simplicia PRIVATE simplicia_faces)
     target_compile_definitions(simplicia PRIVATE SIMPLICIA_HAVE_FACES=1)
 endif()

@@ -1,8 +1,11 @@
 // simplicia landmarks IMAGE -o PROJECT [--face N] [--factor K] [--region G=K,...]: a one-image project whose
 // features come from the face's 68 landmarks, targets equal to sources or, with --factor / --region, exaggerated
-// from the mean face as `simplicia exaggerate` does (docs/faces.md): a caricature project in one command.
+// from the mean face as `simplicia exaggerate` does (docs/faces.md): a caricature project in one command. On
+// footage the face is tracked through the clip (cmd_landmarks_video.cpp).
+#include "app/cmd_landmarks.h"
 #include "app/commands.h"
 
+#include "core/image_signature.h"
 #include "core/project_io.h"
 #include "faces/face_features.h"
 #include "faces/landmarks.h"
@@ -12,27 +15,31 @@
 #include <optional>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 
 namespace simplicia::app {
 
-namespace {
-
 namespace fs = std::filesystem;
 
-struct LandmarksArgs {
-    std::string image;
-    std::string output;
-    int face = 0;
-    std::string id;
-    std::optional<double> factor;
-    std::string regions;
-    std::string mapping = "flow";
-    bool stats = false;
-    bool quiet = false;
-};
+namespace {
 
-/// A project-relative path for `file` as seen from the project file at `project` (absolute if no relative one).
+/// True when the file starts like an image format Simplicia reads (so anything else is taken for footage).
+bool looksLikeImage(const fs::path& file)
+{
+    std::ifstream in(file, std::ios::binary);
+    if (!in) {
+        return true; // the image path's own error names what is wrong
+    }
+    std::string head(kImageSignatureBytes, '\0');
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    head.resize(static_cast<std::size_t>(in.gcount()));
+    std::error_code ec;
+    return !fs::is_regular_file(file, ec) || detectImageFormat(head, file.extension().string()).has_value();
+}
+
+} // namespace
+
 std::string pathFrom(const fs::path& project, const fs::path& file)
 {
     std::error_code ec;
@@ -44,7 +51,6 @@ std::string pathFrom(const fs::path& project, const fs::path& file)
     return rel.generic_string();
 }
 
-/// An image id from a file name: letters, digits, '-' and '_' of its stem ("face" if none).
 std::string idFromPath(const fs::path& file)
 {
     std::string id;
@@ -54,8 +60,17 @@ std::string idFromPath(const fs::path& file)
     return id.empty() ? "face" : id;
 }
 
+namespace {
+
 int runLandmarks(const LandmarksArgs& args)
 {
+    if (!looksLikeImage(args.image)) {
+        return runFootageLandmarks(args);
+    }
+    if (!args.pointsCsv.empty()) {
+        return badInput("--points-csv " + args.pointsCsv + ": writes tracked footage's points; " + args.image +
+                        " is a still");
+    }
     auto factors = faces::exaggerateFactors(args.factor, args.regions);
     if (!factors) {
         return badInput(factors.error().message);
@@ -106,7 +121,8 @@ Runner addLandmarksCommand(CLI::App& app)
     auto* cmd = app.add_subcommand("landmarks", "Detect a face and write a project of editable features built from its "
                                                 "68 landmarks (needs libdlib-data)");
     auto args = std::make_shared<LandmarksArgs>();
-    cmd->add_option("image", args->image, "Portrait (any format OpenImageIO reads)")->required();
+    cmd->add_option("image", args->image, "Portrait (any format OpenImageIO reads), or footage (MP4, WebM, MOV, ...)")
+        ->required();
     cmd->add_option("-o,--output", args->output, "Project file to write (*.simplicia.json)")->required();
     cmd->add_option("--face", args->face, "Which face when there are several: 0 the largest, 1 the next, ...")
         ->check(CLI::NonNegativeNumber);
@@ -118,6 +134,8 @@ Runner addLandmarksCommand(CLI::App& app)
     cmd->add_option("--mapping", args->mapping,
                     "flow (default: fold-free at any exaggeration) or forward (the paper's blend of translations)")
         ->check(CLI::IsMember({"flow", "forward"}));
+    cmd->add_option("--points-csv", args->pointsCsv,
+                    "Footage: also write the tracked 68 points as frame,point,x,y (pixel centres at i + 0.5)");
     cmd->add_flag("--stats", args->stats, "Print model load and detection times on stderr");
     cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but errors");
     return [args]() { return runLandmarks(*args); };

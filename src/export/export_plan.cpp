@@ -205,20 +205,6 @@ Expected<void> planExtras(ExportPlan& plan)
     if (!o.audio.empty() && o.noAudio) {
         return fail("--audio " + o.audio + ": cannot be given with --no-audio");
     }
-    if (o.audio.empty() && !o.noAudio && plan.kind == OutputKind::Video &&
-        plan.videoFormat != video::VideoFormat::Gif) {
-        // Footage keeps its sound: the first video image's, when it has one that decodes.
-        for (const ProjectImage& img : plan.project.images) {
-            if (img.video) {
-                const fs::path footage = plan.project.resolvedImagePath(img);
-                if (video::checkAudioFile(footage)) {
-                    plan.options.audio = footage.string();
-                }
-                break;
-            }
-        }
-        return {};
-    }
     if (!o.audio.empty()) {
         if (plan.kind != OutputKind::Video || plan.videoFormat == video::VideoFormat::Gif) {
             return fail("--audio needs an .mp4 or .webm output");

@@ -154,7 +154,21 @@ Result exportSequence(const ExportPlan& plan, FrameSource& frames)
     return ExportOutcome::Done;
 }
 
-Result exportVideo(const ExportPlan& plan, FrameSource& frames, bool alpha)
+/// The sound to mux: --audio, or else (unless --no-audio) the first video image's, when its footage has sound.
+std::string soundFor(const ExportPlan& plan, const video::ClipFrames& footage)
+{
+    if (!plan.options.audio.empty() || plan.options.noAudio || plan.videoFormat == video::VideoFormat::Gif) {
+        return plan.options.audio;
+    }
+    for (std::size_t i = 0; i < plan.project.images.size(); ++i) {
+        if (const video::VideoReader* reader = footage.reader(i)) {
+            return reader->hasAudio() ? reader->path().string() : std::string();
+        }
+    }
+    return {};
+}
+
+Result exportVideo(const ExportPlan& plan, FrameSource& frames, bool alpha, const std::string& audio)
 {
     const std::string& output = plan.options.output;
     auto file = AtomicFile::create(output);
@@ -168,8 +182,8 @@ Result exportVideo(const ExportPlan& plan, FrameSource& frames, bool alpha)
     options.quality = plan.options.quality;
     options.preset = plan.options.preset;
     options.alpha = alpha;
-    if (!plan.options.audio.empty()) {
-        options.audio = plan.options.audio;
+    if (!audio.empty()) {
+        options.audio = audio;
         options.audioStart = plan.project.frameTime(plan.first);
         options.audioDuration = static_cast<double>(plan.last - plan.first + 1) / plan.project.fps;
     }
@@ -272,7 +286,7 @@ Result runExport(const ExportPlan& plan, const ExportCallbacks& callbacks)
     }
     const bool alpha = plan.videoFormat == video::VideoFormat::Webm &&
                        (images->canvas.background.a < 1.0 || plan.project.defaults.border == Border::Transparent);
-    return exportVideo(plan, frames, alpha);
+    return exportVideo(plan, frames, alpha, soundFor(plan, **footage));
 }
 
 } // namespace simplicia

@@ -249,7 +249,11 @@ TrackedFrame FaceTracker::push(const GreyFrame& frame)
             return emit(nullptr, true);
         }
         m_lastCheck = m_frame;
-        return emit(&faces[index].landmarks, true);
+        // Fitted again as every later frame is (in the box the mean shape gives, several times): the detector's own
+        // box gives the shape predictor another answer (by up to 6 px on the jaw of the bundled footage), which
+        // would settle through the filter over the first frames as a jump.
+        const std::vector<Vec2> fitted = fitIn(frame, boxFor(faces[index].landmarks));
+        return emit(&fitted, true);
     }
 
     if (!m_tracking) {

@@ -112,5 +112,53 @@ check "render --audio /dev/zero" "--audio /dev/zero: cannot read audio file (it 
 [ "$(checksums)" = "$sums_before" ] && pass || fail "the corpus's contents changed: $(diff <(echo "$sums_before") <(checksums) | head -5)"
 rm -f "$corpus/valid.simplicia.json"
 
+# Bad footage, made here with the ffmpeg CLI (tiny clips, never committed): as a project's video image for `info`
+# and `render`, and as `landmarks` input. Each answers with one line and exit 2, and writes nothing.
+footage="$corpus/footage"
+mkdir -p "$footage"
+ff() { ffmpeg -nostdin -v error -y "$@"; }
+ff -f lavfi -i "testsrc=s=160x120:r=25:d=1" -c:v libx264 -preset ultrafast "$footage/ok.mp4"
+head -c "$(($(stat -c %s "$footage/ok.mp4") / 2))" "$footage/ok.mp4" >"$footage/truncated.mp4"
+ff -f lavfi -i "sine=frequency=440:duration=0.5" -c:a aac "$footage/sound_only.m4a"
+ff -f lavfi -i "nullsrc=s=160x120:r=25" -frames:v 0 -c:v libvpx-vp9 "$footage/no_frames.webm"
+ff -f lavfi -i "color=c=gray:s=40000x8:r=25:d=0.04" -c:v rawvideo -pix_fmt bgr24 "$footage/too_wide.avi"
+# A clip with no face in it: the test pattern, a few frames.
+ff -f lavfi -i "testsrc=s=320x240:r=25:d=0.2" -c:v libx264 -preset ultrafast "$footage/no_face.mp4"
+footage_project() { # NAME FILE: a project whose one image is FILE, recorded as 160x120, 25 frames at 25 fps
+    printf '{"format": "simplicia", "version": 1, "images": [{"id": "clip", "path": "%s", "video": {"fps": 25, "frames": 25, "width": 160, "height": 120}}]}\n' \
+        "$2" >"$footage/$1.simplicia.json"
+}
+footage_project truncated truncated.mp4
+footage_project sound_only sound_only.m4a
+footage_project no_frames no_frames.webm
+footage_project too_wide too_wide.avi
+footage_project missing no_such_clip.mp4
+footage_project changed no_face.mp4 # 320x240, 5 frames: not what the project records
+sums_before=$(checksums)
+for name in truncated sound_only no_frames too_wide missing changed; do
+    case $name in
+    truncated) want="truncated" ;;
+    sound_only) want="the file has no video stream (only audio)" ;;
+    no_frames) want="truncated or empty" ;;
+    too_wide) want="40000" ;;
+    missing) want="no_such_clip.mp4: cannot read video (No such file or directory)" ;;
+    changed) want="but the project records 160x120, 25 frames at 25 fps" ;;
+    esac
+    check "info footage $name" "image \"clip\": " -- info "footage/$name.simplicia.json"
+    check "info footage $name text" "$want" -- info "footage/$name.simplicia.json"
+    check "render footage $name" "$want" -- render "footage/$name.simplicia.json" -o "out dir/clip.mp4" --backend cpu
+done
+if [ -f /usr/share/dlib/shape_predictor_68_face_landmarks.dat ]; then
+    for name in truncated sound_only no_frames too_wide; do
+        file=$(ls "$footage" | grep "^$name\.")
+        check "landmarks footage $name" "footage/$file" -- landmarks "footage/$file" -o "out dir/p.simplicia.json" -q
+    done
+    check "landmarks no face" "no face found in any of its 5 frames" -- landmarks footage/no_face.mp4 -o "out dir/p.simplicia.json"
+    check "landmarks --points-csv on a still" "--points-csv" -- landmarks ok.png -o "out dir/p.simplicia.json" --points-csv "out dir/p.csv"
+else
+    fail "dlib's model is not installed (libdlib-data): the footage landmarks checks cannot run"
+fi
+[ "$(checksums)" = "$sums_before" ] && pass || fail "the corpus's contents changed: $(diff <(echo "$sums_before") <(checksums) | head -5)"
+
 echo "test_hostile: $count corpus files, $passes passed, $failures failed"
 [ "$failures" -eq 0 ]

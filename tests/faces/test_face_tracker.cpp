@@ -132,9 +132,11 @@ TEST(LandmarkDetector, FitAndRegionSearchAgreeWithDetect)
     EXPECT_TRUE(detector().findFaces(grey, FaceBox{0.0, 0.0, 120.0, 120.0}, 1.0).empty());
 }
 
-TEST(FaceTracker, FirstFrameIsTheDetectorsLandmarks)
+TEST(FaceTracker, FirstFrameIsFittedAsLaterFramesAre)
 {
-    // The convention of LandmarkDetector::detect (pixel centres at i + 0.5): the first fit passes the filter as is.
+    // The first face found is fitted again in the box its landmarks give, as every later frame is, so that the clip
+    // starts in the convention it continues in; it stays near the detector's own landmarks (within 3 px RMS: the
+    // shape predictor's answer moves with its box) and keeps their pixel-centre convention.
     const Image frame = test::withNoise(subject().render(test::HeadPose{}), kNoise, 1);
     const std::vector<DetectedFace> faces = detector().detect(frame);
     ASSERT_EQ(faces.size(), 1u);
@@ -142,12 +144,19 @@ TEST(FaceTracker, FirstFrameIsTheDetectorsLandmarks)
     const TrackedFrame t = tracker.push(frame);
     EXPECT_TRUE(t.found);
     EXPECT_TRUE(t.redetected);
-    EXPECT_EQ(t.landmarks, faces[0].landmarks);
+    ASSERT_EQ(t.landmarks.size(), faces[0].landmarks.size());
+    double se = 0.0;
+    for (std::size_t i = 0; i < t.landmarks.size(); ++i) {
+        const Vec2 d = t.landmarks[i] - faces[0].landmarks[i];
+        se += d.x * d.x + d.y * d.y;
+    }
+    EXPECT_LE(std::sqrt(se / static_cast<double>(t.landmarks.size())), 3.0);
+    EXPECT_NE(t.landmarks, faces[0].landmarks) << "refitted, not the detector's";
 }
 
 TEST(FaceTracker, StillFootageHoldsWithinAQuarterPixel)
 {
-    // On still footage the landmarks must hold within a quarter pixel RMS about their own mean (measured 0.15 px;
+    // On still footage the landmarks must hold within a quarter pixel RMS about their own mean (measured 0.11 px;
     // unfiltered 0.29). Against the truth the error is mostly the shape predictor's own bias on this face at this
     // size (the portrait's landmarks were found at 1:1, the footage shows it at 1.6x), which no filter removes:
     // measured 0.95 px; that bias reached 1.4 px over the scales 0.6x to 1.9x of the portrait, hence 1.5 px.
