@@ -1,6 +1,7 @@
 #include "core/warp_cache.h"
 
 #include "core/flow.h"
+#include "core/parallel.h"
 
 #include <algorithm>
 
@@ -72,7 +73,22 @@ void WarpCache::moveThroughCache(Entry& e, const ImageLayer& layer)
         terms = flowTerms(layer.pairs);
     }
     const std::vector<SimplexPair>& cached = e.flow ? terms.pairs : layer.pairs;
-    if (e.cache.pointCount() != e.placed.size()) {
+    if (e.direct) {
+        // Sources that move every frame (tracked footage): a cache would be built for one use, which costs more
+        // than evaluating the field once; the same vectorised arithmetic, in bands over both cores.
+        parallelFor(
+            e.placed.size(),
+            [&](std::size_t begin, std::size_t end) {
+                const std::span<const Vec2> in(e.placed.data() + begin, end - begin);
+                const std::span<Vec2> out(e.grid.moved.data() + begin, end - begin);
+                if (e.flow) {
+                    evaluateFieldFast(in, cached, terms.frames, out);
+                } else {
+                    evaluateFieldFast(in, cached, out);
+                }
+            },
+            4096);
+    } else if (e.cache.pointCount() != e.placed.size()) {
         e.cache = FieldCache(e.placed, cached);
         ++m_builds;
     } else if (!e.cache.matches(cached)) {
@@ -81,10 +97,14 @@ void WarpCache::moveThroughCache(Entry& e, const ImageLayer& layer)
         u.full ? ++m_builds : ++m_updates;
     }
     if (!e.flow) {
-        e.cache.evaluate(layer.pairs, e.grid.moved);
+        if (!e.direct) {
+            e.cache.evaluate(layer.pairs, e.grid.moved);
+        }
         return;
     }
-    e.cache.evaluateFrames(terms.frames, e.grid.moved);
+    if (!e.direct) {
+        e.cache.evaluateFrames(terms.frames, e.grid.moved);
+    }
     std::vector<Vec2> velocity(e.placed.size());
     for (std::size_t i = 0; i < velocity.size(); ++i) {
         velocity[i] = e.grid.moved[i] - e.placed[i];
@@ -108,7 +128,8 @@ WarpCache::Entry& WarpCache::update(const Project& project, const ProjectImages&
     const bool flow = project.defaults.mapping == Mapping::Flow;
     // Tracked footage moves its sources every frame: a lattice refined for one frame's field would be rebuilt for
     // each, so such an image takes the uniform lattice, which depends on the image alone.
-    const GridKind kind = sourcesMove(project, index) ? GridKind::Uniform : m_kind;
+    const bool moving = sourcesMove(project, index);
+    const GridKind kind = moving ? GridKind::Uniform : m_kind;
     const GridOptions options{std::max(project.defaults.gridSpacing, m_minSpacing), project.defaults.border, kind,
                               m_tolerance};
     const bool sameLattice =
@@ -125,6 +146,7 @@ WarpCache::Entry& WarpCache::update(const Project& project, const ProjectImages&
         e.options = options;
         e.flow = flow; // a flow lattice is rectilinear and refined for the flow: never the forward one
     }
+    e.direct = moving;
     // Every frame goes through the cache, whatever came before it, so that a frame renders to the same pixels
     // whether it is the first of a shard or the hundredth of a clip (--frames shards concatenate exactly).
     // An adaptive lattice is refined for the field of its sources; a uniform one depends on the image alone, and

@@ -57,7 +57,8 @@ private:
         GridOptions options;
         int marginLevel = 0;
         bool valid = false;
-        bool flow = false; ///< built for the flow mapping
+        bool flow = false;   ///< built for the flow mapping
+        bool direct = false; ///< the image's sources move every frame: the field is evaluated without a cache
         ForwardGrid grid;
         std::vector<Vec2> placed;         ///< rest positions carried onto the canvas
         std::vector<SimplexPair> sources; ///< the pairs the lattice was built for (sources and kernels count)

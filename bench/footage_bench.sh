@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Footage benchmark (bench/README.md, "Footage"): the bundled talking head (512x600, as many pixels as 640x480)
+# looped to 304 frames, then
+#  1. `simplicia landmarks` on it: tracking frames/s end to end (decode and track; its --stats line, without the
+#     model's load) and the whole command's wall time;
+#  2. `exaggerate --factor 3`, then `render` of the caricature to MP4 (preset medium, CRF 20, with the sound) on
+#     the CPU backend and on auto;
+#  3. the ffmpeg CLI's x264 alone encoding the same 304 frames (decoded from 2. to raw YUV first) at that preset
+#     and CRF, with the lookahead and threads Simplicia gives x264: the render's speed against it.
+# usage: bash bench/footage_bench.sh [SIMPLICIA] [WORK_DIR]   (run from the repository; nothing else running)
+set -euo pipefail
+SRC=$(cd "$(dirname "$0")/.." && pwd)
+SIMPLICIA=${1:-$SRC/build/src/app/simplicia}
+WORK=${2:-/tmp/simplicia-footage-bench}
+rm -rf "$WORK" && mkdir -p "$WORK" && cd "$WORK"
+ffmpeg -nostdin -v error -y -stream_loop 3 -i "$SRC/examples/footage/talking_hopper.mp4" -c:v libx264 -preset veryfast \
+    -crf 20 -c:a aac footage.mp4
+now() { date +%s.%N; }
+t0=$(now)
+"$SIMPLICIA" landmarks footage.mp4 -o clip.simplicia.json --stats -q 2>landmarks.txt
+t1=$(now)
+"$SIMPLICIA" exaggerate clip.simplicia.json --factor 3 -o caricature.simplicia.json -q
+t2=$(now)
+"$SIMPLICIA" render caricature.simplicia.json -o cpu.mp4 --backend cpu -q
+t3=$(now)
+"$SIMPLICIA" render caricature.simplicia.json -o auto.mp4 -q
+t4=$(now)
+frames=$(ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames -of csv=p=0 cpu.mp4)
+ffmpeg -v error -y -i cpu.mp4 -f rawvideo -pix_fmt yuv420p raw.yuv
+t5=$(now)
+ffmpeg -v error -y -f rawvideo -pix_fmt yuv420p -s 512x600 -r 25 -i raw.yuv -c:v libx264 -preset medium -crf 20 \
+    -x264-params rc-lookahead=40:sync-lookahead=0 -threads "$(nproc)" -pix_fmt yuv420p x264.mp4
+t6=$(now)
+rm -f raw.yuv
+awk -v a="$t0" -v b="$t1" -v c="$t2" -v d="$t3" -v e="$t4" -v f="$t5" -v g="$t6" -v n="$frames" \
+    -v track="$(cat landmarks.txt)" 'BEGIN {
+    printf "frames %d\n%s\n", n, track
+    printf "landmarks (whole command, model load included): %.2f s, %.1f frames/s\n", b - a, n / (b - a)
+    printf "exaggerate: %.2f s\n", c - b
+    printf "render cpu: %.2f s, %.1f fps\nrender auto: %.2f s, %.1f fps\n", d - c, n / (d - c), e - d, n / (e - d)
+    printf "x264 alone: %.2f s, %.1f fps\n", g - f, n / (g - f)
+    printf "render / x264 speed: cpu %.2f, auto %.2f\n", (g - f) / (d - c), (g - f) / (e - d)
+}'
