@@ -31,7 +31,7 @@ if(SIMPLICIA_WERROR)
     target_compile_options(simplicia_warnings INTERFACE -Werror)
 endif()
 
-# Sanitizers (issue 9): -DSIMPLICIA_SANITIZE=address,undefined builds every target of this project (the only
+# Sanitizers: -DSIMPLICIA_SANITIZE=address,undefined builds every target of this project (the only
 # code compiled here is ours; system libraries come prebuilt) with those sanitizers. UBSan reports abort the
 # process (-fno-sanitize-recover) so that a test with a report fails. scripts/test-sanitize.sh uses it.
 set(SIMPLICIA_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list, e.g. address,undefined (empty: off)")
@@ -69,7 +69,7 @@ if(SIMPLICIA_BUILD_BENCH)
     add_subdirectory(bench)
 endif()
 
-# Installation and the Debian package (issue 9; docs/release.md). Shaders are embedded in the binary, so the
+# Installation and the Debian package (docs/release.md). Shaders are embedded in the binary, so the
 # binary, the examples, the desktop entry, its icon, the man page and the format's notes are all there is.
 include(GNUInstallDirs)
 install(TARGETS simplicia RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

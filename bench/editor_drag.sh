@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The editor's drag benchmark (issue 6): a 1024x1024 portrait with 50 features (points, lines, triangles), opened in
+# The editor's drag benchmark: a 1024x1024 portrait with 50 features (points, lines, triangles), opened in
 # the real editor under a 1600x1000 Xvfb; xdotool drags one target handle, then one source handle, 60 mouse moves
 # each; the editor writes one line per frame (SIMPLICIA_FRAME_LOG) and this script prints the medians of the
 # frames drawn during each drag: field (lattice and field at every vertex), upload, draw (warp, waited for), the

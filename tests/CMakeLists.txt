@@ -52,7 +52,7 @@ foreach(script ${SIMPLICIA_CLI_TESTS})
     set_tests_properties(cli.${name} PROPERTIES TIMEOUT 600)
 endforeach()
 
-# Release quality (issue 9): the save-kill subject for tests/cli/test_kill.sh, and the fuzz targets' corpus
+# Release quality: the save-kill subject for tests/cli/test_kill.sh, and the fuzz targets' corpus
 # replays.
 add_subdirectory(kill)
 add_subdirectory(fuzz)

@@ -27,8 +27,8 @@ void freeBuffer(void* p, std::size_t bytes) noexcept;
 /// blocks under 64 MiB come from the heap and freed memory stays there (up to 64 MiB) instead of being unmapped,
 /// so the temporaries of a lattice build or of every frame of a clip (a few MB each) do not fault their pages
 /// in afresh each time. glibc's default maps each block over its (moving) threshold anew: a 1024^2 still's
-/// adaptive lattice, built over and over (the benchmark; the editor rebuilds one on every source edit), took
-/// 62 ms a build that way instead of 35 (bench/README.md).
+/// adaptive lattice, built over and over (the benchmark; the editor rebuilds one on every source edit), builds
+/// almost twice as slowly that way (docs/performance.md).
 void configureHeapForRendering();
 
 template <class T>

@@ -24,7 +24,7 @@ struct TrackOptions {
     /// Consecutive checks that miss the face (while its fits still look plausible) before it counts as lost.
     int missesToLose = 3;
     /// Shape-predictor fits a frame, in the tracked box and in boxes shifted by 3 % of its side around it, averaged
-    /// (each costs about 2 ms on a 150 px face).
+    /// (the cost of a fit is in bench/README.md, "Tracking a face").
     int fits = 5;
 };
 
