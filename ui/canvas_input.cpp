@@ -229,7 +229,7 @@ Placement shownPlacement(const Editor& e)
 std::vector<Vec2> paneVertices(const Editor& e, const Feature& f, Pane pane)
 {
     if (pane == Pane::Source) {
-        return sourceOnCanvas(e.doc.project(), f, shownImageId(e));
+        return sourceOnCanvas(e.doc.project(), f, shownImageId(e), e.time); // footage: its source at the playhead
     }
     if (f.sourceOn(shownImageId(e)) == nullptr && f.source.empty()) {
         return {};

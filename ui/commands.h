@@ -75,12 +75,27 @@ struct VertexMove {
     Vec2 position{0.0}; ///< new absolute position: image pixels (source) or canvas pixels (target)
 };
 
+/// A correction of a tracked source at a frame eases out over this many frames on either side (the frames at this
+/// distance and beyond keep their keys).
+inline constexpr int kCorrectionFrames = 6;
+
+/// The share of a correction that a key `frames` away from the corrected one takes: a raised cosine,
+/// (1 + cos(pi d / kCorrectionFrames)) / 2 for |d| < kCorrectionFrames, else 0; 1 at the corrected key, 0.5 at 3
+/// frames, 0 from 6 frames.
+double correctionWeight(double frames);
+
 /// Moves vertices to absolute positions. A target is edited in its key at time `t` (within 1e-9 s); if there is
 /// none (an anchor, or a track without a key at t), a key at t is made from the evaluated target, so that only the
 /// moved vertices change. A `from` key that is moved becomes a `points` key.
 ///
 /// With `autoKey` false, a target move at a time without a key edits the key in effect at t instead (the last key at
 /// or before t, else the first), so the track keeps its keys; an anchor still gets its first key, at t.
+///
+/// A source keyed over time (tracked footage) is corrected at `t`: its key at t (one is made from the source at t
+/// when there is none) goes to the position, and the keys around it move by correctionWeight(frames away) of that
+/// displacement, frames counted at the footage's rate, so the correction eases out over the neighbouring frames. A
+/// tracked landmark is corrected the same way wherever it is: the vertices of the other features on that image at
+/// the same landmark id, and the image's landmark keys (and `landmarks`, the first key's).
 class MoveVertices : public DragCommand {
 public:
     MoveVertices(std::vector<VertexMove> moves, double t = 0.0, std::uint64_t dragId = 0, bool autoKey = true);

@@ -10,6 +10,7 @@
 #include "ui/curves.h"
 #include "ui/export_job.h"
 #include "ui/view.h"
+#include "video/clip_frames.h"
 
 #include <cstdint>
 #include <filesystem>
@@ -130,12 +131,19 @@ struct CanvasState {
 };
 
 /// The pictures (editor_pictures.cpp): the result renderer draws the live warp, the source renderer the chosen
-/// image unwarped; the overlays are computed with the result when they are on.
+/// image unwarped; the overlays are computed with the result when they are on. Footage is opened once with the
+/// images (`clips`, one reader per video image) and brought to the playhead's frame before a draw when the time
+/// changed: only a video image whose frame changes is decoded (forward reads; a jump seeks) and uploaded again.
 struct Pictures {
     std::unique_ptr<GlRenderer> resultRenderer;
     std::unique_ptr<GlRenderer> sourceRenderer;
-    std::optional<ProjectImages> images;       ///< decoded images of the project (nullopt: none or failed)
-    std::vector<ProjectImage> loadedImageList; ///< what `images` was decoded from
+    std::optional<ProjectImages> images;            ///< decoded images of the project (nullopt: none or failed)
+    std::unique_ptr<video::ClipFrames> clips;       ///< the footage of the video images (null: the project has none)
+    double framesTime = -1.0;                       ///< the time `images` holds the video frames of
+    std::string frameError;                         ///< the last footage read that failed (said once)
+    std::vector<std::int64_t> renderedSourceFrames; ///< the video frames the source texture shows
+    std::uint64_t framesDecoded = 0;                ///< video frames decoded since the project's images loaded
+    std::vector<ProjectImage> loadedImageList;      ///< what `images` was decoded from
     std::filesystem::path loadedBaseDir;
     std::optional<Project> renderedProject;       ///< what the result texture shows ...
     double renderedTime = -1.0;                   ///< ... at this time
@@ -158,6 +166,7 @@ struct Pictures {
         renderedProject.reset();
         renderedSourceProject.reset();
         renderedTime = -1.0;
+        renderedSourceFrames.clear();
     }
 };
 

@@ -20,36 +20,108 @@ namespace simplicia::ui {
 
 namespace {
 
-/// Decodes the project's images when the list (or the folder it is relative to) changed.
+/// True when the two image lists decode to the same pixels: the same files, as the same footage. Landmarks and
+/// placements do not matter (correcting a tracked landmark must not open the footage again).
+bool sameDecodedImages(const std::vector<ProjectImage>& a, const std::vector<ProjectImage>& b)
+{
+    return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const ProjectImage& x, const ProjectImage& y) {
+        return x.path == y.path && x.video == y.video;
+    });
+}
+
+/// Decodes the project's images when the list (or the folder it is relative to) changed; footage is opened
+/// through video::ClipFrames and shows its frame at t = 0 (refreshFrames brings it to the playhead).
 void refreshImages(Editor& e)
 {
     const Project& p = e.doc.project();
-    if (e.pictures.images && p.images == e.pictures.loadedImageList && p.baseDir == e.pictures.loadedBaseDir) {
+    const bool same = sameDecodedImages(p.images, e.pictures.loadedImageList) && p.baseDir == e.pictures.loadedBaseDir;
+    if (e.pictures.images && same) {
+        e.pictures.loadedImageList = p.images;
         return;
     }
-    if (!e.pictures.images && p.images == e.pictures.loadedImageList && p.baseDir == e.pictures.loadedBaseDir &&
-        !e.pictures.loadedImageList.empty()) {
+    if (!e.pictures.images && same && !e.pictures.loadedImageList.empty()) {
         return; // failed before; do not retry every frame
     }
     e.pictures.loadedImageList = p.images;
     e.pictures.loadedBaseDir = p.baseDir;
     e.pictures.images.reset();
+    e.pictures.clips.reset();
+    e.pictures.framesTime = -1.0;
+    e.pictures.frameError.clear();
+    e.pictures.framesDecoded = 0;
     e.pictures.renderedProject.reset();
     e.pictures.renderedSourceProject.reset();
     if (p.images.empty()) {
         return;
     }
-    auto loaded = loadProjectImages(p);
+    const bool footage = std::any_of(p.images.begin(), p.images.end(), [](const ProjectImage& i) { return i.video; });
+    if (footage) {
+        auto clips = video::ClipFrames::open(p);
+        if (!clips) {
+            showError(e, "Cannot open the footage: " + clips.error().message);
+            return;
+        }
+        e.pictures.clips = std::move(*clips);
+    }
+    auto loaded = loadProjectImages(p, e.pictures.clips.get());
     if (!loaded) {
+        e.pictures.clips.reset();
         showError(e, "Cannot load the images: " + loaded.error().message);
         return;
     }
     e.pictures.images = std::move(*loaded);
+    e.pictures.framesTime = -1.0; // refreshFrames brings the frames to the playhead (and logs them)
+    for (std::int64_t k : e.pictures.images->frames) {
+        e.pictures.framesDecoded += k >= 0 ? 1 : 0;
+    }
     if (e.pictures.resultRenderer) {
         e.pictures.resultRenderer->releaseTextures();
     }
     if (e.pictures.sourceRenderer) {
         e.pictures.sourceRenderer->releaseTextures();
+    }
+}
+
+/// Brings the video images to their frames at the playhead when the time changed: a frame that stays (a time
+/// within the same frame, still footage's last frame) decodes nothing. A new frame's texture is dropped from both
+/// renderers, so that the next draw uploads it whatever the content fingerprint says.
+void refreshFrames(Editor& e)
+{
+    if (!e.pictures.clips || !e.pictures.images || e.pictures.framesTime == e.time) {
+        return;
+    }
+    const std::vector<std::int64_t> before = e.pictures.images->frames;
+    auto shown = showFramesAt(e.doc.project(), *e.pictures.images, e.time, *e.pictures.clips);
+    e.pictures.framesTime = e.time;
+    const std::vector<std::int64_t>& after = e.pictures.images->frames;
+    for (std::size_t i = 0; i < after.size(); ++i) {
+        if (i < before.size() && before[i] == after[i]) {
+            continue;
+        }
+        ++e.pictures.framesDecoded;
+        for (GlRenderer* r : {e.pictures.resultRenderer.get(), e.pictures.sourceRenderer.get()}) {
+            if (r != nullptr) {
+                r->releaseTexture(i);
+            }
+        }
+    }
+    if (!shown) {
+        // Said once: the next time reads it again (a frame past a damaged one may well decode).
+        if (e.pictures.frameError != shown.error().message) {
+            e.pictures.frameError = shown.error().message;
+            showError(e, "Cannot read the footage: " + shown.error().message);
+        }
+        return;
+    }
+    e.pictures.frameError.clear();
+    if (testLogging(e)) {
+        for (std::size_t i = 0; i < after.size(); ++i) {
+            if (after[i] >= 0) {
+                testLogChanged(e, "footage-frame-" + std::to_string(i),
+                               "footage " + std::to_string(i) + " frame " + std::to_string(after[i]) + " decoded " +
+                                   std::to_string(e.pictures.framesDecoded) + "\n");
+            }
+        }
     }
 }
 
@@ -151,6 +223,7 @@ double previewSpacing(const ProjectImages& images)
 void refreshPictures(Editor& e)
 {
     refreshImages(e);
+    refreshFrames(e);
     if (!e.pictures.images || !e.pictures.resultRenderer || !e.pictures.sourceRenderer) {
         return;
     }
@@ -202,9 +275,12 @@ void refreshPictures(Editor& e)
     src.defaults.gridSpacing = 64.0; // the identity warp is exact at any spacing
     src.defaults.border = p.defaults.border;
     src.blend = {BlendKey{0.0, {{p.images[static_cast<std::size_t>(e.canvas.sourceImage)].id, 1.0}}, Interp::Linear}};
-    if (!e.pictures.renderedSourceProject || *e.pictures.renderedSourceProject != src) {
+    // src has no sources that move and no keys: the one thing that changes it over time is a video image's frame.
+    if (!e.pictures.renderedSourceProject || *e.pictures.renderedSourceProject != src ||
+        e.pictures.renderedSourceFrames != e.pictures.images->frames) {
         auto ok = e.pictures.sourceRenderer->draw(src, *e.pictures.images, 0.0, nullptr);
         e.pictures.renderedSourceProject = src;
+        e.pictures.renderedSourceFrames = e.pictures.images->frames;
         if (!ok) {
             showError(e, "Cannot draw the source image: " + ok.error().message);
         }

@@ -9,6 +9,9 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <numbers>
+#include <optional>
+#include <string_view>
 #include <utility>
 
 namespace simplicia::ui {
@@ -54,6 +57,135 @@ void transformFeature(const Project& project, Feature& feature, const Map& map)
             v = map(v);
         }
     }
+}
+
+/// The points of keyed points at t: linear between keys, held outside them (Feature::sourceAt's rule).
+std::vector<Vec2> keysAt(const std::vector<SourceKey>& keys, double t)
+{
+    if (t <= keys.front().t) {
+        return keys.front().points;
+    }
+    if (t >= keys.back().t) {
+        return keys.back().points;
+    }
+    const auto next =
+        std::upper_bound(keys.begin(), keys.end(), t, [](double value, const SourceKey& k) { return value < k.t; });
+    const SourceKey& a = *(next - 1);
+    const double s = (t - a.t) / (next->t - a.t);
+    std::vector<Vec2> out = a.points;
+    for (std::size_t i = 0; i < out.size() && i < next->points.size(); ++i) {
+        out[i] = a.points[i] + s * (next->points[i] - a.points[i]);
+    }
+    return out;
+}
+
+/// The index of the key at t (within kKeyTimeTolerance), made from the keys at t when there is none.
+std::size_t keyAt(std::vector<SourceKey>& keys, double t)
+{
+    for (std::size_t j = 0; j < keys.size(); ++j) {
+        if (std::abs(keys[j].t - t) <= kKeyTimeTolerance) {
+            return j;
+        }
+    }
+    SourceKey made{t, keysAt(keys, t)};
+    const auto at =
+        std::upper_bound(keys.begin(), keys.end(), t, [](double value, const SourceKey& k) { return value < k.t; });
+    const auto index = static_cast<std::size_t>(at - keys.begin());
+    keys.insert(at, std::move(made));
+    return index;
+}
+
+/// Moves point `point` of the key at t by `delta` and of each key around it by correctionWeight(its distance in
+/// frames at `fps`) of it. `exact`: the corrected key's point is set to it (no rounding from adding the delta).
+void easeCorrection(std::vector<SourceKey>& keys, std::size_t point, Vec2 delta, double t, double fps,
+                    std::optional<Vec2> exact = std::nullopt)
+{
+    const std::size_t k = keyAt(keys, t);
+    for (std::size_t j = 0; j < keys.size(); ++j) {
+        if (point >= keys[j].points.size()) {
+            continue;
+        }
+        if (j == k) {
+            keys[j].points[point] = exact ? *exact : keys[j].points[point] + delta;
+            continue;
+        }
+        const double w = correctionWeight(std::abs(keys[j].t - keys[k].t) * fps);
+        if (w > 0.0) {
+            keys[j].points[point] += w * delta;
+        }
+    }
+}
+
+/// Every key of a keyed source is a non-degenerate simplex of the feature's kind.
+Expected<void> checkSourceKeys(const Feature& f, const std::string& imageId, const std::vector<SourceKey>& keys)
+{
+    for (const SourceKey& key : keys) {
+        Simplex s;
+        s.kind = f.kind;
+        for (std::size_t i = 0; i < key.points.size() && i < s.v.size(); ++i) {
+            s.v[i] = key.points[i];
+        }
+        if (const std::string_view why = validateSource(s); !why.empty()) {
+            char at[48];
+            std::snprintf(at, sizeof at, " at t = %g", key.t);
+            return fail("feature \"" + f.id + "\": source on \"" + imageId + "\"" + at + ": " + std::string(why));
+        }
+    }
+    return {};
+}
+
+/// The correction of a tracked source vertex at t (MoveVertices on a keyed source), eased over the frames around.
+Expected<void> correctKeyedSource(Project& project, Feature& f, const std::string& imageId, std::size_t vertex,
+                                  Vec2 position, double t)
+{
+    ProjectImage* image = nullptr;
+    for (ProjectImage& img : project.images) {
+        image = img.id == imageId ? &img : image;
+    }
+    const double fps = image != nullptr && image->video ? image->video->fps : project.fps;
+    if (!(fps > 0.0)) {
+        return fail("feature \"" + f.id + "\": its source on \"" + imageId + "\" is keyed, but there is no frame rate");
+    }
+    std::vector<SourceKey> keys = *f.sourceKeysOn(imageId);
+    const Vec2 delta = position - keys[keyAt(keys, t)].points[vertex];
+    if (delta == Vec2(0.0)) {
+        return {};
+    }
+    easeCorrection(keys, vertex, delta, t, fps, position);
+    if (auto ok = checkSourceKeys(f, imageId, keys); !ok) {
+        return ok;
+    }
+    f.setSourceKeys(imageId, std::move(keys));
+    const int landmark = vertex < f.landmarkIds.size() ? f.landmarkIds[vertex] : -1;
+    if (landmark < 0) {
+        return {};
+    }
+    // The same landmark on the other features of this image (a landmark ends two brow lines, or a line and a
+    // triangle), and in the image's own landmark keys.
+    for (Feature& other : project.features) {
+        const std::vector<SourceKey>* otherKeys = other.sourceKeysOn(imageId);
+        if (&other == &f || otherKeys == nullptr) {
+            continue;
+        }
+        for (std::size_t u = 0; u < other.landmarkIds.size(); ++u) {
+            if (other.landmarkIds[u] != landmark) {
+                continue;
+            }
+            std::vector<SourceKey> moved = *otherKeys;
+            easeCorrection(moved, u, delta, t, fps);
+            if (auto ok = checkSourceKeys(other, imageId, moved); !ok) {
+                return ok;
+            }
+            other.setSourceKeys(imageId, std::move(moved));
+            otherKeys = other.sourceKeysOn(imageId);
+        }
+    }
+    if (image != nullptr && !image->landmarkKeys.empty() &&
+        static_cast<std::size_t>(landmark) < image->landmarkKeys.front().points.size()) {
+        easeCorrection(image->landmarkKeys, static_cast<std::size_t>(landmark), delta, t, fps);
+        image->landmarks = image->landmarkKeys.front().points;
+    }
+    return {};
 }
 
 /// Swaps "left" and "right" in a feature id (the first occurrence), so a mirrored left brow is named the right one.
@@ -168,6 +300,15 @@ Expected<void> DeleteFeatures::apply(Project& project) const
 
 // --- MoveVertices ---
 
+double correctionWeight(double frames)
+{
+    const double d = std::abs(frames);
+    if (!(d < kCorrectionFrames)) {
+        return 0.0;
+    }
+    return 0.5 * (1.0 + std::cos(std::numbers::pi * d / kCorrectionFrames));
+}
+
 MoveVertices::MoveVertices(std::vector<VertexMove> moves, double t, std::uint64_t dragId, bool autoKey)
     : DragCommand(dragId)
     , m_moves(std::move(moves))
@@ -193,6 +334,12 @@ Expected<void> MoveVertices::apply(Project& project) const
             return fail("feature \"" + ref.featureId + "\" has no vertex " + std::to_string(ref.vertex));
         }
         const auto v = static_cast<std::size_t>(ref.vertex);
+        if (ref.role == Role::Source && f->sourceKeysOn(ref.imageId) != nullptr) {
+            if (auto ok = correctKeyedSource(project, *f, ref.imageId, v, move.position, m_t); !ok) {
+                return ok;
+            }
+            continue;
+        }
         if (ref.role == Role::Source) {
             auto it =
                 std::find_if(f->source.begin(), f->source.end(), [&](const auto& s) { return s.first == ref.imageId; });

@@ -42,7 +42,17 @@ std::string defaultOutput(const Editor& e, bool still, int format)
     if (format == 3) {
         return (folder / (stem + "-frames") / "frame_%04d.png").string();
     }
-    return (folder / (stem + kExt[format])).string();
+    std::filesystem::path out = folder / (stem + kExt[format]);
+    // A project made from footage is often named after it (clip.mp4 -> clip.simplicia.json): its default output
+    // must not be the footage itself.
+    for (const ProjectImage& img : e.doc.project().images) {
+        std::error_code ec;
+        const std::filesystem::path image = e.doc.project().resolvedImagePath(img);
+        if (std::filesystem::weakly_canonical(image, ec) == std::filesystem::weakly_canonical(out, ec)) {
+            out = folder / (stem + "-edit" + kExt[format]);
+        }
+    }
+    return out.string();
 }
 
 std::string clockText(double seconds)

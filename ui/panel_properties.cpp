@@ -28,9 +28,8 @@ std::optional<Vec2> vertexPosition(const Project& p, const VertexRef& ref, doubl
         return std::nullopt;
     }
     const Feature& f = p.features[static_cast<std::size_t>(index)];
-    const std::vector<Vec2> verts = ref.role == Role::Source
-                                        ? (f.sourceOn(ref.imageId) ? *f.sourceOn(ref.imageId) : std::vector<Vec2>{})
-                                        : evaluateTarget(p, f, t);
+    // A source keyed over time (tracked footage) is shown, and edited, as it is at t.
+    const std::vector<Vec2> verts = ref.role == Role::Source ? f.sourceAt(ref.imageId, t) : evaluateTarget(p, f, t);
     if (ref.vertex < 0 || ref.vertex >= static_cast<int>(verts.size())) {
         return std::nullopt;
     }
@@ -135,8 +134,14 @@ void featureEditor(Editor& e, const Feature& f)
     const Project& p = e.doc.project();
     for (const auto& [imageId, verts] : f.source) {
         ImGui::PushID(imageId.c_str());
-        ImGui::TextDisabled("source on %s", imageId.c_str());
-        const std::vector<Vec2> copy = verts;
+        const bool keyed = f.sourceKeysOn(imageId) != nullptr;
+        if (keyed) {
+            ImGui::TextDisabled("source on %s at t = %g (tracked: a change eases out over +-%d frames)",
+                                imageId.c_str(), e.time, kCorrectionFrames);
+        } else {
+            ImGui::TextDisabled("source on %s", imageId.c_str());
+        }
+        const std::vector<Vec2> copy = keyed ? f.sourceAt(imageId, e.time) : verts;
         vertexEditor(e, f, Role::Source, imageId, copy);
         ImGui::PopID();
         if (featureIndex(e.doc.project(), f.id) < 0) {

@@ -567,6 +567,17 @@ void GlRenderer::releaseTextures()
     m_impl->textures.clear();
 }
 
+void GlRenderer::releaseTexture(std::size_t imageIndex)
+{
+    if (imageIndex >= m_impl->textures.size()) {
+        return;
+    }
+    if (m_impl->context) {
+        m_impl->context->makeCurrent();
+    }
+    m_impl->textures[imageIndex].reset();
+}
+
 const std::string& GlRenderer::description() const
 {
     return m_impl->description;

@@ -22,6 +22,7 @@
 #include "core/image.h"
 #include "core/project.h"
 
+#include <cstddef>
 #include <memory>
 #include <string>
 
@@ -116,6 +117,9 @@ public:
     /// Image textures are cached across frames, keyed by the image's storage, size and a content fingerprint.
     /// Call this after changing an image's pixels in place.
     void releaseTextures();
+    /// Forgets image `imageIndex`'s texture only, so that the next draw uploads it: after a video image was brought
+    /// to another frame (the fingerprint samples the pixels, so it could miss a change confined to a few of them).
+    void releaseTexture(std::size_t imageIndex);
 
     /// GL_RENDERER and GL_VERSION (and the EGL platform, for a headless renderer).
     const std::string& description() const;

@@ -286,6 +286,187 @@ TEST(Commands, MoveTargetAtANewTimeAddsAKeyAndKeepsTheOthers)
     EXPECT_EQ(after.target[1].points[1], atOne[1]);
 }
 
+// --- Correcting tracked footage ----------------------------------------------------------------------------------
+
+constexpr int kClipFrames = 20;
+constexpr double kClipFps = 25.0;
+
+/// Landmark i of frame k of a made-up tracked clip: a row of points drifting down a pixel a frame.
+Vec2 trackedPoint(int i, int k)
+{
+    return Vec2(20.0 + 2.0 * i + 0.25 * (i % 5), 50.0 + 3.0 * (i % 7) + k);
+}
+
+/// A footage project as `simplicia landmarks` writes one (no file is read: commands decode nothing): landmark keys
+/// on every frame and three features keyed likewise, two of them ending at landmark 19, targets `from` the clip.
+Project footageProject()
+{
+    Project p;
+    p.fps = kClipFps;
+    p.duration = (kClipFrames - 1) / kClipFps;
+    ProjectImage img;
+    img.id = "clip";
+    img.path = "clip.mp4";
+    img.video = VideoClip{kClipFps, kClipFrames, 200, 200, {}};
+    for (int k = 0; k < kClipFrames; ++k) {
+        SourceKey key{k / kClipFps, {}};
+        for (int i = 0; i < 68; ++i) {
+            key.points.push_back(trackedPoint(i, k));
+        }
+        img.landmarkKeys.push_back(key);
+    }
+    img.landmarks = img.landmarkKeys.front().points;
+    p.images = {img};
+    const std::pair<const char*, std::vector<int>> specs[] = {{"left-brow-outer", {17, 19}},
+                                                              {"left-brow-inner", {19, 21}},
+                                                              {"nose-tip", {30}}};
+    for (const auto& [id, ids] : specs) {
+        Feature f;
+        f.id = id;
+        f.kind = ids.size() == 2 ? SimplexKind::Line : SimplexKind::Point;
+        f.landmarkIds = ids;
+        std::vector<SourceKey> keys;
+        for (int k = 0; k < kClipFrames; ++k) {
+            SourceKey key{k / kClipFps, {}};
+            for (int i : ids) {
+                key.points.push_back(trackedPoint(i, k));
+            }
+            keys.push_back(key);
+        }
+        f.setSourceKeys("clip", keys);
+        GeometryKey target;
+        target.from = "clip";
+        f.target = {target};
+        p.features.push_back(f);
+    }
+    return p;
+}
+
+const std::vector<SourceKey>& keysOf(const Project& p, const std::string& featureId)
+{
+    return *p.features[static_cast<std::size_t>(featureIndex(p, featureId))].sourceKeysOn("clip");
+}
+
+TEST(Commands, CorrectionWeightIsARaisedCosineOverSixFrames)
+{
+    EXPECT_EQ(correctionWeight(0.0), 1.0);
+    EXPECT_NEAR(correctionWeight(1.0), (1.0 + std::sqrt(3.0) / 2.0) / 2.0, 1e-15);
+    EXPECT_NEAR(correctionWeight(-2.0), 0.75, 1e-15);
+    EXPECT_NEAR(correctionWeight(3.0), 0.5, 1e-15);
+    EXPECT_NEAR(correctionWeight(4.0), 0.25, 1e-15);
+    EXPECT_NEAR(correctionWeight(5.0), (1.0 - std::sqrt(3.0) / 2.0) / 2.0, 1e-15);
+    EXPECT_EQ(correctionWeight(6.0), 0.0);
+    EXPECT_EQ(correctionWeight(-40.0), 0.0);
+}
+
+TEST(Commands, DraggingATrackedLandmarkCorrectsItsFrameAndEasesOut)
+{
+    const Project start = footageProject();
+    ASSERT_TRUE(validateProject(start).has_value()) << validateProject(start).error().message;
+    Document doc(start, "");
+    History history;
+    constexpr int kFrame = 10;
+    const double t = kFrame / kClipFps;
+    const Vec2 delta(3.0, -2.0);
+    const Vec2 to = trackedPoint(19, kFrame) + delta;
+    // Vertex 1 of left-brow-outer is landmark 19, at the playhead on frame 10.
+    expectExactUndoRedo(doc, history, MoveVertices({{{"left-brow-outer", Role::Source, "clip", 1}, to}}, t));
+    const Project& p = doc.project();
+    // The landmark moves wherever it is: both brow lines end at it, and the image's landmark keys hold it.
+    const std::vector<SourceKey>& outer = keysOf(p, "left-brow-outer");
+    const std::vector<SourceKey>& inner = keysOf(p, "left-brow-inner");
+    const std::vector<SourceKey>& marks = p.images[0].landmarkKeys;
+    ASSERT_EQ(outer.size(), static_cast<std::size_t>(kClipFrames)) << "no key is added on a frame that has one";
+    EXPECT_EQ(outer[kFrame].points[1], to) << "the corrected frame is where it was dragged, exactly";
+    for (int k = 0; k < kClipFrames; ++k) {
+        SCOPED_TRACE("frame " + std::to_string(k));
+        const double w = correctionWeight(k - kFrame);
+        const Vec2 expected = trackedPoint(19, k) + w * delta;
+        const auto u = static_cast<std::size_t>(k);
+        if (std::abs(k - kFrame) >= kCorrectionFrames) {
+            EXPECT_EQ(outer[u].points[1], trackedPoint(19, k)) << "beyond the falloff nothing moves, to the bit";
+            EXPECT_EQ(inner[u].points[0], trackedPoint(19, k));
+            EXPECT_EQ(marks[u].points[19], trackedPoint(19, k));
+        } else {
+            EXPECT_NEAR(outer[u].points[1].x, expected.x, 1e-12);
+            EXPECT_NEAR(outer[u].points[1].y, expected.y, 1e-12);
+            EXPECT_NEAR(inner[u].points[0].x, expected.x, 1e-12);
+            EXPECT_NEAR(inner[u].points[0].y, expected.y, 1e-12);
+            EXPECT_NEAR(marks[u].points[19].x, expected.x, 1e-12);
+            EXPECT_NEAR(marks[u].points[19].y, expected.y, 1e-12);
+        }
+        // The other landmarks stay.
+        EXPECT_EQ(outer[u].points[0], trackedPoint(17, k));
+        EXPECT_EQ(inner[u].points[1], trackedPoint(21, k));
+        EXPECT_EQ(marks[u].points[17], trackedPoint(17, k));
+        EXPECT_EQ(keysOf(p, "nose-tip")[u].points[0], trackedPoint(30, k));
+    }
+    EXPECT_NEAR(outer[kFrame + 3].points[1].x, trackedPoint(19, kFrame + 3).x + 1.5, 1e-12) << "half at 3 frames";
+    // The source at the playhead is the corrected one (what the canvas shows and the render warps from).
+    EXPECT_EQ(p.features[0].sourceAt("clip", t)[1], to);
+    // One undo gives back the project to the byte.
+    ASSERT_TRUE(history.undo(doc));
+    EXPECT_EQ(serializeProject(doc.project()), serializeProject(start));
+}
+
+TEST(Commands, ADragOfATrackedLandmarkIsOneUndoStep)
+{
+    const Project start = footageProject();
+    Document doc(start, "");
+    History history;
+    const double t = 4.0 / kClipFps;
+    const std::uint64_t drag = history.newDragId();
+    const VertexRef ref{"nose-tip", Role::Source, "clip", 0};
+    // Mouse moves of one drag: each moves the rest of the way, and the neighbours by the weight of each step.
+    for (const Vec2 step : {Vec2(1.0, 0.0), Vec2(2.0, 1.0), Vec2(4.0, -3.0)}) {
+        ASSERT_TRUE(history.execute(doc, MoveVertices({{ref, trackedPoint(30, 4) + step}}, t, drag)));
+    }
+    history.endDrag();
+    EXPECT_EQ(history.undoCount(), 1u);
+    const std::vector<SourceKey>& keys = keysOf(doc.project(), "nose-tip");
+    EXPECT_EQ(keys[4].points[0], trackedPoint(30, 4) + Vec2(4.0, -3.0));
+    // Frame 0 is 4 frames back: a quarter of the whole displacement (the steps add up), and `landmarks`, the first
+    // key's, follows it.
+    EXPECT_NEAR(keys[0].points[0].x, trackedPoint(30, 0).x + 1.0, 1e-12);
+    EXPECT_NEAR(keys[0].points[0].y, trackedPoint(30, 0).y - 0.75, 1e-12);
+    EXPECT_EQ(doc.project().features[2].source[0].second, keys[0].points) << "`source` is the first key's";
+    EXPECT_EQ(doc.project().images[0].landmarks[30], doc.project().images[0].landmarkKeys[0].points[30]);
+    EXPECT_NEAR(doc.project().images[0].landmarks[30].x, trackedPoint(30, 0).x + 1.0, 1e-12);
+    EXPECT_EQ(keys[10].points[0], trackedPoint(30, 10));
+    ASSERT_TRUE(history.undo(doc));
+    EXPECT_EQ(serializeProject(doc.project()), serializeProject(start));
+}
+
+TEST(Commands, ACorrectionBetweenFramesKeysThePlayhead)
+{
+    Document doc(footageProject(), "");
+    History history;
+    const double t = 7.5 / kClipFps; // half way between frames 7 and 8
+    const VertexRef ref{"nose-tip", Role::Source, "clip", 0};
+    const Vec2 at = doc.project().features[2].sourceAt("clip", t)[0];
+    expectExactUndoRedo(doc, history, MoveVertices({{ref, at + Vec2(0.0, 2.0)}}, t));
+    const std::vector<SourceKey>& keys = keysOf(doc.project(), "nose-tip");
+    ASSERT_EQ(keys.size(), static_cast<std::size_t>(kClipFrames + 1));
+    EXPECT_DOUBLE_EQ(keys[8].t, t);
+    EXPECT_EQ(keys[8].points[0], at + Vec2(0.0, 2.0));
+    // Frames 7 and 8 are half a frame away.
+    EXPECT_NEAR(keys[7].points[0].y, trackedPoint(30, 7).y + 2.0 * correctionWeight(0.5), 1e-12);
+    EXPECT_NEAR(keys[9].points[0].y, trackedPoint(30, 8).y + 2.0 * correctionWeight(0.5), 1e-12);
+}
+
+TEST(Commands, ACorrectionThatWouldCollapseALineIsRefused)
+{
+    Document doc(footageProject(), "");
+    History history;
+    const Project before = doc.project();
+    // Vertex 1 of left-brow-outer onto its vertex 0 at frame 5.
+    auto moved =
+        history.execute(doc, MoveVertices({{{"left-brow-outer", Role::Source, "clip", 1}, trackedPoint(17, 5)}},
+                                          5.0 / kClipFps));
+    EXPECT_FALSE(moved.has_value());
+    EXPECT_EQ(doc.project(), before);
+}
+
 TEST(Commands, DirtyFollowsTheSavedState)
 {
     Document doc(exampleProject(), "x.simplicia.json");
