@@ -232,6 +232,15 @@ void startFaceDetection(Editor& e)
         showError(e, "Detect face: open a portrait first (File > Open, or drop an image on the window)");
         return;
     }
+    for (const ProjectImage& img : p.images) {
+        if (img.video) {
+            // Landmarks found on the frame shown would hold still over the clip while the face moves.
+            showError(e, "Detect face: image \"" + img.id +
+                             "\" is footage, which the editor does not track yet; track it with `simplicia landmarks " +
+                             img.path + " -o PROJECT.simplicia.json` and open that project");
+            return;
+        }
+    }
     auto job = std::make_shared<FaceDetectJob>();
     for (std::size_t i = 0; i < p.images.size(); ++i) {
         job->imageIds.push_back(p.images[i].id);

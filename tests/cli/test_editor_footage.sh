@@ -1,5 +1,6 @@
 # End-to-end test of footage in the editor under Xvfb, driven by xdotool: a project tracked from the bundled
-# talking-head footage (`simplicia landmarks`, 76 frames of 512x600 at 25 fps) opens on its first frame; Right x20
+# talking-head footage (`simplicia landmarks`, 76 frames of 512x600 at 25 fps) opens on its first frame; Ctrl+L
+# (Detect face) says to track footage with `simplicia landmarks`, Esc dismisses it; Right x20
 # brings the footage to frame 20 (the source pane and the result show it); the nose tip's source handle is dragged
 # there by (+8, +6) canvas pixels; Ctrl+S; Ctrl+E, Enter exports the clip. Checks the saved project: the nose tip's
 # key at frame 20 moved by the drag, the keys up to 5 frames away by the raised cosine (1 + cos(pi d / 6)) / 2 of
@@ -19,6 +20,12 @@ import json, sys
 p = json.load(open(sys.argv[1]))
 f = next(f for f in p['features'] if f['id'] == 'nose-tip')
 print(*f['source']['talking_hopper'][20]['points'][0])" "$WORK/clip.simplicia.json")
+    # Detect face on footage says what to do instead (it would find landmarks that hold still over the clip).
+    editor_key ctrl+l
+    editor_wait_log "$LOG" "^error shown Detect face: image \"talking_hopper\" is footage" \
+        "Detect face on footage did not say to use simplicia landmarks" 20
+    editor_key Escape
+    editor_wait_log "$LOG" "^error dismissed" "the error popup stayed" 20
     editor_at_canvas source 256 300
     xdotool key --clearmodifiers --repeat 20 --delay 80 Right
     editor_wait_log "$LOG" "^time 0.800000 frame 20" "the playhead is not at frame 20 after 20 Right presses" 60
