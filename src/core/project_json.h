@@ -63,6 +63,11 @@ Vec2 coordinateAt(const Json& j, const std::string& path);
 /// The vertex list of a simplex of `kind`.
 std::vector<Vec2> verticesAt(const Json& j, const std::string& path, SimplexKind kind);
 
+/// A key's `t` (required): a number >= 0, after `previous` unless it is the first key (index 0).
+double timeAt(const Json& key, const std::string& path, std::size_t index, double previous);
+/// `linear`, `smooth`, `ease` or `hold`.
+Interp interpAt(const Json& j, const std::string& path);
+
 /// "a, b, c".
 template <class Names>
 inline std::string joinNames(const Names& names)

@@ -18,31 +18,6 @@ namespace {
 
 using namespace project_json;
 
-double timeAt(const Json& key, const std::string& path, std::size_t index, double previous)
-{
-    const std::string p = childPath(path, "t");
-    const double t = numberAt(required(key, path, "t"), p);
-    if (t < 0.0) {
-        failAt(p, "key time " + formatNumber(t) + " is negative (times are >= 0 seconds)");
-    }
-    if (index > 0 && !(t > previous)) {
-        failAt(p, "key time " + formatNumber(t) + " is not after the previous key's " + formatNumber(previous) +
-                      " (times must strictly increase)");
-    }
-    return t;
-}
-
-Interp interpAt(const Json& j, const std::string& path)
-{
-    const std::string& s = stringAt(j, path);
-    for (Interp i : {Interp::Linear, Interp::Smooth, Interp::Ease, Interp::Hold}) {
-        if (s == interpName(i)) {
-            return i;
-        }
-    }
-    failAt(path, "unknown interp " + quote(s) + " (expected linear, smooth, ease or hold)");
-}
-
 WeightKernel kernelAt(const Json& j, const std::string& path)
 {
     objectAt(j, path);
