@@ -300,22 +300,21 @@ private:
             failAt(path, "landmarks keyed over time need a video image, and image " + quote(img.id) +
                              " is a still (give them as [[x, y], ...])");
         }
-        for (std::size_t i = 0; i < l.size(); ++i) {
-            const std::string kp = indexPath(path, i);
-            const Json& kj = objectAt(l[i], kp);
-            checkFields(kj, kp, {"t", "points"});
-            SourceKey key;
-            key.t = timeAt(kj, kp, i, i > 0 ? img.landmarkKeys.back().t : 0.0);
-            const std::string pp = childPath(kp, "points");
-            const Json& points = arrayAt(required(kj, kp, "points"), pp);
+        img.landmarkKeys = pointKeysAt(l, path, [](const Json& points, const std::string& pp) {
+            arrayAt(points, pp);
+            std::vector<Vec2> out;
             for (std::size_t k = 0; k < points.size(); ++k) {
-                key.points.push_back(coordinateAt(points[k], indexPath(pp, k)));
+                out.push_back(coordinateAt(points[k], indexPath(pp, k)));
             }
-            if (i > 0 && key.points.size() != img.landmarkKeys.front().points.size()) {
-                failAt(pp, "has " + std::to_string(key.points.size()) + " points, but the first key has " +
-                               std::to_string(img.landmarkKeys.front().points.size()));
+            return out;
+        });
+        const std::size_t count = img.landmarkKeys.front().points.size();
+        for (std::size_t i = 1; i < img.landmarkKeys.size(); ++i) {
+            if (img.landmarkKeys[i].points.size() != count) {
+                failAt(childPath(indexPath(path, i), "points"),
+                       "has " + std::to_string(img.landmarkKeys[i].points.size()) + " points, but the first key has " +
+                           std::to_string(count));
             }
-            img.landmarkKeys.push_back(std::move(key));
         }
         img.landmarks = img.landmarkKeys.front().points;
     }
@@ -479,13 +478,11 @@ private:
         }
     }
 
-    /// A source keyed over time: [{"t": 0, "points": [...]}, ...], on a video image only.
-    void readSourceKeys(const Json& j, const std::string& path, const std::string& imageId, Feature& f) const
+    /// Points keyed over time, [{"t": 0, "points": [...]}, ...] (a source or landmarks on a video image): times as
+    /// for any track, each key's points read and checked by `pointsAt(json, path)`.
+    template <class PointsAt>
+    static std::vector<SourceKey> pointKeysAt(const Json& j, const std::string& path, const PointsAt& pointsAt)
     {
-        if (!project.image(imageId)->video) {
-            failAt(path, "a source keyed over time needs a video image, and image " + quote(imageId) +
-                             " is a still (give its vertices as [[x, y], ...])");
-        }
         std::vector<SourceKey> keys;
         keys.reserve(j.size());
         for (std::size_t i = 0; i < j.size(); ++i) {
@@ -495,10 +492,24 @@ private:
             SourceKey key;
             key.t = timeAt(kj, kp, i, i > 0 ? keys.back().t : 0.0);
             const std::string pp = childPath(kp, "points");
-            key.points = verticesAt(required(kj, kp, "points"), pp, f.kind);
-            checkSource(key.points, pp, f.kind);
+            key.points = pointsAt(required(kj, kp, "points"), pp);
             keys.push_back(std::move(key));
         }
+        return keys;
+    }
+
+    /// A source keyed over time: [{"t": 0, "points": [...]}, ...], on a video image only.
+    void readSourceKeys(const Json& j, const std::string& path, const std::string& imageId, Feature& f) const
+    {
+        if (!project.image(imageId)->video) {
+            failAt(path, "a source keyed over time needs a video image, and image " + quote(imageId) +
+                             " is a still (give its vertices as [[x, y], ...])");
+        }
+        std::vector<SourceKey> keys = pointKeysAt(j, path, [&](const Json& points, const std::string& pp) {
+            std::vector<Vec2> verts = verticesAt(points, pp, f.kind);
+            checkSource(verts, pp, f.kind);
+            return verts;
+        });
         f.setSourceKeys(imageId, std::move(keys));
     }
 

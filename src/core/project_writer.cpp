@@ -28,6 +28,16 @@ Json verticesJson(const std::vector<Vec2>& verts)
     return a;
 }
 
+/// Points keyed over time (a source or landmarks on a video image): [{"t": ..., "points": [...]}, ...].
+Json pointKeysJson(const std::vector<SourceKey>& keys)
+{
+    Json a = Json::array();
+    for (const SourceKey& key : keys) {
+        a.push_back(Json{{"t", jsonNumber(key.t)}, {"points", verticesJson(key.points)}});
+    }
+    return a;
+}
+
 Json kernelJson(const WeightKernel& k)
 {
     Json j = Json::object();
@@ -90,11 +100,7 @@ Json projectJson(const Project& project)
             j["video"] = std::move(video);
         }
         if (!img.landmarkKeys.empty()) {
-            Json keys = Json::array();
-            for (const SourceKey& key : img.landmarkKeys) {
-                keys.push_back(Json{{"t", jsonNumber(key.t)}, {"points", verticesJson(key.points)}});
-            }
-            j["landmarks"] = std::move(keys);
+            j["landmarks"] = pointKeysJson(img.landmarkKeys);
         } else if (!img.landmarks.empty()) {
             j["landmarks"] = verticesJson(img.landmarks);
         }
@@ -122,11 +128,7 @@ Json projectJson(const Project& project)
         Json source = Json::object();
         for (const auto& [id, verts] : f.source) {
             if (const std::vector<SourceKey>* keys = f.sourceKeysOn(id)) {
-                Json list = Json::array();
-                for (const SourceKey& key : *keys) {
-                    list.push_back(Json{{"t", jsonNumber(key.t)}, {"points", verticesJson(key.points)}});
-                }
-                source[id] = std::move(list);
+                source[id] = pointKeysJson(*keys);
             } else {
                 source[id] = verticesJson(verts);
             }
