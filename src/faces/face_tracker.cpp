@@ -218,7 +218,7 @@ TrackedFrame FaceTracker::emit(const std::vector<Vec2>* fitted, bool redetected)
                 mean += m_raw[static_cast<std::size_t>(i)];
             }
             m_partFilters[g].filter(mean / static_cast<double>(kParts[g].second - kParts[g].first));
-            const double speed = m_partFilters[g].speed();
+            const double speed = std::max(0.0, m_partFilters[g].speed() - m_options.stillSpeed * width(m_lastBox));
             for (int i = kParts[g].first; i < kParts[g].second; ++i) {
                 const auto k = static_cast<std::size_t>(i);
                 m_filtered[k] = m_filters[k].filter(m_raw[k], speed);

@@ -25,7 +25,10 @@ struct TrackOptions {
     int missesToLose = 3;
     /// Shape-predictor fits a frame, in the tracked box and in boxes shifted by 3 % of its side around it, averaged
     /// (the cost of a fit is in bench/README.md, "Tracking a face").
-    int fits = 5;
+    int fits = 13;
+    /// A part of the face moving slower than this (face widths a second) counts as still for the filter: the speed
+    /// that noise alone gives a part's centroid does not open the filter.
+    double stillSpeed = 0.04;
 };
 
 struct TrackedFrame {

@@ -94,18 +94,23 @@ awk -v f="$face" 'BEGIN { exit !(f != "" && f + 0 < 25) }' && echo "ok: the face
 awk -v c="$corner" 'BEGIN { exit !(c == "inf" || (c != "" && c + 0 > 30)) }' && echo "ok: the corner is kept ($corner dB)" ||
     fail "the corner is $corner dB from the footage (expected > 30)"
 
-# 3. Still footage (Eileen Collins's portrait, her face cropped and scaled to about 180 px, held for 40 frames with
-# fresh noise of strength 6 on each, H.264 at CRF 23): every landmark holds within a quarter pixel RMS about its
-# own mean (0.18 measured).
+# 3. Still footage, 40 frames with fresh noise of strength 6 on each, H.264 at CRF 23: every landmark holds within
+# a quarter pixel RMS about its own mean. Eileen Collins's portrait (her face cropped and scaled to about 180 px;
+# 0.12 px measured) and the bundled footage's first frame, Grace Hopper's face at about 190 px with glasses, the
+# harder face (0.21 px measured).
 ffmpeg -nostdin -v error -loop 1 -i "$src/examples/faces/eileen_collins.jpg" \
     -vf "crop=256:256:120:20,scale=512:512,noise=alls=6:allf=t,format=yuv420p" \
-    -frames:v 40 -r 25 -c:v libx264 -preset veryfast -crf 23 still.mp4
-"$bin" landmarks still.mp4 -o still.simplicia.json --points-csv still.csv -q
-expect_eq "landmarks on still footage" "$?" 0
-jitter=$(python3 <<'PY'
-import csv, math
+    -frames:v 40 -r 25 -c:v libx264 -preset veryfast -crf 23 still_collins.mp4
+ffmpeg -nostdin -v error -i "$clip" -frames:v 1 hopper0.png
+ffmpeg -nostdin -v error -loop 1 -i hopper0.png -vf "noise=alls=6:allf=t,format=yuv420p" \
+    -frames:v 40 -r 25 -c:v libx264 -preset veryfast -crf 23 still_hopper.mp4
+for face in collins hopper; do
+    "$bin" landmarks "still_$face.mp4" -o "still_$face.simplicia.json" --points-csv "still_$face.csv" -q
+    expect_eq "landmarks on still footage ($face)" "$?" 0
+    jitter=$(python3 - "still_$face.csv" <<'PY'
+import csv, math, sys
 pts = {}
-for r in list(csv.reader(open("still.csv")))[1:]:
+for r in list(csv.reader(open(sys.argv[1])))[1:]:
     pts.setdefault(int(r[1]), []).append((float(r[2]), float(r[3])))
 se, n = 0.0, 0
 for track in pts.values():
@@ -115,9 +120,10 @@ for track in pts.values():
     n += len(track)
 print(f"{math.sqrt(se / n):.3f}")
 PY
-)
-awk -v j="$jitter" 'BEGIN { exit !(j != "" && j + 0 <= 0.25) }' && echo "ok: still footage jitter $jitter px RMS" ||
-    fail "still footage jitter $jitter px RMS (bound 0.25)"
+    )
+    awk -v j="$jitter" 'BEGIN { exit !(j != "" && j + 0 <= 0.25) }' && echo "ok: still footage ($face) jitter $jitter px RMS" ||
+        fail "still footage ($face) jitter $jitter px RMS (bound 0.25)"
+done
 
 # 4. A project on the footage reports it in `info`.
 "$bin" info clip.simplicia.json >info.txt
