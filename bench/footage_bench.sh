@@ -10,7 +10,7 @@
 # usage: bash bench/footage_bench.sh [SIMPLICIA] [WORK_DIR]   (run from the repository; nothing else running)
 set -euo pipefail
 SRC=$(cd "$(dirname "$0")/.." && pwd)
-SIMPLICIA=${1:-$SRC/build/src/app/simplicia}
+SIMPLICIA=$(realpath "${1:-$SRC/build/src/app/simplicia}")
 WORK=${2:-/tmp/simplicia-footage-bench}
 rm -rf "$WORK" && mkdir -p "$WORK" && cd "$WORK"
 ffmpeg -nostdin -v error -y -stream_loop 3 -i "$SRC/examples/footage/talking_hopper.mp4" -c:v libx264 -preset veryfast \

@@ -3,6 +3,7 @@
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libswscale libavutil libavfilter)
 add_library(simplicia_video STATIC
     video_encoder.cpp
+    encode_thread.cpp
     video_reader.cpp
     video_reader_convert.cpp
     clip_frames.cpp

@@ -3,6 +3,7 @@
 #include "core/parallel.h"
 
 #include "video/audio_mux.h"
+#include "video/encode_thread.h"
 #include "video/ffmpeg_ptr.h"
 #include "video/frame_ops.h"
 
@@ -152,6 +153,7 @@ Expected<Graph> makeGraph(const std::string& desc, int w, int h, AVRational tb, 
 
 class LibavEncoder final : public VideoEncoder {
 public:
+    ~LibavEncoder() override { m_thread.reset(); } // before the codec and the file it writes to
     Expected<void> open(const std::filesystem::path& path, VideoFormat format, const VideoOptions& options);
 
     bool wantsPaletteSamples() const override { return m_format == VideoFormat::Gif && !m_paletteUse.graph; }
@@ -163,6 +165,7 @@ public:
 
 private:
     Expected<void> encode(AVFrame* frame);
+    Expected<void> encodeRgba8(const std::vector<std::uint8_t>& rgba8);
     Expected<void> drainGraph();
     Expected<void> startPaletteUse();
     Expected<void> rgbaFrame(const Image& image, AVFrame* into);
@@ -189,6 +192,8 @@ private:
     Graph m_paletteUse;
     std::int64_t m_index = 0;
     bool m_finished = false;
+    // MP4 and WebM: the colour conversion, the codec and the muxer run here while the caller renders on.
+    std::unique_ptr<EncodeThread> m_thread;
 };
 
 Expected<void> LibavEncoder::open(const std::filesystem::path& path, VideoFormat format, const VideoOptions& options)
@@ -473,11 +478,22 @@ Expected<void> LibavEncoder::addFrame(const Image& frame)
         }
         return drainGraph();
     }
-    toRgba8(frame, m_options.alpha, m_width, m_height, m_rgba8);
+    if (!m_thread) {
+        // One frame waits while one is encoded: enough to overlap, and little memory (8-bit frames).
+        m_thread = std::make_unique<EncodeThread>([this](const EncodeThread::Buffer& b) { return encodeRgba8(b); }, 1);
+    }
+    EncodeThread::Buffer rgba8 = m_thread->buffer();
+    toRgba8(frame, m_options.alpha, m_width, m_height, rgba8);
+    return m_thread->push(std::move(rgba8));
+}
+
+// On the encoder's thread: one frame of m_width x m_height RGBA8 to Y'CbCr, the codec, and the sound up to it.
+Expected<void> LibavEncoder::encodeRgba8(const std::vector<std::uint8_t>& rgba8)
+{
     if (av_frame_make_writable(m_frame.get()) < 0) {
         return fail("out of memory for a video frame");
     }
-    const std::uint8_t* srcData[4] = {m_rgba8.data(), nullptr, nullptr, nullptr};
+    const std::uint8_t* srcData[4] = {rgba8.data(), nullptr, nullptr, nullptr};
     const int srcStride[4] = {m_width * 4, 0, 0, 0};
     sws_scale(m_sws.get(), srcData, srcStride, 0, m_height, m_frame->data, m_frame->linesize);
     m_frame->pts = m_index++;
@@ -496,6 +512,13 @@ Expected<void> LibavEncoder::finish()
         return {};
     }
     m_finished = true;
+    if (m_thread) {
+        auto done = m_thread->finish();
+        m_thread.reset();
+        if (!done) {
+            return done;
+        }
+    }
     if (m_format == VideoFormat::Gif) {
         if (!m_paletteUse.graph) {
             return fail("gif: no frames");
