@@ -292,9 +292,11 @@ int runLoop(Editor& e, WindowContext& window)
         frameLog.write(e, dragging, e.pictures.resultDraws != drawsBefore, imguiMs);
         updateTitle(e);
         if (const std::optional<int> status = captureResultDone(e)) {
+            stopFaceDetection(e);
             return *status;
         }
     }
+    stopFaceDetection(e); // a tracking still running is cancelled and joined while the window is there
     int w = 0;
     int h = 0;
     glfwGetWindowSize(window.window(), &w, &h);
@@ -317,8 +319,16 @@ bool openStartInputs(Editor& e)
         }
     } else if (options.inputs.size() > 1) {
         std::vector<std::filesystem::path> paths(options.inputs.begin(), options.inputs.end());
-        e.doc = Document(projectFromImages(paths), {});
-        resetEditing(e);
+        auto project = projectFromFiles(paths);
+        if (!project) {
+            showError(e, project.error().message);
+            if (!options.captureResult.empty()) {
+                return false;
+            }
+        } else {
+            e.doc = Document(std::move(*project), {});
+            resetEditing(e);
+        }
     }
     // A never-saved project from a session that did not end (its autosave is untitled.simplicia.json) is
     // offered when this start has no project file either.

@@ -1,8 +1,11 @@
 // The editor's actions: open, save, add an image, undo and redo, the selection's edits, errors and quitting.
+#include "core/footage.h"
 #include "core/image_io.h"
 #include "core/project_io.h"
 #include "ui/editor_internal.h"
 #include "ui/recovery.h"
+#include "video/clip_frames.h"
+#include "video/video_reader.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -34,6 +37,23 @@ std::string withPath(const std::filesystem::path& path, const std::string& messa
     return message.find(path.string()) != std::string::npos ? message : path.string() + ": " + message;
 }
 
+/// What a file added as an image is: footage (its clip, as the video reader describes it), or a still (nullopt);
+/// an error names the file and what is wrong with it (the video reader's or the image reader's message).
+Expected<std::optional<VideoClip>> probeImageFile(const std::filesystem::path& path)
+{
+    if (isFootageFile(path)) {
+        auto reader = video::VideoReader::open(path);
+        if (!reader) {
+            return fail(withPath(path, reader.error().message));
+        }
+        return std::optional<VideoClip>(video::describeClip(*reader));
+    }
+    if (auto info = readImageInfo(path); !info) {
+        return fail(withPath(path, info.error().message));
+    }
+    return std::optional<VideoClip>();
+}
+
 } // namespace
 
 bool isProjectFile(const std::filesystem::path& p)
@@ -43,12 +63,30 @@ bool isProjectFile(const std::filesystem::path& p)
 
 void resetEditing(Editor& e)
 {
+    stopFaceDetection(e); // a detection of the document before has nothing left to add to
     e.history.clear();
     e.selection.clear();
     e.time = 0.0;
     e.timeline.reset();
     e.canvas.reset();
     e.pictures.reset();
+}
+
+Expected<Project> projectFromFiles(const std::vector<std::filesystem::path>& paths)
+{
+    Project p = projectFromImages(paths);
+    for (std::size_t i = 0; i < paths.size(); ++i) {
+        auto clip = probeImageFile(paths[i]);
+        if (!clip) {
+            return std::unexpected(clip.error());
+        }
+        if (*clip && i == 0) {
+            makeFootage(p, i, **clip); // fps and duration from the first image's clip
+        } else if (*clip) {
+            p.images[i].video = **clip;
+        }
+    }
+    return p;
 }
 
 Project projectFromImages(const std::vector<std::filesystem::path>& paths)
@@ -138,11 +176,11 @@ Expected<void> tryOpen(Editor& e, const std::filesystem::path& path)
         }
         e.recovery.promptPending = e.recovery.offer.has_value();
     } else {
-        auto info = readImageInfo(path);
-        if (!info) {
-            return fail(withPath(path, info.error().message));
+        auto project = projectFromFiles({path});
+        if (!project) {
+            return std::unexpected(project.error());
         }
-        e.doc = Document(projectFromImages({path}), {});
+        e.doc = Document(std::move(*project), {});
     }
     resetEditing(e);
     e.pictures.loadedImageList.clear();
@@ -170,13 +208,12 @@ bool openFiles(Editor& e, const std::vector<std::filesystem::path>& paths)
     if (paths.size() == 1 || isProjectFile(paths.front())) {
         return openPath(e, paths.front());
     }
-    for (const std::filesystem::path& path : paths) {
-        if (auto info = readImageInfo(path); !info) {
-            showError(e, withPath(path, info.error().message));
-            return false;
-        }
+    auto project = projectFromFiles(paths);
+    if (!project) {
+        showError(e, project.error().message);
+        return false;
     }
-    e.doc = Document(projectFromImages(paths), {});
+    e.doc = Document(std::move(*project), {});
     resetEditing(e);
     e.pictures.loadedImageList.clear();
     e.pictures.images.reset();
@@ -250,13 +287,17 @@ bool saveTo(Editor& e, const std::filesystem::path& path)
 
 Expected<void> tryAddImageFile(Editor& e, const std::filesystem::path& path)
 {
-    auto info = readImageInfo(path);
-    if (!info) {
-        return fail(withPath(path, info.error().message));
+    auto clip = probeImageFile(path);
+    if (!clip) {
+        return std::unexpected(clip.error());
     }
     const Project& p = e.doc.project();
     if (p.images.empty()) {
-        e.doc = Document(projectFromImages({path}), {});
+        auto project = projectFromFiles({path});
+        if (!project) {
+            return std::unexpected(project.error());
+        }
+        e.doc = Document(std::move(*project), {});
         resetEditing(e);
         return {};
     }
@@ -266,6 +307,7 @@ Expected<void> tryAddImageFile(Editor& e, const std::filesystem::path& path)
     ProjectImage img;
     img.id = imageIdForFile(path);
     img.path = (rel.empty() || rel.string().starts_with("..")) ? abs.string() : rel.string();
+    img.video = *clip; // footage joins with its clip; the project's fps and duration stay
     AddImage add(img);
     const std::string id = add.resolvedId(p);
     if (auto ok = e.history.execute(e.doc, add); !ok) {

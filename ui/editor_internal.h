@@ -27,6 +27,9 @@ bool isProjectFile(const std::filesystem::path& p);
 void resetEditing(Editor& e);
 /// A new project of the given images (ids named after their files), relative to the first image's folder.
 Project projectFromImages(const std::vector<std::filesystem::path>& paths);
+/// projectFromImages, with footage made footage: each video file's clip recorded (its reader's description), and
+/// the project's fps and duration the first image's clip's (core/footage.h). An error names the file.
+Expected<Project> projectFromFiles(const std::vector<std::filesystem::path>& paths);
 /// Writes the recovery file when there are unsaved changes it does not hold and the interval has passed.
 void autosave(Editor& e);
 

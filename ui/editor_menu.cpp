@@ -129,6 +129,9 @@ void drawFaceMenu(Editor& e)
         if (ImGui::MenuItem("Detect face", "Ctrl+L", false, haveImages && !faceDetectionRunning(e))) {
             startFaceDetection(e);
         }
+        if (faceTrackingProgress(e) && ImGui::MenuItem("Cancel tracking")) {
+            cancelFaceDetection(e);
+        }
         ImGui::Separator();
         if (ImGui::MenuItem("Exaggerate more", "Ctrl+]", false, haveImages)) {
             stepExaggeration(e, 1.0);

@@ -186,6 +186,13 @@ void openExport(Editor& e, bool still);
 void startFaceDetection(Editor& e);
 void pollFaceDetection(Editor& e);
 bool faceDetectionRunning(const Editor& e);
+/// Asks a running detection to stop (tracking footage stops after its current frame; the project is left as it
+/// is); pollFaceDetection reports it.
+void cancelFaceDetection(Editor& e);
+/// Cancels and joins a running detection and drops it (a new document, quitting): nothing is applied.
+void stopFaceDetection(Editor& e);
+/// Tracking footage: the frames tracked so far and the clip's frames; none when no footage is being tracked.
+std::optional<std::pair<std::int64_t, std::int64_t>> faceTrackingProgress(const Editor& e);
 /// Raises (delta > 0) or lowers the exaggeration of every face feature to the next multiple of 0.5.
 void stepExaggeration(Editor& e, double delta);
 void resetExaggeration(Editor& e);

@@ -18,6 +18,21 @@ Expected<void> AddFace::apply(Project& project) const
     return faces::addFaceFeatures(project, m_imageIds, m_landmarks, m_canvasWidth, m_canvasHeight);
 }
 
+AddTrackedFace::AddTrackedFace(std::string imageId, std::vector<std::vector<Vec2>> frames,
+                               std::vector<std::pair<std::int64_t, std::int64_t>> lost, int canvasWidth,
+                               int canvasHeight)
+    : m_imageId(std::move(imageId))
+    , m_frames(std::move(frames))
+    , m_lost(std::move(lost))
+    , m_canvasWidth(canvasWidth)
+    , m_canvasHeight(canvasHeight)
+{}
+
+Expected<void> AddTrackedFace::apply(Project& project) const
+{
+    return faces::addTrackedFace(project, m_imageId, m_frames, m_lost, m_canvasWidth, m_canvasHeight);
+}
+
 ExaggerateFace::ExaggerateFace(std::vector<Vec2> mean, faces::ExaggerateOptions options, std::uint64_t dragId)
     : DragCommand(dragId)
     , m_mean(std::move(mean))

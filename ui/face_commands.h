@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace simplicia::ui {
@@ -22,6 +23,23 @@ public:
 private:
     std::vector<std::string> m_imageIds;
     std::vector<std::vector<Vec2>> m_landmarks;
+    int m_canvasWidth;
+    int m_canvasHeight;
+};
+
+/// Adds the face features of a face tracked through footage (faces::addTrackedFace): the features with their
+/// sources keyed per frame, the image's landmark keys and its `video.lost`, one undo step.
+class AddTrackedFace : public Command {
+public:
+    AddTrackedFace(std::string imageId, std::vector<std::vector<Vec2>> frames,
+                   std::vector<std::pair<std::int64_t, std::int64_t>> lost, int canvasWidth, int canvasHeight);
+    std::string name() const override { return "Detect face"; }
+    Expected<void> apply(Project& project) const override;
+
+private:
+    std::string m_imageId;
+    std::vector<std::vector<Vec2>> m_frames;
+    std::vector<std::pair<std::int64_t, std::int64_t>> m_lost;
     int m_canvasWidth;
     int m_canvasHeight;
 };

@@ -1,6 +1,8 @@
 // The Face section (Properties panel) and the Face menu's actions: "Detect face" finds the 68 landmarks of every
 // image in a background thread (dlib: the model loads once, docs/faces.md gives the times) and adds the editable
-// face features (faces::addFaceFeatures) as one undo step; the exaggeration sliders set the face
+// face features (faces::addFaceFeatures) as one undo step; on footage the thread tracks the face through the clip
+// from a reader of its own (faces::trackClip, as `simplicia landmarks VIDEO`), with progress and cancel, and the
+// keyed features (faces::addTrackedFace) are one undo step; the exaggeration sliders set the face
 // features' targets to mean + K (source - mean) (faces::exaggerate), keyed at the playhead or for the whole clip.
 // The sliders show the factors the project has at the playhead (faces::estimateFactors), so undo, keys and
 // playback move them too. Without dlib (SIMPLICIA_HAVE_FACES unset) the section says how to get it.
@@ -10,8 +12,11 @@
 #ifdef SIMPLICIA_HAVE_FACES
 #include "core/track.h"
 #include "faces/face_features.h"
+#include "faces/face_tracker.h"
 #include "faces/landmarks.h"
 #include "ui/face_commands.h"
+#include "video/clip_frames.h"
+#include "video/video_reader.h"
 
 #include <glm/geometric.hpp>
 
@@ -21,19 +26,24 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <filesystem>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <mutex>
 #include <optional>
 #include <set>
+#include <stop_token>
 #include <thread>
+#include <utility>
 
 namespace simplicia::ui {
 
 #ifdef SIMPLICIA_HAVE_FACES
 
-/// One run of "Detect face": the images to look at, copied, and what was found on each.
+/// One run of "Detect face": the images to look at, copied, and what was found on each; or, on footage, the clip
+/// to track and the track.
 struct FaceDetectJob {
     std::vector<std::string> imageIds;
     std::vector<std::string> imagePaths; ///< to notice a project that changed under the job
@@ -41,8 +51,18 @@ struct FaceDetectJob {
     int canvasWidth = 0;
     int canvasHeight = 0;
 
+    bool footage = false;           ///< the one image is footage: track it
+    std::filesystem::path clipFile; ///< ... read by a reader of the job's own
+    VideoClip clip;                 ///< ... which must still be what the project records
+    std::int64_t framesTotal = 0;
+    std::atomic<std::int64_t> framesDone{0};
+    std::atomic<bool> cancel{false}; ///< asked by Cancel, a new document or quitting; seen after each frame
+    double minFrameMs = 0.0; ///< SIMPLICIA_TEST_TRACK_FRAME_MS: each frame takes at least this long (tests of Cancel)
+    faces::ClipTrack track;
+    bool noFace = false; ///< every frame was read and none had a face (`error` says so)
+
     std::atomic<bool> done{false};
-    std::string error;                    ///< the model could not be loaded
+    std::string error;                    ///< the model could not be loaded, the footage could not be read
     std::vector<std::vector<Vec2>> found; ///< per image: its largest face's landmarks, or empty
     std::vector<int> faceCounts;
     double seconds = 0.0;
@@ -55,7 +75,39 @@ namespace {
 std::mutex g_detectorMutex;
 std::unique_ptr<faces::LandmarkDetector> g_detector;
 
-void runDetection(FaceDetectJob& job)
+/// The footage's face tracked from a reader of the job's own (the editor's readers stay with the playhead).
+void runTracking(FaceDetectJob& job, const std::stop_token& stop)
+{
+    auto reader = video::VideoReader::open(job.clipFile);
+    if (!reader) {
+        job.error = reader.error().message;
+        return;
+    }
+    const VideoClip found = video::describeClip(*reader);
+    if (found.frames != job.clip.frames || found.width != job.clip.width || found.height != job.clip.height) {
+        job.error = job.clipFile.string() + " is no longer the footage the project records (it changed on disk)";
+        return;
+    }
+    Image scratch;
+    auto tracked = faces::trackClip(
+        found.frames, job.clip.fps,
+        [&](std::int64_t k, Image& out) { return video::readUpright(*reader, k, out, scratch); }, *g_detector, {},
+        [&](std::int64_t done) {
+            if (job.minFrameMs > 0.0) {
+                std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(job.minFrameMs));
+            }
+            job.framesDone = done;
+            return !job.cancel && !stop.stop_requested();
+        });
+    if (!tracked) {
+        job.noFace = job.framesDone == job.framesTotal; // every frame read: the error is that none had a face
+        job.error = job.clipFile.filename().string() + ": " + tracked.error().message;
+        return;
+    }
+    job.track = std::move(*tracked);
+}
+
+void runDetection(FaceDetectJob& job, const std::stop_token& stop)
 {
     const auto start = std::chrono::steady_clock::now();
     {
@@ -68,7 +120,9 @@ void runDetection(FaceDetectJob& job)
                 g_detector = std::make_unique<faces::LandmarkDetector>(std::move(*loaded));
             }
         }
-        if (g_detector) {
+        if (g_detector && job.footage) {
+            runTracking(job, stop);
+        } else if (g_detector) {
             for (const Image& image : job.images) {
                 const std::vector<faces::DetectedFace> faces = g_detector->detect(image);
                 job.faceCounts.push_back(static_cast<int>(faces.size()));
@@ -77,8 +131,11 @@ void runDetection(FaceDetectJob& job)
         }
     }
     job.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const bool stopping = job.cancel || stop.stop_requested(); // the window may be going: do not touch GLFW
     job.done = true;
-    glfwPostEmptyEvent(); // wake the editor's loop
+    if (!stopping) {
+        glfwPostEmptyEvent(); // wake the editor's loop
+    }
 }
 
 /// The mean face, read once from the model (a few ms: it is at the start of the file).
@@ -232,28 +289,125 @@ void startFaceDetection(Editor& e)
         showError(e, "Detect face: open a portrait first (File > Open, or drop an image on the window)");
         return;
     }
-    for (const ProjectImage& img : p.images) {
-        if (img.video) {
-            // Landmarks found on the frame shown would hold still over the clip while the face moves.
-            showError(e, "Detect face: image \"" + img.id +
-                             "\" is footage, which the editor does not track yet; track it with `simplicia landmarks " +
-                             img.path + " -o PROJECT.simplicia.json` and open that project");
-            return;
-        }
+    const bool footage = std::any_of(p.images.begin(), p.images.end(), [](const ProjectImage& i) { return i.video; });
+    if (footage && p.images.size() != 1) {
+        showError(e, "Detect face: footage is tracked in a project whose one image it is; open the clip on its own "
+                     "(File > Open, or `simplicia edit CLIP`), track it, and add the other images after");
+        return;
     }
     auto job = std::make_shared<FaceDetectJob>();
     for (std::size_t i = 0; i < p.images.size(); ++i) {
         job->imageIds.push_back(p.images[i].id);
         job->imagePaths.push_back(p.images[i].path);
     }
-    job->images = e.pictures.images->images;
     job->canvasWidth = canvasWidth(e);
     job->canvasHeight = canvasHeight(e);
+    if (footage) {
+        job->footage = true;
+        job->clipFile = p.resolvedImagePath(p.images.front());
+        job->clip = *p.images.front().video;
+        job->framesTotal = job->clip.frames;
+        if (const char* slow = std::getenv("SIMPLICIA_TEST_TRACK_FRAME_MS"); slow != nullptr) {
+            job->minFrameMs = std::max(std::atof(slow), 0.0);
+        }
+    } else {
+        job->images = e.pictures.images->images;
+    }
     FaceDetectJob* raw = job.get();
-    job->thread = std::jthread([raw] { runDetection(*raw); });
+    job->thread = std::jthread([raw](const std::stop_token& stop) { runDetection(*raw, stop); });
     e.face.job = std::move(job);
-    e.status = "Detecting faces...";
+    e.face.sectionOpen = true; // the progress and Cancel are there
+    e.status = footage ? "Tracking the face through the footage..." : "Detecting faces...";
+    testLog(e, "face detection started%s\n", footage ? " (tracking)" : "");
 }
+
+void cancelFaceDetection(Editor& e)
+{
+    if (e.face.job && !e.face.job->done) {
+        e.face.job->cancel = true;
+        e.status = "Detect face: cancelling...";
+        testLog(e, "face cancel asked at %lld of %lld\n", static_cast<long long>(e.face.job->framesDone.load()),
+                static_cast<long long>(e.face.job->framesTotal));
+    }
+}
+
+void stopFaceDetection(Editor& e)
+{
+    if (!e.face.job) {
+        return;
+    }
+    e.face.job->cancel = true;
+    if (e.face.job->thread.joinable()) {
+        e.face.job->thread.join();
+    }
+    e.face.job.reset();
+}
+
+std::optional<std::pair<std::int64_t, std::int64_t>> faceTrackingProgress(const Editor& e)
+{
+    if (!e.face.job || !e.face.job->footage || e.face.job->done) {
+        return std::nullopt;
+    }
+    return std::pair<std::int64_t, std::int64_t>(e.face.job->framesDone.load(), e.face.job->framesTotal);
+}
+
+namespace {
+
+/// A tracking job that finished: its features as one undo step, or what stopped it.
+void applyTracking(Editor& e, const FaceDetectJob& job)
+{
+    const Project& p = e.doc.project();
+    if (job.track.cancelled) {
+        e.status = "Detect face: tracking cancelled; the project is unchanged";
+        testLog(e, "face tracking cancelled at %lld of %lld frames\n", static_cast<long long>(job.framesDone.load()),
+                static_cast<long long>(job.framesTotal));
+        return;
+    }
+    if (!job.error.empty()) {
+        if (job.noFace) {
+            e.status = "Detect face: " + job.error;
+            testLog(e, "status %s\n", e.status.c_str());
+        } else {
+            showError(e, "Detect face: " + job.error);
+        }
+        return;
+    }
+    if (p.images.size() != 1 || p.images.front().id != job.imageIds.front() ||
+        p.images.front().path != job.imagePaths.front() || !p.images.front().video ||
+        p.images.front().video->frames != job.clip.frames) {
+        e.status = "Detect face: the footage changed while tracking; run it again";
+        return;
+    }
+    const std::int64_t frames = job.framesTotal;
+    if (!runCommand(e, AddTrackedFace(job.imageIds.front(), job.track.frames, job.track.lost, job.canvasWidth,
+                                      job.canvasHeight))) {
+        return;
+    }
+    const Project& now = e.doc.project();
+    const auto faceFeatures = std::count_if(now.features.begin(), now.features.end(),
+                                            [](const Feature& f) { return !f.landmarkIds.empty(); });
+    std::int64_t lostFrames = 0;
+    std::string lost;
+    for (const auto& [a, b] : job.track.lost) {
+        lostFrames += b - a + 1;
+        lost += (lost.empty() ? "" : ", ") + std::to_string(a) + (a == b ? "" : "-" + std::to_string(b));
+    }
+    char buf[512];
+    std::snprintf(buf, sizeof buf,
+                  "Detect face: %lld face features tracked through %lld frames in %.1f s (%.1f frames/s)%s%s",
+                  static_cast<long long>(faceFeatures), static_cast<long long>(frames), job.seconds,
+                  job.seconds > 0.0 ? static_cast<double>(frames) / job.seconds : 0.0,
+                  lost.empty() ? "" : "; the face was lost in frames ", lost.substr(0, 200).c_str());
+    e.status = buf;
+    e.face.sectionOpen = true;
+    if (e.canvas.viewFitted && !e.canvas.fitWholeCanvas) {
+        e.canvas.fitPending = true;
+    }
+    testLog(e, "face tracked %lld frames features %lld lost %lld in %.2f s\n", static_cast<long long>(frames),
+            static_cast<long long>(faceFeatures), static_cast<long long>(lostFrames), job.seconds);
+}
+
+} // namespace
 
 void pollFaceDetection(Editor& e)
 {
@@ -262,6 +416,10 @@ void pollFaceDetection(Editor& e)
     }
     std::shared_ptr<FaceDetectJob> job = std::move(e.face.job);
     job->thread.join();
+    if (job->footage) {
+        applyTracking(e, *job);
+        return;
+    }
     if (!job->error.empty()) {
         showError(e, "Detect face: " + job->error);
         return;
@@ -380,13 +538,42 @@ void drawFaceSection(Editor& e)
         return;
     }
     const bool running = faceDetectionRunning(e);
-    ImGui::BeginDisabled(running || e.doc.project().images.empty());
-    if (ImGui::Button(running ? "Detecting..." : "Detect face")) {
-        startFaceDetection(e);
+    if (const auto progress = faceTrackingProgress(e)) {
+        // Tracking footage: frames done of the clip, and Cancel (seen by the tracker after its current frame).
+        const auto [done, total] = *progress;
+        const bool cancelling = e.face.job->cancel;
+        char label[96];
+        if (cancelling) {
+            std::snprintf(label, sizeof label, "cancelling at %lld / %lld", static_cast<long long>(done),
+                          static_cast<long long>(total));
+        } else if (done == 0) {
+            std::snprintf(label, sizeof label, "starting (0 / %lld frames)", static_cast<long long>(total));
+        } else {
+            std::snprintf(label, sizeof label, "%lld / %lld frames", static_cast<long long>(done),
+                          static_cast<long long>(total));
+        }
+        const float fraction = total > 0 ? static_cast<float>(done) / static_cast<float>(total) : 0.0f;
+        ImGui::ProgressBar(fraction, ImVec2(-70.0f, 0.0f), label);
+        testLogChanged(e, "face progress",
+                       "face progress " + std::to_string(done) + " of " + std::to_string(total) + "\n");
+        ImGui::SameLine();
+        ImGui::BeginDisabled(cancelling);
+        if (ImGui::Button("Cancel")) {
+            cancelFaceDetection(e);
+        }
+        logWidget(e, "face-cancel");
+        ImGui::EndDisabled();
+        tooltip("Stops the tracking after the frame it is on; the project stays as it was.");
+    } else {
+        ImGui::BeginDisabled(running || e.doc.project().images.empty());
+        if (ImGui::Button(running ? "Detecting..." : "Detect face")) {
+            startFaceDetection(e);
+        }
+        ImGui::EndDisabled();
     }
-    ImGui::EndDisabled();
     tooltip("Ctrl+L. Finds the 68 landmarks of the largest face on every image and adds editable lines, triangles\n"
             "and points for brows, eyes, nose, mouth, jaw, cheeks and forehead (and border anchors).\n"
+            "On footage the face is tracked through the whole clip, its sources keyed on every frame.\n"
             "Detecting again replaces the face features.");
     const std::vector<Vec2>* mean = meanFace(e);
     if (mean == nullptr) {
@@ -395,7 +582,9 @@ void drawFaceSection(Editor& e)
     }
     const ProjectImage* image = faceImage(e);
     if (image == nullptr || !hasFaceFeatures(e.doc.project(), image->id)) {
-        ImGui::TextDisabled("No face features yet: Detect face.");
+        if (!running) {
+            ImGui::TextDisabled("No face features yet: Detect face.");
+        }
         return;
     }
     const std::string imageId = image->id;
@@ -499,6 +688,17 @@ void startFaceDetection(Editor& e)
 
 void pollFaceDetection(Editor&)
 {}
+
+void cancelFaceDetection(Editor&)
+{}
+
+void stopFaceDetection(Editor&)
+{}
+
+std::optional<std::pair<std::int64_t, std::int64_t>> faceTrackingProgress(const Editor&)
+{
+    return std::nullopt;
+}
 
 bool faceDetectionRunning(const Editor&)
 {

@@ -1,4 +1,5 @@
-// simplicia edit [PROJECT | IMAGE ...]: the interactive editor (ui/editor.h).
+// simplicia edit [PROJECT | IMAGE ...]: the interactive editor (ui/editor.h). An image may be footage (a video
+// file): it opens as a new project on the clip, its fps, duration and canvas the clip's.
 #include "app/commands.h"
 
 #include "ui/editor.h"
@@ -11,7 +12,7 @@ Runner addEditCommand(CLI::App& app)
 {
     auto* cmd = app.add_subcommand("edit", "Open the editor on a project, or on images as a new project");
     auto options = std::make_shared<ui::EditorOptions>();
-    cmd->add_option("inputs", options->inputs, "A project (*.simplicia.json), or image files");
+    cmd->add_option("inputs", options->inputs, "A project (*.simplicia.json), or image or footage files");
     cmd->add_option("--width", options->width, "Window width in pixels (default: as last time)");
     cmd->add_option("--height", options->height, "Window height in pixels (default: as last time)");
     cmd->add_option("--capture-result", options->captureResult,

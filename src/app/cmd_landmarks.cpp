@@ -5,7 +5,7 @@
 #include "app/cmd_landmarks.h"
 #include "app/commands.h"
 
-#include "core/image_signature.h"
+#include "core/footage.h"
 #include "core/project_io.h"
 #include "faces/face_features.h"
 #include "faces/landmarks.h"
@@ -21,24 +21,6 @@
 namespace simplicia::app {
 
 namespace fs = std::filesystem;
-
-namespace {
-
-/// True when the file starts like an image format Simplicia reads (so anything else is taken for footage).
-bool looksLikeImage(const fs::path& file)
-{
-    std::ifstream in(file, std::ios::binary);
-    if (!in) {
-        return true; // the image path's own error names what is wrong
-    }
-    std::string head(kImageSignatureBytes, '\0');
-    in.read(head.data(), static_cast<std::streamsize>(head.size()));
-    head.resize(static_cast<std::size_t>(in.gcount()));
-    std::error_code ec;
-    return !fs::is_regular_file(file, ec) || detectImageFormat(head, file.extension().string()).has_value();
-}
-
-} // namespace
 
 std::string pathFrom(const fs::path& project, const fs::path& file)
 {
@@ -64,7 +46,7 @@ namespace {
 
 int runLandmarks(const LandmarksArgs& args)
 {
-    if (!looksLikeImage(args.image)) {
+    if (isFootageFile(args.image)) {
         return runFootageLandmarks(args);
     }
     if (!args.pointsCsv.empty()) {

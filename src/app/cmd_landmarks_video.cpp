@@ -22,75 +22,29 @@ namespace simplicia::app {
 
 namespace {
 
-struct Tracked {
-    std::vector<std::vector<Vec2>> frames; ///< 68 points a frame
-    std::vector<std::pair<std::int64_t, std::int64_t>> lost;
-    std::int64_t detections = 0;
-    double seconds = 0.0;
-};
-
-/// Every frame through the tracker. Frames before the first face hold its first fit; frames where it is lost hold
-/// the last one; both are reported as lost. Fails when no frame has a face.
-Expected<Tracked> trackClip(video::VideoReader& reader, const faces::LandmarkDetector& detector, int faceIndex,
-                            bool quiet)
+/// Every frame through faces::trackClip, with the progress line on stderr.
+Expected<faces::ClipTrack> trackFootage(video::VideoReader& reader, const faces::LandmarkDetector& detector,
+                                        int faceIndex, bool quiet)
 {
-    const auto start = std::chrono::steady_clock::now();
     faces::TrackOptions options;
     options.faceIndex = faceIndex;
-    faces::FaceTracker tracker(detector, reader.frameRate().value(), options);
     const std::int64_t n = reader.frameCount();
-    Tracked out;
-    out.frames.resize(static_cast<std::size_t>(n));
-    std::vector<bool> found(static_cast<std::size_t>(n), false);
-    std::int64_t first = -1;
     Progress progress(reader.path().filename().string() + " (tracking)", n, quiet);
-    Image stored;
-    for (std::int64_t k = 0; k < n; ++k) {
-        if (auto read = reader.read(k, stored); !read) {
-            progress.finish();
-            return fail(read.error().message);
-        }
-        const Image frame = reader.rotation() != 0 ? video::turnClockwise(stored, reader.rotation()) : stored;
-        faces::TrackedFrame tf = tracker.push(frame);
-        const auto i = static_cast<std::size_t>(k);
-        found[i] = tf.found;
-        out.detections += tf.redetected ? 1 : 0;
-        if (tf.found && first < 0) {
-            first = k;
-        }
-        if (!tf.landmarks.empty()) {
-            out.frames[i] = std::move(tf.landmarks);
-        } else if (k > 0) {
-            out.frames[i] = out.frames[i - 1];
-        }
-        if (k + 1 < n) {
-            progress.update(k + 1); // the last, "took" line only once the clip has a face
-        }
+    Image scratch;
+    auto tracked = faces::trackClip(
+        n, reader.frameRate().value(),
+        [&](std::int64_t k, Image& out) { return video::readUpright(reader, k, out, scratch); }, detector, options,
+        [&](std::int64_t done) {
+            if (done < n) {
+                progress.update(done); // the last, "took" line only once the clip has a face
+            }
+            return true;
+        });
+    if (tracked) {
+        progress.update(n);
     }
-    if (first < 0) {
-        progress.finish();
-        return fail("no face found in any of its " + std::to_string(n) +
-                    " frames (a frontal face is needed; try footage where the face is larger or better lit)");
-    }
-    for (std::int64_t k = 0; k < first; ++k) {
-        out.frames[static_cast<std::size_t>(k)] = out.frames[static_cast<std::size_t>(first)];
-    }
-    for (std::int64_t k = 0; k < n;) {
-        if (found[static_cast<std::size_t>(k)]) {
-            ++k;
-            continue;
-        }
-        std::int64_t end = k;
-        while (end + 1 < n && !found[static_cast<std::size_t>(end + 1)]) {
-            ++end;
-        }
-        out.lost.emplace_back(k, end);
-        k = end + 1;
-    }
-    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    progress.update(n);
     progress.finish();
-    return out;
+    return tracked;
 }
 
 Expected<void> writePointsCsv(const std::string& path, const std::vector<std::vector<Vec2>>& frames)
@@ -132,7 +86,9 @@ int runFootageLandmarks(const LandmarksArgs& args)
     if (!detector) {
         return badInput(detector.error().message);
     }
-    auto tracked = trackClip(*reader, *detector, args.face, args.quiet);
+    const auto start = std::chrono::steady_clock::now();
+    auto tracked = trackFootage(*reader, *detector, args.face, args.quiet);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!tracked) {
         return badInput(args.image + ": " + tracked.error().message);
     }
@@ -161,7 +117,7 @@ int runFootageLandmarks(const LandmarksArgs& args)
     const auto frames = static_cast<double>(tracked->frames.size());
     if (args.stats) {
         std::fprintf(stderr, "landmarks: %.0f frames tracked in %.2f s (%.1f frames/s), %lld detections\n", frames,
-                     tracked->seconds, frames / tracked->seconds, static_cast<long long>(tracked->detections));
+                     seconds, frames / seconds, static_cast<long long>(tracked->detections));
     }
     if (!args.quiet) {
         for (const auto& [a, b] : tracked->lost) {

@@ -15,6 +15,7 @@ add_library(simplicia_core STATIC
     project.cpp
     project_json.cpp
     project_diagnostics.cpp
+    footage.cpp
     project_reader.cpp
     project_writer.cpp
     track.cpp

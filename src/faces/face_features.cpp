@@ -1,6 +1,7 @@
 // Face features from landmarks, alignment and exaggeration (docs/faces.md).
 #include "faces/face_features.h"
 
+#include "core/footage.h"
 #include "core/track.h"
 #include "faces/landmarks.h"
 
@@ -11,6 +12,8 @@
 #include <cmath>
 #include <numbers>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 
 namespace simplicia::faces {
 
@@ -243,34 +246,14 @@ Project landmarkProject(const std::string& imagePath, const std::string& imageId
 Project footageProject(const std::string& videoPath, const std::string& imageId, const VideoClip& clip,
                        const std::vector<std::vector<Vec2>>& frames)
 {
-    std::vector<double> widths;
-    for (const std::vector<Vec2>& l : frames) {
-        widths.push_back(faceWidth(l));
-    }
-    std::nth_element(widths.begin(), widths.begin() + static_cast<std::ptrdiff_t>(widths.size() / 2), widths.end());
-    Project p = landmarkProject(videoPath, imageId, clip.width, clip.height, frames.front());
-    p.defaults.weight = faceKernel(widths[widths.size() / 2]);
-    p.fps = clip.fps;
-    p.duration = static_cast<double>(clip.frames - 1) / clip.fps;
-    ProjectImage& img = p.images.front();
-    img.video = clip;
-    for (std::size_t k = 0; k < frames.size(); ++k) {
-        img.landmarkKeys.push_back(SourceKey{static_cast<double>(k) / clip.fps, frames[k]});
-    }
-    for (Feature& f : p.features) {
-        if (f.landmarkIds.empty()) {
-            continue;
-        }
-        std::vector<SourceKey> keys;
-        keys.reserve(frames.size());
-        for (std::size_t k = 0; k < frames.size(); ++k) {
-            SourceKey key{static_cast<double>(k) / clip.fps, {}};
-            for (int id : f.landmarkIds) {
-                key.points.push_back(landmarkPoint(frames[k], id));
-            }
-            keys.push_back(std::move(key));
-        }
-        f.setSourceKeys(imageId, std::move(keys));
+    Project p;
+    ProjectImage img;
+    img.id = imageId;
+    img.path = videoPath;
+    p.images.push_back(std::move(img));
+    makeFootage(p, 0, clip);
+    if (auto ok = addTrackedFace(p, imageId, frames, clip.lost, clip.width, clip.height); !ok) {
+        throw std::invalid_argument("footageProject: " + ok.error().message);
     }
     return p;
 }
@@ -487,8 +470,12 @@ Expected<void> exaggerate(Project& project, const std::vector<Vec2>& mean, const
     return {};
 }
 
-Expected<void> addFaceFeatures(Project& project, const std::vector<std::string>& imageIds,
-                               const std::vector<std::vector<Vec2>>& landmarks, int canvasWidth, int canvasHeight)
+namespace {
+
+/// addFaceFeatures with the kernel's face width given (in the first image's pixels; < 0: its landmarks' width).
+Expected<void> addFaceFeaturesSized(Project& project, const std::vector<std::string>& imageIds,
+                                    const std::vector<std::vector<Vec2>>& landmarks, int canvasWidth, int canvasHeight,
+                                    double faceWidthPx)
 {
     if (imageIds.empty() || imageIds.size() != landmarks.size()) {
         return fail("no face to add");
@@ -525,7 +512,8 @@ Expected<void> addFaceFeatures(Project& project, const std::vector<std::string>&
     const bool alone = project.features.empty();
     const bool haveAnchors = std::any_of(project.features.begin(), project.features.end(),
                                          [](const Feature& f) { return f.group == "anchors"; });
-    const WeightKernel kernel = faceKernel(faceWidth(landmarks[0]) * std::hypot(firstToCanvas.c, firstToCanvas.s));
+    const double width = faceWidthPx >= 0.0 ? faceWidthPx : faceWidth(landmarks[0]);
+    const WeightKernel kernel = faceKernel(width * std::hypot(firstToCanvas.c, firstToCanvas.s));
     if (alone) {
         project.defaults.weight = kernel;
         project.defaults.mapping = Mapping::Flow;
@@ -566,6 +554,69 @@ Expected<void> addFaceFeatures(Project& project, const std::vector<std::string>&
             a.id = uniqueFeatureId(project, a.id);
             project.features.push_back(std::move(a));
         }
+    }
+    return {};
+}
+
+} // namespace
+
+Expected<void> addFaceFeatures(Project& project, const std::vector<std::string>& imageIds,
+                               const std::vector<std::vector<Vec2>>& landmarks, int canvasWidth, int canvasHeight)
+{
+    return addFaceFeaturesSized(project, imageIds, landmarks, canvasWidth, canvasHeight, -1.0);
+}
+
+Expected<void> addTrackedFace(Project& project, const std::string& imageId,
+                              const std::vector<std::vector<Vec2>>& frames,
+                              const std::vector<std::pair<std::int64_t, std::int64_t>>& lost, int canvasWidth,
+                              int canvasHeight)
+{
+    ProjectImage* img = nullptr;
+    for (ProjectImage& candidate : project.images) {
+        img = candidate.id == imageId ? &candidate : img;
+    }
+    if (img == nullptr) {
+        return fail("no image '" + imageId + "' in the project");
+    }
+    if (!img->video || img->video->frames != static_cast<std::int64_t>(frames.size()) || frames.empty()) {
+        return fail("image '" + imageId + "' is not footage of " + std::to_string(frames.size()) + " frames");
+    }
+    const VideoClip clip = *img->video;
+    std::vector<double> widths;
+    for (const std::vector<Vec2>& l : frames) {
+        if (l.size() != static_cast<std::size_t>(kLandmarkCount)) {
+            return fail("image '" + imageId + "': a frame with " + std::to_string(l.size()) +
+                        " landmarks, expected 68");
+        }
+        widths.push_back(faceWidth(l));
+    }
+    std::nth_element(widths.begin(), widths.begin() + static_cast<std::ptrdiff_t>(widths.size() / 2), widths.end());
+    if (auto ok = addFaceFeaturesSized(project, {imageId}, {frames.front()}, canvasWidth, canvasHeight,
+                                       widths[widths.size() / 2]);
+        !ok) {
+        return ok;
+    }
+    // `img` still points at the image: adding features leaves the image list as it is.
+    img->video->lost = lost;
+    img->landmarkKeys.clear();
+    img->landmarkKeys.reserve(frames.size());
+    for (std::size_t k = 0; k < frames.size(); ++k) {
+        img->landmarkKeys.push_back(SourceKey{static_cast<double>(k) / clip.fps, frames[k]});
+    }
+    for (Feature& f : project.features) {
+        if (f.landmarkIds.empty() || f.sourceOn(imageId) == nullptr) {
+            continue;
+        }
+        std::vector<SourceKey> keys;
+        keys.reserve(frames.size());
+        for (std::size_t k = 0; k < frames.size(); ++k) {
+            SourceKey key{static_cast<double>(k) / clip.fps, {}};
+            for (int id : f.landmarkIds) {
+                key.points.push_back(landmarkPoint(frames[k], id));
+            }
+            keys.push_back(std::move(key));
+        }
+        f.setSourceKeys(imageId, std::move(keys));
     }
     return {};
 }

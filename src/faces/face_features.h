@@ -4,10 +4,12 @@
 #include "core/expected.h"
 #include "core/project.h"
 
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace simplicia::faces {
@@ -63,9 +65,8 @@ Project morphProject(const std::vector<std::string>& imagePaths, const std::vect
                      double duration, double fps);
 
 /// A one-image project on footage from landmarks tracked on every frame (`frames[k]`, 68 points, frame k of
-/// `clip`): the image with its VideoClip and landmarks keyed at t = k / fps, face features whose sources are keyed
-/// likewise and whose targets are `from` the image (so each frame is unchanged), border anchors, the face kernel
-/// (from the median face width), the flow mapping; fps and duration the clip's.
+/// `clip`): the image with its VideoClip (makeFootage: fps and duration the clip's) and addTrackedFace's features,
+/// landmark keys and lost frames (`clip.lost`).
 Project footageProject(const std::string& videoPath, const std::string& imageId, const VideoClip& clip,
                        const std::vector<std::vector<Vec2>>& frames);
 
@@ -101,6 +102,16 @@ Expected<void> exaggerate(Project& project, const std::vector<Vec2>& mean, const
 /// when it had no other features, else the kernel is set on each new feature. Ids taken by other features get a suffix ("brow-left-2").
 Expected<void> addFaceFeatures(Project& project, const std::vector<std::string>& imageIds,
                                const std::vector<std::vector<Vec2>>& landmarks, int canvasWidth, int canvasHeight);
+
+/// Adds the face features of a face tracked through footage (faces::trackClip) to the project, as addFaceFeatures
+/// does for image `imageId` alone with `frames[0]`, but keyed: the image's landmarks keyed at t = k / fps on every
+/// frame (`landmarks` the first key's), each face feature's source keyed likewise, and `video.lost` set to `lost`;
+/// the kernel from the median face width over the clip. The image must be footage of `frames.size()` frames.
+/// `simplicia landmarks VIDEO` and the editor's Detect face on footage both build their projects with it.
+Expected<void> addTrackedFace(Project& project, const std::string& imageId,
+                              const std::vector<std::vector<Vec2>>& frames,
+                              const std::vector<std::pair<std::int64_t, std::int64_t>>& lost, int canvasWidth,
+                              int canvasHeight);
 
 /// The exaggeration factor of each group of face features at time t (and "" for all of them together): the
 /// least-squares K of target = mean + K (source - mean) over the group's landmark vertices, on the canvas, with

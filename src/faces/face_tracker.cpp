@@ -322,4 +322,58 @@ bool backFill(std::vector<TrackedFrame>& frames)
     return true;
 }
 
+Expected<ClipTrack> trackClip(std::int64_t frameCount, double fps, const ReadFrame& read,
+                              const LandmarkDetector& detector, const TrackOptions& options,
+                              const TrackProgress& progress)
+{
+    FaceTracker tracker(detector, fps, options);
+    const auto n = static_cast<std::size_t>(std::max<std::int64_t>(frameCount, 0));
+    ClipTrack out;
+    out.frames.resize(n);
+    std::vector<bool> found(n, false);
+    std::size_t first = n;
+    Image frame;
+    for (std::size_t k = 0; k < n; ++k) {
+        if (auto ok = read(static_cast<std::int64_t>(k), frame); !ok) {
+            return std::unexpected(ok.error());
+        }
+        TrackedFrame tf = tracker.push(frame);
+        found[k] = tf.found;
+        if (tf.found && first == n) {
+            first = k;
+        }
+        if (!tf.landmarks.empty()) {
+            out.frames[k] = std::move(tf.landmarks);
+        } else if (k > 0) {
+            out.frames[k] = out.frames[k - 1];
+        }
+        if (progress && !progress(static_cast<std::int64_t>(k + 1))) {
+            ClipTrack cancelled;
+            cancelled.cancelled = true;
+            return cancelled;
+        }
+    }
+    out.detections = tracker.detections();
+    if (first == n) {
+        return fail("no face found in any of its " + std::to_string(n) +
+                    " frames (a frontal face is needed; try footage where the face is larger or better lit)");
+    }
+    for (std::size_t k = 0; k < first; ++k) {
+        out.frames[k] = out.frames[first];
+    }
+    for (std::size_t k = 0; k < n;) {
+        if (found[k]) {
+            ++k;
+            continue;
+        }
+        std::size_t end = k;
+        while (end + 1 < n && !found[end + 1]) {
+            ++end;
+        }
+        out.lost.emplace_back(static_cast<std::int64_t>(k), static_cast<std::int64_t>(end));
+        k = end + 1;
+    }
+    return out;
+}
+
 } // namespace simplicia::faces

@@ -2,13 +2,16 @@
 // Tracking one face through footage (docs/faces.md, "Tracking footage"): frames are pushed in order, each gets the
 // face's 68 landmarks, fitted by the shape predictor in a box carried over from the previous frame, checked now
 // and then by the HOG detector around it, and filtered in time (One-Euro) to sub-pixel positions.
-// No video here: the caller decodes the frames.
+// No video here: the caller decodes the frames (trackClip asks for them one by one).
+#include "core/expected.h"
 #include "core/image.h"
 #include "faces/landmarks.h"
 #include "faces/one_euro.h"
 
 #include <cstdint>
+#include <functional>
 #include <optional>
+#include <utility>
 #include <vector>
 
 namespace simplicia::faces {
@@ -87,5 +90,30 @@ private:
 /// Gives frames before the first found one that frame's landmarks (a clip whose face appears late starts with it).
 /// False when no frame has landmarks.
 bool backFill(std::vector<TrackedFrame>& frames);
+
+/// A whole clip tracked by trackClip.
+struct ClipTrack {
+    /// 68 points a frame. Frames before the face is first found hold its first fit, frames where it is lost the
+    /// last one (as FaceTracker holds them).
+    std::vector<std::vector<Vec2>> frames;
+    /// The runs of frames [first, last] without a fit of their own (those before the first fit included).
+    std::vector<std::pair<std::int64_t, std::int64_t>> lost;
+    std::int64_t detections = 0; ///< frames where the detector ran
+    bool cancelled = false;      ///< `progress` asked to stop: `frames` and `lost` are empty
+};
+
+/// Frame k of the clip, upright, into `out` (frames are asked for in order: 0, 1, 2, ...). `out` is the same
+/// Image on every call, so a reader may reuse its pixels.
+using ReadFrame = std::function<Expected<void>(std::int64_t k, Image& out)>;
+/// Called after each frame with the number of frames tracked so far (1 .. frameCount); false stops the tracking
+/// there (ClipTrack::cancelled).
+using TrackProgress = std::function<bool(std::int64_t done)>;
+
+/// Tracks one face through the `frameCount` frames (>= 1) of a clip at `fps` with a FaceTracker: what
+/// `simplicia landmarks VIDEO` and the editor's Detect face on footage run. Fails with the reader's error, or,
+/// when no frame has a face, with one line that says so (without the file's name: the caller adds it).
+Expected<ClipTrack> trackClip(std::int64_t frameCount, double fps, const ReadFrame& read,
+                              const LandmarkDetector& detector, const TrackOptions& options = {},
+                              const TrackProgress& progress = {});
 
 } // namespace simplicia::faces

@@ -29,6 +29,18 @@ VideoClip describeClip(const VideoReader& reader)
     return clip;
 }
 
+Expected<void> readUpright(VideoReader& reader, std::int64_t k, Image& out, Image& scratch)
+{
+    if (reader.rotation() == 0) {
+        return reader.read(k, out);
+    }
+    if (auto read = reader.read(k, scratch); !read) {
+        return read;
+    }
+    out = turnClockwise(scratch, reader.rotation());
+    return {};
+}
+
 Expected<std::unique_ptr<ClipFrames>> ClipFrames::open(const Project& project)
 {
     auto clips = std::unique_ptr<ClipFrames>(new ClipFrames());
@@ -62,14 +74,10 @@ Expected<Image> ClipFrames::frame(std::size_t imageIndex, std::int64_t k)
     if (imageIndex >= m_readers.size() || !m_readers[imageIndex]) {
         return fail("image " + std::to_string(imageIndex) + " is not footage");
     }
-    VideoReader& reader = *m_readers[imageIndex];
-    if (auto read = reader.read(k, m_decoded); !read) {
+    if (auto read = readUpright(*m_readers[imageIndex], k, m_upright, m_decoded); !read) {
         return std::unexpected(read.error());
     }
-    if (reader.rotation() != 0) {
-        return turnClockwise(m_decoded, reader.rotation());
-    }
-    return m_decoded;
+    return m_upright;
 }
 
 const VideoReader* ClipFrames::reader(std::size_t imageIndex) const

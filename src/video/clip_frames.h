@@ -15,6 +15,10 @@ namespace simplicia::video {
 /// What a project records of footage: its rate, frame count and the size a player shows (rotation applied).
 VideoClip describeClip(const VideoReader& reader);
 
+/// Frame k of `reader` as a player shows it (its rotation metadata applied), into `out`; `scratch` holds the
+/// picture as stored when it must be turned (keep it between calls: the reader reuses its buffer).
+Expected<void> readUpright(VideoReader& reader, std::int64_t k, Image& out, Image& scratch);
+
 class ClipFrames final : public VideoFrameSource {
 public:
     /// Opens the footage of every video image of `project`. Errors are one line naming the image and its file:
@@ -30,7 +34,8 @@ public:
 
 private:
     std::vector<std::optional<VideoReader>> m_readers; // by image index
-    Image m_decoded;
+    Image m_decoded;                                   ///< as stored (a rotated clip's)
+    Image m_upright;
 };
 
 } // namespace simplicia::video

@@ -1,31 +1,72 @@
-# End-to-end test of footage in the editor under Xvfb, driven by xdotool: a project tracked from the bundled
-# talking-head footage (`simplicia landmarks`, 76 frames of 512x600 at 25 fps) opens on its first frame; Ctrl+L
-# (Detect face) says to track footage with `simplicia landmarks`, Esc dismisses it; Right x20
-# brings the footage to frame 20 (the source pane and the result show it); the nose tip's source handle is dragged
-# there by (+8, +6) canvas pixels; Ctrl+S; Ctrl+E, Enter exports the clip. Checks the saved project: the nose tip's
-# key at frame 20 moved by the drag, the keys up to 5 frames away by the raised cosine (1 + cos(pi d / 6)) / 2 of
-# it, the rest not at all, landmark 30 the same way, one undo step; the editor's own picture of the result at
-# frame 20 (--test-capture-on-save) is `simplicia render --time 0.8` of the saved project (PSNR >= 35 dB) and not
-# its frame 0 (the footage's frame is uploaded, not the first one held); the MP4 has the clip's 76 frames.
+# End-to-end test of footage in the editor under Xvfb, driven by xdotool, on the bundled talking-head footage (76
+# frames of 512x600 at 25 fps) opened bare: `simplicia edit talking_hopper.mp4` opens it as a new project on its
+# first frame. Ctrl+L (Detect face) tracks the clip in the background: its progress bar shows frames done, Cancel
+# stops it and the project saved then (Ctrl+S, the browser) has no face features; Ctrl+L again tracks it to the
+# end, Ctrl+S. Right x20 brings the footage to frame 20 (the source pane and the result show it); the nose tip's
+# source handle is dragged there by (+8, +6) canvas pixels; Ctrl+S; Ctrl+E, Enter exports the clip. Checks the
+# saved projects: the one tracked by the editor has the keyed sources, landmark keys and lost frames that
+# `simplicia landmarks` writes for the clip (to 1e-6 px); after the drag the nose tip's key at frame 20 moved by
+# the drag, the keys up to 5 frames away by the raised cosine (1 + cos(pi d / 6)) / 2 of it, the rest not at all,
+# landmark 30 the same way, one undo step; the editor's own picture of the result at frame 20
+# (--test-capture-on-save) is `simplicia render --time 0.8` of the saved project (PSNR >= 35 dB) and not its frame 0
+# (the footage's frame is uploaded, not the first one held); the MP4 has the clip's 76 frames.
 # Usage: bash test_editor_footage.sh SIMPLICIA_BIN SOURCE_DIR WORK_DIR
 set -euo pipefail
 
 source "$(dirname "$(realpath "$0")")/editor_lib.sh"
 
 if [ "${1:-}" = "--inner" ]; then
-    editor_inner_begin "$SIMPLICIA_WORK/clip.simplicia.json" --test-capture-on-save "$SIMPLICIA_WORK/capture.png"
+    # Each tracked frame takes at least 25 ms (2 s for the clip), so that Cancel comes while it runs on any machine.
+    export SIMPLICIA_TEST_TRACK_FRAME_MS=25
+    editor_inner_begin "$SIMPLICIA_WORK/talking_hopper.mp4" --test-capture-on-save "$SIMPLICIA_WORK/capture.png"
+    editor_wait_log "$LOG" "^opened .*talking_hopper.mp4" "the bare footage did not open" 30
     editor_wait_log "$LOG" "^footage 0 frame 0 " "the footage's first frame was not shown" 30
+    save_as() { # Ctrl+S on the untitled project: the browser, the name typed over, Enter
+        xdotool key --clearmodifiers ctrl+s
+        editor_wait_log "$LOG" "^browser opened" "Ctrl+S on an untitled project opened no browser" 20
+        sleep 0.5
+        xdotool key --clearmodifiers ctrl+a
+        xdotool type --delay 20 "$1"
+        sleep 0.3
+        xdotool key --clearmodifiers Return
+    }
+    # Detect face tracks the footage in the background; Cancel stops it and leaves the project as it was.
+    editor_key ctrl+l
+    editor_wait_log "$LOG" "^face detection started \(tracking\)" "Ctrl+L did not start tracking the footage" 20
+    editor_wait_log "$LOG" "^face progress [1-9][0-9]* of 76" "the tracking showed no progress" 60
+    import -window root "$WORK/editor-tracking.png"
+    editor_click_widget face-cancel
+    editor_wait_log "$LOG" "^face tracking cancelled at [0-9]+ of 76" "Cancel did not stop the tracking" 20
+    asked_at=$(grep "^face cancel asked at" "$LOG" | awk '{ print $5 }')
+    cancelled_at=$(grep "^face tracking cancelled" "$LOG" | awk '{ print $5 }')
+    echo "Cancel clicked at frame $asked_at, the tracking stopped at $cancelled_at of 76"
+    [ "$cancelled_at" -lt 76 ] || { echo "FAIL: the tracking ran to the end before it was cancelled" >&2; exit 1; }
+    [ "$cancelled_at" -le $((asked_at + 2)) ] ||
+        { echo "FAIL: the tracking went on for $((cancelled_at - asked_at)) frames after Cancel" >&2; exit 1; }
+    if grep -q "^history undo [1-9]" "$LOG"; then
+        echo "FAIL: the cancelled tracking changed the project" >&2
+        exit 1
+    fi
+    save_as clip.simplicia.json
+    editor_wait_log "$LOG" "^saved .*clip.simplicia.json" "the cancelled project was not saved" 20
+    editor_wait_log "$LOG" "^browser closed" "the browser stayed open after the save" 20
+    sleep 0.5
+    cp "$WORK/clip.simplicia.json" "$WORK/cancelled.simplicia.json"
+    # Tracked to the end: one undo step, saved.
+    editor_key ctrl+l
+    editor_wait_log "$LOG" "^face tracked 76 frames" "the tracking did not finish" 120
+    grep "^face tracked" "$LOG"
+    editor_wait_log "$LOG" "^history undo 1 redo 0" "the tracked face was not one undo step" 20
+    editor_key ctrl+s
+    editor_wait_count "^saved .*clip.simplicia.json" 2 "Ctrl+S did not save the tracked project"
+    cp "$WORK/clip.simplicia.json" "$WORK/editor-tracked.simplicia.json"
+    sleep 1
+    import -window root "$WORK/editor-tracked.png"
     read -r x0 y0 < <(python3 -c "
 import json, sys
 p = json.load(open(sys.argv[1]))
 f = next(f for f in p['features'] if f['id'] == 'nose-tip')
 print(*f['source']['talking_hopper'][20]['points'][0])" "$WORK/clip.simplicia.json")
-    # Detect face on footage says what to do instead (it would find landmarks that hold still over the clip).
-    editor_key ctrl+l
-    editor_wait_log "$LOG" "^error shown Detect face: image \"talking_hopper\" is footage" \
-        "Detect face on footage did not say to use simplicia landmarks" 20
-    editor_key Escape
-    editor_wait_log "$LOG" "^error dismissed" "the error popup stayed" 20
     editor_at_canvas source 256 300
     xdotool key --clearmodifiers --repeat 20 --delay 80 Right
     editor_wait_log "$LOG" "^time 0.800000 frame 20" "the playhead is not at frame 20 after 20 Right presses" 60
@@ -43,9 +84,9 @@ print(*f['source']['talking_hopper'][20]['points'][0])" "$WORK/clip.simplicia.js
     sleep 0.3
     xdotool mouseup 1
     sleep 0.5
-    editor_wait_log "$LOG" "^history undo 1 redo 0" "the drag was not one undo step" 20
+    editor_wait_log "$LOG" "^history undo 2 redo 0" "the drag was not one undo step" 20
     editor_key ctrl+s
-    editor_wait_log "$LOG" "^saved " "Ctrl+S did not save" 20
+    editor_wait_count "^saved .*clip.simplicia.json" 3 "Ctrl+S did not save the drag"
     xdotool key --clearmodifiers ctrl+e
     sleep 1
     xdotool key --clearmodifiers Return
@@ -62,9 +103,60 @@ fi
 
 editor_prepare "$1" "$2" "$3" ffprobe
 cp "$SRC/examples/footage/talking_hopper.mp4" "$WORK/"
-"$BIN" landmarks "$WORK/talking_hopper.mp4" -o "$WORK/clip.simplicia.json" 2>"$WORK/landmarks.err"
-cp "$WORK/clip.simplicia.json" "$WORK/tracked.simplicia.json"
+"$BIN" landmarks "$WORK/talking_hopper.mp4" -o "$WORK/tracked.simplicia.json" 2>"$WORK/landmarks.err"
 editor_run_inner "$0"
+
+# The editor's tracking is `simplicia landmarks` on the same clip: every keyed source, the landmark keys and the
+# lost frames, to 1e-6 px; the project saved after Cancel has no face features.
+python3 - "$WORK/tracked.simplicia.json" "$WORK/editor-tracked.simplicia.json" "$WORK/cancelled.simplicia.json" <<'EOF'
+import json, sys
+cli, editor, cancelled = (json.load(open(f)) for f in sys.argv[1:4])
+
+def fail(msg):
+    print("FAIL: " + msg, file=sys.stderr)
+    sys.exit(1)
+
+if any("landmark_ids" in f for f in cancelled["features"]) or "landmarks" in cancelled["images"][0]:
+    fail("the project saved after Cancel has face features or landmarks")
+if "video" not in cancelled["images"][0]:
+    fail("the bare footage's project has no video record")
+
+worst = 0.0
+def compare(a, b, what):
+    global worst
+    if not isinstance(a, list) or not isinstance(b, list):
+        fail(f"{what} is not keyed")
+    if len(a) != len(b):
+        fail(f"{what}: {len(b)} keys in the editor's project, {len(a)} in simplicia landmarks'")
+    for ka, kb in zip(a, b):
+        if abs(ka["t"] - kb["t"]) > 1e-9 or len(ka["points"]) != len(kb["points"]):
+            fail(f"{what}: key at t={kb['t']} differs from t={ka['t']}")
+        for u, v in zip(ka["points"], kb["points"]):
+            worst = max(worst, abs(u[0] - v[0]), abs(u[1] - v[1]))
+
+ci, ei = cli["images"][0], editor["images"][0]
+compare(ci["landmarks"], ei["landmarks"], "the image's landmarks")
+if ci["video"] != ei["video"]:
+    fail(f"video record {ei['video']} differs from simplicia landmarks' {ci['video']}")
+if (cli.get("fps"), cli.get("duration")) != (editor.get("fps"), editor.get("duration")):
+    fail("fps or duration differ")
+face = [f for f in cli["features"] if "landmark_ids" in f]
+mine = {f["id"]: f for f in editor["features"]}
+for f in face:
+    g = mine.get(f["id"])
+    if g is None:
+        fail(f"no feature {f['id']} in the editor's project")
+    compare(f["source"]["talking_hopper"], g["source"]["talking_hopper"], f["id"])
+    if f.get("landmark_ids") != g.get("landmark_ids") or f.get("target") != g.get("target"):
+        fail(f"{f['id']}: landmark ids or target differ")
+if sorted(f["id"] for f in cli["features"]) != sorted(mine):
+    fail("the editor's project has other features than simplicia landmarks'")
+print(f"{len(face)} face features, {len(ei['landmarks'])} landmark keys, lost {ei['video'].get('lost', [])}: "
+      f"largest difference to simplicia landmarks {worst:.2e} px (tolerance 1e-6)")
+if worst > 1e-6:
+    fail(f"the editor's tracking differs from simplicia landmarks' by {worst} px")
+print("PASS: Detect face on footage tracks the clip as simplicia landmarks does; Cancel leaves the project unchanged")
+EOF
 
 python3 - "$WORK/tracked.simplicia.json" "$WORK/clip.simplicia.json" <<'EOF'
 import json, math, sys

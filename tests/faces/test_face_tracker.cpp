@@ -387,5 +387,95 @@ TEST(FaceTracker, ReportsALostFaceHoldsItAndFindsItAgain)
     EXPECT_FALSE(backFill(none));
 }
 
+/// A clip of `frames` for trackClip, counting the frames it reads; frame `failAt` fails to read.
+struct ClipReader {
+    std::vector<const Image*> frames;
+    std::int64_t failAt = -1;
+    std::int64_t reads = 0;
+
+    ReadFrame reader()
+    {
+        return [this](std::int64_t k, Image& out) -> Expected<void> {
+            ++reads;
+            if (k == failAt) {
+                return fail("frame " + std::to_string(k) + ": cannot decode");
+            }
+            out = *frames.at(static_cast<std::size_t>(k));
+            return {};
+        };
+    }
+};
+
+TEST(TrackClip, ReportsEveryFrameAndIsThePushedTracker)
+{
+    // 2 empty frames, then 6 of the still face: progress 1..8 in order, the frames before the face hold its first
+    // fit and are reported lost, the rest are exactly what a FaceTracker pushed the same frames gives.
+    const Image empty = test::withNoise(Image(640, 480, glm::vec4(0.35f, 0.33f, 0.3f, 1.0f)), kNoise, 5);
+    ClipReader clip;
+    clip.frames = {&empty, &empty};
+    for (int k = 0; k < 6; ++k) {
+        clip.frames.push_back(&stillFootage().frames[static_cast<std::size_t>(k)]);
+    }
+    std::vector<std::int64_t> reported;
+    auto track = trackClip(8, kFps, clip.reader(), detector(), {}, [&](std::int64_t done) {
+        reported.push_back(done);
+        return true;
+    });
+    ASSERT_TRUE(track) << track.error().message;
+    EXPECT_FALSE(track->cancelled);
+    EXPECT_EQ(reported, (std::vector<std::int64_t>{1, 2, 3, 4, 5, 6, 7, 8}));
+    EXPECT_EQ(clip.reads, 8);
+    ASSERT_EQ(track->frames.size(), 8u);
+    EXPECT_EQ(track->lost, (std::vector<std::pair<std::int64_t, std::int64_t>>{{0, 1}}));
+    FaceTracker tracker(detector(), kFps);
+    for (std::size_t k = 0; k < 8; ++k) {
+        const TrackedFrame t = tracker.push(*clip.frames[k]);
+        if (k >= 2) {
+            EXPECT_EQ(track->frames[k], t.landmarks) << k;
+        }
+    }
+    EXPECT_EQ(track->frames[0], track->frames[2]);
+    EXPECT_EQ(track->frames[1], track->frames[2]);
+    EXPECT_EQ(track->detections, tracker.detections());
+}
+
+TEST(TrackClip, StopsAtTheFrameProgressSaysNo)
+{
+    ClipReader clip;
+    for (int k = 0; k < 10; ++k) {
+        clip.frames.push_back(&stillFootage().frames[static_cast<std::size_t>(k)]);
+    }
+    auto track = trackClip(10, kFps, clip.reader(), detector(), {}, [](std::int64_t done) { return done < 3; });
+    ASSERT_TRUE(track) << track.error().message;
+    EXPECT_TRUE(track->cancelled);
+    EXPECT_EQ(clip.reads, 3) << "no frame is read after the one that was cancelled";
+    EXPECT_TRUE(track->frames.empty());
+    EXPECT_TRUE(track->lost.empty());
+}
+
+TEST(TrackClip, NoFaceOrAnUnreadableFrameFails)
+{
+    const Image empty = test::withNoise(Image(320, 240, glm::vec4(0.35f, 0.33f, 0.3f, 1.0f)), kNoise, 6);
+    ClipReader blank;
+    blank.frames = {&empty, &empty, &empty, &empty};
+    std::int64_t last = 0;
+    auto none = trackClip(4, kFps, blank.reader(), detector(), {}, [&](std::int64_t done) {
+        last = done;
+        return true;
+    });
+    ASSERT_FALSE(none);
+    EXPECT_EQ(last, 4) << "every frame was tracked before saying so";
+    EXPECT_NE(none.error().message.find("no face found in any of its 4 frames"), std::string::npos)
+        << none.error().message;
+
+    ClipReader broken;
+    broken.frames = {&stillFootage().frames[0], &stillFootage().frames[1], &stillFootage().frames[2]};
+    broken.failAt = 1;
+    auto bad = trackClip(3, kFps, broken.reader(), detector());
+    ASSERT_FALSE(bad);
+    EXPECT_EQ(bad.error().message, "frame 1: cannot decode");
+    EXPECT_EQ(broken.reads, 2);
+}
+
 } // namespace
 } // namespace simplicia::faces

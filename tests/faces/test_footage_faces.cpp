@@ -1,6 +1,7 @@
 // Footage projects from tracked landmarks and their exaggeration (docs/faces.md "Footage"): identity by --factor,
 // expression by --expression, and the still formula again on a one-frame clip. Needs dlib's model file (its mean
 // face) from libdlib-data: without it the tests FAIL.
+#include "core/footage.h"
 #include "core/project_io.h"
 #include "core/track.h"
 #include "faces/face_features.h"
@@ -8,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -107,6 +109,53 @@ TEST(FootageFaces, ProjectKeysEveryFrameAndLeavesItUnchanged)
     auto back = parseProject(serializeProject(p), "clip.simplicia.json");
     ASSERT_TRUE(back) << back.error().message;
     EXPECT_EQ(back->project, p);
+}
+
+TEST(FootageFaces, TrackedFaceOnAnOpenedClipIsTheFootageProject)
+{
+    // The editor's path: a bare clip opened as a project (makeFootage), then the tracked face added to it, gives
+    // the project `simplicia landmarks VIDEO` writes (footageProject), lost frames included.
+    const auto frames = clipFrames(6, talking);
+    VideoClip clip = clipOf(6);
+    clip.lost = {{2, 3}};
+    Project opened;
+    ProjectImage img;
+    img.id = "clip";
+    img.path = "clip.mp4";
+    opened.images.push_back(img);
+    VideoClip bare = clip;
+    bare.lost.clear();
+    makeFootage(opened, 0, bare);
+    EXPECT_EQ(opened.fps, 25.0);
+    EXPECT_DOUBLE_EQ(opened.duration, 5.0 / 25.0);
+    ASSERT_TRUE(addTrackedFace(opened, "clip", frames, clip.lost, 400, 400));
+    EXPECT_EQ(opened, footageProject("clip.mp4", "clip", clip, frames));
+    EXPECT_EQ(opened.images[0].video->lost, clip.lost);
+    EXPECT_EQ(opened.images[0].landmarks, frames[0]);
+    ASSERT_EQ(opened.images[0].landmarkKeys.size(), 6u);
+    EXPECT_EQ(opened.images[0].landmarkKeys[4].points, frames[4]);
+    EXPECT_DOUBLE_EQ(opened.images[0].landmarkKeys[4].t, 4.0 / 25.0);
+
+    // Tracking again replaces the face features (and keeps a feature of the user's, and the anchors once).
+    Feature own;
+    own.id = "mine";
+    own.kind = SimplexKind::Point;
+    own.source.emplace_back("clip", std::vector<Vec2>{Vec2(10.0, 10.0)});
+    opened.features.push_back(own);
+    const std::size_t before = opened.features.size();
+    ASSERT_TRUE(addTrackedFace(opened, "clip", clipFrames(6, still), {}, 400, 400));
+    EXPECT_EQ(opened.features.size(), before);
+    EXPECT_TRUE(opened.images[0].video->lost.empty());
+    EXPECT_TRUE(
+        std::any_of(opened.features.begin(), opened.features.end(), [](const Feature& f) { return f.id == "mine"; }));
+
+    // Not footage, or footage of another length: one line, the project unchanged.
+    const Project kept = opened;
+    auto shorter = addTrackedFace(opened, "clip", clipFrames(5, still), {}, 400, 400);
+    ASSERT_FALSE(shorter);
+    EXPECT_NE(shorter.error().message.find("not footage of 5 frames"), std::string::npos) << shorter.error().message;
+    EXPECT_FALSE(addTrackedFace(opened, "nobody", frames, {}, 400, 400));
+    EXPECT_EQ(opened, kept);
 }
 
 TEST(FootageFaces, OneFrameClipExaggeratesAsTheStill)
