@@ -9,7 +9,8 @@
 # the drag, the keys up to 5 frames away by the raised cosine (1 + cos(pi d / 6)) / 2 of it, the rest not at all,
 # landmark 30 the same way, one undo step; the editor's own picture of the result at frame 20
 # (--test-capture-on-save) is `simplicia render --time 0.8` of the saved project (PSNR >= 35 dB) and not its frame 0
-# (the footage's frame is uploaded, not the first one held); the MP4 has the clip's 76 frames.
+# (the footage's frame is uploaded, not the first one held); the MP4 has the clip's 76 frames. Quitting while a
+# tracking runs exits cleanly (status 0), the tracking not applied.
 # Usage: bash test_editor_footage.sh SIMPLICIA_BIN SOURCE_DIR WORK_DIR
 set -euo pipefail
 
@@ -97,6 +98,15 @@ print(*f['source']['talking_hopper'][20]['points'][0])" "$WORK/clip.simplicia.js
     echo "footage frames decoded to reach frame 20: $decoded"
     [ "$decoded" -le 25 ] || { echo "FAIL: $decoded frames decoded for 21 shown" >&2; exit 1; }
     editor_quit "after the export"
+    wait "$PID" || { echo "FAIL: the editor exited with status $? after the export" >&2; exit 1; }
+    # Quitting while the footage is tracked cancels and joins the tracking: a clean exit, status 0.
+    editor_start "$WORK/quit.log" "$WORK/talking_hopper.mp4"
+    xdotool key --clearmodifiers ctrl+l
+    editor_wait_log "$WORK/quit.log" "^face progress [1-9][0-9]* of 76" "the second tracking showed no progress" 60
+    editor_quit "while tracking"
+    wait "$PID" || { echo "FAIL: quitting while tracking exited with status $?" >&2; exit 1; }
+    grep -q "^face tracked" "$WORK/quit.log" && { echo "FAIL: the tracking was applied after Quit" >&2; exit 1; }
+    echo "PASS: quitting while tracking cancels it and exits cleanly"
     echo "footage session done"
     exit 0
 fi
