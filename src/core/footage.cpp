@@ -17,7 +17,7 @@ void makeFootage(Project& project, std::size_t imageIndex, const VideoClip& clip
 bool isFootageFile(const std::filesystem::path& file)
 {
     std::error_code ec;
-    if (!std::filesystem::is_regular_file(file, ec)) {
+    if (!std::filesystem::is_regular_file(file, ec) || imageFormatForExtension(file.extension().string())) {
         return false;
     }
     std::ifstream in(file, std::ios::binary);

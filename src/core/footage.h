@@ -13,9 +13,10 @@ namespace simplicia {
 /// (absent: the first image's size, which for footage is the clip's upright frame).
 void makeFootage(Project& project, std::size_t imageIndex, const VideoClip& clip);
 
-/// True when `file` is a regular file that does not start like an image format Simplicia reads (its signature,
-/// core/image_signature.h): it is taken for footage, which the video reader opens or rejects with its own message.
-/// A missing or unreadable file is no footage (the image path's error names what is wrong).
+/// True when `file` is a regular file that neither starts like an image format Simplicia reads (its signature,
+/// core/image_signature.h) nor has an image format's extension: it is taken for footage, which the video reader
+/// opens or rejects with its own message. A missing or unreadable file, or a damaged one named .jpg, is no footage
+/// (the image reader's error names what is wrong).
 bool isFootageFile(const std::filesystem::path& file);
 
 } // namespace simplicia
