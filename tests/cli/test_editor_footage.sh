@@ -9,8 +9,8 @@
 # the drag, the keys up to 5 frames away by the raised cosine (1 + cos(pi d / 6)) / 2 of it, the rest not at all,
 # landmark 30 the same way, one undo step; the editor's own picture of the result at frame 20
 # (--test-capture-on-save) is `simplicia render --time 0.8` of the saved project (PSNR >= 35 dB) and not its frame 0
-# (the footage's frame is uploaded, not the first one held); the MP4 has the clip's 76 frames. Quitting while a
-# tracking runs exits cleanly (status 0), the tracking not applied.
+# (the footage's frame is uploaded, not the first one held); the MP4 has the clip's 76 frames. Then Ctrl+L and
+# Ctrl+Q while it tracks: a clean exit (status 0), the tracking not applied.
 # Usage: bash test_editor_footage.sh SIMPLICIA_BIN SOURCE_DIR WORK_DIR
 set -euo pipefail
 
@@ -61,8 +61,6 @@ if [ "${1:-}" = "--inner" ]; then
     editor_key ctrl+s
     editor_wait_count "^saved .*clip.simplicia.json" 2 "Ctrl+S did not save the tracked project"
     cp "$WORK/clip.simplicia.json" "$WORK/editor-tracked.simplicia.json"
-    sleep 1
-    import -window root "$WORK/editor-tracked.png"
     read -r x0 y0 < <(python3 -c "
 import json, sys
 p = json.load(open(sys.argv[1]))
@@ -97,15 +95,17 @@ print(*f['source']['talking_hopper'][20]['points'][0])" "$WORK/clip.simplicia.js
     decoded=$(grep "^footage 0 frame 20 " "$LOG" | tail -1 | awk '{ print $6 }')
     echo "footage frames decoded to reach frame 20: $decoded"
     [ "$decoded" -le 25 ] || { echo "FAIL: $decoded frames decoded for 21 shown" >&2; exit 1; }
-    editor_quit "after the export"
-    wait "$PID" || { echo "FAIL: the editor exited with status $? after the export" >&2; exit 1; }
-    # Quitting while the footage is tracked cancels and joins the tracking: a clean exit, status 0.
-    editor_start "$WORK/quit.log" "$WORK/talking_hopper.mp4"
+    # Quitting while the footage is tracked again (the project saved) cancels and joins the tracking: a clean exit,
+    # status 0, nothing applied.
+    tracked_before=$(editor_count "^face tracked")
+    progress_before=$(editor_count "^face progress [1-9]")
     xdotool key --clearmodifiers ctrl+l
-    editor_wait_log "$WORK/quit.log" "^face progress [1-9][0-9]* of 76" "the second tracking showed no progress" 60
+    editor_wait_count "^face detection started" 3 "the third Ctrl+L did not start tracking"
+    editor_wait_count "^face progress [1-9]" $((progress_before + 1)) "the third tracking showed no progress" 240
     editor_quit "while tracking"
     wait "$PID" || { echo "FAIL: quitting while tracking exited with status $?" >&2; exit 1; }
-    grep -q "^face tracked" "$WORK/quit.log" && { echo "FAIL: the tracking was applied after Quit" >&2; exit 1; }
+    [ "$(editor_count "^face tracked")" = "$tracked_before" ] ||
+        { echo "FAIL: the tracking was applied after Quit" >&2; exit 1; }
     echo "PASS: quitting while tracking cancels it and exits cleanly"
     echo "footage session done"
     exit 0
