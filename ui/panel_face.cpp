@@ -189,7 +189,8 @@ bool exaggerateFace(Editor& e, double factor, std::map<std::string, double> regi
     o.regions = std::move(regions);
     o.imageId = image->id;                // a copy: the command replaces the project `image` points into
     o.keepGroups = e.canvas.lockedGroups; // locked groups keep their targets
-    if (e.face.keyAtPlayhead && e.doc.project().duration > 0.0) {
+    // Footage gets a target key per frame (faces::exaggerate's footage form): a key at the playhead is for stills.
+    if (e.face.keyAtPlayhead && e.doc.project().duration > 0.0 && image->landmarkKeys.empty()) {
         o.at = e.time;
     }
     if (!runCommand(e, ExaggerateFace(*mean, o, dragId))) {

@@ -79,11 +79,11 @@ Expected<void> showFramesAt(const Project& project, ProjectImages& images, doubl
         if (images.frames[i] == k) {
             continue;
         }
-        auto frame = videos.frame(i, k);
-        if (!frame) {
-            return fail("image \"" + project.images[i].id + "\": " + frame.error().message);
+        // Read in place: a frame is the size of the last, so its buffer is reused (one frame's memory, not two).
+        images.frames[i] = -1;
+        if (auto read = videos.readFrame(i, k, images.images[i]); !read) {
+            return fail("image \"" + project.images[i].id + "\": " + read.error().message);
         }
-        images.images[i] = std::move(*frame);
         images.frames[i] = k;
     }
     return {};

@@ -16,8 +16,9 @@ namespace simplicia {
 class VideoFrameSource {
 public:
     virtual ~VideoFrameSource() = default;
-    /// Frame k of image `imageIndex`'s footage: premultiplied RGBA at the size its VideoClip records.
-    virtual Expected<Image> frame(std::size_t imageIndex, std::int64_t k) = 0;
+    /// Frame k of image `imageIndex`'s footage into `into` (its buffer reused when the size is the same):
+    /// premultiplied RGBA at the size its VideoClip records. On failure `into` holds no particular picture.
+    virtual Expected<void> readFrame(std::size_t imageIndex, std::int64_t k, Image& into) = 0;
 };
 
 /// The decoded images of a project, in project order, and the canvas they are drawn on.

@@ -69,15 +69,21 @@ Expected<std::unique_ptr<ClipFrames>> ClipFrames::open(const Project& project)
     return clips;
 }
 
-Expected<Image> ClipFrames::frame(std::size_t imageIndex, std::int64_t k)
+Expected<void> ClipFrames::readFrame(std::size_t imageIndex, std::int64_t k, Image& into)
 {
     if (imageIndex >= m_readers.size() || !m_readers[imageIndex]) {
         return fail("image " + std::to_string(imageIndex) + " is not footage");
     }
-    if (auto read = readUpright(*m_readers[imageIndex], k, m_upright, m_decoded); !read) {
+    return readUpright(*m_readers[imageIndex], k, into, m_decoded);
+}
+
+Expected<Image> ClipFrames::frame(std::size_t imageIndex, std::int64_t k)
+{
+    Image out;
+    if (auto read = readFrame(imageIndex, k, out); !read) {
         return std::unexpected(read.error());
     }
-    return m_upright;
+    return out;
 }
 
 const VideoReader* ClipFrames::reader(std::size_t imageIndex) const

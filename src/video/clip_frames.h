@@ -27,15 +27,15 @@ public:
     static Expected<std::unique_ptr<ClipFrames>> open(const Project& project);
 
     /// Frame k of image `imageIndex`, turned upright as its rotation metadata asks.
-    Expected<Image> frame(std::size_t imageIndex, std::int64_t k) override;
+    Expected<void> readFrame(std::size_t imageIndex, std::int64_t k, Image& into) override;
+    Expected<Image> frame(std::size_t imageIndex, std::int64_t k);
 
     /// The reader of image `imageIndex` (nullptr for a still).
     const VideoReader* reader(std::size_t imageIndex) const;
 
 private:
     std::vector<std::optional<VideoReader>> m_readers; // by image index
-    Image m_decoded;                                   ///< as stored (a rotated clip's)
-    Image m_upright;
+    Image m_decoded; ///< as stored (a rotated clip's)
 };
 
 } // namespace simplicia::video

@@ -95,6 +95,15 @@ print(*f['source']['talking_hopper'][20]['points'][0])" "$WORK/clip.simplicia.js
     decoded=$(grep "^footage 0 frame 20 " "$LOG" | tail -1 | awk '{ print $6 }')
     echo "footage frames decoded to reach frame 20: $decoded"
     [ "$decoded" -le 25 ] || { echo "FAIL: $decoded frames decoded for 21 shown" >&2; exit 1; }
+    # The exaggeration on footage (Ctrl+], as the sliders): a target key per frame, no error shown.
+    editor_key ctrl+bracketright
+    editor_wait_log "$LOG" "^face exaggerated talking_hopper factor" "Ctrl+] did not exaggerate the footage" 60
+    if grep -q "^error shown" "$LOG"; then
+        echo "FAIL: the editor showed an error: $(grep "^error shown" "$LOG" | head -1)" >&2
+        exit 1
+    fi
+    editor_key ctrl+z # back to the saved project, so that Quit has nothing to ask
+    editor_wait_log "$LOG" "^history undo 2 redo 1" "Ctrl+Z did not undo the exaggeration" 20
     # Quitting while the footage is tracked again (the project saved) cancels and joins the tracking: a clean exit,
     # status 0, nothing applied.
     tracked_before=$(editor_count "^face tracked")
