@@ -7,7 +7,7 @@
 # usage: bash bench/video_bench.sh [SIMPLICIA] [WORK_DIR]   (run from the repository; -j2 machines: nothing else running)
 set -euo pipefail
 SRC=$(cd "$(dirname "$0")/.." && pwd)
-SIMPLICIA=${1:-$SRC/build-video/src/app/simplicia}
+SIMPLICIA=$(realpath "${1:-$SRC/build-video/src/app/simplicia}")
 WORK=${2:-/tmp/simplicia-video-bench}
 BACKEND=${BACKEND:-auto}
 PRESET=medium

@@ -130,8 +130,12 @@ WarpCache::Entry& WarpCache::update(const Project& project, const ProjectImages&
     // each, so such an image takes the uniform lattice, which depends on the image alone.
     const bool moving = sourcesMove(project, index);
     const GridKind kind = moving ? GridKind::Uniform : m_kind;
-    const GridOptions options{std::max(project.defaults.gridSpacing, m_minSpacing), project.defaults.border, kind,
-                              m_tolerance};
+    // That uniform lattice is 1.5 times the grid spacing (6 px by default): on the bundled footage's caricature its
+    // frames are within 61 dB of the grid spacing's uniform lattice (an adaptive one is coarser than either where
+    // the field is flat), for 2.25 times fewer vertices to move and triangles to draw every frame.
+    constexpr double kMovingSpacing = 1.5;
+    const double spacing = project.defaults.gridSpacing * (moving ? kMovingSpacing : 1.0);
+    const GridOptions options{std::max(spacing, m_minSpacing), project.defaults.border, kind, m_tolerance};
     const bool sameLattice =
         e.valid && e.imageW == tex.width && e.imageH == tex.height && e.options.kind == options.kind &&
         e.canvasW == images.canvas.width && e.canvasH == images.canvas.height && e.placement == placement &&

@@ -51,7 +51,9 @@ Expected<std::unique_ptr<ClipFrames>> ClipFrames::open(const Project& project)
             continue;
         }
         const std::string name = "image \"" + img.id + "\"";
-        auto reader = VideoReader::open(project.resolvedImagePath(img));
+        // One decoder thread: the frames are read between renders that use every core (an export, the editor's
+        // draw), so parallel decoding would add a picture a thread to the memory and nothing to the speed.
+        auto reader = VideoReader::open(project.resolvedImagePath(img), 1);
         if (!reader) {
             return fail(name + ": " + reader.error().message);
         }

@@ -35,7 +35,7 @@ public:
 
 private:
     std::vector<std::optional<VideoReader>> m_readers; // by image index
-    Image m_decoded; ///< as stored (a rotated clip's)
+    Image m_decoded;                                   ///< as stored (a rotated clip's)
 };
 
 } // namespace simplicia::video

@@ -478,9 +478,18 @@ Expected<void> LibavEncoder::addFrame(const Image& frame)
         }
         return drainGraph();
     }
+    // Above 720p the frames are encoded on the caller's thread: there x264's own frame threads keep both cores
+    // busy (a 1080p export gains 6 %), and the hand-off's 8-bit frames (8 MB each) would take a 1080p export past
+    // its memory bound.
+    constexpr std::int64_t kThreadedPixels = 1280 * 720;
+    if (static_cast<std::int64_t>(m_width) * m_height > kThreadedPixels) {
+        toRgba8(frame, m_options.alpha, m_width, m_height, m_rgba8);
+        return encodeRgba8(m_rgba8);
+    }
     if (!m_thread) {
-        // One frame waits while one is encoded: enough to overlap, and little memory (8-bit frames).
-        m_thread = std::make_unique<EncodeThread>([this](const EncodeThread::Buffer& b) { return encodeRgba8(b); }, 1);
+        // Two frames wait while one is encoded: enough to even out frames that render slower or faster than they
+        // encode, in little memory (8-bit frames).
+        m_thread = std::make_unique<EncodeThread>([this](const EncodeThread::Buffer& b) { return encodeRgba8(b); }, 2);
     }
     EncodeThread::Buffer rgba8 = m_thread->buffer();
     toRgba8(frame, m_options.alpha, m_width, m_height, rgba8);

@@ -1,8 +1,9 @@
 #pragma once
 // Video export through FFmpeg's libraries (docs/video.md): MP4 (H.264, libx264), WebM (VP9, libvpx-vp9, with alpha
 // when asked) and GIF (one palette from sampled frames, libavfilter palettegen + paletteuse). Frames stream
-// through: nothing holds the whole clip. MP4 and WebM encode on a thread of their own (video/encode_thread.h): addFrame
-// converts the frame to 8 bits and returns while the previous one is encoded, so the caller renders the next.
+// through: nothing holds the whole clip. MP4 and WebM up to 1280x720 encode on a thread of their own
+// (video/encode_thread.h): addFrame converts the frame to 8 bits and returns while the previous one is encoded, so
+// the caller renders the next.
 #include "core/expected.h"
 #include "core/image.h"
 

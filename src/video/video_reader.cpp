@@ -252,11 +252,12 @@ VideoReader::VideoReader(VideoReader&& other) noexcept = default;
 VideoReader& VideoReader::operator=(VideoReader&& other) noexcept = default;
 VideoReader::~VideoReader() = default;
 
-Expected<VideoReader> VideoReader::open(const std::filesystem::path& path)
+Expected<VideoReader> VideoReader::open(const std::filesystem::path& path, int decoderThreads)
 {
     quietFfmpegLogs();
     auto s = std::make_unique<State>();
     s->path = path;
+    s->decoderThreads = decoderThreads;
     // What FFmpeg logs while opening ("moov atom not found") joins the one-line message.
     OpenLog log;
     if (auto opened = s->open(); !opened) {
@@ -423,7 +424,8 @@ Expected<void> VideoReader::State::openDecoder(const AVCodec* codec)
     }
     decoder->pkt_timebase = timeBase;
     // Frame threads hold a picture each: a few are as fast on 1080p and keep the memory the same on any machine.
-    decoder->thread_count = static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 4u));
+    decoder->thread_count =
+        decoderThreads > 0 ? decoderThreads : static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 4u));
     if (int r = avcodec_open2(decoder.get(), codec, nullptr); r < 0) {
         return std::unexpected(error(std::string("cannot open the ") + codec->name + " decoder (" + avError(r) + ")"));
     }

@@ -44,8 +44,10 @@ public:
     /// its first frame. Errors are one line naming the file: missing or not a regular file, an image rather than a
     /// video, no video stream, no decoder for the codec, a size past kMaxPixels / kMaxSide, no frames, a truncated or
     /// corrupt file (a read error while indexing), timestamps missing, more than 10 million pictures. Pictures
-    /// before the stream's first keyframe (a stream cut mid-GOP) are not part of the clip.
-    static Expected<VideoReader> open(const std::filesystem::path& path);
+    /// before the stream's first keyframe (a stream cut mid-GOP) are not part of the clip. `decoderThreads`: the
+    /// decoder's frame threads, each holding a picture; 0 for one a core (up to 4). A caller that renders on every
+    /// core while it reads (an export) gives 1: decoding in parallel gains it nothing and costs a picture a thread.
+    static Expected<VideoReader> open(const std::filesystem::path& path, int decoderThreads = 0);
 
     VideoReader(VideoReader&& other) noexcept;
     VideoReader& operator=(VideoReader&& other) noexcept;

@@ -20,6 +20,7 @@ struct AvFree {
 
 struct VideoReader::State {
     std::filesystem::path path;
+    int decoderThreads = 0; ///< as VideoReader::open takes it
     InputPtr format;
     int streamIndex = -1;
     AVStream* stream = nullptr;
