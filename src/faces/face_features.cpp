@@ -571,13 +571,11 @@ Expected<void> addTrackedFace(Project& project, const std::string& imageId,
                               const std::vector<std::pair<std::int64_t, std::int64_t>>& lost, int canvasWidth,
                               int canvasHeight)
 {
-    ProjectImage* img = nullptr;
-    for (ProjectImage& candidate : project.images) {
-        img = candidate.id == imageId ? &candidate : img;
-    }
-    if (img == nullptr) {
+    const int index = project.imageIndex(imageId);
+    if (index < 0) {
         return fail("no image '" + imageId + "' in the project");
     }
+    ProjectImage* img = &project.images[static_cast<std::size_t>(index)];
     if (!img->video || img->video->frames != static_cast<std::int64_t>(frames.size()) || frames.empty()) {
         return fail("image '" + imageId + "' is not footage of " + std::to_string(frames.size()) + " frames");
     }
