@@ -83,8 +83,8 @@ void refreshImages(Editor& e)
 }
 
 /// Brings the video images to their frames at the playhead when the time changed: a frame that stays (a time
-/// within the same frame, still footage's last frame) decodes nothing. A new frame's texture is dropped from both
-/// renderers, so that the next draw uploads it whatever the content fingerprint says.
+/// within the same frame, still footage's last frame) decodes nothing. The renderers upload a new frame's texture
+/// at the next draw (their texture cache is keyed by the frame, ProjectImages::frames).
 void refreshFrames(Editor& e)
 {
     if (!e.pictures.clips || !e.pictures.images || e.pictures.framesTime == e.time) {
@@ -99,11 +99,6 @@ void refreshFrames(Editor& e)
             continue;
         }
         ++e.pictures.framesDecoded;
-        for (GlRenderer* r : {e.pictures.resultRenderer.get(), e.pictures.sourceRenderer.get()}) {
-            if (r != nullptr) {
-                r->releaseTexture(i);
-            }
-        }
     }
     if (!shown) {
         // Said once: the next time reads it again (a frame past a damaged one may well decode).

@@ -4,9 +4,7 @@
 #include "render/gl_renderer.h"
 #endif
 
-#include <cstdint>
 #include <cstdio>
-#include <vector>
 
 namespace simplicia {
 
@@ -39,14 +37,6 @@ public:
     Image render(const Project& project, const ProjectImages& images, double t, FrameStats* stats) override
     {
         if (!m_useCpu) {
-            // A footage image's pixels change in place when its frame does (showFramesAt reuses the buffer): its
-            // texture goes rather than trust the texture cache's key to notice.
-            for (std::size_t i = 0; i < images.frames.size(); ++i) {
-                if (i >= m_frames.size() || m_frames[i] != images.frames[i]) {
-                    m_gl->releaseTexture(i);
-                }
-            }
-            m_frames = images.frames;
             auto frame = m_gl->render(project, images, t, stats);
             if (frame) {
                 return std::move(*frame);
@@ -67,7 +57,6 @@ private:
     CpuFrameRenderer m_cpu;
     bool m_quiet = false;
     bool m_useCpu = false;
-    std::vector<std::int64_t> m_frames; // the footage frame each image held at the last render
 };
 #endif
 

@@ -375,7 +375,9 @@ Expected<void> GlRenderer::Impl::drawForwardLayer(const Project& project, const 
     timings.grid += msSince(start);
 
     start = Clock::now();
-    Expected<const gl::Texture*> texture = imageTexture(frameLayer.imageIndex, image);
+    const auto index = static_cast<std::size_t>(frameLayer.imageIndex);
+    Expected<const gl::Texture*> texture =
+        imageTexture(frameLayer.imageIndex, image, index < images.frames.size() ? images.frames[index] : -1);
     if (!texture) {
         return std::unexpected(texture.error());
     }
@@ -565,17 +567,6 @@ void GlRenderer::releaseTextures()
         m_impl->context->makeCurrent();
     }
     m_impl->textures.clear();
-}
-
-void GlRenderer::releaseTexture(std::size_t imageIndex)
-{
-    if (imageIndex >= m_impl->textures.size()) {
-        return;
-    }
-    if (m_impl->context) {
-        m_impl->context->makeCurrent();
-    }
-    m_impl->textures[imageIndex].reset();
 }
 
 const std::string& GlRenderer::description() const

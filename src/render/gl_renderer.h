@@ -114,12 +114,10 @@ public:
     /// The field evaluation the last frame used (Cpu or Shader; with FieldEval::Auto, what it has measured so far).
     FieldEval fieldEvalUsed() const;
 
-    /// Image textures are cached across frames, keyed by the image's storage, size and a content fingerprint.
-    /// Call this after changing an image's pixels in place.
+    /// Image textures are cached across frames, keyed by the image's storage, size, a content fingerprint and the
+    /// footage frame it holds (ProjectImages::frames, so a video image brought to another frame is uploaded again).
+    /// Call this after changing a still image's pixels in place.
     void releaseTextures();
-    /// Forgets image `imageIndex`'s texture only, so that the next draw uploads it: after a video image was brought
-    /// to another frame (the fingerprint samples the pixels, so it could miss a change confined to a few of them).
-    void releaseTexture(std::size_t imageIndex);
 
     /// GL_RENDERER and GL_VERSION (and the EGL platform, for a headless renderer).
     const std::string& description() const;

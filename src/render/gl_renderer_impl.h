@@ -17,12 +17,15 @@
 namespace simplicia {
 
 struct GlRenderer::Impl {
-    // Identifies an image's pixels cheaply: its storage, its size, and a hash of at most ~256k of its floats.
+    // Identifies an image's pixels cheaply: its storage, its size, a hash of at most ~256k of its floats, and the
+    // footage frame it holds (ProjectImages::frames; -1 for a still): a video image's pixels change in place from
+    // frame to frame, where a sampled hash could miss a change confined to a few pixels.
     struct ImageKey {
         const float* data = nullptr;
         int width = 0;
         int height = 0;
         std::uint64_t fingerprint = 0;
+        std::int64_t frame = -1;
 
         bool operator==(const ImageKey&) const = default;
     };
@@ -116,8 +119,9 @@ struct GlRenderer::Impl {
     Expected<void> init();
     /// The framebuffers for a w x h canvas, made again when the size, the samples or the format changed.
     Expected<void> ensureTargets(int w, int h);
-    /// Image `index` as a texture, uploaded again only when its pixels changed; mipmapped when options ask.
-    Expected<const gl::Texture*> imageTexture(int index, const Image& image);
+    /// Image `index` as a texture, uploaded again only when its pixels or its footage frame (`frame`, -1 for a still)
+    /// changed; mipmapped when options ask.
+    Expected<const gl::Texture*> imageTexture(int index, const Image& image, std::int64_t frame);
     /// positions: the moved ones (Cpu), or the rest ones on the canvas with `restGeneration` their lattice's
     /// generation (Shader; uploaded only when the lattice changed).
     void uploadMesh(LayerMesh& mesh, const ForwardGrid& grid, std::span<const Vec2> positions, int imageW, int imageH,
@@ -145,7 +149,7 @@ struct GlRenderer::Impl {
     void recordFrameTime(FieldEval fieldEval);
     Image readCanvas();
 
-    static ImageKey keyOf(const Image& image);
+    static ImageKey keyOf(const Image& image, std::int64_t frame);
     /// Multisampling asked for, clamped to the driver's limit; fewer than 2 samples is none.
     static int samplesFor(const GlOptions& wanted, int driverMax);
 };

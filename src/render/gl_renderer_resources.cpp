@@ -25,9 +25,9 @@ GLenum internalFormat(FramebufferFormat f)
 
 } // namespace
 
-GlRenderer::Impl::ImageKey GlRenderer::Impl::keyOf(const Image& image)
+GlRenderer::Impl::ImageKey GlRenderer::Impl::keyOf(const Image& image, std::int64_t frame)
 {
-    ImageKey key{image.rgba.data(), image.width, image.height, 1469598103934665603ull};
+    ImageKey key{image.rgba.data(), image.width, image.height, 1469598103934665603ull, frame};
     const std::size_t n = image.rgba.size();
     const std::size_t step = std::max<std::size_t>(1, n / 262144) | 1; // odd, so it visits every channel
     for (std::size_t i = 0; i < n; i += step) {
@@ -105,7 +105,7 @@ Expected<void> GlRenderer::Impl::ensureTargets(int w, int h)
     return {};
 }
 
-Expected<const gl::Texture*> GlRenderer::Impl::imageTexture(int index, const Image& image)
+Expected<const gl::Texture*> GlRenderer::Impl::imageTexture(int index, const Image& image, std::int64_t frame)
 {
     if (image.empty()) {
         return fail("image " + std::to_string(index) + " is empty");
@@ -119,7 +119,7 @@ Expected<const gl::Texture*> GlRenderer::Impl::imageTexture(int index, const Ima
         textures.resize(static_cast<std::size_t>(index) + 1);
     }
     std::optional<CachedTexture>& slot = textures[static_cast<std::size_t>(index)];
-    const ImageKey key = keyOf(image);
+    const ImageKey key = keyOf(image, frame);
     if (!slot || !(slot->key == key)) {
         slot.emplace();
         slot->key = key;
