@@ -59,67 +59,45 @@ void transformFeature(const Project& project, Feature& feature, const Map& map)
     }
 }
 
-/// The points of keyed points at t: linear between keys, held outside them (Feature::sourceAt's rule).
-std::vector<Vec2> keysAt(const std::vector<SourceKey>& keys, double t)
-{
-    if (t <= keys.front().t) {
-        return keys.front().points;
-    }
-    if (t >= keys.back().t) {
-        return keys.back().points;
-    }
-    const auto next =
-        std::upper_bound(keys.begin(), keys.end(), t, [](double value, const SourceKey& k) { return value < k.t; });
-    const SourceKey& a = *(next - 1);
-    const double s = (t - a.t) / (next->t - a.t);
-    std::vector<Vec2> out = a.points;
-    for (std::size_t i = 0; i < out.size() && i < next->points.size(); ++i) {
-        out[i] = a.points[i] + s * (next->points[i] - a.points[i]);
-    }
-    return out;
-}
-
 /// The index of the key at t (within kKeyTimeTolerance), made from the keys at t when there is none.
-std::size_t keyAt(std::vector<SourceKey>& keys, double t)
+std::size_t keyAt(PointKeys& keys, double t)
 {
     for (std::size_t j = 0; j < keys.size(); ++j) {
-        if (std::abs(keys[j].t - t) <= kKeyTimeTolerance) {
+        if (std::abs(keys.time(j) - t) <= kKeyTimeTolerance) {
             return j;
         }
     }
-    SourceKey made{t, keysAt(keys, t)};
-    const auto at =
-        std::upper_bound(keys.begin(), keys.end(), t, [](double value, const SourceKey& k) { return value < k.t; });
-    const auto index = static_cast<std::size_t>(at - keys.begin());
-    keys.insert(at, std::move(made));
+    const std::size_t index = keys.after(t);
+    keys.insert(index, t, keys.at(t));
     return index;
 }
 
 /// Moves point `point` of the key at t by `delta` and of each key around it by correctionWeight(its distance in
 /// frames at `fps`) of it. `exact`: the corrected key's point is set to it (no rounding from adding the delta).
-void easeCorrection(std::vector<SourceKey>& keys, std::size_t point, Vec2 delta, double t, double fps,
+void easeCorrection(PointKeys& keys, std::size_t point, Vec2 delta, double t, double fps,
                     std::optional<Vec2> exact = std::nullopt)
 {
+    if (point >= keys.pointsPerKey()) {
+        return;
+    }
     const std::size_t k = keyAt(keys, t);
     for (std::size_t j = 0; j < keys.size(); ++j) {
-        if (point >= keys[j].points.size()) {
-            continue;
-        }
+        Vec2& p = keys.points(j)[point];
         if (j == k) {
-            keys[j].points[point] = exact ? *exact : keys[j].points[point] + delta;
+            p = exact ? *exact : p + delta;
             continue;
         }
-        const double w = correctionWeight(std::abs(keys[j].t - keys[k].t) * fps);
+        const double w = correctionWeight(std::abs(keys.time(j) - keys.time(k)) * fps);
         if (w > 0.0) {
-            keys[j].points[point] += w * delta;
+            p += w * delta;
         }
     }
 }
 
 /// Every key of a keyed source is a non-degenerate simplex of the feature's kind.
-Expected<void> checkSourceKeys(const Feature& f, const std::string& imageId, const std::vector<SourceKey>& keys)
+Expected<void> checkSourceKeys(const Feature& f, const std::string& imageId, const PointKeys& keys)
 {
-    for (const SourceKey& key : keys) {
+    for (const PointKeys::Key key : keys) {
         Simplex s;
         s.kind = f.kind;
         for (std::size_t i = 0; i < key.points.size() && i < s.v.size(); ++i) {
@@ -146,8 +124,8 @@ Expected<void> correctKeyedSource(Project& project, Feature& f, const std::strin
     if (!(fps > 0.0)) {
         return fail("feature \"" + f.id + "\": its source on \"" + imageId + "\" is keyed, but there is no frame rate");
     }
-    std::vector<SourceKey> keys = *f.sourceKeysOn(imageId);
-    const Vec2 delta = position - keys[keyAt(keys, t)].points[vertex];
+    PointKeys keys = *f.sourceKeysOn(imageId);
+    const Vec2 delta = position - keys.points(keyAt(keys, t))[vertex];
     if (delta == Vec2(0.0)) {
         return {};
     }
@@ -163,7 +141,7 @@ Expected<void> correctKeyedSource(Project& project, Feature& f, const std::strin
     // The same landmark on the other features of this image (a landmark ends two brow lines, or a line and a
     // triangle), and in the image's own landmark keys.
     for (Feature& other : project.features) {
-        const std::vector<SourceKey>* otherKeys = other.sourceKeysOn(imageId);
+        const PointKeys* otherKeys = other.sourceKeysOn(imageId);
         if (&other == &f || otherKeys == nullptr) {
             continue;
         }
@@ -171,7 +149,7 @@ Expected<void> correctKeyedSource(Project& project, Feature& f, const std::strin
             if (other.landmarkIds[u] != landmark) {
                 continue;
             }
-            std::vector<SourceKey> moved = *otherKeys;
+            PointKeys moved = *otherKeys;
             easeCorrection(moved, u, delta, t, fps);
             if (auto ok = checkSourceKeys(other, imageId, moved); !ok) {
                 return ok;
@@ -181,9 +159,9 @@ Expected<void> correctKeyedSource(Project& project, Feature& f, const std::strin
         }
     }
     if (image != nullptr && !image->landmarkKeys.empty() &&
-        static_cast<std::size_t>(landmark) < image->landmarkKeys.front().points.size()) {
+        static_cast<std::size_t>(landmark) < image->landmarkKeys.pointsPerKey()) {
         easeCorrection(image->landmarkKeys, static_cast<std::size_t>(landmark), delta, t, fps);
-        image->landmarks = image->landmarkKeys.front().points;
+        image->landmarks = image->landmarkKeys.pointsCopy(0);
     }
     return {};
 }

@@ -4,6 +4,7 @@
 #include "app/commands.h"
 
 #include "app/progress.h"
+#include "core/image.h"
 #include "core/project_io.h"
 #include "export/export.h"
 
@@ -84,6 +85,7 @@ int runRender(const RenderArgs& args)
     if (!plan) {
         return badInput(plan.error().message);
     }
+    releaseFreeHeap();
     // The bar starts when the export's first frame does (a still has none).
     std::unique_ptr<Progress> progress;
     ExportCallbacks callbacks;

@@ -12,6 +12,7 @@ add_library(simplicia_core STATIC
     image.cpp
     image_io.cpp
     image_signature.cpp
+    point_keys.cpp
     project.cpp
     project_json.cpp
     project_diagnostics.cpp

@@ -428,7 +428,7 @@ Expected<std::string> InputFile::readAll()
     if (m_read.size() > m_kind.maxBytes) {
         return std::unexpected(error("larger than the limit of " + formatBytes(m_kind.maxBytes)));
     }
-    return m_read;
+    return std::move(m_read);
 }
 
 Expected<std::string> readInputFile(const std::filesystem::path& path, const InputKind& kind, Streams streams)

@@ -190,7 +190,7 @@ bool sourcesMove(const Project& project, std::size_t imageIndex)
 {
     const std::string& id = project.images[imageIndex].id;
     return std::any_of(project.features.begin(), project.features.end(), [&](const Feature& f) {
-        const std::vector<SourceKey>* keys = f.sourceKeysOn(id);
+        const PointKeys* keys = f.sourceKeysOn(id);
         return keys != nullptr && keys->size() > 1;
     });
 }
@@ -200,6 +200,9 @@ std::vector<double> clipSampleTimes(const Project& project)
     std::vector<double> times;
     for (const Feature& f : project.features) {
         for (const GeometryKey& k : f.target) {
+            times.push_back(std::min(k.t, project.duration));
+        }
+        for (const PointKeys::Key k : f.plainTarget) {
             times.push_back(std::min(k.t, project.duration));
         }
     }

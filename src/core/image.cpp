@@ -90,6 +90,13 @@ void configureHeapForRendering()
 #endif
 }
 
+void releaseFreeHeap()
+{
+#if defined(__GLIBC__)
+    ::malloc_trim(0);
+#endif
+}
+
 Image::Image(int w, int h, glm::vec4 fill)
     : width(w)
     , height(h)

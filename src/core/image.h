@@ -30,6 +30,10 @@ void freeBuffer(void* p, std::size_t bytes) noexcept;
 /// adaptive lattice, built over and over (the benchmark; the editor rebuilds one on every source edit), builds
 /// almost twice as slowly that way (docs/performance.md).
 void configureHeapForRendering();
+/// Gives the pages of the heap's free blocks back to the system (glibc's malloc_trim; elsewhere nothing). Called
+/// once a long clip's project is loaded: its parse tree is freed by then, in blocks between the model's, where the
+/// heap keeps them resident otherwise (docs/performance.md, "Long clips").
+void releaseFreeHeap();
 
 template <class T>
 struct PixelAllocator {

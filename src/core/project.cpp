@@ -32,7 +32,7 @@ const std::vector<Vec2>* Feature::sourceOn(const std::string& imageId) const
     return nullptr;
 }
 
-const std::vector<SourceKey>* Feature::sourceKeysOn(const std::string& imageId) const
+const PointKeys* Feature::sourceKeysOn(const std::string& imageId) const
 {
     for (const auto& [name, keys] : sourceKeys) {
         if (name == imageId) {
@@ -44,33 +44,17 @@ const std::vector<SourceKey>* Feature::sourceKeysOn(const std::string& imageId) 
 
 std::vector<Vec2> Feature::sourceAt(const std::string& imageId, double t) const
 {
-    const std::vector<SourceKey>* keys = sourceKeysOn(imageId);
+    const PointKeys* keys = sourceKeysOn(imageId);
     if (keys == nullptr || keys->empty()) {
         const std::vector<Vec2>* s = sourceOn(imageId);
         return s != nullptr ? *s : std::vector<Vec2>{};
     }
-    if (t <= keys->front().t) {
-        return keys->front().points;
-    }
-    if (t >= keys->back().t) {
-        return keys->back().points;
-    }
-    // The first key after t; keys are strictly increasing.
-    const auto next =
-        std::upper_bound(keys->begin(), keys->end(), t, [](double value, const SourceKey& k) { return value < k.t; });
-    const SourceKey& b = *next;
-    const SourceKey& a = *(next - 1);
-    const double s = (t - a.t) / (b.t - a.t);
-    std::vector<Vec2> out(a.points.size());
-    for (std::size_t i = 0; i < out.size() && i < b.points.size(); ++i) {
-        out[i] = a.points[i] + s * (b.points[i] - a.points[i]);
-    }
-    return out;
+    return keys->at(t);
 }
 
-void Feature::setSourceKeys(const std::string& imageId, std::vector<SourceKey> keys)
+void Feature::setSourceKeys(const std::string& imageId, PointKeys keys)
 {
-    std::vector<Vec2> first = keys.front().points;
+    std::vector<Vec2> first = keys.pointsCopy(0);
     auto keyed = std::find_if(sourceKeys.begin(), sourceKeys.end(), [&](const auto& e) { return e.first == imageId; });
     if (keyed != sourceKeys.end()) {
         keyed->second = std::move(keys);

@@ -1,5 +1,6 @@
 #pragma once
 // The model of ARCHITECTURE.md §2; its file form is project-format.md (version 1) and docs/project-format.md.
+#include "core/point_keys.h"
 #include "core/simplex.h"
 #include "core/weight_kernel.h"
 
@@ -69,23 +70,15 @@ struct VideoClip {
     bool operator==(const VideoClip&) const = default;
 };
 
-/// Points keyed over time on a video image (a feature's source, or the landmarks): image pixels from time t,
-/// linear to the next key.
-struct SourceKey {
-    double t = 0.0;
-    std::vector<Vec2> points;
-
-    bool operator==(const SourceKey&) const = default;
-};
-
 struct ProjectImage {
     std::string id;
     std::string path; ///< as written in the file (relative to the project's folder, or absolute)
     std::optional<Placement> placement;
     std::vector<Vec2> landmarks;    ///< image pixels, iBUG 68 order; empty when none
     std::optional<VideoClip> video; ///< set: the image is footage, and its picture at t is the clip's frame at t
-    /// The landmarks keyed over time (footage tracked by `simplicia landmarks`); `landmarks` holds the first key's.
-    std::vector<SourceKey> landmarkKeys;
+    /// The landmarks keyed over time (footage tracked by `simplicia landmarks`), image pixels, linear between keys;
+    /// `landmarks` holds the first key's.
+    PointKeys landmarkKeys;
 
     bool operator==(const ProjectImage&) const = default;
 };
@@ -114,19 +107,25 @@ struct Feature {
     std::vector<std::pair<std::string, std::vector<Vec2>>> source;
     /// image id -> keys (strictly increasing t), for the sources keyed over time; at most one entry per image, each
     /// with an entry in `source` holding its first key's points.
-    std::vector<std::pair<std::string, std::vector<SourceKey>>> sourceKeys;
-    std::vector<GeometryKey> target; ///< empty: an anchor
+    /// Image pixels, linear between keys.
+    std::vector<std::pair<std::string, PointKeys>> sourceKeys;
+    std::vector<GeometryKey> target; ///< empty (and plainTarget empty): an anchor
+    /// The target track held flat for rendering: set by compactTargets (track.h) in place of `target` when every key
+    /// is plain (canvas points, linear, vertex motion, no spin), as `exaggerate` writes footage. Never in a file
+    /// and never in the editor's model. plainTurns[k] is the turn of the track from key 0 to key k (targetTurn).
+    PointKeys plainTarget;
+    std::vector<double> plainTurns;
     std::optional<WeightKernel> weight;
 
     /// The source on the image (the first key's for a keyed one); nullptr if none.
     const std::vector<Vec2>* sourceOn(const std::string& imageId) const;
     /// The keys of the source on the image; nullptr when that source is not keyed (or absent).
-    const std::vector<SourceKey>* sourceKeysOn(const std::string& imageId) const;
+    const PointKeys* sourceKeysOn(const std::string& imageId) const;
     /// The source on the image at time t: linear between keys, held before the first and after the last; a source
     /// that is not keyed at every t. Empty if none.
     std::vector<Vec2> sourceAt(const std::string& imageId, double t) const;
     /// Sets the keys of the source on `imageId` (non-empty), and its `source` entry to the first key's points.
-    void setSourceKeys(const std::string& imageId, std::vector<SourceKey> keys);
+    void setSourceKeys(const std::string& imageId, PointKeys keys);
     bool operator==(const Feature&) const = default;
 };
 

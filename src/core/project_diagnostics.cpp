@@ -15,7 +15,7 @@ class DuplicateKeyFinder {
 public:
     std::optional<Failure> duplicate;
 
-    bool handle(Json::parse_event_t event, const Json& parsed)
+    bool handle(Json::parse_event_t event, Json& parsed)
     {
         switch (event) {
         case Json::parse_event_t::object_start:
@@ -24,8 +24,13 @@ public:
             m_frames.push_back(Frame{event == Json::parse_event_t::array_start, 0, {}, std::move(path), {}});
             break;
         }
-        case Json::parse_event_t::object_end:
         case Json::parse_event_t::array_end:
+            pack(parsed);
+            if (!m_frames.empty()) {
+                m_frames.pop_back();
+            }
+            break;
+        case Json::parse_event_t::object_end:
             if (!m_frames.empty()) {
                 m_frames.pop_back();
             }
@@ -59,6 +64,77 @@ public:
     }
 
 private:
+    /// Whether frames [0, n) lead to a track of keyed points: images[i].landmarks, features[i].target or
+    /// features[i].source.<image>.
+    bool isPointTrack(std::size_t n) const
+    {
+        if (n < 4 || n > 5 || m_frames[0].array || !m_frames[1].array || m_frames[2].array || !m_frames[n - 1].array) {
+            return false;
+        }
+        const std::string& section = m_frames[0].key;
+        const std::string& field = m_frames[2].key;
+        if (n == 4) {
+            return (section == "images" && field == "landmarks") || (section == "features" && field == "target");
+        }
+        return section == "features" && field == "source" && !m_frames[3].array;
+    }
+
+    /// Packs the array just parsed where the reader expects keyed points (project_json.h, kPackedPoints).
+    void pack(Json& parsed) const
+    {
+        const std::size_t n = m_frames.size();
+        if (!parsed.is_array() || parsed.empty()) {
+            return;
+        }
+        if (isPointTrack(n)) {
+            packKeys(parsed);
+        } else if (n >= 6 && !m_frames[n - 2].array && m_frames[n - 2].key == "points" && isPointTrack(n - 2)) {
+            packPoints(parsed);
+        }
+    }
+
+    static void packPoints(Json& a)
+    {
+        std::vector<double> values;
+        values.reserve(2 * a.size());
+        for (const Json& p : a) {
+            if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number()) {
+                return;
+            }
+            values.push_back(p[0].get<double>());
+            values.push_back(p[1].get<double>());
+        }
+        a = packValues(values, kPackedPoints);
+    }
+
+    /// A track whose keys are all {"t": number, "points": packed} with one count of points.
+    static void packKeys(Json& a)
+    {
+        if (a.size() < 2) {
+            return;
+        }
+        std::size_t bytes = 0;
+        for (const Json& k : a) {
+            const Json* t = k.is_object() && k.size() == 2 ? find(k, "t") : nullptr;
+            const Json* points = t != nullptr ? find(k, "points") : nullptr;
+            if (points == nullptr || !t->is_number() || !isPacked(*points, kPackedPoints) ||
+                (bytes != 0 && points->get_binary().size() != bytes) || points->get_binary().empty()) {
+                return;
+            }
+            bytes = points->get_binary().size();
+        }
+        const std::size_t perKey = bytes / (2 * sizeof(double));
+        std::vector<double> values;
+        values.reserve(1 + a.size() * (1 + 2 * perKey));
+        values.push_back(static_cast<double>(perKey));
+        for (const Json& k : a) {
+            values.push_back(find(k, "t")->get<double>());
+            const std::vector<double> p = packedValues(*find(k, "points"));
+            values.insert(values.end(), p.begin(), p.end());
+        }
+        a = packValues(values, kPackedKeys);
+    }
+
     struct Frame {
         bool array = false;
         std::size_t next = 0; ///< index of the next element (arrays)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace simplicia::project_json {
 
@@ -193,25 +194,86 @@ Vec2 coordinateAt(const Json& j, const std::string& path)
     return v;
 }
 
-std::vector<Vec2> verticesAt(const Json& j, const std::string& path, SimplexKind kind)
+bool isPacked(const Json& j, std::uint8_t subtype)
 {
-    arrayAt(j, path);
-    const auto n = static_cast<std::size_t>(vertexCount(kind));
-    if (j.size() != n) {
-        failAt(path, "a " + std::string(simplexKindName(kind)) + " needs " + std::to_string(n) +
-                         (n == 1 ? " vertex" : " vertices") + " [x, y], got " + std::to_string(j.size()));
+    return j.is_binary() && j.get_binary().has_subtype() && j.get_binary().subtype() == subtype;
+}
+
+std::vector<double> packedValues(const Json& j)
+{
+    const auto& bytes = j.get_binary();
+    std::vector<double> out(bytes.size() / sizeof(double));
+    std::memcpy(out.data(), bytes.data(), out.size() * sizeof(double));
+    return out;
+}
+
+Json packValues(std::span<const double> values, std::uint8_t subtype)
+{
+    std::vector<std::uint8_t> bytes(values.size() * sizeof(double));
+    std::memcpy(bytes.data(), values.data(), bytes.size());
+    return Json::binary(std::move(bytes), subtype);
+}
+
+namespace {
+
+Vec2 checkedCoordinate(Vec2 v, const std::string& path)
+{
+    for (glm::length_t i = 0; i < 2; ++i) {
+        if (std::abs(v[i]) > kMaxCoordinate) {
+            failAt(indexPath(path, static_cast<std::size_t>(i)),
+                   formatNumber(v[i]) + " is beyond the coordinate limit of 1e9 px");
+        }
     }
+    return v;
+}
+
+std::size_t pointCount(const Json& j, const std::string& path)
+{
+    if (isPacked(j, kPackedPoints)) {
+        return j.get_binary().size() / (2 * sizeof(double));
+    }
+    return arrayAt(j, path).size();
+}
+
+} // namespace
+
+std::vector<Vec2> pointListAt(const Json& j, const std::string& path)
+{
     std::vector<Vec2> out;
-    for (std::size_t i = 0; i < n; ++i) {
+    if (isPacked(j, kPackedPoints)) {
+        const std::vector<double> v = packedValues(j);
+        out.reserve(v.size() / 2);
+        for (std::size_t i = 0; 2 * i + 1 < v.size(); ++i) {
+            out.push_back(checkedCoordinate(Vec2(v[2 * i], v[2 * i + 1]), indexPath(path, i)));
+        }
+        return out;
+    }
+    arrayAt(j, path);
+    out.reserve(j.size());
+    for (std::size_t i = 0; i < j.size(); ++i) {
         out.push_back(coordinateAt(j[i], indexPath(path, i)));
     }
     return out;
 }
 
+std::vector<Vec2> verticesAt(const Json& j, const std::string& path, SimplexKind kind)
+{
+    const auto n = static_cast<std::size_t>(vertexCount(kind));
+    if (const std::size_t got = pointCount(j, path); got != n) {
+        failAt(path, "a " + std::string(simplexKindName(kind)) + " needs " + std::to_string(n) +
+                         (n == 1 ? " vertex" : " vertices") + " [x, y], got " + std::to_string(got));
+    }
+    return pointListAt(j, path);
+}
+
 double timeAt(const Json& key, const std::string& path, std::size_t index, double previous)
 {
+    return checkedTime(numberAt(required(key, path, "t"), childPath(path, "t")), path, index, previous);
+}
+
+double checkedTime(double t, const std::string& path, std::size_t index, double previous)
+{
     const std::string p = childPath(path, "t");
-    const double t = numberAt(required(key, path, "t"), p);
     if (t < 0.0) {
         failAt(p, "key time " + formatNumber(t) + " is negative (times are >= 0 seconds)");
     }

@@ -7,6 +7,9 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
+#include <span>
+
+#include <cstdint>
 #include <initializer_list>
 #include <string>
 #include <string_view>
@@ -63,8 +66,25 @@ Vec2 coordinateAt(const Json& j, const std::string& path);
 /// The vertex list of a simplex of `kind`.
 std::vector<Vec2> verticesAt(const Json& j, const std::string& path, SimplexKind kind);
 
+// Keyed points packed while parsing (parseJson). Where the reader expects keyed points -- the `points` of a key of
+// a source, landmark or target track, and such a track whose keys are {"t", "points"} alone -- a well-formed array
+// becomes a binary value of doubles, so the DOM of footage tracked on every frame holds 16 bytes a point instead of
+// about a hundred (docs/performance.md, "Long clips"). The readers take either form with the same checks, in the
+// same order, with the same messages: packing only ever takes arrays of numbers that a check would pass as numbers.
+inline constexpr std::uint8_t kPackedPoints = 1; ///< x0, y0, x1, y1, ...
+inline constexpr std::uint8_t kPackedKeys = 2;   ///< n (points a key), then for each key t, x0, y0, ..., x(n-1), y(n-1)
+bool isPacked(const Json& j, std::uint8_t subtype);
+/// The doubles of a packed value.
+std::vector<double> packedValues(const Json& j);
+/// A packed value of `subtype` holding `values`.
+Json packValues(std::span<const double> values, std::uint8_t subtype);
+/// [[x, y], ...] (or packed): each a coordinate as coordinateAt checks it.
+std::vector<Vec2> pointListAt(const Json& j, const std::string& path);
+
 /// A key's `t` (required): a number >= 0, after `previous` unless it is the first key (index 0).
 double timeAt(const Json& key, const std::string& path, std::size_t index, double previous);
+/// The same check of a key time `t` already read (packed keys), `path` the key's.
+double checkedTime(double t, const std::string& path, std::size_t index, double previous);
 /// `linear`, `smooth`, `ease` or `hold`.
 Interp interpAt(const Json& j, const std::string& path);
 

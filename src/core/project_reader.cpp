@@ -11,6 +11,8 @@
 #include <climits>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <span>
 #include <system_error>
 
 namespace simplicia {
@@ -289,8 +291,11 @@ private:
     /// count in every key.
     static void readLandmarks(const Json& l, const std::string& path, ProjectImage& img)
     {
-        arrayAt(l, path);
-        if (l.empty() || !l[0].is_object()) {
+        const bool packed = isPacked(l, kPackedKeys);
+        if (!packed) {
+            arrayAt(l, path);
+        }
+        if (!packed && (l.empty() || !l[0].is_object())) {
             for (std::size_t k = 0; k < l.size(); ++k) {
                 img.landmarks.push_back(coordinateAt(l[k], indexPath(path, k)));
             }
@@ -300,23 +305,18 @@ private:
             failAt(path, "landmarks keyed over time need a video image, and image " + quote(img.id) +
                              " is a still (give them as [[x, y], ...])");
         }
-        img.landmarkKeys = pointKeysAt(l, path, [](const Json& points, const std::string& pp) {
-            arrayAt(points, pp);
-            std::vector<Vec2> out;
-            for (std::size_t k = 0; k < points.size(); ++k) {
-                out.push_back(coordinateAt(points[k], indexPath(pp, k)));
+        std::size_t count = 0;
+        img.landmarkKeys = pointKeysAt(l, path, [&count](const Json& points, const std::string& pp, std::size_t k) {
+            std::vector<Vec2> out = pointListAt(points, pp);
+            if (k == 0) {
+                count = out.size();
+            } else if (out.size() != count) {
+                failAt(pp,
+                       "has " + std::to_string(out.size()) + " points, but the first key has " + std::to_string(count));
             }
             return out;
         });
-        const std::size_t count = img.landmarkKeys.front().points.size();
-        for (std::size_t i = 1; i < img.landmarkKeys.size(); ++i) {
-            if (img.landmarkKeys[i].points.size() != count) {
-                failAt(childPath(indexPath(path, i), "points"),
-                       "has " + std::to_string(img.landmarkKeys[i].points.size()) + " points, but the first key has " +
-                           std::to_string(count));
-            }
-        }
-        img.landmarks = img.landmarkKeys.front().points;
+        img.landmarks = img.landmarkKeys.pointsCopy(0);
     }
 
     static Placement placementAt(const Json& j, const std::string& path)
@@ -457,7 +457,7 @@ private:
                 failAt(p, "unknown image " + quote(item.key()));
             }
             const Json& v = item.value();
-            if (v.is_array() && !v.empty() && v[0].is_object()) {
+            if (isPacked(v, kPackedKeys) || (v.is_array() && !v.empty() && v[0].is_object())) {
                 readSourceKeys(v, p, item.key(), f);
                 continue;
             }
@@ -478,22 +478,60 @@ private:
         }
     }
 
-    /// Points keyed over time, [{"t": 0, "points": [...]}, ...] (a source or landmarks on a video image): times as
-    /// for any track, each key's points read and checked by `pointsAt(json, path)`.
-    template <class PointsAt>
-    static std::vector<SourceKey> pointKeysAt(const Json& j, const std::string& path, const PointsAt& pointsAt)
+    /// The number of keys of a packed track (project_json.h, kPackedKeys).
+    static std::size_t packedKeyCount(const Json& j)
     {
-        std::vector<SourceKey> keys;
-        keys.reserve(j.size());
+        const auto& bytes = j.get_binary();
+        double perKey = 0.0;
+        std::memcpy(&perKey, bytes.data(), sizeof perKey);
+        return (bytes.size() / sizeof(double) - 1) / (1 + 2 * static_cast<std::size_t>(perKey));
+    }
+
+    /// Calls `each(index, t, points, key path)` for the keys of a packed track in order, `t` checked as timeAt
+    /// checks it and `points` the key's points packed as a "points" array is.
+    template <class Each>
+    static void forEachPackedKey(const Json& j, const std::string& path, const Each& each)
+    {
+        const std::vector<double> v = packedValues(j);
+        const auto perKey = static_cast<std::size_t>(v[0]);
+        const std::size_t stride = 1 + 2 * perKey;
+        double previous = 0.0;
+        for (std::size_t i = 0, at = 1; at + stride <= v.size(); ++i, at += stride) {
+            const std::string kp = indexPath(path, i);
+            const double t = checkedTime(v[at], kp, i, previous);
+            const Json points = packValues(std::span<const double>(v.data() + at + 1, 2 * perKey), kPackedPoints);
+            each(i, t, points, kp);
+            previous = t;
+        }
+    }
+
+    /// Points keyed over time, [{"t": 0, "points": [...]}, ...] (a source or landmarks on a video image): times as
+    /// for any track, each key's points read and checked by `pointsAt(json, path, key index)`, which also keeps
+    /// their count the same in every key.
+    template <class PointsAt>
+    static PointKeys pointKeysAt(const Json& j, const std::string& path, const PointsAt& pointsAt)
+    {
+        PointKeys keys;
+        if (isPacked(j, kPackedKeys)) {
+            forEachPackedKey(j, path, [&](std::size_t i, double t, const Json& points, const std::string& kp) {
+                const std::vector<Vec2> p = pointsAt(points, childPath(kp, "points"), i);
+                if (i == 0) {
+                    keys.reserve(packedKeyCount(j), p.size());
+                }
+                keys.push(t, p);
+            });
+            return keys;
+        }
         for (std::size_t i = 0; i < j.size(); ++i) {
             const std::string kp = indexPath(path, i);
             const Json& kj = objectAt(j[i], kp);
             checkFields(kj, kp, {"t", "points"});
-            SourceKey key;
-            key.t = timeAt(kj, kp, i, i > 0 ? keys.back().t : 0.0);
-            const std::string pp = childPath(kp, "points");
-            key.points = pointsAt(required(kj, kp, "points"), pp);
-            keys.push_back(std::move(key));
+            const double t = timeAt(kj, kp, i, i > 0 ? keys.back().t : 0.0);
+            const std::vector<Vec2> points = pointsAt(required(kj, kp, "points"), childPath(kp, "points"), i);
+            if (i == 0) {
+                keys.reserve(j.size(), points.size());
+            }
+            keys.push(t, points);
         }
         return keys;
     }
@@ -505,7 +543,7 @@ private:
             failAt(path, "a source keyed over time needs a video image, and image " + quote(imageId) +
                              " is a still (give its vertices as [[x, y], ...])");
         }
-        std::vector<SourceKey> keys = pointKeysAt(j, path, [&](const Json& points, const std::string& pp) {
+        PointKeys keys = pointKeysAt(j, path, [&](const Json& points, const std::string& pp, std::size_t) {
             std::vector<Vec2> verts = verticesAt(points, pp, f.kind);
             checkSource(verts, pp, f.kind);
             return verts;
@@ -515,10 +553,30 @@ private:
 
     void readTarget(const Json& j, const std::string& path, Feature& f)
     {
+        if (isPacked(j, kPackedKeys)) {
+            // Keys of points alone: linear, vertex motion, no spin (the defaults of a key without those fields).
+            f.target.reserve(packedKeyCount(j));
+            forEachPackedKey(j, path, [&](std::size_t, double t, const Json& points, const std::string& kp) {
+                GeometryKey key;
+                key.t = t;
+                key.points = verticesAt(points, childPath(kp, "points"), f.kind);
+                f.target.push_back(std::move(key));
+            });
+        } else {
+            readTargetKeys(j, path, f);
+        }
+        if (f.kind == SimplexKind::Triangle) {
+            warnReflections(path, f);
+        }
+    }
+
+    void readTargetKeys(const Json& j, const std::string& path, Feature& f)
+    {
         arrayAt(j, path);
         if (j.empty()) {
             failAt(path, "must have at least one key (leave `target` out to make the feature an anchor)");
         }
+        f.target.reserve(j.size()); // a track keyed on every frame of a long clip: no room to spare
         for (std::size_t i = 0; i < j.size(); ++i) {
             const std::string kp = indexPath(path, i);
             const Json& kj = objectAt(j[i], kp);
@@ -573,9 +631,6 @@ private:
                 key.spin = static_cast<int>(spin);
             }
             f.target.push_back(std::move(key));
-        }
-        if (f.kind == SimplexKind::Triangle) {
-            warnReflections(path, f);
         }
     }
 

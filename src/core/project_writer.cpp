@@ -19,7 +19,7 @@ Json pointJson(Vec2 p)
     return Json::array({jsonNumber(p.x), jsonNumber(p.y)});
 }
 
-Json verticesJson(const std::vector<Vec2>& verts)
+Json verticesJson(std::span<const Vec2> verts)
 {
     Json a = Json::array();
     for (Vec2 v : verts) {
@@ -29,10 +29,10 @@ Json verticesJson(const std::vector<Vec2>& verts)
 }
 
 /// Points keyed over time (a source or landmarks on a video image): [{"t": ..., "points": [...]}, ...].
-Json pointKeysJson(const std::vector<SourceKey>& keys)
+Json pointKeysJson(const PointKeys& keys)
 {
     Json a = Json::array();
-    for (const SourceKey& key : keys) {
+    for (const PointKeys::Key key : keys) {
         a.push_back(Json{{"t", jsonNumber(key.t)}, {"points", verticesJson(key.points)}});
     }
     return a;
@@ -127,7 +127,7 @@ Json projectJson(const Project& project)
         }
         Json source = Json::object();
         for (const auto& [id, verts] : f.source) {
-            if (const std::vector<SourceKey>* keys = f.sourceKeysOn(id)) {
+            if (const PointKeys* keys = f.sourceKeysOn(id)) {
                 source[id] = pointKeysJson(*keys);
             } else {
                 source[id] = verticesJson(verts);

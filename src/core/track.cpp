@@ -284,11 +284,61 @@ double relativeAngle(SimplexKind kind, const std::vector<Vec2>& a, const std::ve
 
 } // namespace
 
+namespace {
+
+/// targetTurn of a plain track (compactTargets): the turn to the first key, the segments passed whole (summed once),
+/// and the part of the segment holding t -- the loop below, for keys that are never rigid.
+double plainTurn(const Feature& feature, const std::vector<Vec2>& source, double t)
+{
+    const PointKeys& keys = feature.plainTarget;
+    double whole = relativeAngle(feature.kind, source, keys.pointsCopy(0));
+    const std::size_t past = keys.after(t); // keys [0, past) are at or before t
+    if (past == 0) {
+        return whole;
+    }
+    whole += feature.plainTurns[past - 1];
+    if (past < keys.size() && t > keys.time(past - 1)) {
+        whole += relativeAngle(feature.kind, keys.pointsCopy(past - 1), keys.at(t));
+    }
+    return whole;
+}
+
+} // namespace
+
+void compactTargets(Project& project)
+{
+    for (Feature& f : project.features) {
+        const auto verts = static_cast<std::size_t>(vertexCount(f.kind));
+        const bool plain =
+            !f.target.empty() && std::all_of(f.target.begin(), f.target.end(), [&](const GeometryKey& k) {
+                return k.from.empty() && k.interp == Interp::Linear && k.motion == Motion::Vertex && k.spin == 0 &&
+                       k.points.size() == verts;
+            });
+        if (!plain) {
+            continue;
+        }
+        f.plainTarget.clear();
+        f.plainTarget.reserve(f.target.size(), verts);
+        f.plainTurns.assign(f.target.size(), 0.0);
+        for (std::size_t k = 0; k < f.target.size(); ++k) {
+            f.plainTarget.push(f.target[k].t, f.target[k].points);
+            if (k > 0 && f.kind != SimplexKind::Point) {
+                f.plainTurns[k] =
+                    f.plainTurns[k - 1] + relativeAngle(f.kind, f.target[k - 1].points, f.target[k].points);
+            }
+        }
+        f.target = std::vector<GeometryKey>(); // its memory too (`= {}` would keep the capacity)
+    }
+}
+
 double targetTurn(const Project& project, const Feature& feature, const std::vector<Vec2>& source, double t)
 {
     const std::size_t verts = static_cast<std::size_t>(vertexCount(feature.kind));
-    if (feature.kind == SimplexKind::Point || source.size() != verts || feature.target.empty()) {
+    if (feature.kind == SimplexKind::Point || source.size() != verts || isAnchor(feature)) {
         return 0.0;
+    }
+    if (!feature.plainTarget.empty()) {
+        return plainTurn(feature, source, t);
     }
     const std::size_t n = feature.target.size();
     std::vector<double> times(n);
@@ -363,6 +413,9 @@ std::pair<std::size_t, std::size_t> keyWindow(const std::vector<GeometryKey>& ke
 
 std::vector<Vec2> evaluateTarget(const Project& project, const Feature& feature, double t)
 {
+    if (!feature.plainTarget.empty()) {
+        return feature.plainTarget.at(t); // linear between keys and held outside, as below for plain keys
+    }
     if (feature.target.empty()) {
         for (const ProjectImage& img : project.images) {
             if (feature.sourceOn(img.id)) {

@@ -27,6 +27,17 @@ std::vector<Vec2> evaluateTarget(const Project& project, const Feature& feature,
 /// decomposition of the map between their edges. 0 for points and anchors.
 double targetTurn(const Project& project, const Feature& feature, const std::vector<Vec2>& source, double t);
 
+/// Whether the feature has no target track (it holds its source).
+inline bool isAnchor(const Feature& f)
+{
+    return f.target.empty() && f.plainTarget.empty();
+}
+
+/// Holds each target track of plain keys flat (Feature::plainTarget): 8 + 16 n bytes a key instead of about 130,
+/// and its turns summed once instead of on every frame. For rendering a clip keyed on every frame; the picture is
+/// the same (evaluateTarget exactly, targetTurn to the rounding of a sum in another order).
+void compactTargets(Project& project);
+
 /// The interpolation weight profile of one segment: normalised time s in [0, 1] -> eased s.
 double easeProfile(Interp interp, double s);
 

@@ -4,6 +4,7 @@
 #include "core/file_io.h"
 #include "core/frame.h"
 #include "core/image_io.h"
+#include "core/track.h"
 
 #include <unistd.h>
 
@@ -251,6 +252,13 @@ Expected<ExportPlan> planExport(Project project, std::string source, ExportOptio
 {
     ExportPlan plan;
     plan.project = std::move(project);
+    // A clip keyed on every frame holds its keys in the memory of the render (docs/performance.md, "Long clips"):
+    // the picture does not use the landmarks of footage (the features' keys carry them; 1.1 kB a frame), and the
+    // targets `exaggerate` writes are held flat.
+    for (ProjectImage& img : plan.project.images) {
+        img.landmarkKeys = PointKeys{};
+    }
+    compactTargets(plan.project);
     plan.source = std::move(source);
     plan.options = std::move(options);
     for (Expected<void> (*step)(ExportPlan&) : {planOutput, planFrames, planExtras, planSize}) {

@@ -8,6 +8,7 @@
 #include <glm/geometric.hpp>
 
 #include <algorithm>
+#include <span>
 #include <array>
 #include <cmath>
 #include <numbers>
@@ -319,21 +320,21 @@ double groupFactor(const Feature& f, const ExaggerateOptions& options)
 void exaggerateClip(Project& project, const ProjectImage& image, const std::vector<Vec2>& mean,
                     const ExaggerateOptions& options)
 {
-    const std::vector<SourceKey>& keys = image.landmarkKeys;
+    const PointKeys& keys = image.landmarkKeys;
     const std::size_t n = keys.size();
-    const std::vector<Vec2>& reference = keys.front().points;
+    const std::vector<Vec2> reference = keys.pointsCopy(0);
     // The head's pose comes from the points that expressions move least: brows, nose and eyes (17-47). The jaw and
     // the mouth (0-16, 48-67) open and close with speech, and fitted with them the pose would take up part of it.
-    const auto stable = [](const std::vector<Vec2>& l) { return std::vector<Vec2>(l.begin() + 17, l.begin() + 48); };
+    const auto stable = [](std::span<const Vec2> l) { return std::vector<Vec2>(l.begin() + 17, l.begin() + 48); };
     const std::vector<Vec2> referenceStable = stable(reference);
     // Each frame carried onto the first by that similarity, and the clip-average face A.
     std::vector<Similarity> toReference(n);
     std::vector<std::vector<Vec2>> aligned(n);
     std::vector<Vec2> average(reference.size(), Vec2(0.0));
     for (std::size_t f = 0; f < n; ++f) {
-        toReference[f] = fitSimilarity(stable(keys[f].points), referenceStable);
+        toReference[f] = fitSimilarity(stable(keys.points(f)), referenceStable);
         for (std::size_t i = 0; i < reference.size(); ++i) {
-            aligned[f].push_back(toReference[f].apply(keys[f].points[i]));
+            aligned[f].push_back(toReference[f].apply(keys.points(f)[i]));
             average[i] += aligned[f][i] / static_cast<double>(n);
         }
     }
@@ -350,11 +351,13 @@ void exaggerateClip(Project& project, const ProjectImage& image, const std::vect
         }
         const double k = groupFactor(feature, options);
         feature.target.clear();
+        feature.target.reserve(n);
         for (std::size_t f = 0; f < n; ++f) {
             // M + K (A - M) + E (a_f - A) per landmark id (landmarkPoint is affine in the 68 points).
             const Similarity& back = fromReference[f];
             GeometryKey key;
-            key.t = keys[f].t;
+            key.t = keys.time(f);
+            key.points.reserve(feature.landmarkIds.size());
             for (int id : feature.landmarkIds) {
                 const Vec2 m = landmarkPoint(meanOnAverage, id);
                 const Vec2 a = landmarkPoint(average, id);
@@ -597,22 +600,22 @@ Expected<void> addTrackedFace(Project& project, const std::string& imageId,
     // `img` still points at the image: adding features leaves the image list as it is.
     img->video->lost = lost;
     img->landmarkKeys.clear();
-    img->landmarkKeys.reserve(frames.size());
+    img->landmarkKeys.reserve(frames.size(), frames.front().size());
     for (std::size_t k = 0; k < frames.size(); ++k) {
-        img->landmarkKeys.push_back(SourceKey{static_cast<double>(k) / clip.fps, frames[k]});
+        img->landmarkKeys.push(static_cast<double>(k) / clip.fps, frames[k]);
     }
     for (Feature& f : project.features) {
         if (f.landmarkIds.empty() || f.sourceOn(imageId) == nullptr) {
             continue;
         }
-        std::vector<SourceKey> keys;
-        keys.reserve(frames.size());
+        PointKeys keys;
+        keys.reserve(frames.size(), f.landmarkIds.size());
+        std::vector<Vec2> points(f.landmarkIds.size());
         for (std::size_t k = 0; k < frames.size(); ++k) {
-            SourceKey key{static_cast<double>(k) / clip.fps, {}};
-            for (int id : f.landmarkIds) {
-                key.points.push_back(landmarkPoint(frames[k], id));
+            for (std::size_t i = 0; i < points.size(); ++i) {
+                points[i] = landmarkPoint(frames[k], f.landmarkIds[i]);
             }
-            keys.push_back(std::move(key));
+            keys.push(static_cast<double>(k) / clip.fps, points);
         }
         f.setSourceKeys(imageId, std::move(keys));
     }

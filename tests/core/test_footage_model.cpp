@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <string>
+#include <tuple>
 
 namespace simplicia {
 namespace {
@@ -158,6 +159,103 @@ TEST(FootageModel, BadFootageRecordsAndKeysAreOneLineErrorsAtTheirPath)
     EXPECT_NE(errorOf(stillSource).find("features[0].source.clip: a source keyed over time needs a video image"),
               std::string::npos)
         << errorOf(stillSource);
+}
+
+TEST(FootageModel, PointKeysHoldKeysFlatAndInterpolateLinearly)
+{
+    PointKeys keys;
+    EXPECT_TRUE(keys.at(0.5).empty());
+    const std::vector<Vec2> a{{0, 0}, {10, 0}}, b{{2, 4}, {12, 4}}, c{{4, 0}, {14, 0}};
+    keys.push(0.0, a);
+    keys.push(1.0, c);
+    keys.insert(keys.after(0.5), 0.5, b); // between the two
+    ASSERT_EQ(keys.size(), 3u);
+    EXPECT_EQ(keys.pointsPerKey(), 2u);
+    EXPECT_EQ(keys.time(1), 0.5);
+    EXPECT_EQ(keys.pointsCopy(1), b);
+    EXPECT_EQ(keys.at(-1.0), a) << "held before the first key";
+    EXPECT_EQ(keys.at(2.0), c) << "held after the last";
+    EXPECT_EQ(keys.at(0.5), b) << "a key's own time gives its points";
+    const std::vector<Vec2> quarter = keys.at(0.25);
+    EXPECT_EQ(quarter[0], Vec2(1, 2));
+    EXPECT_EQ(quarter[1], Vec2(11, 2));
+    keys.points(2)[1] = Vec2(-1, -1);
+    EXPECT_EQ(keys[2].points[1], Vec2(-1, -1));
+    std::size_t n = 0;
+    for (const PointKeys::Key k : keys) {
+        EXPECT_EQ(k.points.size(), 2u);
+        ++n;
+    }
+    EXPECT_EQ(n, 3u);
+}
+
+// A footage target track in the form `exaggerate` writes (keys of points alone, which the parser packs) and the same
+// with "interp": "linear" on every key (which it does not): one model, and the same messages for the same faults.
+std::string plainTargetProject(const std::string& keyExtra, const std::string& t1 = "0.04",
+                               const std::string& x1 = "11")
+{
+    std::string keys;
+    for (int k = 0; k < 10; ++k) {
+        const std::string t = k == 1 ? t1 : std::to_string(k * 0.04);
+        const std::string x = k == 1 ? x1 : std::to_string(10 + k);
+        keys += std::string(k > 0 ? ", " : "") + R"({"t": )" + t + R"(, "points": [[)" + x + R"(, 10], [30, )" +
+                std::to_string(10 + 2 * k) + "]]" + keyExtra + "}";
+    }
+    return R"({"format": "simplicia", "version": 1,
+  "images": [{"id": "clip", "path": "clip.mp4", "video": {"fps": 25, "frames": 10, "width": 64, "height": 48}}],
+  "features": [{"id": "l", "kind": "line", "source": {"clip": [[10, 10], [20, 10]]}, "target": [)" +
+           keys + "]}]}";
+}
+
+TEST(FootageModel, PackedAndPlainKeysLoadAlikeAndFailAlike)
+{
+    const Project packed = load(plainTargetProject(""));
+    const Project plain = load(plainTargetProject(R"(, "interp": "linear")"));
+    ASSERT_EQ(packed.features[0].target.size(), 10u);
+    EXPECT_EQ(packed, plain);
+    EXPECT_EQ(packed.features[0].target[3].points[1], Vec2(30, 16));
+    EXPECT_EQ(serializeProject(packed), serializeProject(plain));
+    for (const auto& [t1, x1, expect] :
+         {std::tuple<std::string, std::string, std::string>{"0", "11",
+                                                            "features[0].target[1].t: key time 0 is not after"},
+          {"-1", "11", "features[0].target[1].t: key time -1 is negative"},
+          {"0.04", "2e9", "features[0].target[1].points[0][0]: 2000000000 is beyond the coordinate limit"}}) {
+        const std::string a = errorOf(plainTargetProject("", t1, x1));
+        const std::string b = errorOf(plainTargetProject(R"(, "interp": "linear")", t1, x1));
+        EXPECT_NE(a.find(expect), std::string::npos) << a;
+        EXPECT_EQ(a, b);
+    }
+}
+
+TEST(FootageModel, CompactTargetsGiveTheSameTrack)
+{
+    // A line turning as it moves, keyed on every frame as `exaggerate` writes footage: flat, its picture unchanged.
+    Project p = load(plainTargetProject(""));
+    Feature& f = p.features[0];
+    for (std::size_t k = 0; k < f.target.size(); ++k) {
+        const double a = 0.3 * static_cast<double>(k);
+        f.target[k].points = {Vec2(20, 20), Vec2(20 + 10 * std::cos(a), 20 + 10 * std::sin(a))};
+    }
+    Project compact = p;
+    compactTargets(compact);
+    const Feature& c = compact.features[0];
+    ASSERT_TRUE(c.target.empty());
+    ASSERT_EQ(c.plainTarget.size(), 10u);
+    EXPECT_FALSE(isAnchor(c));
+    const std::vector<Vec2> source = sourceOnCanvas(p, f, "clip");
+    for (double t = -0.1; t < 0.5; t += 0.0131) {
+        SCOPED_TRACE("t = " + std::to_string(t));
+        EXPECT_EQ(evaluateTarget(compact, c, t), evaluateTarget(p, f, t)) << "exactly";
+        // Summed once instead of frame by frame: the same to the rounding of the sum (nine turns of 0.3 rad).
+        EXPECT_NEAR(targetTurn(compact, c, source, t), targetTurn(p, f, source, t), 1e-12);
+    }
+    EXPECT_NEAR(targetTurn(compact, c, source, 1.0), 2.7, 1e-9) << "nine segments of 0.3 rad";
+    // A track with any key that is not plain stays as it is.
+    Project eased = p;
+    eased.features[0].target[4].interp = Interp::Ease;
+    compactTargets(eased);
+    EXPECT_EQ(eased.features[0].target.size(), 10u);
+    EXPECT_TRUE(eased.features[0].plainTarget.empty());
 }
 
 TEST(FootageModel, FootageWithoutAFrameSourceIsAnErrorNamingTheImage)

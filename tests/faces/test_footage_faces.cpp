@@ -133,7 +133,7 @@ TEST(FootageFaces, TrackedFaceOnAnOpenedClipIsTheFootageProject)
     EXPECT_EQ(opened.images[0].video->lost, clip.lost);
     EXPECT_EQ(opened.images[0].landmarks, frames[0]);
     ASSERT_EQ(opened.images[0].landmarkKeys.size(), 6u);
-    EXPECT_EQ(opened.images[0].landmarkKeys[4].points, frames[4]);
+    EXPECT_EQ(opened.images[0].landmarkKeys.pointsCopy(4), frames[4]);
     EXPECT_DOUBLE_EQ(opened.images[0].landmarkKeys[4].t, 4.0 / 25.0);
 
     // Tracking again replaces the face features (and keeps a feature of the user's, and the anchors once).

@@ -309,13 +309,13 @@ Project footageProject()
     img.path = "clip.mp4";
     img.video = VideoClip{kClipFps, kClipFrames, 200, 200, {}};
     for (int k = 0; k < kClipFrames; ++k) {
-        SourceKey key{k / kClipFps, {}};
+        std::vector<Vec2> points;
         for (int i = 0; i < 68; ++i) {
-            key.points.push_back(trackedPoint(i, k));
+            points.push_back(trackedPoint(i, k));
         }
-        img.landmarkKeys.push_back(key);
+        img.landmarkKeys.push(k / kClipFps, points);
     }
-    img.landmarks = img.landmarkKeys.front().points;
+    img.landmarks = img.landmarkKeys.pointsCopy(0);
     p.images = {img};
     const std::pair<const char*, std::vector<int>> specs[] = {{"left-brow-outer", {17, 19}},
                                                               {"left-brow-inner", {19, 21}},
@@ -325,13 +325,13 @@ Project footageProject()
         f.id = id;
         f.kind = ids.size() == 2 ? SimplexKind::Line : SimplexKind::Point;
         f.landmarkIds = ids;
-        std::vector<SourceKey> keys;
+        PointKeys keys;
         for (int k = 0; k < kClipFrames; ++k) {
-            SourceKey key{k / kClipFps, {}};
+            std::vector<Vec2> points;
             for (int i : ids) {
-                key.points.push_back(trackedPoint(i, k));
+                points.push_back(trackedPoint(i, k));
             }
-            keys.push_back(key);
+            keys.push(k / kClipFps, points);
         }
         f.setSourceKeys("clip", keys);
         GeometryKey target;
@@ -342,7 +342,7 @@ Project footageProject()
     return p;
 }
 
-const std::vector<SourceKey>& keysOf(const Project& p, const std::string& featureId)
+const PointKeys& keysOf(const Project& p, const std::string& featureId)
 {
     return *p.features[static_cast<std::size_t>(featureIndex(p, featureId))].sourceKeysOn("clip");
 }
@@ -373,9 +373,9 @@ TEST(Commands, DraggingATrackedLandmarkCorrectsItsFrameAndEasesOut)
     expectExactUndoRedo(doc, history, MoveVertices({{{"left-brow-outer", Role::Source, "clip", 1}, to}}, t));
     const Project& p = doc.project();
     // The landmark moves wherever it is: both brow lines end at it, and the image's landmark keys hold it.
-    const std::vector<SourceKey>& outer = keysOf(p, "left-brow-outer");
-    const std::vector<SourceKey>& inner = keysOf(p, "left-brow-inner");
-    const std::vector<SourceKey>& marks = p.images[0].landmarkKeys;
+    const PointKeys& outer = keysOf(p, "left-brow-outer");
+    const PointKeys& inner = keysOf(p, "left-brow-inner");
+    const PointKeys& marks = p.images[0].landmarkKeys;
     ASSERT_EQ(outer.size(), static_cast<std::size_t>(kClipFrames)) << "no key is added on a frame that has one";
     EXPECT_EQ(outer[kFrame].points[1], to) << "the corrected frame is where it was dragged, exactly";
     for (int k = 0; k < kClipFrames; ++k) {
@@ -423,13 +423,13 @@ TEST(Commands, ADragOfATrackedLandmarkIsOneUndoStep)
     }
     history.endDrag();
     EXPECT_EQ(history.undoCount(), 1u);
-    const std::vector<SourceKey>& keys = keysOf(doc.project(), "nose-tip");
+    const PointKeys& keys = keysOf(doc.project(), "nose-tip");
     EXPECT_EQ(keys[4].points[0], trackedPoint(30, 4) + Vec2(4.0, -3.0));
     // Frame 0 is 4 frames back: a quarter of the whole displacement (the steps add up), and `landmarks`, the first
     // key's, follows it.
     EXPECT_NEAR(keys[0].points[0].x, trackedPoint(30, 0).x + 1.0, 1e-12);
     EXPECT_NEAR(keys[0].points[0].y, trackedPoint(30, 0).y - 0.75, 1e-12);
-    EXPECT_EQ(doc.project().features[2].source[0].second, keys[0].points) << "`source` is the first key's";
+    EXPECT_EQ(doc.project().features[2].source[0].second, keys.pointsCopy(0)) << "`source` is the first key's";
     EXPECT_EQ(doc.project().images[0].landmarks[30], doc.project().images[0].landmarkKeys[0].points[30]);
     EXPECT_NEAR(doc.project().images[0].landmarks[30].x, trackedPoint(30, 0).x + 1.0, 1e-12);
     EXPECT_EQ(keys[10].points[0], trackedPoint(30, 10));
@@ -445,7 +445,7 @@ TEST(Commands, ACorrectionBetweenFramesKeysThePlayhead)
     const VertexRef ref{"nose-tip", Role::Source, "clip", 0};
     const Vec2 at = doc.project().features[2].sourceAt("clip", t)[0];
     expectExactUndoRedo(doc, history, MoveVertices({{ref, at + Vec2(0.0, 2.0)}}, t));
-    const std::vector<SourceKey>& keys = keysOf(doc.project(), "nose-tip");
+    const PointKeys& keys = keysOf(doc.project(), "nose-tip");
     ASSERT_EQ(keys.size(), static_cast<std::size_t>(kClipFrames + 1));
     EXPECT_DOUBLE_EQ(keys[8].t, t);
     EXPECT_EQ(keys[8].points[0], at + Vec2(0.0, 2.0));
