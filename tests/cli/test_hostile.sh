@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # Hostile and broken files (tests/hostile/): every project of expected.tsv, given to `simplicia info` and to
-# `simplicia render`, exits 2 with exactly one line on stderr containing the expected text, prints nothing on
-# stdout, and changes nothing on disk (a listing with checksums of the corpus folder is compared before and
-# after, render's output path included), within 15 s. Inputs that are not regular files or are too big (a device,
-# a named pipe, 3 GB sparse files in special/, made here and never committed) are among the corpus's images, and
-# are given as project files too. Also: out-of-range --time/--frame on a valid project.
+# `simplicia render` (to PNG, and to MP4 for the image failures), exits 2 with exactly one line on stderr containing
+# the expected text, prints nothing on stdout, and changes nothing on disk (a listing with checksums of the corpus
+# folder is compared before and after, render's output path included), within 15 s. Inputs that are not regular files
+# or are too big (a device, a named pipe, 3 GB sparse files in special/, made here and never committed) are among the
+# corpus's images, and are given as project files too. Also: out-of-range --time/--frame on a valid project.
 # Usage: test_hostile.sh SIMPLICIA SOURCE_DIR WORK_DIR
 set -u
 bin=$1
@@ -73,7 +73,13 @@ while IFS=$'\t' read -r file want; do
     fi
     check "info $file" "$want" -- info "$file"
     check "render $file" "$want" -- render "$file" -o "out.png" --backend cpu
-    check "render-mp4 $file" "$want" -- render "$file" -o "out dir/clip.mp4" --backend cpu
+    # The video path too where the failure comes after the export is planned (an image is read when the frames
+    # start): a file or model error stops the loader before any output option is looked at, the same for both.
+    case "$want" in
+    *"cannot read image"* | *"cannot decode image"* | *"image is "*)
+        check "render-mp4 $file" "$want" -- render "$file" -o "out dir/clip.mp4" --backend cpu
+        ;;
+    esac
 done <"$src/tests/hostile/expected.tsv"
 
 # Every project in the corpus has an entry (a new file without an expected message is a mistake).

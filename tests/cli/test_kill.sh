@@ -119,25 +119,30 @@ for i in $(seq 1 "$iterations"); do
 done
 echo "test_kill: mp4: $iterations kills ($complete_mp4 renders had finished first)"
 
+stood=0
 for i in $(seq 1 "$iterations"); do
+    rm -f "$work"/seq/frame_*.png # each kill's frames are judged on their own
     "$bin" render "$example" -o "$work/seq/frame_%04d.png" --backend cpu --quiet >/dev/null 2>"$work/seq/err" &
     pid=$!
     sleep "$(delay 100 1500)"
     kill -KILL "$pid" 2>/dev/null
     wait "$pid" 2>/dev/null
-    # Every frame file present is a whole PNG of the canvas size.
+    # Every frame file present is a whole PNG of the canvas size that decodes (its size and its pixels' statistics,
+    # in one oiiotool run).
     for f in "$work"/seq/frame_*.png; do
         [ -e "$f" ] || continue
-        if ! oiiotool --info -v "$f" 2>&1 | grep -q "512 x  600"; then
+        stood=$((stood + 1))
+        info=$(oiiotool --info -v --stats "$f" 2>&1)
+        if ! grep -q "512 x  600" <<<"$info"; then
             fail "seq $i: $f is not a whole 512x600 image"
-        elif ! oiiotool "$f" --printstats 2>&1 | grep -q "Stats Avg"; then
+        elif ! grep -q "Stats Avg" <<<"$info"; then
             fail "seq $i: $f does not decode"
         fi
     done
     check_temps "$work/seq" "$pid"
     pass
 done
-echo "test_kill: png sequence: $iterations kills, $(ls "$work"/seq/frame_*.png 2>/dev/null | wc -l) frames stand"
+echo "test_kill: png sequence: $iterations kills, $stood frames stood after them"
 
 # After all that, a full render still works and leaves no temporary.
 if "$bin" render "$example" -o "$work/mp4/final.mp4" --backend cpu --quiet && [ -s "$work/mp4/final.mp4" ] &&
@@ -219,12 +224,13 @@ fi
 full="$work/full"
 mkdir -p "$full"
 if [ "$(id -u)" -eq 0 ] && mount -t tmpfs -o size=1m tmpfs "$full" 2>/dev/null; then
-    # 1 MiB, 960 KiB of it taken: the video (about 330 KB), a 4000x4000 TIFF and the project do not fit.
+    # 1 MiB, 960 KiB of it taken: the video (about 330 KB), a 1200x1200 still (a 270 KB JPEG, more in the other
+    # formats) and the project do not fit.
     dd if=/dev/zero of="$full/filler" bs=1k count=960 2>/dev/null
     allow_internal=1
     expect_refused "full disk mp4" "$full" -- "$bin" render "$example" -o "$full/clip.mp4" --backend cpu --quiet
     for ext in tif png jpg exr; do
-        expect_refused "full disk $ext" "$full" -- "$bin" render "$src/examples/hopper_caricature.simplicia.json" -o "$full/still.$ext" --size 4000x4000 --backend cpu --quiet
+        expect_refused "full disk $ext" "$full" -- "$bin" render "$src/examples/hopper_caricature.simplicia.json" -o "$full/still.$ext" --size 1200x1200 --backend cpu --quiet
         # The message says why (a full disk), not only that the write failed.
         grep -q "No space left on device" "$work/refused.err" && pass || fail "full disk $ext: $(cat "$work/refused.err")"
     done
