@@ -84,8 +84,10 @@ void runTracking(FaceDetectJob& job, const std::stop_token& stop)
         return;
     }
     const VideoClip found = video::describeClip(*reader);
-    if (found.frames != job.clip.frames || found.width != job.clip.width || found.height != job.clip.height) {
-        job.error = job.clipFile.string() + " is no longer the footage the project records (it changed on disk)";
+    if (!video::matchesRecord(found, job.clip)) {
+        job.error = job.clipFile.string() + " is no longer the footage the project records (it is " +
+                    video::describeRecord(found) + ", the project records " + video::describeRecord(job.clip) +
+                    ": it changed on disk)";
         return;
     }
     Image scratch;

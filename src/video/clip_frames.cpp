@@ -6,9 +6,7 @@
 
 namespace simplicia::video {
 
-namespace {
-
-std::string describe(const VideoClip& c)
+std::string describeRecord(const VideoClip& c)
 {
     char text[128];
     std::snprintf(text, sizeof text, "%dx%d, %lld frames at %.6g fps", c.width, c.height,
@@ -16,7 +14,11 @@ std::string describe(const VideoClip& c)
     return text;
 }
 
-} // namespace
+bool matchesRecord(const VideoClip& found, const VideoClip& recorded)
+{
+    return found.width == recorded.width && found.height == recorded.height && found.frames == recorded.frames &&
+           std::abs(found.fps - recorded.fps) <= 1e-6 * recorded.fps;
+}
 
 VideoClip describeClip(const VideoReader& reader)
 {
@@ -59,10 +61,9 @@ Expected<std::unique_ptr<ClipFrames>> ClipFrames::open(const Project& project)
         }
         const VideoClip found = describeClip(*reader);
         const VideoClip& recorded = *img.video;
-        if (found.width != recorded.width || found.height != recorded.height || found.frames != recorded.frames ||
-            std::abs(found.fps - recorded.fps) > 1e-6 * recorded.fps) {
-            return fail(name + ": " + img.path + " is " + describe(found) + ", but the project records " +
-                        describe(recorded) +
+        if (!matchesRecord(found, recorded)) {
+            return fail(name + ": " + img.path + " is " + describeRecord(found) + ", but the project records " +
+                        describeRecord(recorded) +
                         " (the footage changed since the project was made: make the project again with "
                         "`simplicia landmarks`, or set images[].video to the footage's values)");
         }

@@ -8,12 +8,18 @@
 
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace simplicia::video {
 
 /// What a project records of footage: its rate, frame count and the size a player shows (rotation applied).
 VideoClip describeClip(const VideoReader& reader);
+/// Whether footage described as `found` (describeClip) is the clip the project records: the same size and frame
+/// count, and the rate to within 1e-6 of it.
+bool matchesRecord(const VideoClip& found, const VideoClip& recorded);
+/// "512x600, 76 frames at 25 fps", for messages.
+std::string describeRecord(const VideoClip& clip);
 
 /// Frame k of `reader` as a player shows it (its rotation metadata applied), into `out`; `scratch` holds the
 /// picture as stored when it must be turned (keep it between calls: the reader reuses its buffer).
