@@ -3,6 +3,8 @@
 #include "core/forward_grid.h"
 #include "core/frame.h"
 #include "core/raster.h"
+#include "core/still.h"
+#include "core/texture.h"
 #include "core/translation_field.h"
 
 #include "bench_main.h"
@@ -37,15 +39,16 @@ std::vector<SimplexPair> randomPairs(SimplexKind kind, int count, double size, u
     return pairs;
 }
 
+// Ramps and a checker, in 8-bit steps as a decoded PNG or JPEG holds them.
 Image gradientImage(int w, int h)
 {
     Image img(w, h);
+    const auto q = [](double v) { return static_cast<float>(std::lround(v * 255.0)) / 255.0f; };
     for (int y = 0; y < h; ++y) {
         for (int x = 0; x < w; ++x) {
             img.set(x, y,
-                    glm::vec4(static_cast<float>(x) / static_cast<float>(w),
-                              static_cast<float>(y) / static_cast<float>(h), ((x / 16 + y / 16) % 2) ? 1.0f : 0.2f,
-                              1.0f));
+                    glm::vec4(q(static_cast<double>(x) / w), q(static_cast<double>(y) / h),
+                              ((x / 16 + y / 16) % 2) ? 1.0f : q(0.2), 1.0f));
         }
     }
     return img;
@@ -117,6 +120,34 @@ void BM_Still1024Parts(benchmark::State& state)
     const Project p = stillProject(Mapping::Forward);
     const ProjectImages images{{gradientImage(1024, 1024)}, *p.canvas, {}};
     const std::vector<ImageLayer> layers = frameLayers(p, 0.0);
+    if (state.range(0) == 12) {
+        for (auto _ : state) {
+            const StillGrid g = buildStillGrid(p, images, layers[0]);
+            benchmark::DoNotOptimize(g.grid.moved.data());
+        }
+        state.SetLabel("one-off still's grid (merged uniform lattice, field evaluated directly)");
+        return;
+    }
+    if (state.range(0) == 13) {
+        const StillGrid g = buildStillGrid(p, images, layers[0]);
+        const MipTexture mips(images.images[0]);
+        Image canvas = Image::uninitialized(1024, 1024);
+        for (auto _ : state) {
+            rasterizeGridFiltered(g.grid, mips, RasterOptions{}, canvas);
+            benchmark::DoNotOptimize(canvas.rgba.data());
+        }
+        state.counters["triangles"] = static_cast<double>(g.grid.triangleCount());
+        state.SetLabel("raster of the one-off still's grid (footprint filter, 4 samples)");
+        return;
+    }
+    if (state.range(0) == 14) {
+        for (auto _ : state) {
+            const MipTexture mips(images.images[0]);
+            benchmark::DoNotOptimize(&mips);
+        }
+        state.SetLabel("mip chain, level 0 (8-bit)");
+        return;
+    }
     const GridKind kind = state.range(0) == 1 ? GridKind::Uniform : GridKind::Adaptive;
     if (state.range(0) < 2) {
         for (auto _ : state) {
@@ -127,11 +158,21 @@ void BM_Still1024Parts(benchmark::State& state)
         state.SetLabel(kind == GridKind::Uniform ? "grid only, uniform 4 px" : "grid only, adaptive (default)");
         return;
     }
-    WarpCache cache(state.range(0) == 3 ? GridKind::Uniform : GridKind::Adaptive);
+    const bool uniform = state.range(0) % 2 == 1;
+    WarpCache cache(uniform ? GridKind::Uniform : GridKind::Adaptive);
     const ForwardGrid& grid = cache.grid(p, images, layers[0]);
     Image canvas(1024, 1024);
+    const MipTexture mips(images.images[0]);
+    const RasterOptions options = state.range(0) >= 10  ? RasterOptions{TextureFilter::Bilinear, 4}
+                                  : state.range(0) >= 8 ? RasterOptions{TextureFilter::Footprint, 1}
+                                  : state.range(0) >= 6 ? RasterOptions{TextureFilter::Bilinear, 1}
+                                                        : RasterOptions{};
     for (auto _ : state) {
-        rasterizeGrid(grid, images.images[0], canvas);
+        if (state.range(0) < 4) {
+            rasterizeGrid(grid, images.images[0], canvas);
+        } else {
+            rasterizeGridFiltered(grid, mips, options, canvas);
+        }
         benchmark::DoNotOptimize(canvas.rgba.data());
     }
     state.counters["triangles"] = static_cast<double>(grid.triangleCount());
@@ -142,9 +183,21 @@ void BM_Still1024Parts(benchmark::State& state)
                 2.0;
     }
     state.counters["area Mpx"] = area * 1e-6;
-    state.SetLabel(state.range(0) == 3 ? "raster only, uniform 4 px grid" : "raster only, adaptive grid");
+    const char* what[] = {"",
+                          "",
+                          "rasterizeGrid (float texels, one tap), adaptive grid",
+                          "rasterizeGrid, uniform 4 px grid",
+                          "filtered (footprint + 4 samples, 8-bit texels), adaptive",
+                          "filtered, uniform 4 px",
+                          "filtered with one tap and 1 sample, adaptive",
+                          "filtered with one tap and 1 sample, uniform",
+                          "footprint, 1 sample, adaptive",
+                          "footprint, 1 sample, uniform",
+                          "one tap, 4 samples, adaptive",
+                          "one tap, 4 samples, uniform"};
+    state.SetLabel(what[state.range(0)]);
 }
-BENCHMARK(BM_Still1024Parts)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Still1024Parts)->DenseRange(0, 14)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 } // namespace
 

@@ -3,6 +3,9 @@
 #include "core/field_cache.h"
 #include "core/forward_grid.h"
 #include "core/frame.h"
+#include "core/raster.h"
+#include "core/still.h"
+#include "core/texture.h"
 
 #include "bench_main.h"
 
@@ -236,13 +239,14 @@ Project bigProject(Mapping mapping)
     return p;
 }
 
+// Noise in 8-bit steps, as a decoded PNG or JPEG holds it (the CPU renderer then keeps 8-bit texels).
 Image noiseImage(int size)
 {
     Image img(size, size);
     std::mt19937 rng(4);
-    std::uniform_real_distribution<float> u(0, 1);
+    std::uniform_int_distribution<int> u(0, 255);
     for (float& v : img.rgba) {
-        v = u(rng);
+        v = static_cast<float>(u(rng)) / 255.0f;
     }
     return img;
 }
@@ -268,6 +272,41 @@ void BM_Still2048(benchmark::State& state)
 }
 BENCHMARK(BM_Still2048)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
 
+// The forward still's parts: its grid (buildStillGrid: uniform lattice, direct field), the image's mip chain (level
+// 0 in 8 bits; the others as the raster asks), and the rasteriser with its default filter and coverage.
+void BM_Still2048Parts(benchmark::State& state)
+{
+    const Project p = bigProject(Mapping::Forward);
+    const ProjectImages images{{noiseImage(2048)}, *p.canvas, {}};
+    const std::vector<ImageLayer> layers = frameLayers(p, 1.0);
+    if (state.range(0) == 0) {
+        for (auto _ : state) {
+            const StillGrid g = buildStillGrid(p, images, layers[0]);
+            benchmark::DoNotOptimize(g.grid.moved.data());
+        }
+        state.SetLabel("still grid (uniform 4 px lattice, field evaluated directly)");
+        return;
+    }
+    if (state.range(0) == 1) {
+        for (auto _ : state) {
+            const MipTexture mips(images.images[0]);
+            benchmark::DoNotOptimize(&mips);
+        }
+        state.SetLabel("mip chain level 0 (8-bit texels)");
+        return;
+    }
+    const StillGrid g = buildStillGrid(p, images, layers[0]);
+    Image canvas = Image::uninitialized(2048, 2048);
+    const MipTexture mips(images.images[0]);
+    for (auto _ : state) {
+        rasterizeGridFiltered(g.grid, mips, RasterOptions{}, canvas);
+        benchmark::DoNotOptimize(canvas.rgba.data());
+    }
+    state.counters["triangles"] = static_cast<double>(g.grid.triangleCount());
+    state.SetLabel("rasteriser (footprint filter, 4 coverage samples)");
+}
+BENCHMARK(BM_Still2048Parts)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 // Args: cached (0 fresh stills, 1 WarpCache), mapping (0 forward, 2 flow).
 void BM_Sequence60(benchmark::State& state)
 {
@@ -276,8 +315,10 @@ void BM_Sequence60(benchmark::State& state)
     const ProjectImages images{{noiseImage(2048)}, *p.canvas, {}};
     for (auto _ : state) {
         WarpCache cache(GridKind::Adaptive, 0.25, true);
+        TextureCache textures; // the image's mip chain, as the CPU renderer of `simplicia render` keeps it
         for (int k = 0; k < 60; ++k) {
-            Image out = renderFrameCpu(p, images, k / 30.0, nullptr, cached ? &cache : nullptr);
+            Image out = renderFrameCpu(p, images, k / 30.0, RasterOptions{}, nullptr, cached ? &cache : nullptr,
+                                       cached ? &textures : nullptr);
             benchmark::DoNotOptimize(out.rgba.data());
         }
     }

@@ -1,14 +1,64 @@
 #version 330 core
-// The warp pass: the image texture (premultiplied RGBA) at the interpolated rest coordinate.
-// Affine (noperspective) interpolation, like the CPU rasteriser; GL_LINEAR + CLAMP_TO_EDGE like Image::sampleBilinear.
+// The warp pass: the image texture (premultiplied RGBA) at the interpolated rest coordinate, affine (noperspective)
+// like the CPU rasteriser. Two filters, as core/texture.h defines them and the CPU's rasteriser computes them:
+//   uFilter 0: one bilinear tap of level 0 (GL_LINEAR, clamp to edge), Image::sampleBilinear.
+//   uFilter 1: the footprint filter, planFootprint and sampleFootprint: nx x ny bilinear taps spread over the
+//              parallelogram the pixel covers in the image, from the mip level that fits their spacing, trilinear.
+// The mip levels are core's MipTexture levels, uploaded as they are; the texture's MIN_FILTER is
+// LINEAR_MIPMAP_NEAREST, so textureLod at an integer level samples that level bilinearly.
 
 noperspective in vec2 vTexCoord;
 
 uniform sampler2D uImage;
+uniform int uFilter;     // 0 bilinear, 1 footprint
+uniform vec2 uImageSize; // level 0, texels
+uniform int uLevels;     // mip levels uploaded
 
 out vec4 fragColor;
 
+const float kMinCell = 0.7;
+const int kMaxTaps = 4;
+
+vec4 taps(vec2 a, vec2 b, int nx, int ny, float lod)
+{
+    vec4 sum = vec4(0.0);
+    for (int j = 0; j < ny; ++j) {
+        float oy = (float(j) + 0.5) / float(ny) - 0.5;
+        for (int i = 0; i < nx; ++i) {
+            float ox = (float(i) + 0.5) / float(nx) - 0.5;
+            sum += textureLod(uImage, vTexCoord + ox * a + oy * b, lod);
+        }
+    }
+    return sum;
+}
+
 void main()
 {
-    fragColor = texture(uImage, vTexCoord);
+    if (uFilter == 0) {
+        fragColor = textureLod(uImage, vTexCoord, 0.0);
+        return;
+    }
+    // The Jacobian: uv per pixel along x and y (constant over the triangle). Window y runs up where the canvas's
+    // runs down, so b has the opposite sign of the CPU's; the taps are symmetric, so the sum is the same.
+    vec2 a = dFdx(vTexCoord);
+    vec2 b = dFdy(vTexCoord);
+    float la = length(a * uImageSize);
+    float lb = length(b * uImageSize);
+    float cell = max(max(kMinCell, max(la, lb) * (1.0 / float(kMaxTaps))), min(la, lb) * 0.5);
+    int nx = clamp(int(ceil(la / cell)), 1, kMaxTaps);
+    int ny = clamp(int(ceil(lb / cell)), 1, kMaxTaps);
+    float lod = log2(max(max(la / float(nx), lb / float(ny)), 1e-20));
+    int top = max(0, uLevels - 1);
+    int level = 0;
+    float blend = 0.0;
+    if (lod > 0.0) {
+        float clamped = min(lod, float(top));
+        level = min(int(clamped), top);
+        blend = level < top ? clamped - float(level) : 0.0;
+    }
+    vec4 sum = taps(a, b, nx, ny, float(level));
+    if (blend > 0.0) {
+        sum = mix(sum, taps(a, b, nx, ny, float(level + 1)), blend);
+    }
+    fragColor = sum / float(nx * ny);
 }

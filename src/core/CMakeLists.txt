@@ -9,6 +9,10 @@ add_library(simplicia_core STATIC
     adaptive_lattice.cpp
     raster.cpp
     file_io.cpp
+    raster_kernel_baseline.cpp
+    raster_kernel_avx2.cpp
+    texture.cpp
+    still.cpp
     image.cpp
     image_io.cpp
     image_signature.cpp
@@ -32,3 +36,6 @@ target_link_libraries(simplicia_core
 # Inner loops (field cache, rasteriser) vectorise only when sqrt need not set errno and selects may be
 # if-converted; neither changes a result: no errno is read and no floating-point trap is enabled.
 target_compile_options(simplicia_core PRIVATE -fno-math-errno -fno-trapping-math)
+# The rasteriser's inner loop is built a second time for AVX2 and chosen at run time (raster_kernel.h); no FMA, so
+# both give the same sums.
+set_source_files_properties(raster_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")

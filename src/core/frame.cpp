@@ -4,6 +4,7 @@
 #include "core/image_io.h"
 #include "core/parallel.h"
 #include "core/raster.h"
+#include "core/still.h"
 #include "core/track.h"
 
 #include <algorithm>
@@ -248,29 +249,50 @@ std::vector<ImageLayer> frameLayers(const Project& project, double t)
 
 Image renderFrameCpu(const Project& project, const ProjectImages& images, double t, FrameStats* stats, WarpCache* cache)
 {
+    return renderFrameCpu(project, images, t, RasterOptions{}, stats, cache);
+}
+
+Image renderFrameCpu(const Project& project, const ProjectImages& images, double t, const RasterOptions& options,
+                     FrameStats* stats, WarpCache* cache, TextureCache* textures)
+{
     const Canvas& canvas = images.canvas;
-    Image accum(canvas.width, canvas.height, glm::vec4(0.0f));
     const std::vector<ImageLayer> layers = frameLayers(project, t);
-    // One image at full weight draws straight into the frame; a blend draws each into its own layer first.
+    // One image at full weight draws straight into the frame (every pixel of which it writes); a blend draws each
+    // into its own layer first.
     const bool direct = layers.size() == 1 && layers[0].weight == 1.0;
-    Image layerImage = direct ? Image() : Image(canvas.width, canvas.height, glm::vec4(0.0f));
+    Image accum = direct ? Image::uninitialized(canvas.width, canvas.height) : Image(canvas.width, canvas.height);
+    // Over the background (premultiplied): out = layer + (1 - layer.a) * background.
+    const glm::vec4 bg(static_cast<float>(canvas.background.r * canvas.background.a),
+                       static_cast<float>(canvas.background.g * canvas.background.a),
+                       static_cast<float>(canvas.background.b * canvas.background.a),
+                       static_cast<float>(canvas.background.a));
+    bool composited = false; // by the rasteriser, as it resolved the pixels
+    Image layerImage = direct ? Image() : Image::uninitialized(canvas.width, canvas.height);
     FrameStats total;
     for (const ImageLayer& layer : layers) {
-        const Image& texture = images.images[static_cast<std::size_t>(layer.imageIndex)];
+        const auto index = static_cast<std::size_t>(layer.imageIndex);
+        const Image& texture = images.images[index];
         const Placement placement =
             project.images[static_cast<std::size_t>(layer.imageIndex)].placement.value_or(Placement{});
-        Image& target = direct ? accum : layerImage;
-        if (!direct) {
-            std::fill(target.rgba.begin(), target.rgba.end(), 0.0f);
-        }
+        Image& target = direct ? accum : layerImage; // both warps write every pixel
         if (project.defaults.mapping == Mapping::Inverse) {
             inverseWarp(TranslationField::inverseOf(layer.pairs), texture, placement, project.defaults.border, target);
         } else {
+            // A one-off still (no cache to keep) of the forward mapping takes its own cheaper grid (core/still.h).
+            StillGrid still;
             WarpCache local;
-            const ForwardGrid& grid = (cache ? *cache : local).grid(project, images, layer);
+            const bool oneOff = cache == nullptr && project.defaults.mapping == Mapping::Forward;
+            if (oneOff) {
+                still = buildStillGrid(project, images, layer);
+            }
+            const ForwardGrid& grid = oneOff ? still.grid : (cache ? *cache : local).grid(project, images, layer);
             total.triangles += static_cast<std::int64_t>(grid.triangleCount());
             total.folded += countFoldedTriangles(grid);
-            rasterizeGrid(grid, texture, target);
+            TextureCache localTextures;
+            const MipTexture& mips = (textures ? *textures : localTextures)
+                                         .get(index, texture, index < images.frames.size() ? images.frames[index] : -1);
+            rasterizeGridFiltered(grid, mips, options, target, direct ? &bg : nullptr);
+            composited = direct;
         }
         if (direct) {
             break;
@@ -285,13 +307,8 @@ Image renderFrameCpu(const Project& project, const ProjectImages& images, double
             },
             1 << 16);
     }
-    // Over the background (premultiplied): out = layer + (1 - layer.a) * background.
-    const glm::vec4 bg(static_cast<float>(canvas.background.r * canvas.background.a),
-                       static_cast<float>(canvas.background.g * canvas.background.a),
-                       static_cast<float>(canvas.background.b * canvas.background.a),
-                       static_cast<float>(canvas.background.a));
     parallelFor(
-        accum.rgba.size() / 4,
+        composited ? 0 : accum.rgba.size() / 4,
         [&](std::size_t begin, std::size_t end) {
             for (std::size_t i = 4 * begin; i < 4 * end; i += 4) {
                 const float k = 1.0f - accum.rgba[i + 3];

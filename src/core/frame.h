@@ -1,6 +1,8 @@
 #pragma once
 // One frame of a project: evaluate tracks at t, warp each image to the shared targets, blend (ARCHITECTURE.md §4).
 #include "core/frame_layers.h"
+#include "core/raster.h"
+#include "core/texture.h"
 #include "core/warp_cache.h"
 
 #include <cstdint>
@@ -13,8 +15,15 @@ struct FrameStats {
 };
 
 /// The CPU renderer (the reference twin of the GL one, and the fallback). Output: premultiplied RGBA, canvas size,
-/// composited over the background.
-/// `cache` (optional) keeps grids and field caches across calls; without it each call builds them afresh.
+/// composited over the background. Forward-mapped layers are drawn by rasterizeGridFiltered with `options` (by
+/// default the footprint filter and 4 coverage samples, as the GL renderer's defaults).
+/// `cache` (optional) keeps grids and field caches across calls, as a clip or the editor wants them; without it the
+/// call is a one-off still, and a forward-mapped layer is drawn on buildStillGrid's grid (core/still.h: a uniform
+/// lattice with the field evaluated directly, cheaper once and within 50 dB of the cached path's picture).
+/// `textures` (optional) keeps the images' mip chains across calls; without it each call builds them.
+Image renderFrameCpu(const Project& project, const ProjectImages& images, double t, const RasterOptions& options,
+                     FrameStats* stats = nullptr, WarpCache* cache = nullptr, TextureCache* textures = nullptr);
+/// The same with the default RasterOptions.
 Image renderFrameCpu(const Project& project, const ProjectImages& images, double t, FrameStats* stats = nullptr,
                      WarpCache* cache = nullptr);
 

@@ -97,13 +97,23 @@ void releaseFreeHeap()
 #endif
 }
 
+Image Image::uninitialized(int w, int h)
+{
+    Image img;
+    img.width = w;
+    img.height = h;
+    img.rgba.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4); // PixelAllocator: not zeroed
+    return img;
+}
+
 Image::Image(int w, int h, glm::vec4 fill)
     : width(w)
     , height(h)
     , rgba(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4)
 {
     if (fill == glm::vec4(0.0f)) {
-        return; // the vector is zero-initialised already
+        std::fill(rgba.begin(), rgba.end(), 0.0f); // PixelAllocator leaves the buffer as it comes
+        return;
     }
     for (std::size_t i = 0; i < rgba.size(); i += 4) {
         rgba[i + 0] = fill.r;

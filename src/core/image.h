@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <new>
+#include <utility>
 #include <vector>
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -44,6 +45,18 @@ struct PixelAllocator {
     {}
     T* allocate(std::size_t n) { return static_cast<T*>(allocateBuffer(n * sizeof(T))); }
     void deallocate(T* p, std::size_t n) noexcept { freeBuffer(p, n * sizeof(T)); }
+    /// Elements are default-initialised (left as they are: floats and bytes), not zeroed: a buffer is written by
+    /// whoever asked for it (Image fills its own), and zeroing 64 MB costs a still ~10 ms.
+    template <class U>
+    void construct(U* p) noexcept
+    {
+        ::new (static_cast<void*>(p)) U;
+    }
+    template <class U, class... Args>
+    void construct(U* p, Args&&... args)
+    {
+        ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+    }
     template <class U>
     bool operator==(const PixelAllocator<U>&) const noexcept
     {
@@ -65,6 +78,8 @@ struct Image {
 
     Image() = default;
     Image(int w, int h, glm::vec4 fill = glm::vec4(0.0f));
+    /// An image whose pixels are left unset, for a writer that sets every one (the rasterisers).
+    static Image uninitialized(int w, int h);
 
     bool empty() const { return width <= 0 || height <= 0; }
     std::size_t index(int x, int y) const { return (static_cast<std::size_t>(y) * width + x) * 4; }

@@ -2,10 +2,15 @@
 
 #include "core/field_cache.h"
 #include "core/parallel.h"
+#include "core/raster_kernel.h"
 
 #include <algorithm>
+#include <emmintrin.h>
 #include <atomic>
 #include <cmath>
+#include <cstring>
+#include <limits>
+#include <memory>
 #include <span>
 
 namespace simplicia {
@@ -43,30 +48,30 @@ inline Edge makeEdge(Vec2 u, Vec2 v)
 }
 
 struct EdgeCrossing {
-    double k0 = 0.0, k1 = 0.0; ///< the pixel index where the edge's value crosses 0 on row py: k0 + k1 py
+    double k0 = 0.0, k1 = 0.0; ///< where the edge's value crosses 0 on the line at height py: x = k0 + k1 py
     explicit EdgeCrossing(const Edge& e)
     {
         if (e.a != 0.0) {
-            k0 = -e.c / e.a - 0.5;
+            k0 = -e.c / e.a;
             k1 = -e.b / e.a;
         }
     }
 };
 
-// The pixels x in [x0, x1] of the row at height py where the edge's value is >= 0: an interval, because
+// The pixels x in [x0, x1] whose sample point (x + ox, py) has the edge's value >= 0: an interval, because
 // fl(fl(fl(a x) + fl(b y)) + c) is monotone in x. `lo`/`hi` narrow to it. The boundary's estimate comes
 // from solving the line in double; it is then moved to the exact boundary by evaluating the edge itself, so
 // the covered pixels are exactly those whose three edge values are >= 0, whatever the estimate's error.
-inline void clipSpan(const Edge& e, const EdgeCrossing& cross, double py, int x0, int x1, int& lo, int& hi)
+inline void clipSpan(const Edge& e, const EdgeCrossing& cross, double ox, double py, int x0, int x1, int& lo, int& hi)
 {
-    const auto inside = [&](int x) { return e.at(x + 0.5, py) >= 0.0; };
+    const auto inside = [&](int x) { return e.at(x + ox, py) >= 0.0; };
     if (e.a == 0.0) {
         if (!inside(x0)) {
             lo = x1 + 1;
         }
         return;
     }
-    const double xs = cross.k0 + cross.k1 * py; // an estimate: the loops below find the exact pixel
+    const double xs = cross.k0 + cross.k1 * py - ox; // an estimate: the loops below find the exact pixel
     double guess = std::isfinite(xs) ? std::clamp(xs, x0 - 1.0, x1 + 1.0) : (e.a > 0.0 ? x0 : x1);
     if (e.a > 0.0) {                     // holds from some pixel on: the first pixel where it holds
         int t = static_cast<int>(guess); // ceil of a small value, without libm
@@ -91,6 +96,32 @@ inline void clipSpan(const Edge& e, const EdgeCrossing& cross, double py, int x0
         }
         hi = std::min(hi, t);
     }
+}
+
+// clipSpan without the exact walk where it cannot change the answer: when the estimated crossing lies farther from
+// a pixel's sample point than its rounding error could move it (1e-9 of the magnitudes involved, far above double
+// rounding), the sign of the edge function at every sample point of the row is the one the estimate gives.
+inline void clipSpanFast(const Edge& e, const EdgeCrossing& cross, double ox, double py, int x0, int x1, int& lo,
+                         int& hi)
+{
+    if (e.a != 0.0) {
+        const double xs = cross.k0 + cross.k1 * py - ox;
+        const double eps = 1e-9 * (std::abs(cross.k0) + std::abs(cross.k1 * py) + std::abs(ox) + 1.0);
+        if (xs > x0 - 1.0 && xs < x1 + 1.0) {
+            double f = static_cast<double>(static_cast<int>(xs)); // floor of a small value, without libm
+            f -= f > xs ? 1.0 : 0.0;
+            if (xs - f > eps && f + 1.0 - xs > eps) {
+                const int t = static_cast<int>(f);
+                if (e.a > 0.0) {
+                    lo = std::max(lo, t + 1);
+                } else {
+                    hi = std::min(hi, t);
+                }
+                return;
+            }
+        }
+    }
+    clipSpan(e, cross, ox, py, x0, x1, lo, hi);
 }
 
 void rasterizeBand(const ForwardGrid& grid, std::span<const std::uint32_t> triangles, const Image& texture,
@@ -135,15 +166,342 @@ void rasterizeBand(const ForwardGrid& grid, std::span<const std::uint32_t> trian
         for (int y = y0; y <= y1; ++y) {
             const double py = y + 0.5;
             int lo = x0, hi = x1;
-            clipSpan(e0, c0, py, x0, x1, lo, hi);
-            clipSpan(e1, c1, py, x0, x1, lo, hi);
-            clipSpan(e2, c2, py, x0, x1, lo, hi);
+            clipSpan(e0, c0, 0.5, py, x0, x1, lo, hi);
+            clipSpan(e1, c1, 0.5, py, x0, x1, lo, hi);
+            clipSpan(e2, c2, 0.5, py, x0, x1, lo, hi);
             const Vec2 row = g0 + gy * py;
             float* out = &layer.rgba[layer.index(0, y)];
             for (int x = lo; x <= hi; ++x) {
                 const double px = x + 0.5;
                 texture.sampleBilinearInto(row.x + gx.x * px, row.y + gx.y * px, out + static_cast<std::size_t>(x) * 4);
             }
+        }
+    }
+}
+
+// Coverage samples of rasterizeGridFiltered: GL's standard 4x positions (0.375, 0.125), (0.875, 0.375),
+// (0.125, 0.625), (0.625, 0.875) in window coordinates, whose y runs up; the canvas's runs down, so each is
+// mirrored within its pixel. One sample at the centre without multisampling.
+constexpr double kSampleX4[4] = {0.375, 0.875, 0.125, 0.625};
+constexpr double kSampleY4[4] = {0.875, 0.625, 0.375, 0.125};
+constexpr double kSampleX1[1] = {0.5};
+constexpr double kSampleY1[1] = {0.5};
+
+// Per pixel of a band: which samples hold a colour (bits 0-3), or kFull when all four hold the same one, which then
+// lives in the layer itself; the four samples of a pixel that is not kFull live in the band's `extra` storage, which a pixel uses only once a triangle
+// covers part of it; a fully covered pixel costs one colour store, as without multisampling.
+constexpr std::uint8_t kFull = 0x1F;
+
+inline std::size_t area(int w, int rows)
+{
+    return static_cast<std::size_t>(w) * static_cast<std::size_t>(rows);
+}
+
+struct BandScratch {
+    int width = 0;
+    std::unique_ptr<std::uint8_t[]> mask; // kBandHeight x width
+    std::unique_ptr<float[]> extra;       // kBandHeight x width x 4 samples x RGBA
+    std::unique_ptr<float[]> colours;     // kBandHeight x width x RGBA: one triangle's fragment colours
+    std::unique_ptr<std::uint8_t[]> bits; // width: one row's coverage of one triangle
+    // One triangle's covered pixels in the band (at most the band's): index, samples mask, texture coordinate.
+    std::unique_ptr<std::uint32_t[]> pixel;
+    std::unique_ptr<std::uint8_t[]> pixelMask;
+    std::unique_ptr<float[]> u, v;
+    explicit BandScratch(int w, int rows)
+        : width(w)
+        , mask(new std::uint8_t[area(w, rows)])
+        , extra(new float[area(w, rows) * 16])
+        , colours(new float[area(w, rows) * 4])
+        , bits(new std::uint8_t[static_cast<std::size_t>(w)])
+        , pixel(new std::uint32_t[area(w, rows)])
+        , pixelMask(new std::uint8_t[area(w, rows)])
+        , u(new float[area(w, rows)])
+        , v(new float[area(w, rows)])
+    {}
+};
+
+// The taps of one triangle: its Jacobian (uv per canvas pixel along x and y) planned into offsets and levels.
+void planSampler(const MipTexture& texture, TextureFilter filter, Vec2 a, Vec2 b, detail::SpanSampler& s)
+{
+    FootprintPlan plan;
+    if (filter == TextureFilter::Footprint) {
+        plan = planFootprint(a, b, texture.levelCount());
+    }
+    // (i + 0.5) / n - 0.5 for n = 1..4 taps.
+    static constexpr double kOffset[5][4] = {{0, 0, 0, 0},
+                                             {0, 0, 0, 0},
+                                             {-0.25, 0.25, 0, 0},
+                                             {-1.0 / 3.0, 0, 1.0 / 3.0, 0},
+                                             {-0.375, -0.125, 0.125, 0.375}};
+    s.taps = plan.nx * plan.ny;
+    for (int j = 0, k = 0; j < plan.ny; ++j) {
+        const double oy = kOffset[plan.ny][j];
+        for (int i = 0; i < plan.nx; ++i, ++k) {
+            const double ox = kOffset[plan.nx][i];
+            s.ox[k] = static_cast<float>(ox * a.x + oy * b.x);
+            s.oy[k] = static_cast<float>(ox * a.y + oy * b.y);
+        }
+    }
+    s.levels = plan.blend > 0.0f ? 2 : 1;
+    const float norm = (texture.eightBit() ? 1.0f / 255.0f : 1.0f) / static_cast<float>(s.taps);
+    s.weight[0] = (1.0f - plan.blend) * norm;
+    s.weight[1] = plan.blend * norm;
+    for (int l = 0; l < s.levels; ++l) {
+        const MipLevel& m = texture.level(plan.level + l);
+        detail::SpanLevel& d = s.level[l];
+        d.texels8 = m.texels8;
+        d.texelsF = m.texelsF;
+        d.rowStep = m.stride * 4;
+        d.scaleX = m.scaleX;
+        d.scaleY = m.scaleY;
+        d.maxX = static_cast<float>(m.width - 1);
+        d.maxY = static_cast<float>(m.height - 1);
+    }
+}
+
+// The x extent of triangle v within the rows [ylo, yhi]: the extent of its edges clipped to them. False when the
+// triangle does not reach those rows.
+inline bool bandExtent(const Vec2 v[3], double ylo, double yhi, double& xmin, double& xmax)
+{
+    xmin = std::numeric_limits<double>::infinity();
+    xmax = -xmin;
+    for (int j = 0; j < 3; ++j) {
+        const Vec2 p = v[j], q = v[(j + 1) % 3];
+        const double lo = std::min(p.y, q.y), hi = std::max(p.y, q.y);
+        if (hi < ylo || lo > yhi) {
+            continue;
+        }
+        if (p.y == q.y) {
+            xmin = std::min({xmin, p.x, q.x});
+            xmax = std::max({xmax, p.x, q.x});
+            continue;
+        }
+        const double k = (q.x - p.x) / (q.y - p.y);
+        const double xa = p.x + k * (std::max(lo, ylo) - p.y), xb = p.x + k * (std::min(hi, yhi) - p.y);
+        xmin = std::min({xmin, xa, xb});
+        xmax = std::max({xmax, xa, xb});
+    }
+    return xmin <= xmax;
+}
+
+// ceil(v) and floor(v) clamped to [lo, hi] (NaN to lo), without libm.
+inline int ceilWithin(double v, int lo, int hi)
+{
+    if (!(v > lo)) {
+        return lo;
+    }
+    if (v >= hi) {
+        return hi;
+    }
+    const int t = static_cast<int>(v); // v > lo >= -1: truncation is floor, or ceil for v in (-1, 0)
+    return static_cast<double>(t) < v ? t + 1 : t;
+}
+inline int floorWithin(double v, int lo, int hi)
+{
+    if (!(v > lo)) {
+        return lo;
+    }
+    if (v >= hi) {
+        return hi;
+    }
+    const int t = static_cast<int>(v);
+    return static_cast<double>(t) > v ? t - 1 : t;
+}
+
+// Writes colour c (RGBA) into the samples `bits` of a pixel (mask m, its layer colour p, its four samples q), without
+// a branch per sample: each sample becomes c or stays, by a mask.
+inline void storeSamples(std::uint8_t& m, const float* p, float* q, const float* c, unsigned bits)
+{
+    const __m128 colour = _mm_loadu_ps(c);
+    if (m == kFull) { // all four samples hold p's colour: spread it before some are overwritten
+        const __m128 old = _mm_loadu_ps(p);
+        for (int k = 0; k < 4; ++k) {
+            _mm_storeu_ps(q + 4 * k, old);
+        }
+        m = 0x0F;
+    }
+    for (int k = 0; k < 4; ++k) {
+        const __m128 keep = _mm_castsi128_ps(_mm_set1_epi32((bits >> k) & 1u ? 0 : -1));
+        const __m128 old = _mm_loadu_ps(q + 4 * k);
+        _mm_storeu_ps(q + 4 * k, _mm_or_ps(_mm_and_ps(keep, old), _mm_andnot_ps(keep, colour)));
+    }
+    m = static_cast<std::uint8_t>(m | bits);
+}
+
+void rasterizeBandFiltered(const ForwardGrid& grid, const std::uint8_t* sharp, std::span<const std::uint32_t> triangles,
+                           const MipTexture& texture, const RasterOptions& options, detail::ShadeFn shade,
+                           detail::ShadeSpanFn shadeSpan, detail::CoverRowFn coverRow, BandScratch& scratch,
+                           Image& layer, const glm::vec4* over, int bandY0, int bandY1)
+{
+    const int width = layer.width;
+    const int samples = options.samples == 4 ? 4 : 1;
+    std::memset(scratch.mask.get(), 0, static_cast<std::size_t>(width) * static_cast<std::size_t>(bandY1 - bandY0));
+    detail::SpanSampler sampler;
+    if (over) {
+        sampler.over = true;
+        std::memcpy(sampler.background, &(*over)[0], sizeof sampler.background);
+    }
+    for (const std::uint32_t t : triangles) { // binned: each reaches the band
+        std::uint32_t ia = grid.indices[3 * t], ib = grid.indices[3 * t + 1], ic = grid.indices[3 * t + 2];
+        Vec2 a = grid.moved[ia], b = grid.moved[ib], c = grid.moved[ic];
+        Vec2 ua = grid.uv[ia], ub = grid.uv[ib], uc = grid.uv[ic];
+        const double area = signedArea2(a, b, c);
+        if (area == 0.0 || !std::isfinite(area)) {
+            continue;
+        }
+        if (area < 0.0) { // a folded triangle is drawn too, like GL without culling
+            std::swap(b, c);
+            std::swap(ub, uc);
+            std::swap(ib, ic);
+        }
+        // Coverage samples where the picture can break: an edge between two vertices of the grid's boundary or of
+        // folded triangles (the outline of the warped image, and fold creases). Elsewhere the neighbour across the
+        // edge continues the same texture, the two colours at a pixel centre differ only by the jump of the Jacobian,
+        // and the pixel centre decides (both triangles decide alike: the flags are the edge's own).
+        const bool sharp0 = (sharp[ib] & sharp[ic]) != 0, sharp1 = (sharp[ic] & sharp[ia]) != 0,
+                   sharp2 = (sharp[ia] & sharp[ib]) != 0;
+        const int triangleSamples = samples == 4 && (sharp0 || sharp1 || sharp2) ? 4 : 1;
+        const double* sampleX = triangleSamples == 4 ? kSampleX4 : kSampleX1;
+        const double* sampleY = triangleSamples == 4 ? kSampleY4 : kSampleY1;
+        const unsigned all = (1u << triangleSamples) - 1;
+        // Rows and columns whose samples can lie in [min, max]: the samples span [lowest, highest] within a pixel. With
+        // samples, an edge decided at the pixel centre lets the triangle claim a sample just outside it (the centre is
+        // on its side of that edge, the sample on its side of the others): one pixel more each way.
+        const double lowest = triangleSamples == 4 ? 0.125 - 1.0 : 0.5;
+        const double highest = triangleSamples == 4 ? 0.875 + 1.0 : 0.5;
+        const double minY = std::min({a.y, b.y, c.y}), maxY = std::max({a.y, b.y, c.y});
+        const double minX = std::min({a.x, b.x, c.x}), maxX = std::max({a.x, b.x, c.x});
+        const int y0 = ceilWithin(minY - highest, bandY0, bandY1);
+        const int y1 = floorWithin(maxY - lowest, bandY0 - 1, bandY1 - 1);
+        const int x0 = ceilWithin(minX - highest, 0, width);
+        const int x1 = floorWithin(maxX - lowest, -1, width - 1);
+        if (x0 > x1 || y0 > y1) {
+            continue;
+        }
+        const Edge e0 = makeEdge(b, c), e1 = makeEdge(c, a), e2 = makeEdge(a, b);
+        const detail::TriangleEdges edges{{e0.a, e1.a, e2.a},
+                                          {e0.b, e1.b, e2.b},
+                                          {e0.c, e1.c, e2.c},
+                                          {sharp0, sharp1, sharp2}};
+        // uv = g0 + gx px + gy py (see rasterizeBand); (gx, gy) is the Jacobian the filter plans with.
+        const double inv = 1.0 / (e0.c + e1.c + e2.c + (e0.a + e1.a + e2.a) * a.x + (e0.b + e1.b + e2.b) * a.y);
+        const Vec2 gx = (e0.a * ua + e1.a * ub + e2.a * uc) * inv;
+        const Vec2 gy = (e0.b * ua + e1.b * ub + e2.b * uc) * inv;
+        const Vec2 g0 = (e0.c * ua + e1.c * ub + e2.c * uc) * inv;
+        planSampler(texture, options.filter, gx, gy, sampler);
+        if (triangleSamples == 1) {
+            // Whole pixels only: each row's covered run from the three edge lines (exact, as rasterizeBand finds it),
+            // shaded straight into the layer and composited there.
+            const EdgeCrossing c0(e0), c1(e1), c2(e2);
+            std::uint8_t* maskBand = scratch.mask.get();
+            for (int y = y0; y <= y1; ++y) {
+                const double py = y + 0.5;
+                int lo = x0, hi = x1;
+                clipSpanFast(e0, c0, 0.5, py, x0, x1, lo, hi);
+                clipSpanFast(e1, c1, 0.5, py, x0, x1, lo, hi);
+                clipSpanFast(e2, c2, 0.5, py, x0, x1, lo, hi);
+                if (lo > hi) {
+                    continue;
+                }
+                const Vec2 start = g0 + gy * py + gx * (lo + 0.5);
+                shadeSpan(sampler, start.x, start.y, gx.x, gx.y, hi - lo + 1, &layer.rgba[layer.index(lo, y)]);
+                std::memset(maskBand + static_cast<std::size_t>(y - bandY0) * static_cast<std::size_t>(width) +
+                                static_cast<std::size_t>(lo),
+                            kFull, static_cast<std::size_t>(hi - lo + 1));
+            }
+            continue;
+        }
+        // The covered pixels of the triangle in this band, each with its samples' mask and texture coordinate, then
+        // their colours in one go (one per pixel, at its centre, as GL shades a multisampled fragment).
+        const Vec2 v[3] = {a, b, c};
+        const bool narrow = x1 - x0 < 32; // a narrow triangle's rows are tested whole, a wide one's within its extent
+        int n = 0;
+        for (int y = y0; y <= y1; ++y) {
+            int rx0 = x0, rx1 = x1;
+            if (!narrow) {
+                // The triangle's extent within the samples' band of rows, a pixel wider for its rounding; the exact
+                // edge tests decide.
+                double ex0 = 0.0, ex1 = 0.0;
+                if (!bandExtent(v, y + lowest, y + highest, ex0, ex1)) {
+                    continue;
+                }
+                rx0 = std::max(x0, ceilWithin(ex0 - highest, x0 - 1, x1 + 1) - 1);
+                rx1 = std::min(x1, floorWithin(ex1 - lowest, x0 - 1, x1 + 1) + 1);
+                if (rx0 > rx1) {
+                    continue;
+                }
+            }
+            std::uint8_t* bits = scratch.bits.get();
+            coverRow(edges, sampleX, sampleY, triangleSamples, y, rx0, rx1, bits);
+            const double py = y + 0.5;
+            const Vec2 rowUv = g0 + gy * py;
+            const std::uint32_t rowIndex = static_cast<std::uint32_t>(y - bandY0) * static_cast<std::uint32_t>(width);
+            for (int x = rx0; x <= rx1; ++x) {
+                const std::uint8_t m = bits[x - rx0];
+                if (m == 0) {
+                    continue;
+                }
+                const double px = x + 0.5;
+                scratch.pixel[n] = rowIndex + static_cast<std::uint32_t>(x);
+                scratch.pixelMask[n] = m;
+                scratch.u[n] = static_cast<float>(rowUv.x + gx.x * px);
+                scratch.v[n] = static_cast<float>(rowUv.y + gx.y * px);
+                ++n;
+            }
+        }
+        if (n == 0) {
+            continue;
+        }
+        float* colours = scratch.colours.get();
+        shade(sampler, scratch.u.get(), scratch.v.get(), n, colours);
+        float* band = &layer.rgba[layer.index(0, bandY0)];
+        for (int i = 0; i < n; ++i) {
+            const std::size_t p = scratch.pixel[i];
+            const unsigned m = scratch.pixelMask[i];
+            const float* cx = colours + static_cast<std::size_t>(i) * 4;
+            if (m == all) { // covered whole: one store, composited (the resolve leaves kFull pixels as they are)
+                __m128 colour = _mm_loadu_ps(cx);
+                if (over) {
+                    const __m128 alpha = _mm_shuffle_ps(colour, colour, _MM_SHUFFLE(3, 3, 3, 3));
+                    colour =
+                        _mm_add_ps(colour, _mm_mul_ps(_mm_sub_ps(_mm_set1_ps(1.0f), alpha), _mm_loadu_ps(&(*over)[0])));
+                }
+                _mm_storeu_ps(band + p * 4, colour);
+                scratch.mask[p] = kFull;
+            } else {
+                storeSamples(scratch.mask[p], band + p * 4, scratch.extra.get() + p * 16, cx, m);
+            }
+        }
+    }
+    // Resolve: a pixel is the mean of its four samples, an empty sample transparent; then over the background. A
+    // whole pixel was composited as it was stored.
+    const __m128 bg = over ? _mm_loadu_ps(&(*over)[0]) : _mm_setzero_ps();
+    const __m128 one = _mm_set1_ps(1.0f), quarter = _mm_set1_ps(0.25f);
+    for (int y = bandY0; y < bandY1; ++y) {
+        float* row = &layer.rgba[layer.index(0, y)];
+        const std::uint8_t* mask =
+            scratch.mask.get() + static_cast<std::size_t>(y - bandY0) * static_cast<std::size_t>(width);
+        const float* extra =
+            scratch.extra.get() + static_cast<std::size_t>(y - bandY0) * static_cast<std::size_t>(width) * 16;
+        for (int x = 0; x < width; ++x) {
+            const unsigned m = mask[x];
+            if (m == kFull) {
+                continue;
+            }
+            float* p = row + static_cast<std::size_t>(x) * 4;
+            if (m == 0) {
+                _mm_storeu_ps(p, bg);
+                continue;
+            }
+            const float* q = extra + static_cast<std::size_t>(x) * 16;
+            __m128 sum = _mm_setzero_ps();
+            for (int k = 0; k < 4; ++k) {
+                const __m128 valid = _mm_castsi128_ps(_mm_set1_epi32((m >> k) & 1u ? -1 : 0));
+                sum = _mm_add_ps(sum, _mm_and_ps(valid, _mm_loadu_ps(q + 4 * k)));
+            }
+            __m128 c = _mm_mul_ps(sum, quarter);
+            c = _mm_add_ps(c, _mm_mul_ps(_mm_sub_ps(one, _mm_shuffle_ps(c, c, _MM_SHUFFLE(3, 3, 3, 3))), bg));
+            _mm_storeu_ps(p, c);
         }
     }
 }
@@ -182,6 +540,68 @@ void rasterizeGrid(const ForwardGrid& grid, const Image& texture, Image& layer)
             const int y0 = band * kBandHeight;
             rasterizeBand(grid, bins[static_cast<std::size_t>(band)], texture, layer, y0,
                           std::min(layer.height, y0 + kBandHeight));
+        }
+    });
+}
+
+void rasterizeGridFiltered(const ForwardGrid& grid, const MipTexture& texture, const RasterOptions& options,
+                           Image& layer, const glm::vec4* over)
+{
+    constexpr int kBandHeight = 32;
+    const int bandCount = (layer.height + kBandHeight - 1) / kBandHeight;
+    if (bandCount <= 0 || layer.width <= 0 || texture.empty()) {
+        const glm::vec4 c = over ? *over : glm::vec4(0.0f);
+        for (std::size_t i = 0; i < layer.rgba.size(); i += 4) {
+            std::memcpy(&layer.rgba[i], &c[0], 4 * sizeof(float));
+        }
+        return;
+    }
+    const double lowest = options.samples == 4 ? 0.125 - 1.0 : 0.5; // as rasterizeBandFiltered's widest
+    const double highest = options.samples == 4 ? 0.875 + 1.0 : 0.5;
+    std::vector<std::vector<std::uint32_t>> bins(static_cast<std::size_t>(bandCount));
+    const std::size_t triangles = grid.triangleCount();
+    for (std::size_t t = 0; t < triangles; ++t) {
+        const Vec2 a = grid.moved[grid.indices[3 * t]], b = grid.moved[grid.indices[3 * t + 1]],
+                   c = grid.moved[grid.indices[3 * t + 2]];
+        // Rows with a sample in [minY, maxY], as rasterizeBandFiltered counts them; a non-finite triangle is skipped.
+        const double lo = std::ceil(std::min({a.y, b.y, c.y}) - highest);
+        const double hi = std::floor(std::max({a.y, b.y, c.y}) - lowest);
+        if (!(lo <= hi) || hi < 0.0 || lo > layer.height - 1) {
+            continue;
+        }
+        const int first = static_cast<int>(std::max(lo, 0.0)) / kBandHeight;
+        const int last = static_cast<int>(std::min(hi, layer.height - 1.0)) / kBandHeight;
+        for (int band = first; band <= last; ++band) {
+            bins[static_cast<std::size_t>(band)].push_back(static_cast<std::uint32_t>(t));
+        }
+    }
+    // Vertices of the grid's boundary and of folded (or collapsed) triangles: an edge between two of them gets
+    // coverage samples (rasterizeBandFiltered).
+    std::vector<std::uint8_t> sharp(grid.vertexCount(), 0);
+    if (options.samples == 4) {
+        for (const std::uint32_t i : grid.boundary) {
+            sharp[i] = 1;
+        }
+        for (std::size_t t = 0; t < triangles; ++t) {
+            const std::uint32_t a = grid.indices[3 * t], b = grid.indices[3 * t + 1], c = grid.indices[3 * t + 2];
+            if (!(signedArea2(grid.rest[a], grid.rest[b], grid.rest[c]) *
+                      signedArea2(grid.moved[a], grid.moved[b], grid.moved[c]) >
+                  0.0)) {
+                sharp[a] = sharp[b] = sharp[c] = 1;
+            }
+        }
+    }
+    const detail::ShadeFn shade = detail::shadeFunction();
+    const detail::ShadeSpanFn shadeSpan = detail::shadeSpanFunction();
+    const detail::CoverRowFn coverRow = detail::coverRowFunction();
+    std::atomic<int> next{0};
+    parallelFor(static_cast<std::size_t>(workerCount()), [&](std::size_t, std::size_t) {
+        BandScratch scratch(layer.width, kBandHeight);
+        for (int band = next++; band < bandCount; band = next++) {
+            const int y0 = band * kBandHeight;
+            rasterizeBandFiltered(grid, sharp.data(), bins[static_cast<std::size_t>(band)], texture, options, shade,
+                                  shadeSpan, coverRow, scratch, layer, over, y0,
+                                  std::min(layer.height, y0 + kBandHeight));
         }
     });
 }

@@ -3,6 +3,7 @@
 #include "core/forward_grid.h"
 #include "core/image.h"
 #include "core/project.h"
+#include "core/texture.h"
 #include "core/translation_field.h"
 
 namespace simplicia {
@@ -13,6 +14,28 @@ namespace simplicia {
 /// Triangles are drawn in index order, so where the grid folds, the later triangle in rest order wins.
 /// Threaded over horizontal bands of the canvas; the result does not depend on the thread count.
 void rasterizeGrid(const ForwardGrid& grid, const Image& texture, Image& layer);
+
+/// How rasterizeGridFiltered samples the texture and covers pixels. The defaults are both backends' defaults (the
+/// GL renderer's GlOptions::mipmaps and msaaSamples = 4).
+struct RasterOptions {
+    TextureFilter filter = TextureFilter::Footprint;
+    /// Coverage samples per pixel, 1 or 4. With 4, edges are resolved as GL's 4x multisampling does: four samples at
+    /// GL's standard positions (mirrored, canvas y being down), the colour computed once per pixel and triangle at
+    /// the pixel centre, each sample keeping the colour of the last triangle in draw order that covers it, the
+    /// pixel the mean of its samples (an uncovered sample counts as transparent). With 1, a pixel is covered when
+    /// its centre is (rasterizeGrid's rule).
+    int samples = 4;
+};
+
+/// The moved grid drawn into `layer` (canvas-sized, premultiplied RGBA) with `texture`, the mip chain of the image
+/// the grid's uv (image pixels) refer to. Every pixel of `layer` is written: those no triangle covers become
+/// transparent. Triangles are drawn in index order (folds resolve as in rasterizeGrid); the texture coordinate is
+/// the affine interpolation of the vertices' uv at the pixel centre, filtered as options.filter says with the
+/// triangle's own Jacobian. Threaded over bands of rows; the result does not depend on the thread count.
+/// With `over` (premultiplied RGBA), each pixel is composited over it as it is resolved (out = c + (1 - c.a) over),
+/// which saves renderFrameCpu a pass over the frame.
+void rasterizeGridFiltered(const ForwardGrid& grid, const MipTexture& texture, const RasterOptions& options,
+                           Image& layer, const glm::vec4* over = nullptr);
 
 /// Inverse mapping: for each canvas pixel centre y, x = inverseField(y) in canvas space, carried into the image by
 /// the inverse placement and sampled bilinearly. With Border::Transparent, points outside the image are

@@ -2,9 +2,12 @@
 
 #ifdef SIMPLICIA_HAVE_GL
 #include "render/gl_renderer.h"
+#include "render/headless_context.h"
 #endif
 
 #include <cstdio>
+#include <string>
+#include <utility>
 
 namespace simplicia {
 
@@ -12,17 +15,24 @@ namespace {
 
 class CpuFrameRenderer final : public FrameRenderer {
 public:
-    explicit CpuFrameRenderer(bool clip)
-        : m_cache(GridKind::Adaptive, 0.25, clip)
+    explicit CpuFrameRenderer(bool clip, std::string why = {})
+        : m_clip(clip)
+        , m_cache(GridKind::Adaptive, 0.25, clip)
+        , m_why(std::move(why))
     {}
     Image render(const Project& project, const ProjectImages& images, double t, FrameStats* stats) override
     {
-        return renderFrameCpu(project, images, t, stats, &m_cache);
+        // A still takes the one-off path (no cache to keep); a clip keeps its grids and field caches.
+        return renderFrameCpu(project, images, t, RasterOptions{}, stats, m_clip ? &m_cache : nullptr, &m_textures);
     }
     const char* name() const override { return "cpu"; }
+    std::string describe() const override { return m_why.empty() ? "cpu" : "cpu (" + m_why + ")"; }
 
 private:
-    WarpCache m_cache; // grids and field caches reused from frame to frame
+    bool m_clip = false;
+    WarpCache m_cache;       // grids and field caches reused from frame to frame
+    TextureCache m_textures; // the images' mip chains
+    std::string m_why;
 };
 
 #ifdef SIMPLICIA_HAVE_GL
@@ -51,6 +61,10 @@ public:
         return m_cpu.render(project, images, t, stats);
     }
     const char* name() const override { return m_useCpu ? "cpu" : "gl"; }
+    std::string describe() const override
+    {
+        return m_useCpu ? "cpu (GL could not render this project)" : "gl (" + m_gl->description() + ")";
+    }
 
 private:
     std::unique_ptr<GlRenderer> m_gl;
@@ -74,6 +88,15 @@ Expected<std::unique_ptr<FrameRenderer>> makeFrameRenderer(const std::string& ba
         options.format = FramebufferFormat::Rgba32F;
     }
     options.clipGrid = clip;
+    if (backend == "auto") {
+        // A bare context says what GL_RENDERER is, without the renderer's shaders (which llvmpipe compiles with LLVM).
+        Expected<HeadlessContext> probe = HeadlessContext::create();
+        if (probe && isSoftwareOpenGl(probe->description())) {
+            // The same picture from the CPU twin, which is the faster on these cores (bench/README.md).
+            return std::unique_ptr<FrameRenderer>(
+                std::make_unique<CpuFrameRenderer>(clip, "auto: " + probe->description() + " is a software OpenGL"));
+        }
+    }
     auto gl = GlRenderer::createHeadless(options);
     if (gl) {
         return std::unique_ptr<FrameRenderer>(std::make_unique<GlFrameRenderer>(std::move(*gl), quiet, clip));

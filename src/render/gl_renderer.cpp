@@ -3,6 +3,8 @@
 
 #include "core/forward_grid.h"
 #include "core/raster.h"
+#include "core/still.h"
+#include "core/texture.h"
 #include "core/translation_field.h"
 #include "render/gl.h"
 #include "render/field_shader.h"
@@ -13,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cctype>
 #include <chrono>
 #include <cstdint>
 #include <optional>
@@ -147,6 +150,9 @@ Expected<void> GlRenderer::Impl::init()
     }
     gridCanvasSize = gridProgram->uniformLocation("uCanvasSize");
     gridImage = gridProgram->uniformLocation("uImage");
+    gridFilter = gridProgram->uniformLocation("uFilter");
+    gridImageSize = gridProgram->uniformLocation("uImageSize");
+    gridLevels = gridProgram->uniformLocation("uLevels");
     fieldCanvasSize = gridFieldProgram->uniformLocation("uCanvasSize");
     fieldPairs = gridFieldProgram->uniformLocation("uPairs");
     fieldPairCount = gridFieldProgram->uniformLocation("uPairCount");
@@ -164,8 +170,8 @@ Expected<void> GlRenderer::Impl::init()
     return {};
 }
 
-void GlRenderer::Impl::warpPass(const LayerMesh& mesh, const gl::Texture& texture, bool multisample, Target& output,
-                                bool fieldShader)
+void GlRenderer::Impl::warpPass(const LayerMesh& mesh, const CachedTexture& texture, bool filtered, bool multisample,
+                                Target& output, bool fieldShader)
 {
     const bool msaa = multisample && layerMsaa.has_value();
     const Target& target = msaa ? *layerMsaa : output;
@@ -206,7 +212,11 @@ void GlRenderer::Impl::warpPass(const LayerMesh& mesh, const gl::Texture& textur
     gridProgram->use();
     SIMPLICIA_GL_CHECK(glUniform2f(gridCanvasSize, canvasW, canvasH));
     SIMPLICIA_GL_CHECK(glUniform1i(gridImage, 0));
-    texture.bind(0);
+    SIMPLICIA_GL_CHECK(glUniform1i(gridFilter, filtered && texture.hasMipmaps ? 1 : 0));
+    SIMPLICIA_GL_CHECK(
+        glUniform2f(gridImageSize, static_cast<float>(texture.width), static_cast<float>(texture.height)));
+    SIMPLICIA_GL_CHECK(glUniform1i(gridLevels, texture.levels));
+    texture.texture.bind(0);
     mesh.vao.bind();
     SIMPLICIA_GL_CHECK(glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(mesh.indexCount), GL_UNSIGNED_INT, nullptr));
 
@@ -252,7 +262,7 @@ void GlRenderer::Impl::backgroundPass(const glm::dvec4& background)
 }
 
 Expected<void> GlRenderer::Impl::drawFrame(const Project& project, const ProjectImages& images, double t,
-                                           FrameStats* stats)
+                                           FrameStats* stats, bool oneOff)
 {
     if (context && !context->makeCurrent()) {
         return fail("the headless OpenGL context cannot be made current");
@@ -305,8 +315,8 @@ Expected<void> GlRenderer::Impl::drawFrame(const Project& project, const Project
             drawInverseLayer(project, frameLayer, image, placement, mesh, output, direct);
             continue;
         }
-        if (Expected<void> ok =
-                drawForwardLayer(project, images, frameLayer, image, cache, fieldEval, mesh, output, direct, total);
+        if (Expected<void> ok = drawForwardLayer(project, images, frameLayer, image, cache, fieldEval,
+                                                 oneOff && !preview, mesh, output, direct, total);
             !ok) {
             return ok;
         }
@@ -342,7 +352,7 @@ void GlRenderer::Impl::drawInverseLayer(const Project& project, const ImageLayer
     uploadMesh(mesh, quad, quad.moved, width, height);
     timings.upload += msSince(start);
     start = Clock::now();
-    warpPass(mesh, *cpuLayer, false, output);
+    warpPass(mesh, *cpuLayer, false, false, output); // texel for pixel: one tap at the texel centre
     if (!direct) {
         accumulatePass(static_cast<float>(frameLayer.weight));
     }
@@ -351,8 +361,8 @@ void GlRenderer::Impl::drawInverseLayer(const Project& project, const ImageLayer
 
 Expected<void> GlRenderer::Impl::drawForwardLayer(const Project& project, const ProjectImages& images,
                                                   const ImageLayer& frameLayer, const Image& image, WarpCache& cache,
-                                                  FieldEval fieldEval, LayerMesh& mesh, Target& output, bool direct,
-                                                  FrameStats& total)
+                                                  FieldEval fieldEval, bool oneOff, LayerMesh& mesh, Target& output,
+                                                  bool direct, FrameStats& total)
 {
     Clock::time_point start = Clock::now();
     if (warpCache.clipWide() != options.clipGrid) {
@@ -361,7 +371,16 @@ Expected<void> GlRenderer::Impl::drawForwardLayer(const Project& project, const 
     const bool shader = fieldEval == FieldEval::Shader;
     const ForwardGrid* grid = nullptr;
     std::span<const Vec2> positions;
-    if (shader) {
+    StillGrid still;
+    if (oneOff && project.defaults.mapping == Mapping::Forward) {
+        // A one-off still draws on its own cheaper grid, as renderFrameCpu without a cache does (core/still.h).
+        still = buildStillGrid(project, images, frameLayer);
+        grid = &still.grid;
+        positions = shader ? std::span<const Vec2>(still.placed) : std::span<const Vec2>(grid->moved);
+        if (!shader) {
+            total.folded += countFoldedTriangles(*grid);
+        }
+    } else if (shader) {
         // The same lattice; the field is the vertex shader's. Folds are not counted (no moved positions here).
         const WarpCache::Lattice lattice = cache.lattice(project, images, frameLayer);
         grid = lattice.grid;
@@ -376,7 +395,7 @@ Expected<void> GlRenderer::Impl::drawForwardLayer(const Project& project, const 
 
     start = Clock::now();
     const auto index = static_cast<std::size_t>(frameLayer.imageIndex);
-    Expected<const gl::Texture*> texture =
+    Expected<const CachedTexture*> texture =
         imageTexture(frameLayer.imageIndex, image, index < images.frames.size() ? images.frames[index] : -1);
     if (!texture) {
         return std::unexpected(texture.error());
@@ -388,7 +407,7 @@ Expected<void> GlRenderer::Impl::drawForwardLayer(const Project& project, const 
     timings.upload += msSince(start);
 
     start = Clock::now();
-    warpPass(mesh, **texture, true, output, shader);
+    warpPass(mesh, **texture, options.mipmaps, true, output, shader);
     if (!direct) {
         accumulatePass(static_cast<float>(frameLayer.weight));
     }
@@ -453,6 +472,19 @@ Image GlRenderer::Impl::readCanvas()
     return out;
 }
 
+bool isSoftwareOpenGl(std::string_view renderer)
+{
+    std::string lower(renderer);
+    std::transform(lower.begin(), lower.end(), lower.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    for (const char* name : {"llvmpipe", "softpipe", "swrast"}) {
+        if (lower.find(name) != std::string::npos) {
+            return true;
+        }
+    }
+    return false;
+}
+
 GlRenderer::GlRenderer(std::unique_ptr<Impl> impl)
     : m_impl(std::move(impl))
 {}
@@ -490,7 +522,7 @@ Expected<std::unique_ptr<GlRenderer>> GlRenderer::createInCurrentContext(const G
 
 Expected<Image> GlRenderer::render(const Project& project, const ProjectImages& images, double t, FrameStats* stats)
 {
-    if (Expected<void> ok = m_impl->drawFrame(project, images, t, stats); !ok) {
+    if (Expected<void> ok = m_impl->drawFrame(project, images, t, stats, !m_impl->options.clipGrid); !ok) {
         return std::unexpected(ok.error());
     }
     return m_impl->readCanvas();
@@ -498,7 +530,7 @@ Expected<Image> GlRenderer::render(const Project& project, const ProjectImages& 
 
 Expected<void> GlRenderer::draw(const Project& project, const ProjectImages& images, double t, FrameStats* stats)
 {
-    return m_impl->drawFrame(project, images, t, stats);
+    return m_impl->drawFrame(project, images, t, stats, false);
 }
 
 Image GlRenderer::readback()

@@ -12,8 +12,8 @@
 //   2. accumulate: canvas += weight * layer (additive blending).
 //   3. background: canvas = canvas + (1 - canvas.a) * background (premultiplied "over").
 //   4. readback (render() only): glReadPixels, flipped once to rows top-down.
-// Formats: image textures GL_RGBA32F (core's premultiplied floats as they are), GL_LINEAR (+ trilinear mipmaps
-// when on), GL_CLAMP_TO_EDGE; layer and canvas targets GlOptions::format (RGBA8 by default, RGBA32F for float
+// Formats: image textures GL_RGBA32F (core's premultiplied floats as they are; with mipmaps, core's MipTexture
+// levels, which grid.frag filters itself), GL_CLAMP_TO_EDGE; layer and canvas targets GlOptions::format (RGBA8 by default, RGBA32F for float
 // output). A frame of one layer at weight 1 is drawn straight into the canvas. Projection: canvas y down maps to NDC y up,
 // so the framebuffer holds the picture the GL way up (row 0 at the bottom; flip v to show it with ImGui::Image).
 // Mapping::Inverse layers are warped on the CPU (core's inverseWarp) and only blended here.
@@ -25,6 +25,7 @@
 #include <cstddef>
 #include <memory>
 #include <string>
+#include <string_view>
 
 namespace simplicia {
 
@@ -44,8 +45,12 @@ enum class FieldEval {
 };
 
 struct GlOptions {
-    bool mipmaps = true; ///< trilinear minification (extreme exaggeration squeezes regions, which would alias)
-    int msaaSamples = 4; ///< multisampling of the warp pass; 0 or 1 is off. Clamped to what the driver has.
+    /// The footprint filter (core's TextureFilter::Footprint over core's mip levels, shaders/grid.frag), as the CPU
+    /// twin's default; false: one bilinear tap of the full-size image (TextureFilter::Bilinear).
+    bool mipmaps = true;
+    /// Multisampling of the warp pass; 0 or 1 is off. Clamped to what the driver has. 4 is the CPU twin's default
+    /// coverage (RasterOptions::samples).
+    int msaaSamples = 4;
     FramebufferFormat format = FramebufferFormat::Rgba8;
     bool clipGrid = false; ///< build each image's adaptive grid for the whole clip (WarpCache clipWide), for exports
     /// Cpu by default: with the sources fixed (playing, dragging a target) the cached CPU field is a weighted sum
@@ -73,6 +78,10 @@ struct GlTimings {
     double readback = 0.0; ///< glReadPixels and the row flip (render() only)
 };
 
+/// True when a GL_RENDERER (or a description() that contains it) names one of Mesa's software rasterisers:
+/// llvmpipe, softpipe or swrast. They run on the CPU's own cores, where the CPU twin draws the same picture faster.
+bool isSoftwareOpenGl(std::string_view renderer);
+
 class GlRenderer {
 public:
     /// A renderer with its own headless EGL context (HeadlessContext). Fails with the context's message.
@@ -86,11 +95,14 @@ public:
     ~GlRenderer();
 
     /// One frame at time t: premultiplied RGBA, canvas size (images.canvas), rows top-down, composited over the
-    /// background -- the same picture as renderFrameCpu (PSNR >= 40 dB with mipmaps and MSAA off). Fails only
+    /// background -- the same picture as renderFrameCpu with the same options (PSNR >= 40 dB). Without clipGrid it is
+    /// a one-off still: forward-mapped layers are drawn on buildStillGrid's grid (core/still.h), as renderFrameCpu
+    /// without a WarpCache draws them; with clipGrid, on the clip's grid (as with a clip-wide WarpCache). Fails only
     /// when the GL cannot hold the canvas or an image (larger than GL_MAX_TEXTURE_SIZE) or an FBO is incomplete.
     Expected<Image> render(const Project& project, const ProjectImages& images, double t, FrameStats* stats = nullptr);
 
-    /// Passes 1-3 only: the frame stays in canvasTexture() (for the editor). Like render() and readback(), it
+    /// Passes 1-3 only: the frame stays in canvasTexture() (for the editor), drawn on the grid the renderer keeps
+    /// across frames (its WarpCache: the adaptive lattice and the field cache). Like render() and readback(), it
     /// puts back the GL state it changes (framebuffer bindings, viewport, program, vertex array, blending, ...).
     Expected<void> draw(const Project& project, const ProjectImages& images, double t, FrameStats* stats = nullptr);
     /// Pass 4 for the last draw(): premultiplied RGBA, rows top-down.

@@ -34,6 +34,9 @@ struct GlRenderer::Impl {
         ImageKey key;
         gl::Texture texture{GL_TEXTURE_2D};
         bool hasMipmaps = false;
+        int width = 0; ///< level 0
+        int height = 0;
+        int levels = 1; ///< mip levels uploaded (core's MipTexture levels when hasMipmaps)
     };
 
     // Vertex and index buffers of one layer, kept across frames: uv and indices change only with the rest lattice.
@@ -73,6 +76,9 @@ struct GlRenderer::Impl {
     std::optional<gl::Program> solidProgram;
     int gridCanvasSize = -1;
     int gridImage = -1;
+    int gridFilter = -1;
+    int gridImageSize = -1;
+    int gridLevels = -1;
     int fieldCanvasSize = -1;
     int fieldPairs = -1;
     int fieldPairCount = -1;
@@ -99,8 +105,8 @@ struct GlRenderer::Impl {
     std::optional<Target> layerMsaa;
     std::optional<Target> layer;
     std::optional<Target> canvas;
-    bool canvasMipmapsFresh = false;     // prepareDisplay: the canvas's mipmaps are of the last draw
-    std::optional<gl::Texture> cpuLayer; // Mapping::Inverse: the CPU-warped layer, drawn through the grid pass
+    bool canvasMipmapsFresh = false;       // prepareDisplay: the canvas's mipmaps are of the last draw
+    std::optional<CachedTexture> cpuLayer; // Mapping::Inverse: the CPU-warped layer, drawn through the grid pass
 
     std::vector<std::optional<CachedTexture>> textures; // by image index
     std::vector<LayerMesh> meshes;                      // by layer slot in the frame
@@ -120,8 +126,8 @@ struct GlRenderer::Impl {
     /// The framebuffers for a w x h canvas, made again when the size, the samples or the format changed.
     Expected<void> ensureTargets(int w, int h);
     /// Image `index` as a texture, uploaded again only when its pixels or its footage frame (`frame`, -1 for a still)
-    /// changed; mipmapped when options ask.
-    Expected<const gl::Texture*> imageTexture(int index, const Image& image, std::int64_t frame);
+    /// changed; with options.mipmaps, core's MipTexture levels are uploaded below it (grid.frag filters them).
+    Expected<const CachedTexture*> imageTexture(int index, const Image& image, std::int64_t frame);
     /// positions: the moved ones (Cpu), or the rest ones on the canvas with `restGeneration` their lattice's
     /// generation (Shader; uploaded only when the lattice changed).
     void uploadMesh(LayerMesh& mesh, const ForwardGrid& grid, std::span<const Vec2> positions, int imageW, int imageH,
@@ -130,18 +136,23 @@ struct GlRenderer::Impl {
     void uploadCpuLayer(const Image& warped);
     /// Draws the mesh into `output` (cleared to transparent first), through the multisampled target if asked;
     /// with fieldShader, through grid_field.vert and the mesh's pairs.
-    void warpPass(const LayerMesh& mesh, const gl::Texture& texture, bool multisample, Target& output,
+    /// filtered: the footprint filter over the texture's uploaded levels (grid.frag), else one bilinear tap.
+    void warpPass(const LayerMesh& mesh, const CachedTexture& texture, bool filtered, bool multisample, Target& output,
                   bool fieldShader = false);
     /// The mode this frame uses (FieldEval::Auto: Cpu, Cpu, Shader, Shader, then the faster).
     FieldEval frameFieldEval() const;
     void accumulatePass(float weight);
     void backgroundPass(const glm::dvec4& background);
-    Expected<void> drawFrame(const Project& project, const ProjectImages& images, double t, FrameStats* stats);
+    /// oneOff: a frame for output that no later frame follows (render() without clipGrid): forward-mapped layers
+    /// are drawn on the one-off still's grid (core/still.h), as renderFrameCpu without a cache does.
+    Expected<void> drawFrame(const Project& project, const ProjectImages& images, double t, FrameStats* stats,
+                             bool oneOff);
     /// One layer of a forward mapping: its lattice from `cache` (moved on the CPU, or by grid_field.vert when
-    /// fieldEval is Shader) drawn into `output`, then weighted into the canvas unless `direct`. Counts into `total`.
+    /// fieldEval is Shader), or with oneOff the one-off still's grid, drawn into `output`, then weighted into the
+    /// canvas unless `direct`. Counts into `total`.
     Expected<void> drawForwardLayer(const Project& project, const ProjectImages& images, const ImageLayer& frameLayer,
-                                    const Image& image, WarpCache& cache, FieldEval fieldEval, LayerMesh& mesh,
-                                    Target& output, bool direct, FrameStats& total);
+                                    const Image& image, WarpCache& cache, FieldEval fieldEval, bool oneOff,
+                                    LayerMesh& mesh, Target& output, bool direct, FrameStats& total);
     /// One layer of Mapping::Inverse: warped on the CPU, drawn as one quad into `output`, weighted unless `direct`.
     void drawInverseLayer(const Project& project, const ImageLayer& frameLayer, const Image& image,
                           const Placement& placement, LayerMesh& mesh, Target& output, bool direct);

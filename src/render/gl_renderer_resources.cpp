@@ -105,7 +105,8 @@ Expected<void> GlRenderer::Impl::ensureTargets(int w, int h)
     return {};
 }
 
-Expected<const gl::Texture*> GlRenderer::Impl::imageTexture(int index, const Image& image, std::int64_t frame)
+Expected<const GlRenderer::Impl::CachedTexture*> GlRenderer::Impl::imageTexture(int index, const Image& image,
+                                                                                std::int64_t frame)
 {
     if (image.empty()) {
         return fail("image " + std::to_string(index) + " is empty");
@@ -123,6 +124,8 @@ Expected<const gl::Texture*> GlRenderer::Impl::imageTexture(int index, const Ima
     if (!slot || !(slot->key == key)) {
         slot.emplace();
         slot->key = key;
+        slot->width = image.width;
+        slot->height = image.height;
         slot->texture.bind(0);
         SIMPLICIA_GL_CHECK(glPixelStorei(GL_UNPACK_ALIGNMENT, 4));
         SIMPLICIA_GL_CHECK(glPixelStorei(GL_UNPACK_ROW_LENGTH, 0));
@@ -135,15 +138,26 @@ Expected<const gl::Texture*> GlRenderer::Impl::imageTexture(int index, const Ima
     }
     slot->texture.bind(0);
     const bool mip = options.mipmaps;
-    // MAX_LEVEL first: glGenerateMipmap only fills the levels up to it.
-    SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, mip ? 1000 : 0));
     if (mip && !slot->hasMipmaps) {
-        SIMPLICIA_GL_CHECK(glGenerateMipmap(GL_TEXTURE_2D));
+        // The CPU renderer's own levels (core's MipTexture), not glGenerateMipmap's: both backends then filter the
+        // same texels. Level 0 is the image as uploaded above.
+        const MipTexture levels(image);
+        std::vector<float> data;
+        for (int l = 1; l < levels.levelCount(); ++l) {
+            const MipLevel& level = levels.level(l);
+            data.resize(static_cast<std::size_t>(level.width) * static_cast<std::size_t>(level.height) * 4);
+            levels.copyLevel(l, data.data());
+            SIMPLICIA_GL_CHECK(glTexImage2D(GL_TEXTURE_2D, l, GL_RGBA32F, level.width, level.height, 0, GL_RGBA,
+                                            GL_FLOAT, data.data()));
+        }
+        slot->levels = levels.levelCount();
         slot->hasMipmaps = true;
     }
+    SIMPLICIA_GL_CHECK(glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, mip ? slot->levels - 1 : 0));
+    // grid.frag picks the levels itself (textureLod at integer levels) and blends them.
     SIMPLICIA_GL_CHECK(
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, mip ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR));
-    return &slot->texture;
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, mip ? GL_LINEAR_MIPMAP_NEAREST : GL_LINEAR));
+    return &*slot;
 }
 
 void GlRenderer::Impl::uploadMesh(LayerMesh& mesh, const ForwardGrid& grid, std::span<const Vec2> positions, int imageW,
@@ -211,9 +225,11 @@ void GlRenderer::Impl::uploadMesh(LayerMesh& mesh, const ForwardGrid& grid, std:
 void GlRenderer::Impl::uploadCpuLayer(const Image& warped)
 {
     if (!cpuLayer) {
-        cpuLayer.emplace(GL_TEXTURE_2D);
+        cpuLayer.emplace();
     }
-    cpuLayer->bind(0);
+    cpuLayer->width = width;
+    cpuLayer->height = height;
+    cpuLayer->texture.bind(0);
     SIMPLICIA_GL_CHECK(glPixelStorei(GL_UNPACK_ALIGNMENT, 4));
     SIMPLICIA_GL_CHECK(glPixelStorei(GL_UNPACK_ROW_LENGTH, 0));
     SIMPLICIA_GL_CHECK(

@@ -66,8 +66,10 @@ if ! diff <(grep -v '^#' "$WORK/export.md5") <(grep -v '^#' "$WORK/reference.md5
 fi
 echo "PASS: the editor's export equals simplicia render frame for frame"
 
-# The clipboard's PNG is the still `simplicia render` draws at 0 s: the same renderer with the same defaults.
-"$BIN" render "$WORK/hopper.simplicia.json" -o "$WORK/still0.png" --time 0 --quiet
+# The clipboard's PNG is the still `simplicia render --backend gl` draws at 0 s: the same renderer with the same
+# defaults. (On a software OpenGL the default `auto` draws with the CPU twin, the same picture within 40 dB and not
+# bit for bit: tests/gl.)
+"$BIN" render "$WORK/hopper.simplicia.json" -o "$WORK/still0.png" --time 0 --quiet --backend gl
 identify "$WORK/clipboard.png" >/dev/null || { echo "FAIL: the clipboard did not hold a PNG" >&2; exit 1; }
 diff_pixels=$(compare -metric AE "$WORK/clipboard.png" "$WORK/still0.png" null: 2>&1 || true)
 echo "clipboard vs render --time 0: $diff_pixels differing pixels"

@@ -97,7 +97,8 @@ TEST(Render, IdentityReproducesEightBitInputExactlyBothMappings)
     ProjectImages images{{*tex}, *p.canvas, {}};
     for (Mapping m : {Mapping::Forward, Mapping::Inverse}) {
         p.defaults.mapping = m;
-        const Image out = renderFrameCpu(p, images, 0.0);
+        // One bilinear tap a pixel (the footprint filter averages each pixel's square: see the next test).
+        const Image out = renderFrameCpu(p, images, 0.0, RasterOptions{TextureFilter::Bilinear, 1});
         int differing = 0;
         for (std::size_t i = 0; i < out.rgba.size(); ++i) {
             differing += to8(out.rgba[i]) != to8(tex->rgba[i]) ? 1 : 0;
@@ -106,13 +107,45 @@ TEST(Render, IdentityReproducesEightBitInputExactlyBothMappings)
     }
 }
 
+// With the default footprint filter a pixel is the image averaged over its square: for an identity warp, each
+// texel's box convolved with the bilinear tent, i.e. weights 1/8, 3/4, 1/8 across each axis (clamped at the edges),
+// which is also what a supersampled render converges to.
+TEST(Render, IdentityUnderTheFootprintFilterIsThePixelsSquareAveraged)
+{
+    const Image tex = test::random8BitImage(64, 48, 5);
+    Project p = oneImageProject(tex.width, tex.height);
+    ProjectImages images{{tex}, *p.canvas, {}};
+    const Image out = renderFrameCpu(p, images, 0.0);
+    const float w[3] = {0.125f, 0.75f, 0.125f};
+    double worst = 0.0;
+    for (int y = 0; y < tex.height; ++y) {
+        for (int x = 0; x < tex.width; ++x) {
+            glm::vec4 e(0.0f);
+            for (int j = -1; j <= 1; ++j) {
+                for (int i = -1; i <= 1; ++i) {
+                    e += w[i + 1] * w[j + 1] *
+                         tex.at(std::clamp(x + i, 0, tex.width - 1), std::clamp(y + j, 0, tex.height - 1));
+                }
+            }
+            const glm::vec4 a = out.at(x, y);
+            for (int c = 0; c < 4; ++c) {
+                worst = std::max(worst, static_cast<double>(std::abs(a[c] - e[c])));
+            }
+        }
+    }
+    // tolerance: one step of 8 bits (the 8-bit texels are interpolated with weights in steps of 1/127: 0.6 of a
+    // step measured)
+    EXPECT_LT(worst, 1.0 / 255.0);
+}
+
 TEST(Render, PlacementMovesThePictureExactly)
 {
     const Image tex = test::random8BitImage(40, 30, 3);
     Project p = oneImageProject(80, 70);
     p.images[0].placement = Placement{1.0, 0.0, Vec2(10, 5)};
     ProjectImages images{{tex}, *p.canvas, {}};
-    const Image out = renderFrameCpu(p, images, 0.0);
+    const RasterOptions exact{TextureFilter::Bilinear, 1}; // one bilinear tap a pixel
+    const Image out = renderFrameCpu(p, images, 0.0, exact);
     for (int y = 0; y < tex.height; ++y) {
         for (int x = 0; x < tex.width; ++x) {
             const glm::vec4 a = out.at(x + 10, y + 5), b = tex.at(x, y);
@@ -122,7 +155,7 @@ TEST(Render, PlacementMovesThePictureExactly)
     }
     // A scaled, rotated placement: every covered pixel shows the texture at the inverse-placed pixel centre.
     p.images[0].placement = Placement{1.7, 30.0, Vec2(30, -5)};
-    const Image rotated = renderFrameCpu(p, images, 0.0);
+    const Image rotated = renderFrameCpu(p, images, 0.0, exact);
     int checked = 0;
     for (int y = 0; y < 70; ++y) {
         for (int x = 0; x < 80; ++x) {
@@ -132,7 +165,9 @@ TEST(Render, PlacementMovesThePictureExactly)
             }
             const glm::vec4 e = tex.sampleBilinear(q.x, q.y);
             const glm::vec4 a = rotated.at(x, y);
-            ASSERT_NEAR(a.r, e.r, 1e-4) << x << "," << y; // tolerance: float interpolation
+            // tolerance: 8-bit texels are interpolated with weights in steps of 1/127 across and 1/2048 down, so a
+            // tap moves by up to 1/254 texel across: 1/254 of the difference of two texels, and a little more
+            ASSERT_NEAR(a.r, e.r, 1.0 / 254.0 + 1.0 / 4096.0) << x << "," << y;
             ++checked;
         }
     }

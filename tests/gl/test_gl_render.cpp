@@ -1,8 +1,9 @@
 // The GL renderer against its CPU twin (renderFrameCpu) and against stored golden images.
 //
 // Scenes are built in code on small images copied into tests/data/ (see tests/data/SOURCES.md). Each is rendered
-// by the CPU twin and by GL with mipmaps and MSAA off (the two must agree at PSNR >= 40 dB), and each backend is
-// compared with its own golden file under tests/golden/ (GL with its default options, mipmaps and 4x MSAA on).
+// by the CPU twin and by GL with their defaults (the footprint filter and 4 coverage samples) and with filtering and
+// multisampling off (one bilinear tap, the pixel centre's coverage); the two backends must agree at PSNR >= 40 dB
+// either way, and each is compared with its own golden file under tests/golden/ (with the defaults).
 #include "core/forward_grid.h"
 #include "core/frame.h"
 #include "core/image_io.h"
@@ -25,11 +26,11 @@ using namespace simplicia;
 
 namespace {
 
-constexpr double kMinPsnrExact = 40.0;    // dB, GL (mipmaps and MSAA off) vs CPU: the bar
-constexpr double kMinPsnrDefaults = 35.0; // dB, GL (mipmaps and MSAA on) vs CPU on the example: the bar
-// dB, the same for every scene: lower, because 4x MSAA antialiases the hard edge of a `transparent` border against
-// the canvas, which the CPU twin leaves aliased (34.7 dB on transparent_border; the others are above 40 dB).
-constexpr double kMinPsnrDefaultsScene = 30.0;
+constexpr double kMinPsnrExact = 40.0;    // dB, GL vs CPU, both with filtering and multisampling off
+constexpr double kMinPsnrDefaults = 40.0; // dB, GL vs CPU, both with their defaults: one picture on both backends
+
+// The CPU twin's counterpart of exactOptions(): one bilinear tap, coverage at the pixel centre.
+const RasterOptions kCpuExact{TextureFilter::Bilinear, 1};
 
 const Image& dataImage(const std::string& file)
 {
@@ -273,7 +274,8 @@ TEST_P(GlScene, MatchesCpuTwinAndGoldenImages)
     const Scene& scene = *it;
 
     FrameStats cpuStats;
-    const Image cpu = renderFrameCpu(scene.project, scene.images, scene.t, &cpuStats);
+    const Image cpuExact = renderFrameCpu(scene.project, scene.images, scene.t, kCpuExact, &cpuStats);
+    const Image cpu = renderFrameCpu(scene.project, scene.images, scene.t);
     FrameStats glStats;
     const Image gl = renderGl(scene, exactOptions(), &glStats);
     ASSERT_EQ(gl.width, scene.images.canvas.width);
@@ -281,22 +283,25 @@ TEST_P(GlScene, MatchesCpuTwinAndGoldenImages)
     EXPECT_EQ(glStats.triangles, cpuStats.triangles);
     EXPECT_EQ(glStats.folded, cpuStats.folded);
 
-    // The same with float framebuffers: only float interpolation separates the two backends.
+    // The same with float framebuffers: only the interpolation's arithmetic separates the two backends (GL's in
+    // float; the CPU's of 8-bit texels in weights of 1/127, 70-80 dB from it on these scenes).
     GlOptions exact32 = exactOptions();
     exact32.format = FramebufferFormat::Rgba32F;
-    const double float32 = test::psnr(renderGl(scene, exact32), cpu);
-    EXPECT_GE(float32, 80.0) << "GL (mipmaps, MSAA off, RGBA32F) vs CPU";
+    const double float32 = test::psnr(renderGl(scene, exact32), cpuExact);
+    EXPECT_GE(float32, 65.0) << "GL (mipmaps, MSAA off, RGBA32F) vs CPU";
 
-    const double exact = test::psnr(gl, cpu);
-    EXPECT_GE(exact, kMinPsnrExact) << "GL (mipmaps, MSAA off) vs CPU; difference: "
-                                    << test::writeOutput(test::differenceImage(gl, cpu, 20.0),
+    const double exact = test::psnr(gl, cpuExact);
+    EXPECT_GE(exact, kMinPsnrExact) << "GL vs CPU, filtering and multisampling off; difference: "
+                                    << test::writeOutput(test::differenceImage(gl, cpuExact, 20.0),
                                                          scene.name + ".gl_vs_cpu.diff")
                                     << ", GL: " << test::writeOutput(gl, scene.name + ".gl_exact")
-                                    << ", CPU: " << test::writeOutput(cpu, scene.name + ".cpu");
+                                    << ", CPU: " << test::writeOutput(cpuExact, scene.name + ".cpu_exact");
 
     const Image glDefaults = renderGl(scene, GlOptions{});
     const double defaults = test::psnr(glDefaults, cpu);
-    EXPECT_GE(defaults, kMinPsnrDefaultsScene) << "GL (defaults: mipmaps, 4x MSAA) vs CPU";
+    EXPECT_GE(defaults, kMinPsnrDefaults)
+        << "GL vs CPU, both with their defaults; difference: "
+        << test::writeOutput(test::differenceImage(glDefaults, cpu, 20.0), scene.name + ".gl_vs_cpu_defaults.diff");
     std::printf("[ psnr     ] %-20s GL vs CPU: exact %6.2f dB (RGBA32F %6.2f dB), defaults %6.2f dB; %lld triangles, "
                 "%lld folded\n",
                 scene.name.c_str(), exact, float32, defaults, static_cast<long long>(glStats.triangles),
@@ -449,7 +454,7 @@ TEST(GlFolds, FoldedProjectMatchesCpuAndReportsFolds)
     s.project.features[1].weight = expKernel(8.0);
     addAnchors(s.project, "a", 180, 220);
     FrameStats cpuStats;
-    const Image cpu = renderFrameCpu(s.project, s.images, 0.0, &cpuStats);
+    const Image cpu = renderFrameCpu(s.project, s.images, 0.0, kCpuExact, &cpuStats);
     FrameStats glStats;
     const Image gl = renderGl(s, exactOptions(), &glStats);
     EXPECT_GT(cpuStats.folded, 50);
@@ -466,8 +471,8 @@ TEST(GlFolds, FoldedProjectMatchesCpuAndReportsFolds)
     test::expectMatchesGolden(gl, "folded.gl_exact");
 }
 
-// The repository's example (examples/hopper_caricature.simplicia.json, 512x600) with the default options: the
-// issue's bar is 35 dB; the number is printed for bench/README.md.
+// The repository's example (examples/hopper_caricature.simplicia.json, 512x600), each option against the CPU twin
+// with the same: 40 dB; the numbers are printed for bench/README.md.
 TEST(GlRender, ExampleWithDefaultOptionsIsCloseToCpu)
 {
     SIMPLICIA_REQUIRE_GL();
@@ -475,6 +480,9 @@ TEST(GlRender, ExampleWithDefaultOptionsIsCloseToCpu)
     ASSERT_TRUE(example) << example.error().message;
     Scene s{"example", example->project, example->images, 0.0};
     const Image cpu = renderFrameCpu(s.project, s.images, 0.0);
+    const Image cpuExact = renderFrameCpu(s.project, s.images, 0.0, kCpuExact);
+    const Image cpuMip = renderFrameCpu(s.project, s.images, 0.0, RasterOptions{TextureFilter::Footprint, 1});
+    const Image cpuMsaa = renderFrameCpu(s.project, s.images, 0.0, RasterOptions{TextureFilter::Bilinear, 4});
     const Image exact = renderGl(s, exactOptions());
     const Image defaults = renderGl(s, GlOptions{});
     GlOptions mipOnly = exactOptions();
@@ -489,16 +497,19 @@ TEST(GlRender, ExampleWithDefaultOptionsIsCloseToCpu)
     float32.mipmaps = true;
     float32.msaaSamples = 4;
     const Image defaults32 = renderGl(s, float32);
-    const double pExact = test::psnr(exact, cpu);
+    const double pExact = test::psnr(exact, cpuExact);
     const double pDefaults = test::psnr(defaults, cpu);
-    std::printf("[ psnr     ] example 512x600, GL vs CPU: exact %.2f dB, defaults %.2f dB (mipmaps only %.2f dB, "
-                "4x MSAA only %.2f dB); RGBA32F: exact %.2f dB, defaults %.2f dB\n",
-                pExact, pDefaults, test::psnr(mip, cpu), test::psnr(msaa, cpu), test::psnr(exact32, cpu),
-                test::psnr(defaults32, cpu));
+    const double pMip = test::psnr(mip, cpuMip);
+    const double pMsaa = test::psnr(msaa, cpuMsaa);
+    std::printf("[ psnr     ] example 512x600, GL vs CPU with the same options: exact %.2f dB, defaults %.2f dB "
+                "(footprint filter only %.2f dB, 4x coverage only %.2f dB); RGBA32F: exact %.2f dB, defaults %.2f dB\n",
+                pExact, pDefaults, pMip, pMsaa, test::psnr(exact32, cpuExact), test::psnr(defaults32, cpu));
     RecordProperty("psnr_exact_db", std::to_string(pExact));
     RecordProperty("psnr_defaults_db", std::to_string(pDefaults));
     EXPECT_GE(pExact, kMinPsnrExact);
     EXPECT_GE(pDefaults, kMinPsnrDefaults);
+    EXPECT_GE(pMip, kMinPsnrDefaults);
+    EXPECT_GE(pMsaa, kMinPsnrDefaults);
     if (keepImages()) {
         test::writeOutput(cpu, "example.cpu");
         test::writeOutput(defaults, "example.gl");

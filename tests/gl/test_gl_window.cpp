@@ -71,7 +71,8 @@ TEST(GlWindow, HiddenWindowRendersLikeTheCpuTwin)
     ProjectImages images{{test::coordinateImage(50, 40)}, *p.canvas, {}};
     auto gl = (*renderer)->render(p, images, 0.0);
     ASSERT_TRUE(gl) << gl.error().message;
-    EXPECT_GE(test::psnr(*gl, renderFrameCpu(p, images, 0.0)), 40.0);
+    // Against the CPU twin with the same options: one bilinear tap, coverage at the pixel centre.
+    EXPECT_GE(test::psnr(*gl, renderFrameCpu(p, images, 0.0, RasterOptions{TextureFilter::Bilinear, 1})), 40.0);
     EXPECT_NE((*renderer)->canvasTexture(), 0u);
     renderer->reset(); // its GL objects go while the window's context is current
     WindowContext moved(std::move(*window));

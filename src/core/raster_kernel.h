@@ -1,0 +1,70 @@
+#pragma once
+// The rasteriser's inner loop (internal to core): the footprint filter's taps for a run of pixels along a row of
+// one triangle. Compiled twice, for the baseline x86-64 and for AVX2 (raster_kernel.inc), and chosen at run time.
+#include "core/texture.h"
+
+#include <cstddef>
+#include <cstdint>
+
+namespace simplicia::detail {
+
+struct SpanLevel {
+    const std::uint8_t* texels8 = nullptr; ///< one of the two is set (MipLevel)
+    const float* texelsF = nullptr;
+    std::size_t rowStep = 0; ///< stride * 4: values (bytes or floats) from one row to the next
+    float scaleX = 1.f, scaleY = 1.f;
+    float maxX = 0.f, maxY = 0.f; ///< width - 1, height - 1
+};
+
+/// A triangle's taps: offsets from the pixel's texture coordinate in level-0 texels, the levels they are taken
+/// from and each level's weight (its trilinear share over the tap count, and 1/255 for 8-bit texels).
+struct SpanSampler {
+    static constexpr int kMaxTaps = FootprintPlan::kMaxTaps * FootprintPlan::kMaxTaps;
+    int taps = 1;
+    alignas(16) float ox[kMaxTaps] = {};
+    alignas(16) float oy[kMaxTaps] = {};
+    int levels = 1;
+    SpanLevel level[2];
+    float weight[2] = {1.f, 0.f};
+    /// shadeSpan only: composite each colour over `background` (premultiplied): c + (1 - c.a) background.
+    bool over = false;
+    alignas(16) float background[4] = {0, 0, 0, 0};
+};
+
+/// out[4 i .. 4 i + 3] = the filtered colour at texture coordinate (u[i], v[i]) (level-0 texels), i < n.
+using ShadeFn = void (*)(const SpanSampler& s, const float* u, const float* v, int n, float* out);
+
+/// A triangle's three edge functions E(x, y) = (a x + b y) + c, evaluated in that order (raster.cpp's Edge), so
+/// that two triangles sharing an edge get exactly opposite values at every sample point. An edge that is not
+/// `perSample` is evaluated at the pixel centre for every sample (the neighbour across it does the same).
+struct TriangleEdges {
+    double a[3], b[3], c[3];
+    bool perSample[3] = {true, true, true};
+};
+
+/// masks[x - x0] for x in [x0, x1]: bit k set when sample k of pixel x on row y, the point (x + sampleX[k],
+/// y + sampleY[k]) (or the pixel centre, for an edge that is not per-sample), has all three edge values >= 0.
+/// `samples` is 1 or 4.
+using CoverRowFn = void (*)(const TriangleEdges& e, const double* sampleX, const double* sampleY, int samples, int y,
+                            int x0, int x1, std::uint8_t* masks);
+
+void coverRowBaseline(const TriangleEdges& e, const double* sampleX, const double* sampleY, int samples, int y, int x0,
+                      int x1, std::uint8_t* masks);
+void coverRowAvx2(const TriangleEdges& e, const double* sampleX, const double* sampleY, int samples, int y, int x0,
+                  int x1, std::uint8_t* masks);
+CoverRowFn coverRowFunction();
+
+void shadeBaseline(const SpanSampler& s, const float* u, const float* v, int n, float* out);
+void shadeAvx2(const SpanSampler& s, const float* u, const float* v, int n, float* out);
+
+/// out[4 i .. 4 i + 3] = the filtered colour at (u0 + i du, v0 + i dv), i < n, composited if s.over says so: a run
+/// of pixels along a row, written straight into the layer.
+using ShadeSpanFn = void (*)(const SpanSampler& s, double u0, double v0, double du, double dv, int n, float* out);
+void shadeSpanBaseline(const SpanSampler& s, double u0, double v0, double du, double dv, int n, float* out);
+void shadeSpanAvx2(const SpanSampler& s, double u0, double v0, double du, double dv, int n, float* out);
+
+/// The best of the two for this CPU.
+ShadeFn shadeFunction();
+ShadeSpanFn shadeSpanFunction();
+
+} // namespace simplicia::detail

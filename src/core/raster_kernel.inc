@@ -1,0 +1,287 @@
+// The rasteriser's inner loops, included by raster_kernel_baseline.cpp and raster_kernel_avx2.cpp (built with
+// -mavx2), which define SIMPLICIA_SHADE, SIMPLICIA_SHADE_SPAN and SIMPLICIA_COVER_ROW to the functions' names. Coverage: the edge
+// functions at each sample point, in double and in raster.cpp's order of operations (exact, so no sample falls
+// through the crack between two triangles). Filtering: The arithmetic is sampleLevel's in float: clamp
+// the tap to [0, w - 1] x [0, h - 1] of its level, split it into texel and fraction, interpolate the 2 x 2 texels
+// (the padding column and row make clamp-to-edge free). No FMA: the results do not depend on the CPU's extensions
+// beyond the order of two interpolations.
+#include "core/raster_kernel.h"
+
+#include <immintrin.h>
+
+#include <cstring>
+
+namespace simplicia::detail {
+
+namespace {
+
+// One bilinear tap at (fx, fy), already clamped and in this level's texel units (texel centres at integers).
+template <bool kEight>
+inline __m128 tap(const SpanLevel& L, int x0, int y0, float tx, float ty)
+{
+    const std::size_t index = static_cast<std::size_t>(y0) * L.rowStep + static_cast<std::size_t>(x0) * 4;
+#if defined(__AVX2__)
+    // [t00 | t10] and [t01 | t11] in one register each: interpolate down, then across.
+    __m256 r0, r1;
+    if constexpr (kEight) {
+        const std::uint8_t* p = L.texels8 + index;
+        r0 = _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p))));
+        r1 = _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p + L.rowStep))));
+    } else {
+        const float* p = L.texelsF + index;
+        r0 = _mm256_loadu_ps(p);
+        r1 = _mm256_loadu_ps(p + L.rowStep);
+    }
+    const __m256 c = _mm256_add_ps(r0, _mm256_mul_ps(_mm256_sub_ps(r1, r0), _mm256_set1_ps(ty)));
+    const __m128 left = _mm256_castps256_ps128(c);
+    const __m128 right = _mm256_extractf128_ps(c, 1);
+    return _mm_add_ps(left, _mm_mul_ps(_mm_sub_ps(right, left), _mm_set1_ps(tx)));
+#else
+    __m128 t00, t10, t01, t11;
+    if constexpr (kEight) {
+        const std::uint8_t* p = L.texels8 + index;
+        const __m128i zero = _mm_setzero_si128();
+        const __m128i a = _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)), zero);
+        const __m128i b = _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p + L.rowStep)), zero);
+        t00 = _mm_cvtepi32_ps(_mm_unpacklo_epi16(a, zero));
+        t10 = _mm_cvtepi32_ps(_mm_unpackhi_epi16(a, zero));
+        t01 = _mm_cvtepi32_ps(_mm_unpacklo_epi16(b, zero));
+        t11 = _mm_cvtepi32_ps(_mm_unpackhi_epi16(b, zero));
+    } else {
+        const float* p = L.texelsF + index;
+        t00 = _mm_loadu_ps(p);
+        t10 = _mm_loadu_ps(p + 4);
+        t01 = _mm_loadu_ps(p + L.rowStep);
+        t11 = _mm_loadu_ps(p + L.rowStep + 4);
+    }
+    const __m128 vy = _mm_set1_ps(ty);
+    const __m128 left = _mm_add_ps(t00, _mm_mul_ps(_mm_sub_ps(t01, t00), vy));
+    const __m128 right = _mm_add_ps(t10, _mm_mul_ps(_mm_sub_ps(t11, t10), vy));
+    return _mm_add_ps(left, _mm_mul_ps(_mm_sub_ps(right, left), _mm_set1_ps(tx)));
+#endif
+}
+
+// The sum of the sampler's taps around (u, v) on one level.
+template <bool kEight>
+inline __m128 level(const SpanSampler& s, const SpanLevel& L, float u, float v)
+{
+    __m128 sum = _mm_setzero_ps();
+    const __m128 vu = _mm_set1_ps(u), vv = _mm_set1_ps(v);
+    const __m128 sx = _mm_set1_ps(L.scaleX), sy = _mm_set1_ps(L.scaleY), half = _mm_set1_ps(0.5f);
+    const __m128 maxX = _mm_set1_ps(L.maxX), maxY = _mm_set1_ps(L.maxY), zero = _mm_setzero_ps();
+    alignas(16) int xi[4], yi[4];
+    alignas(16) float txs[4], tys[4];
+    for (int k = 0; k < s.taps; k += 4) {
+        // Four taps' coordinates at once: clamp (max first, so that NaN goes to 0), split.
+        __m128 fx = _mm_sub_ps(_mm_mul_ps(_mm_add_ps(vu, _mm_load_ps(s.ox + k)), sx), half);
+        __m128 fy = _mm_sub_ps(_mm_mul_ps(_mm_add_ps(vv, _mm_load_ps(s.oy + k)), sy), half);
+        fx = _mm_min_ps(_mm_max_ps(fx, zero), maxX);
+        fy = _mm_min_ps(_mm_max_ps(fy, zero), maxY);
+        const __m128i ix = _mm_cvttps_epi32(fx), iy = _mm_cvttps_epi32(fy);
+        _mm_store_si128(reinterpret_cast<__m128i*>(xi), ix);
+        _mm_store_si128(reinterpret_cast<__m128i*>(yi), iy);
+        _mm_store_ps(txs, _mm_sub_ps(fx, _mm_cvtepi32_ps(ix)));
+        _mm_store_ps(tys, _mm_sub_ps(fy, _mm_cvtepi32_ps(iy)));
+        const int count = s.taps - k < 4 ? s.taps - k : 4;
+        for (int j = 0; j < count; ++j) {
+            sum = _mm_add_ps(sum, tap<kEight>(L, xi[j], yi[j], txs[j], tys[j]));
+        }
+    }
+    return sum;
+}
+
+#if defined(__AVX2__)
+// 8-bit texels in fixed point (the AVX2 build has SSSE3's byte multiply-add): each tap's fractions become weights
+// out of 127 across (bytes) and 2048 down (16-bit words), the texels are multiplied and summed in integers (16
+// taps of 255 * 127 * 2048 stay below 2^31), and the level's sum comes back as a float scaled by 1 / (127 * 2048).
+// So a tap moves by at most 1/254 texel across (GPUs use 1/256) and 1/4096 down.
+inline __m128i tap8(const std::uint8_t* p, std::size_t rowStep, __m128i wx, __m128i wy)
+{
+    const __m128i r0 = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(p));           // t00 t10
+    const __m128i r1 = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(p + rowStep)); // t01 t11
+    // Channels side by side: r00 r10 g00 g10 b00 b10 a00 a10 | r01 r11 ...; then across (x 127).
+    const __m128i across =
+        _mm_maddubs_epi16(_mm_shuffle_epi8(_mm_unpacklo_epi64(r0, r1),
+                                           _mm_setr_epi8(0, 4, 1, 5, 2, 6, 3, 7, 8, 12, 9, 13, 10, 14, 11, 15)),
+                          wx);
+    // Top and bottom of each channel side by side, then down (x 2048).
+    const __m128i pairs = _mm_shuffle_epi8(across, _mm_setr_epi8(0, 1, 8, 9, 2, 3, 10, 11, 4, 5, 12, 13, 6, 7, 14, 15));
+    return _mm_madd_epi16(pairs, wy);
+}
+
+inline __m128 level8(const SpanSampler& s, const SpanLevel& L, float u, float v)
+{
+    __m128i sum = _mm_setzero_si128();
+    const __m128 vu = _mm_set1_ps(u), vv = _mm_set1_ps(v);
+    const __m128 sx = _mm_set1_ps(L.scaleX), sy = _mm_set1_ps(L.scaleY), half = _mm_set1_ps(0.5f);
+    const __m128 maxX = _mm_set1_ps(L.maxX), maxY = _mm_set1_ps(L.maxY), zero = _mm_setzero_ps();
+    const __m128 k127 = _mm_set1_ps(127.0f), k2048 = _mm_set1_ps(2048.0f);
+    const __m128i row = _mm_set1_epi32(static_cast<int>(L.rowStep));
+    const __m128i w127 = _mm_set1_epi32(127), w2048 = _mm_set1_epi32(2048);
+    alignas(16) std::uint32_t index[4], wx[4], wy[4];
+    for (int k = 0; k < s.taps; k += 4) {
+        __m128 fx = _mm_sub_ps(_mm_mul_ps(_mm_add_ps(vu, _mm_load_ps(s.ox + k)), sx), half);
+        __m128 fy = _mm_sub_ps(_mm_mul_ps(_mm_add_ps(vv, _mm_load_ps(s.oy + k)), sy), half);
+        fx = _mm_min_ps(_mm_max_ps(fx, zero), maxX);
+        fy = _mm_min_ps(_mm_max_ps(fy, zero), maxY);
+        const __m128i ix = _mm_cvttps_epi32(fx), iy = _mm_cvttps_epi32(fy);
+        const __m128i tx = _mm_cvtps_epi32(_mm_mul_ps(_mm_sub_ps(fx, _mm_cvtepi32_ps(ix)), k127));
+        const __m128i ty = _mm_cvtps_epi32(_mm_mul_ps(_mm_sub_ps(fy, _mm_cvtepi32_ps(iy)), k2048));
+        _mm_store_si128(reinterpret_cast<__m128i*>(index),
+                        _mm_add_epi32(_mm_mullo_epi32(iy, row), _mm_slli_epi32(ix, 2)));
+        // (127 - t, t) as two bytes across, (2048 - t, t) as two 16-bit words down.
+        _mm_store_si128(reinterpret_cast<__m128i*>(wx), _mm_or_si128(_mm_slli_epi32(tx, 8), _mm_sub_epi32(w127, tx)));
+        _mm_store_si128(reinterpret_cast<__m128i*>(wy), _mm_or_si128(_mm_slli_epi32(ty, 16), _mm_sub_epi32(w2048, ty)));
+        const int count = s.taps - k < 4 ? s.taps - k : 4;
+        for (int j = 0; j < count; ++j) {
+            sum = _mm_add_epi32(sum, tap8(L.texels8 + index[j], L.rowStep, _mm_set1_epi16(static_cast<short>(wx[j])),
+                                          _mm_set1_epi32(static_cast<int>(wy[j]))));
+        }
+    }
+    return _mm_mul_ps(_mm_cvtepi32_ps(sum), _mm_set1_ps(1.0f / (127.0f * 2048.0f)));
+}
+#endif
+
+template <bool kEight>
+inline __m128 levelSum(const SpanSampler& s, const SpanLevel& L, float u, float v)
+{
+#if defined(__AVX2__)
+    if constexpr (kEight) {
+        return level8(s, L, u, v);
+    }
+#endif
+    return level<kEight>(s, L, u, v);
+}
+
+template <bool kEight>
+void shade(const SpanSampler& s, const float* u, const float* v, int n, float* out)
+{
+    const __m128 w0 = _mm_set1_ps(s.weight[0]);
+    if (s.levels == 1) {
+        for (int i = 0; i < n; ++i) {
+            _mm_storeu_ps(out + 4 * i, _mm_mul_ps(levelSum<kEight>(s, s.level[0], u[i], v[i]), w0));
+        }
+        return;
+    }
+    const __m128 w1 = _mm_set1_ps(s.weight[1]);
+    for (int i = 0; i < n; ++i) {
+        const __m128 a = _mm_mul_ps(levelSum<kEight>(s, s.level[0], u[i], v[i]), w0);
+        const __m128 b = _mm_mul_ps(levelSum<kEight>(s, s.level[1], u[i], v[i]), w1);
+        _mm_storeu_ps(out + 4 * i, _mm_add_ps(a, b));
+    }
+}
+
+template <bool kEight>
+void shadeRun(const SpanSampler& s, double u0, double v0, double du, double dv, int n, float* out)
+{
+    const __m128 w0 = _mm_set1_ps(s.weight[0]), w1 = _mm_set1_ps(s.weight[1]);
+    const __m128 bg = _mm_load_ps(s.background), one = _mm_set1_ps(1.0f);
+    for (int i = 0; i < n; ++i) {
+        const float u = static_cast<float>(u0 + i * du), v = static_cast<float>(v0 + i * dv);
+        __m128 c = _mm_mul_ps(levelSum<kEight>(s, s.level[0], u, v), w0);
+        if (s.levels == 2) {
+            c = _mm_add_ps(c, _mm_mul_ps(levelSum<kEight>(s, s.level[1], u, v), w1));
+        }
+        if (s.over) {
+            c = _mm_add_ps(c, _mm_mul_ps(_mm_sub_ps(one, _mm_shuffle_ps(c, c, _MM_SHUFFLE(3, 3, 3, 3))), bg));
+        }
+        _mm_storeu_ps(out + 4 * i, c);
+    }
+}
+
+} // namespace
+
+void SIMPLICIA_SHADE_SPAN(const SpanSampler& s, double u0, double v0, double du, double dv, int n, float* out)
+{
+    if (s.level[0].texels8 != nullptr) {
+        shadeRun<true>(s, u0, v0, du, dv, n, out);
+    } else {
+        shadeRun<false>(s, u0, v0, du, dv, n, out);
+    }
+}
+
+void SIMPLICIA_COVER_ROW(const TriangleEdges& e, const double* sampleX, const double* sampleY, int samples, int y,
+                         int x0, int x1, std::uint8_t* masks)
+{
+    int from = x0; // the pixels the vector loops have not done
+#if defined(__AVX2__)
+    if (samples == 4) {
+        const __m256d centre = _mm256_set1_pd(0.5);
+        const __m256d sx = _mm256_loadu_pd(sampleX), sy = _mm256_loadu_pd(sampleY);
+        const __m256d row = _mm256_set1_pd(static_cast<double>(y));
+        __m256d ox[3], by[3], a[3], c[3];
+        for (int j = 0; j < 3; ++j) {
+            ox[j] = e.perSample[j] ? sx : centre;
+            by[j] = _mm256_mul_pd(_mm256_set1_pd(e.b[j]), _mm256_add_pd(row, e.perSample[j] ? sy : centre));
+            a[j] = _mm256_set1_pd(e.a[j]);
+            c[j] = _mm256_set1_pd(e.c[j]);
+        }
+        const __m256d zero = _mm256_setzero_pd();
+        for (int x = x0; x <= x1; ++x) {
+            const __m256d px = _mm256_set1_pd(static_cast<double>(x));
+            __m256d m =
+                _mm256_cmp_pd(_mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(a[0], _mm256_add_pd(px, ox[0])), by[0]), c[0]),
+                              zero, _CMP_GE_OQ);
+            m = _mm256_and_pd(
+                m,
+                _mm256_cmp_pd(_mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(a[1], _mm256_add_pd(px, ox[1])), by[1]), c[1]),
+                              zero, _CMP_GE_OQ));
+            m = _mm256_and_pd(
+                m,
+                _mm256_cmp_pd(_mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(a[2], _mm256_add_pd(px, ox[2])), by[2]), c[2]),
+                              zero, _CMP_GE_OQ));
+            masks[x - x0] = static_cast<std::uint8_t>(_mm256_movemask_pd(m));
+        }
+        return;
+    }
+    if (samples == 1) { // the centre of four pixels at a time
+        const double py = static_cast<double>(y) + sampleY[0];
+        const __m256d by0 = _mm256_set1_pd(e.b[0] * py), by1 = _mm256_set1_pd(e.b[1] * py),
+                      by2 = _mm256_set1_pd(e.b[2] * py);
+        const __m256d a0 = _mm256_set1_pd(e.a[0]), a1 = _mm256_set1_pd(e.a[1]), a2 = _mm256_set1_pd(e.a[2]);
+        const __m256d c0 = _mm256_set1_pd(e.c[0]), c1 = _mm256_set1_pd(e.c[1]), c2 = _mm256_set1_pd(e.c[2]);
+        const __m256d zero = _mm256_setzero_pd(), ox = _mm256_set1_pd(sampleX[0]);
+        const __m256d step = _mm256_setr_pd(0.0, 1.0, 2.0, 3.0);
+        int x = x0;
+        for (; x + 3 <= x1; x += 4) {
+            const __m256d px = _mm256_add_pd(_mm256_add_pd(_mm256_set1_pd(static_cast<double>(x)), step), ox);
+            __m256d m = _mm256_cmp_pd(_mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(a0, px), by0), c0), zero, _CMP_GE_OQ);
+            m = _mm256_and_pd(m, _mm256_cmp_pd(_mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(a1, px), by1), c1), zero,
+                                               _CMP_GE_OQ));
+            m = _mm256_and_pd(m, _mm256_cmp_pd(_mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(a2, px), by2), c2), zero,
+                                               _CMP_GE_OQ));
+            // Four pixels' masks (0 or 1) as four bytes in one store.
+            static constexpr std::uint32_t kSpread[16] = {0x00000000, 0x00000001, 0x00000100, 0x00000101,
+                                                          0x00010000, 0x00010001, 0x00010100, 0x00010101,
+                                                          0x01000000, 0x01000001, 0x01000100, 0x01000101,
+                                                          0x01010000, 0x01010001, 0x01010100, 0x01010101};
+            std::memcpy(masks + (x - x0), &kSpread[_mm256_movemask_pd(m)], sizeof(std::uint32_t));
+        }
+        from = x; // the rest below
+    }
+#endif
+    for (int x = from; x <= x1; ++x) {
+        unsigned bits = 0;
+        for (int k = 0; k < samples; ++k) {
+            bool inside = true;
+            for (int j = 0; j < 3; ++j) {
+                const double px = static_cast<double>(x) + (e.perSample[j] ? sampleX[k] : 0.5);
+                const double py = static_cast<double>(y) + (e.perSample[j] ? sampleY[k] : 0.5);
+                inside = inside && e.a[j] * px + e.b[j] * py + e.c[j] >= 0.0;
+            }
+            bits |= inside ? (1u << k) : 0u;
+        }
+        masks[x - x0] = static_cast<std::uint8_t>(bits);
+    }
+}
+
+void SIMPLICIA_SHADE(const SpanSampler& s, const float* u, const float* v, int n, float* out)
+{
+    if (s.level[0].texels8 != nullptr) {
+        shade<true>(s, u, v, n, out);
+    } else {
+        shade<false>(s, u, v, n, out);
+    }
+}
+
+} // namespace simplicia::detail
