@@ -5,6 +5,10 @@
 #include "core/forward_grid.h"
 #include "core/frame.h"
 #include "core/raster.h"
+#include "core/texture.h"
+
+#include <algorithm>
+#include <limits>
 
 #include <cmath>
 #include <string>
@@ -149,6 +153,81 @@ inline Image supersampledReference(const ForwardGrid& grid, const Image& texture
         }
     }
     return out;
+}
+
+/// Which pixels the footprint filter filters: 1 where the pixel centre lies in a moved triangle whose footprint
+/// exceeds a texel along one of the image's axes (extent > FootprintPlan::kExact: the warp minifies or turns there),
+/// 0 where it fits within a texel (one exact tap) or nothing covers the pixel. The last triangle in index order
+/// that holds the centre decides, as the rasterisers draw.
+inline std::vector<std::uint8_t> filteredMask(const ForwardGrid& grid, int width, int height)
+{
+    std::vector<std::uint8_t> mask(static_cast<std::size_t>(width) * static_cast<std::size_t>(height), 0);
+    for (std::size_t t = 0; t < grid.triangleCount(); ++t) {
+        const std::uint32_t i0 = grid.indices[3 * t], i1 = grid.indices[3 * t + 1], i2 = grid.indices[3 * t + 2];
+        const Vec2 p0 = grid.moved[i0], p1 = grid.moved[i1], p2 = grid.moved[i2];
+        const Vec2 e1 = p1 - p0, e2 = p2 - p0, f1 = grid.uv[i1] - grid.uv[i0], f2 = grid.uv[i2] - grid.uv[i0];
+        const double det = e1.x * e2.y - e1.y * e2.x;
+        if (std::abs(det) < 1e-12) {
+            continue;
+        }
+        // d(uv)/dx and d(uv)/dy of the affine map that carries the moved triangle onto its texels.
+        const Vec2 a = (f1 * e2.y - f2 * e1.y) / det, b = (f2 * e1.x - f1 * e2.x) / det;
+        const double extent = std::max(std::abs(a.x) + std::abs(b.x), std::abs(a.y) + std::abs(b.y));
+        const std::uint8_t value = extent > FootprintPlan::kExact ? 1 : 0;
+        const int x0 = std::max(0, static_cast<int>(std::floor(std::min({p0.x, p1.x, p2.x}))));
+        const int x1 = std::min(width - 1, static_cast<int>(std::ceil(std::max({p0.x, p1.x, p2.x}))));
+        const int y0 = std::max(0, static_cast<int>(std::floor(std::min({p0.y, p1.y, p2.y}))));
+        const int y1 = std::min(height - 1, static_cast<int>(std::ceil(std::max({p0.y, p1.y, p2.y}))));
+        const double sign = det > 0 ? 1.0 : -1.0;
+        const auto side = [&](Vec2 u, Vec2 v, Vec2 q) {
+            return sign * ((v.x - u.x) * (q.y - u.y) - (v.y - u.y) * (q.x - u.x));
+        };
+        for (int y = y0; y <= y1; ++y) {
+            for (int x = x0; x <= x1; ++x) {
+                const Vec2 q(x + 0.5, y + 0.5);
+                if (side(p0, p1, q) >= 0 && side(p1, p2, q) >= 0 && side(p2, p0, q) >= 0) {
+                    mask[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)] =
+                        value;
+                }
+            }
+        }
+    }
+    return mask;
+}
+
+/// PSNR of a against b over the pixels where mask equals `which` (all four channels); infinity when they are equal
+/// there, NaN when no pixel is selected.
+inline double maskedPsnr(const Image& a, const Image& b, const std::vector<std::uint8_t>& mask, std::uint8_t which)
+{
+    double se = 0.0;
+    std::size_t n = 0;
+    for (std::size_t p = 0; p < mask.size(); ++p) {
+        if (mask[p] != which) {
+            continue;
+        }
+        for (std::size_t c = 0; c < 4; ++c) {
+            const double d = static_cast<double>(a.rgba[4 * p + c]) - static_cast<double>(b.rgba[4 * p + c]);
+            se += d * d;
+        }
+        n += 4;
+    }
+    if (n == 0) {
+        return std::numeric_limits<double>::quiet_NaN();
+    }
+    if (se == 0.0) {
+        return std::numeric_limits<double>::infinity();
+    }
+    return 10.0 * std::log10(static_cast<double>(n) / se);
+}
+
+/// The fraction of the mask's pixels that are 1.
+inline double maskShare(const std::vector<std::uint8_t>& mask)
+{
+    std::size_t n = 0;
+    for (const std::uint8_t m : mask) {
+        n += m;
+    }
+    return mask.empty() ? 0.0 : static_cast<double>(n) / static_cast<double>(mask.size());
 }
 
 } // namespace simplicia::test

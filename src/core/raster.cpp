@@ -238,8 +238,8 @@ void planSampler(const MipTexture& texture, TextureFilter filter, Vec2 a, Vec2 b
         const double oy = kOffset[plan.ny][j];
         for (int i = 0; i < plan.nx; ++i, ++k) {
             const double ox = kOffset[plan.nx][i];
-            s.ox[k] = static_cast<float>(ox * a.x + oy * b.x);
-            s.oy[k] = static_cast<float>(ox * a.y + oy * b.y);
+            s.ox[k] = plan.spread * static_cast<float>(ox * a.x + oy * b.x);
+            s.oy[k] = plan.spread * static_cast<float>(ox * a.y + oy * b.y);
         }
     }
     s.levels = plan.blend > 0.0f ? 2 : 1;

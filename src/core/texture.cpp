@@ -281,6 +281,16 @@ FootprintPlan planFootprint(Vec2 a, Vec2 b, int levelCount)
     if (!std::isfinite(la) || !std::isfinite(lb)) {
         return plan;
     }
+    // The footprint's extent along the image's axes: where it fits within a texel (identity, magnification, a turn
+    // by a multiple of 90 degrees) one tap at the preimage is exact; from there to kFullSpread the taps spread out
+    // from the preimage to the whole footprint, so the picture changes continuously with the warp.
+    const float extent = std::max(std::abs(static_cast<float>(a.x)) + std::abs(static_cast<float>(b.x)),
+                                  std::abs(static_cast<float>(a.y)) + std::abs(static_cast<float>(b.y)));
+    if (!(extent > FootprintPlan::kExact)) {
+        return plan; // one tap of level 0
+    }
+    plan.spread =
+        std::min(1.0f, (extent - FootprintPlan::kExact) / (FootprintPlan::kFullSpread - FootprintPlan::kExact));
     const float cell = std::max(std::max(FootprintPlan::kMinCell, std::max(la, lb) * (1.0f / FootprintPlan::kMaxTaps)),
                                 std::min(la, lb) * 0.5f);
     // ceil without libm: la / cell is in [0, kMaxTaps] (+ rounding).
@@ -343,7 +353,7 @@ void sampleFootprint(const MipTexture& texture, const FootprintPlan& plan, Vec2 
         const double oy = (j + 0.5) / plan.ny - 0.5;
         for (int i = 0; i < plan.nx; ++i) {
             const double ox = (i + 0.5) / plan.nx - 0.5;
-            const Vec2 p = uv + ox * a + oy * b;
+            const Vec2 p = uv + static_cast<double>(plan.spread) * (ox * a + oy * b);
             for (int l = 0; l < levels; ++l) {
                 float c[4];
                 sampleLevel(texture, plan.level + l, static_cast<float>(p.x), static_cast<float>(p.y), c);

@@ -16,11 +16,12 @@ enum class TextureFilter {
     /// One bilinear tap of the full-resolution image at the pixel centre (GL_LINEAR, GL_CLAMP_TO_EDGE): an identity
     /// warp reproduces the image exactly, but a squeezed region aliases.
     Bilinear,
-    /// The default: the average of the image over the parallelogram that the pixel's square covers in the image
-    /// (from the moved grid's Jacobian, constant over a triangle), taken with nx x ny bilinear taps spread over it
-    /// from the mip level that fits their spacing (trilinear between levels). This is what a render supersampled
-    /// at many samples a pixel and box-filtered down converges to; an identity warp shows the image averaged over
-    /// each pixel's square: weights 1/8, 3/4, 1/8 across each axis.
+    /// The default: where the warp minifies, the average of the image over the parallelogram that the pixel's
+    /// square covers in the image (from the moved grid's Jacobian, constant over a triangle), taken with nx x ny
+    /// bilinear taps spread over it from the mip level that fits their spacing (trilinear between levels): what a
+    /// render supersampled at many samples a pixel and box-filtered down converges to there. Where the pixel's
+    /// square fits within a texel (identity, magnification) it is one bilinear tap, as Bilinear: an identity warp
+    /// reproduces the image exactly. In between the taps open out continuously (planFootprint).
     Footprint,
 };
 
@@ -77,20 +78,32 @@ private:
 };
 
 /// The footprint filter's plan for one triangle, from the Jacobian of its texture coordinate: a = d(uv)/dx and
-/// b = d(uv)/dy in level-0 texels per canvas pixel. With la = |a|, lb = |b|:
+/// b = d(uv)/dy in level-0 texels per canvas pixel. First the footprint's extent along the image's axes,
+///     e = max(|a.x| + |b.x|, |a.y| + |b.y|):
+/// where e <= kExact the pixel's square fits within a texel (an identity warp, a magnification, a turn by a
+/// multiple of 90 degrees) and the plan is one bilinear tap of level 0 at the preimage, exactly the unfiltered
+/// picture (an identity warp reproduces the image). Above it, with la = |a|, lb = |b|:
 ///     cell = max(kMinCell, max(la, lb) / kMaxTaps, min(la, lb) / 2),
 ///     nx = clamp(ceil(la / cell), 1, kMaxTaps),  ny = clamp(ceil(lb / cell), 1, kMaxTaps),
-///     lod = log2(max(la / nx, lb / ny)), clamped to [0, levels - 1].
-/// So an unscaled region takes 2 x 2 taps of level 0, a magnified one (la, lb <= 0.7) one tap, a squeezed one up
-/// to 4 taps along the squeezed axis, and a minified one 2 x 2 taps of a smaller level, trilinear when lod is
-/// fractional. The same arithmetic runs in shaders/grid.frag.
+///     lod = log2(max(la / nx, lb / ny)), clamped to [0, levels - 1],
+///     spread = min(1, (e - kExact) / (kFullSpread - kExact)),
+/// and the taps sit at spread times their place over the footprint: they open out from the preimage as the warp
+/// starts to minify, so the picture changes continuously (no seam where one triangle is just inside a texel and its
+/// neighbour just outside), and cover the whole footprint from e = kFullSpread on. So an unscaled region or a
+/// magnified one takes one tap, a region turned by 35 degrees (e = 1.39) 2 x 2 taps over its whole footprint, a
+/// squeezed one up to 4 taps along the squeezed axis, and a minified one 2 x 2 taps of a smaller level, trilinear
+/// when lod is fractional. The same arithmetic runs in shaders/grid.frag.
 struct FootprintPlan {
     static constexpr float kMinCell = 0.7f; ///< texels between taps below which one tap fewer is enough
     static constexpr int kMaxTaps = 4;      ///< taps along one axis at most
+    /// Extent (texels) up to which one tap is exact; above 1 by far more than float rounding of an identity.
+    static constexpr float kExact = 1.0f + 1.0f / 1024.0f;
+    static constexpr float kFullSpread = 1.125f; ///< extent (texels) from which the taps cover the whole footprint
     int nx = 1;
     int ny = 1;
-    int level = 0;     ///< the finer mip level sampled
-    float blend = 0.f; ///< weight of level + 1 (trilinear); 0 samples `level` alone
+    int level = 0;      ///< the finer mip level sampled
+    float blend = 0.f;  ///< weight of level + 1 (trilinear); 0 samples `level` alone
+    float spread = 0.f; ///< how far the taps sit out towards the footprint's edges (0: all at the preimage)
 };
 FootprintPlan planFootprint(Vec2 a, Vec2 b, int levelCount);
 
@@ -99,7 +112,7 @@ FootprintPlan planFootprint(Vec2 a, Vec2 b, int levelCount);
 void sampleLevel(const MipTexture& texture, int l, float x, float y, float* out);
 
 /// The footprint filter at uv (level-0 texels) for a pixel whose Jacobian is (a, b) (see planFootprint): the mean
-/// of the plan's taps at uv + ((i + 0.5) / nx - 0.5) a + ((j + 0.5) / ny - 0.5) b. The reference the rasteriser's
+/// of the plan's taps at uv + spread (((i + 0.5) / nx - 0.5) a + ((j + 0.5) / ny - 0.5) b). The reference the rasteriser's
 /// inner loops are tested against.
 void sampleFootprint(const MipTexture& texture, const FootprintPlan& plan, Vec2 uv, Vec2 a, Vec2 b, float* out);
 

@@ -24,12 +24,6 @@ psnr() {
 # at_least VALUE MIN: VALUE >= MIN as decimals.
 at_least() { awk -v v="$1" -v m="$2" 'BEGIN { exit !(v + 0 >= m + 0) }'; }
 
-# An identity warp shows the photo as the default (footprint) filter does: each pixel its square averaged, weights
-# 1/8, 3/4, 1/8 across each axis (docs/math.md); 36.6 dB from the photo itself, so the renders are compared with this.
-hopperBoxed="$work/hopper_boxed.png"
-convert "$hopper" -virtual-pixel edge -morphology Convolve \
-    '3x3: 0.015625,0.09375,0.015625 0.09375,0.5625,0.09375 0.015625,0.09375,0.015625' "$hopperBoxed"
-
 model=${SIMPLICIA_DLIB_MODEL:-/usr/share/dlib/shape_predictor_68_face_landmarks.dat}
 if [ ! -f "$model" ]; then
     fail "the dlib model $model is missing: install libdlib-data (bash scripts/setup.sh)"
@@ -58,8 +52,8 @@ PY
     "$bin" info "$work/hopper.simplicia.json" >"$work/info.txt" 2>&1 && grep -q "folds     0 of" "$work/info.txt" \
         && pass || fail "landmarks: info: $(cat "$work/info.txt")"
     "$bin" render "$work/hopper.simplicia.json" -o "$work/hopper_still.png" --backend cpu -q \
-        && at_least "$(psnr "$work/hopper_still.png" "$hopperBoxed")" 40 && pass \
-        || fail "landmarks: the project does not render the photo unchanged (PSNR $(psnr "$work/hopper_still.png" "$hopperBoxed") dB)"
+        && at_least "$(psnr "$work/hopper_still.png" "$hopper")" 40 && pass \
+        || fail "landmarks: the project does not render the photo unchanged (PSNR $(psnr "$work/hopper_still.png" "$hopper") dB)"
 else
     fail "landmarks exited non-zero: $(cat "$work/lm.err")"
 fi
@@ -120,7 +114,7 @@ mkdir -p "$work/morph"
 if "$bin" morph "$hopper" "$collins" -o "$work/morph/frame_%02d.png" --duration 1 --fps 12 \
     --save "$work/morph.simplicia.json" -q 2>"$work/morph.err"; then
     [ "$(ls "$work/morph" | wc -l)" -eq 13 ] && pass || fail "morph: $(ls "$work/morph" | wc -l) frames, expected 13"
-    p0=$(psnr "$work/morph/frame_00.png" "$hopperBoxed")
+    p0=$(psnr "$work/morph/frame_00.png" "$hopper")
     at_least "$p0" 40 && pass || fail "morph: first frame vs the first photo: PSNR $p0 dB < 40"
     # The second photo alone, placed as the morph placed it, with no features: the reference for the last frame.
     python3 - "$work/morph.simplicia.json" "$work/placed_b.simplicia.json" <<'PY'
@@ -145,7 +139,7 @@ if "$bin" morph "$hopper" "$collins" -o "$work/morph.mp4" --duration 1 --fps 12 
     ffmpeg -loglevel error -y -i "$work/morph.mp4" "$work/mp4/%02d.png"
     n=$(ls "$work/mp4" | wc -l)
     [ "$n" -eq 13 ] && pass || fail "morph.mp4: $n frames, expected 13"
-    q0=$(psnr "$work/mp4/01.png" "$hopperBoxed")
+    q0=$(psnr "$work/mp4/01.png" "$hopper")
     q1=$(psnr "$work/mp4/13.png" "$work/placed_b.png")
     at_least "$q0" 30 && at_least "$q1" 30 && pass || fail "morph.mp4: first $q0 dB, last $q1 dB (< 30)"
 else

@@ -44,16 +44,28 @@ Rendered renderScene(const test::FilterScene& s, const RasterOptions& options)
 
 } // namespace
 
+// Where the warp minifies (or turns) the footprint filter is measured against the supersampled truth; where the
+// pixel's square fits within a texel it is one exact tap, so it is measured against one bilinear tap a pixel (the
+// picture before any filtering). Over the whole canvas the box-filtered truth also blurs the unwarped squares (an
+// identity warp's truth is each pixel's square averaged, 25 dB from the image on these boards), so that figure is
+// printed, not asserted.
 TEST(Filter, CheckerboardScenesAreCloseToTheSupersampledTruth)
 {
     for (const test::FilterScene& s : test::filterScenes()) {
         const Rendered filtered = renderScene(s, RasterOptions{});
         const Rendered plain = renderScene(s, RasterOptions{TextureFilter::Bilinear, 1});
-        const double p = test::psnr(filtered.cpu, filtered.reference);
-        std::printf("[ filter   ] %-9s footprint + 4 samples %6.2f dB, one bilinear tap %6.2f dB (%lld triangles)\n",
-                    s.name.c_str(), p, test::psnr(plain.cpu, plain.reference),
-                    static_cast<long long>(filtered.triangles));
-        EXPECT_GE(p, 36.0) << s.name;
+        WarpCache cache;
+        const ForwardGrid& grid = cache.grid(s.project, s.images, frameLayers(s.project, 0.0)[0]);
+        const std::vector<std::uint8_t> mask = test::filteredMask(grid, s.images.canvas.width, s.images.canvas.height);
+        const double minified = test::maskedPsnr(filtered.cpu, filtered.reference, mask, 1);
+        const double exact = test::maskedPsnr(filtered.cpu, plain.cpu, mask, 0);
+        std::printf("[ filter   ] %-9s filtered %4.1f%% of the canvas: %6.2f dB vs truth there (one tap %6.2f dB); "
+                    "elsewhere %6.2f dB vs one tap; whole canvas %6.2f dB vs truth (one tap %6.2f dB)\n",
+                    s.name.c_str(), 100.0 * test::maskShare(mask), minified,
+                    test::maskedPsnr(plain.cpu, plain.reference, mask, 1), exact,
+                    test::psnr(filtered.cpu, filtered.reference), test::psnr(plain.cpu, plain.reference));
+        EXPECT_GE(minified, 36.0) << s.name;
+        EXPECT_GE(exact, 50.0) << s.name;
         if (const char* keep = std::getenv("SIMPLICIA_TEST_KEEP_IMAGES"); keep && std::string(keep) == "1") {
             const std::string dir = SIMPLICIA_TEST_OUTPUT_DIR;
             (void)writeImage(dir + "/filter_" + s.name + ".footprint.png", filtered.cpu);
@@ -173,4 +185,59 @@ TEST(Filter, RasteriserMatchesAPlainPerSampleReference)
                     mips.eightBit() ? "8-bit" : "float", worst, partial);
     }
     EXPECT_GT(countFoldedTriangles(g), 10);
+}
+
+// Where the pixel's square fits within a texel (identity, magnification, a quarter turn) the footprint filter is one
+// bilinear tap at the preimage; past that its taps open out continuously, so a warp that goes from not minifying to
+// minifying shows no seam.
+TEST(Filter, FootprintIsOneTapWithinATexelAndOpensOutContinuously)
+{
+    const Image image = test::random8BitImage(32, 32, 9);
+    const MipTexture mips(image);
+    const Vec2 uv(13.5, 17.5); // a texel centre: one tap there is the texel itself
+    float one[4];
+    sampleLevel(mips, 0, static_cast<float>(uv.x), static_cast<float>(uv.y), one);
+    for (const auto& [a, b] : {std::pair{Vec2(1, 0), Vec2(0, 1)}, std::pair{Vec2(0.3, 0), Vec2(0, 0.4)},
+                               std::pair{Vec2(0, -1), Vec2(1, 0)}, std::pair{Vec2(0.6, 0.3), Vec2(-0.3, 0.6)}}) {
+        const FootprintPlan plan = planFootprint(a, b, mips.levelCount());
+        EXPECT_EQ(plan.nx * plan.ny, 1);
+        float out[4];
+        sampleFootprint(mips, plan, uv, a, b, out);
+        for (int k = 0; k < 4; ++k) {
+            EXPECT_EQ(out[k], one[k]) << a.x << "," << a.y;
+        }
+    }
+    // A turn by 0 to 40 degrees with a scale of 1 to 1.2: the extent grows from 1 to 1.7 texels, through the span
+    // where the taps open out. Each step of 1/400 of that range must move the colour by a small part of what the
+    // full footprint at the start of the sweep (the identity's square averaged) differs from the one tap there.
+    float boxed[4];
+    const Vec2 ia(1, 0), ib(0, 1);
+    FootprintPlan full; // what the plan is just above kFullSpread, for a unit square: 2 x 2 taps of level 0
+    full.nx = 2;
+    full.ny = 2;
+    full.spread = 1.0f;
+    sampleFootprint(mips, full, uv, ia, ib, boxed);
+    double jump = 0.0;
+    for (int k = 0; k < 4; ++k) {
+        jump = std::max(jump, static_cast<double>(std::abs(boxed[k] - one[k])));
+    }
+    float last[4];
+    std::copy(one, one + 4, last);
+    double worst = 0.0;
+    for (int i = 1; i <= 400; ++i) {
+        const double f = i / 400.0, turn = f * 40.0 * M_PI / 180.0, scale = 1.0 + 0.2 * f;
+        const Vec2 a(scale * std::cos(turn), scale * std::sin(turn)),
+            b(-scale * std::sin(turn), scale * std::cos(turn));
+        const FootprintPlan plan = planFootprint(a, b, mips.levelCount());
+        float out[4];
+        sampleFootprint(mips, plan, uv, a, b, out);
+        for (int k = 0; k < 4; ++k) {
+            worst = std::max(worst, static_cast<double>(std::abs(out[k] - last[k])));
+            last[k] = out[k];
+        }
+    }
+    std::printf("[ filter   ] largest step of the colour over the sweep %.4f; one tap to the whole footprint %.4f\n",
+                worst, jump);
+    EXPECT_GT(jump, 0.05); // the two filters differ here, so a switch between them would show
+    EXPECT_LT(worst, jump / 10.0);
 }

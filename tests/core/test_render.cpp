@@ -97,45 +97,17 @@ TEST(Render, IdentityReproducesEightBitInputExactlyBothMappings)
     ProjectImages images{{*tex}, *p.canvas, {}};
     for (Mapping m : {Mapping::Forward, Mapping::Inverse}) {
         p.defaults.mapping = m;
-        // One bilinear tap a pixel (the footprint filter averages each pixel's square: see the next test).
-        const Image out = renderFrameCpu(p, images, 0.0, RasterOptions{TextureFilter::Bilinear, 1});
+        // The default filter (footprint, 4 coverage samples) and one bilinear tap a pixel: where the warp does not
+        // minify the footprint filter is one tap at the preimage, so both reproduce the image.
+        const Image out = renderFrameCpu(p, images, 0.0);
+        const Image plain = renderFrameCpu(p, images, 0.0, RasterOptions{TextureFilter::Bilinear, 1});
         int differing = 0;
         for (std::size_t i = 0; i < out.rgba.size(); ++i) {
             differing += to8(out.rgba[i]) != to8(tex->rgba[i]) ? 1 : 0;
+            differing += to8(plain.rgba[i]) != to8(tex->rgba[i]) ? 1 : 0;
         }
         EXPECT_EQ(differing, 0) << "mapping " << mappingName(m); // tolerance: exact at 8 bits
     }
-}
-
-// With the default footprint filter a pixel is the image averaged over its square: for an identity warp, each
-// texel's box convolved with the bilinear tent, i.e. weights 1/8, 3/4, 1/8 across each axis (clamped at the edges),
-// which is also what a supersampled render converges to.
-TEST(Render, IdentityUnderTheFootprintFilterIsThePixelsSquareAveraged)
-{
-    const Image tex = test::random8BitImage(64, 48, 5);
-    Project p = oneImageProject(tex.width, tex.height);
-    ProjectImages images{{tex}, *p.canvas, {}};
-    const Image out = renderFrameCpu(p, images, 0.0);
-    const float w[3] = {0.125f, 0.75f, 0.125f};
-    double worst = 0.0;
-    for (int y = 0; y < tex.height; ++y) {
-        for (int x = 0; x < tex.width; ++x) {
-            glm::vec4 e(0.0f);
-            for (int j = -1; j <= 1; ++j) {
-                for (int i = -1; i <= 1; ++i) {
-                    e += w[i + 1] * w[j + 1] *
-                         tex.at(std::clamp(x + i, 0, tex.width - 1), std::clamp(y + j, 0, tex.height - 1));
-                }
-            }
-            const glm::vec4 a = out.at(x, y);
-            for (int c = 0; c < 4; ++c) {
-                worst = std::max(worst, static_cast<double>(std::abs(a[c] - e[c])));
-            }
-        }
-    }
-    // tolerance: one step of 8 bits (the 8-bit texels are interpolated with weights in steps of 1/127: 0.6 of a
-    // step measured)
-    EXPECT_LT(worst, 1.0 / 255.0);
 }
 
 TEST(Render, PlacementMovesThePictureExactly)
@@ -144,7 +116,8 @@ TEST(Render, PlacementMovesThePictureExactly)
     Project p = oneImageProject(80, 70);
     p.images[0].placement = Placement{1.0, 0.0, Vec2(10, 5)};
     ProjectImages images{{tex}, *p.canvas, {}};
-    const RasterOptions exact{TextureFilter::Bilinear, 1}; // one bilinear tap a pixel
+    // The default filter: a translation and a magnifying turn never minify, so each pixel is one bilinear tap.
+    const RasterOptions exact{};
     const Image out = renderFrameCpu(p, images, 0.0, exact);
     for (int y = 0; y < tex.height; ++y) {
         for (int x = 0; x < tex.width; ++x) {

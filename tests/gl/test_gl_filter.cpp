@@ -18,7 +18,7 @@ using namespace simplicia;
 namespace {
 
 constexpr double kMinGlVsCpu = 40.0;     // dB, GL vs CPU with the defaults
-constexpr double kMinVsReference = 36.0; // dB, each against the 64-sample reference
+constexpr double kMinVsReference = 36.0; // dB, each against the 64-sample reference where the filter filters
 
 } // namespace
 
@@ -37,11 +37,18 @@ TEST(GlFilter, BothBackendsGiveOnePictureCloseToTheTruth)
         const Image cpu = renderFrameCpu(s.project, s.images, 0.0);
         auto gl = r.render(s.project, s.images, 0.0);
         ASSERT_TRUE(gl) << gl.error().message;
+        // The truth is measured where the footprint filter filters (the warp minifies or turns); where the pixel's
+        // square fits within a texel both draw one exact tap, against which the box-filtered truth is blurred
+        // (tests/core/test_filter.cpp), so the whole canvas's figure is printed, not asserted.
+        const std::vector<std::uint8_t> mask =
+            test::filteredMask(still.grid, s.images.canvas.width, s.images.canvas.height);
         const double both = test::psnr(*gl, cpu);
-        const double glTruth = test::psnr(*gl, reference);
-        const double cpuTruth = test::psnr(cpu, reference);
-        std::printf("[ filter   ] %-9s GL vs CPU %6.2f dB; against the truth: GL %6.2f dB, CPU %6.2f dB\n",
-                    s.name.c_str(), both, glTruth, cpuTruth);
+        const double glTruth = test::maskedPsnr(*gl, reference, mask, 1);
+        const double cpuTruth = test::maskedPsnr(cpu, reference, mask, 1);
+        std::printf("[ filter   ] %-9s GL vs CPU %6.2f dB; against the truth where filtered (%4.1f%%): GL %6.2f dB, "
+                    "CPU %6.2f dB; whole canvas: GL %6.2f dB, CPU %6.2f dB\n",
+                    s.name.c_str(), both, 100.0 * test::maskShare(mask), glTruth, cpuTruth, test::psnr(*gl, reference),
+                    test::psnr(cpu, reference));
         EXPECT_GE(both, kMinGlVsCpu) << s.name << ": "
                                      << test::writeOutput(test::differenceImage(*gl, cpu, 20.0),
                                                           "filter_" + s.name + ".gl_vs_cpu");
