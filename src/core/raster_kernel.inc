@@ -171,12 +171,67 @@ void shade(const SpanSampler& s, const float* u, const float* v, int n, float* o
     }
 }
 
+#if defined(__AVX2__)
+// The one-tap plan (a region the warp does not minify) on 8-bit texels, four pixels at a time: the lanes that
+// level8 gives to a pixel's taps hold four pixels' single taps instead, with level8's arithmetic lane for lane, so
+// each pixel comes out exactly as the general loop makes it. Returns the pixels done (a multiple of 4).
+int runOneTap8(const SpanSampler& s, double u0, double v0, double du, double dv, int n, float* out)
+{
+    const SpanLevel& L = s.level[0];
+    const __m128 sx = _mm_set1_ps(L.scaleX), sy = _mm_set1_ps(L.scaleY), half = _mm_set1_ps(0.5f);
+    const __m128 maxX = _mm_set1_ps(L.maxX), maxY = _mm_set1_ps(L.maxY), zero = _mm_setzero_ps();
+    const __m128 k127 = _mm_set1_ps(127.0f), k2048 = _mm_set1_ps(2048.0f);
+    const __m128 ox = _mm_set1_ps(s.ox[0]), oy = _mm_set1_ps(s.oy[0]);
+    const __m128i row = _mm_set1_epi32(static_cast<int>(L.rowStep));
+    const __m128i w127 = _mm_set1_epi32(127), w2048 = _mm_set1_epi32(2048);
+    const __m128 unit = _mm_set1_ps(1.0f / (127.0f * 2048.0f)), w0 = _mm_set1_ps(s.weight[0]);
+    const __m128 bg = _mm_load_ps(s.background), one = _mm_set1_ps(1.0f);
+    alignas(16) std::uint32_t index[4], wx[4], wy[4];
+    int i = 0;
+    for (; i + 4 <= n; i += 4) {
+        const __m128 vu = _mm_setr_ps(static_cast<float>(u0 + i * du), static_cast<float>(u0 + (i + 1) * du),
+                                      static_cast<float>(u0 + (i + 2) * du), static_cast<float>(u0 + (i + 3) * du));
+        const __m128 vv = _mm_setr_ps(static_cast<float>(v0 + i * dv), static_cast<float>(v0 + (i + 1) * dv),
+                                      static_cast<float>(v0 + (i + 2) * dv), static_cast<float>(v0 + (i + 3) * dv));
+        __m128 fx = _mm_sub_ps(_mm_mul_ps(_mm_add_ps(vu, ox), sx), half);
+        __m128 fy = _mm_sub_ps(_mm_mul_ps(_mm_add_ps(vv, oy), sy), half);
+        fx = _mm_min_ps(_mm_max_ps(fx, zero), maxX);
+        fy = _mm_min_ps(_mm_max_ps(fy, zero), maxY);
+        const __m128i ix = _mm_cvttps_epi32(fx), iy = _mm_cvttps_epi32(fy);
+        const __m128i tx = _mm_cvtps_epi32(_mm_mul_ps(_mm_sub_ps(fx, _mm_cvtepi32_ps(ix)), k127));
+        const __m128i ty = _mm_cvtps_epi32(_mm_mul_ps(_mm_sub_ps(fy, _mm_cvtepi32_ps(iy)), k2048));
+        _mm_store_si128(reinterpret_cast<__m128i*>(index),
+                        _mm_add_epi32(_mm_mullo_epi32(iy, row), _mm_slli_epi32(ix, 2)));
+        _mm_store_si128(reinterpret_cast<__m128i*>(wx), _mm_or_si128(_mm_slli_epi32(tx, 8), _mm_sub_epi32(w127, tx)));
+        _mm_store_si128(reinterpret_cast<__m128i*>(wy), _mm_or_si128(_mm_slli_epi32(ty, 16), _mm_sub_epi32(w2048, ty)));
+        for (int j = 0; j < 4; ++j) {
+            const __m128i sum = tap8(L.texels8 + index[j], L.rowStep, _mm_set1_epi16(static_cast<short>(wx[j])),
+                                     _mm_set1_epi32(static_cast<int>(wy[j])));
+            __m128 c = _mm_mul_ps(_mm_mul_ps(_mm_cvtepi32_ps(sum), unit), w0);
+            if (s.over) {
+                c = _mm_add_ps(c, _mm_mul_ps(_mm_sub_ps(one, _mm_shuffle_ps(c, c, _MM_SHUFFLE(3, 3, 3, 3))), bg));
+            }
+            _mm_storeu_ps(out + 4 * (i + j), c);
+        }
+    }
+    return i;
+}
+#endif
+
 template <bool kEight>
 void shadeRun(const SpanSampler& s, double u0, double v0, double du, double dv, int n, float* out)
 {
     const __m128 w0 = _mm_set1_ps(s.weight[0]), w1 = _mm_set1_ps(s.weight[1]);
     const __m128 bg = _mm_load_ps(s.background), one = _mm_set1_ps(1.0f);
-    for (int i = 0; i < n; ++i) {
+    int i = 0;
+#if defined(__AVX2__)
+    if constexpr (kEight) {
+        if (s.taps == 1 && s.levels == 1) {
+            i = runOneTap8(s, u0, v0, du, dv, n, out);
+        }
+    }
+#endif
+    for (; i < n; ++i) {
         const float u = static_cast<float>(u0 + i * du), v = static_cast<float>(v0 + i * dv);
         __m128 c = _mm_mul_ps(levelSum<kEight>(s, s.level[0], u, v), w0);
         if (s.levels == 2) {
