@@ -29,7 +29,10 @@ public:
         using reference = Key;
 
         Iterator() = default;
-        Iterator(const PointKeys* keys, std::size_t k) : m_keys(keys), m_k(k) {}
+        Iterator(const PointKeys* keys, std::size_t k)
+            : m_keys(keys)
+            , m_k(k)
+        {}
         Key operator*() const { return (*m_keys)[m_k]; }
         Key operator[](difference_type d) const { return (*m_keys)[m_k + static_cast<std::size_t>(d)]; }
         Iterator& operator++()
