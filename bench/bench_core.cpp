@@ -86,7 +86,8 @@ Project stillProject(Mapping mapping)
     p.defaults.weight = defaultKernel(KernelKind::BeierNeely);
     for (const SimplexPair& pr : randomPairs(SimplexKind::Line, 10, 1024, 2)) {
         Feature f;
-        f.id = "l" + std::to_string(p.features.size());
+        // Appended rather than "l" + to_string(...): GCC 12 warns (-Wrestrict) on that concatenation, falsely.
+        f.id = std::string("l").append(std::to_string(p.features.size()));
         f.kind = SimplexKind::Line;
         f.source = {{"a", {pr.source.v[0], pr.source.v[1]}}};
         GeometryKey k;
