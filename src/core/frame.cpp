@@ -246,6 +246,34 @@ std::vector<ImageLayer> frameLayers(const Project& project, double t)
     return layers;
 }
 
+bool renderFrameCpuRgba8(const Project& project, const ProjectImages& images, double t, std::span<std::uint8_t> out,
+                         FrameStats* stats, WarpCache* cache)
+{
+    const Canvas& canvas = images.canvas;
+    if (project.defaults.mapping == Mapping::Inverse ||
+        out.size() != static_cast<std::size_t>(canvas.width) * canvas.height * 4) {
+        return false;
+    }
+    const std::vector<ImageLayer> layers = frameLayers(project, t);
+    if (layers.size() != 1 || layers[0].weight != 1.0) {
+        return false;
+    }
+    const ImageLayer& layer = layers[0];
+    WarpCache local;
+    const ForwardGrid& grid = (cache ? *cache : local).grid(project, images, layer);
+    const glm::vec4 bg(static_cast<float>(canvas.background.r * canvas.background.a),
+                       static_cast<float>(canvas.background.g * canvas.background.a),
+                       static_cast<float>(canvas.background.b * canvas.background.a),
+                       static_cast<float>(canvas.background.a));
+    rasterizeGridRgba8(grid, images.images[static_cast<std::size_t>(layer.imageIndex)], bg, canvas.width, canvas.height,
+                       out);
+    if (stats) {
+        stats->triangles = static_cast<std::int64_t>(grid.triangleCount());
+        stats->folded = countFoldedTriangles(grid);
+    }
+    return true;
+}
+
 Image renderFrameCpu(const Project& project, const ProjectImages& images, double t, FrameStats* stats, WarpCache* cache)
 {
     const Canvas& canvas = images.canvas;

@@ -4,6 +4,7 @@
 #include "core/warp_cache.h"
 
 #include <cstdint>
+#include <span>
 
 namespace simplicia {
 
@@ -17,5 +18,11 @@ struct FrameStats {
 /// `cache` (optional) keeps grids and field caches across calls; without it each call builds them afresh.
 Image renderFrameCpu(const Project& project, const ProjectImages& images, double t, FrameStats* stats = nullptr,
                      WarpCache* cache = nullptr);
+
+/// renderFrameCpu's frame quantised to opaque 8-bit RGBA (as video::toRgba8 turns it, byte for byte), drawn straight
+/// into `out` (canvas width * height * 4 bytes) without the float frame: for a frame of one image at full weight
+/// through the forward grid. Any other frame (a blend, the inverse mapping) returns false and leaves `out` alone.
+bool renderFrameCpuRgba8(const Project& project, const ProjectImages& images, double t, std::span<std::uint8_t> out,
+                         FrameStats* stats = nullptr, WarpCache* cache = nullptr);
 
 } // namespace simplicia

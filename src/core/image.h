@@ -2,6 +2,7 @@
 // An RGBA image in floats, rows top to bottom. Colour values are the file's own (sRGB-encoded for photos).
 #include <glm/vec4.hpp>
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <new>
@@ -58,6 +59,13 @@ using PixelBuffer = std::vector<float, PixelAllocator<float>>;
 inline constexpr std::int64_t kMaxPixels = 16384LL * 16384LL;
 inline constexpr int kMaxSide = 32768;
 
+/// A channel value in [0, 1] to 8 bits, rounded to nearest (out-of-range values clamp): the one quantisation of
+/// every 8-bit output.
+inline std::uint8_t quantizeUnit8(float v)
+{
+    return static_cast<std::uint8_t>(std::clamp(v * 255.0f + 0.5f, 0.0f, 255.0f));
+}
+
 struct Image {
     int width = 0;
     int height = 0;
@@ -77,10 +85,41 @@ struct Image {
     /// The same sample written to out[0..3]; inline for the rasterisers' inner loops (no libm floor, no branch
     /// for the border).
     inline void sampleBilinearInto(double x, double y, float* out) const;
+#if defined(__SSE2__)
+    /// The same sample as four floats in a register.
+    inline __m128 sampleBilinearPs(double x, double y) const;
+#endif
 };
+
+#if defined(__SSE2__)
+inline __m128 Image::sampleBilinearPs(double x, double y) const
+{
+    // As sampleBilinearInto below (the same operations, no FMA: the same results).
+    const double maxX = width - 1, maxY = height - 1;
+    const double fx = x - 0.5 > 0.0 ? (x - 0.5 < maxX ? x - 0.5 : maxX) : 0.0;
+    const double fy = y - 0.5 > 0.0 ? (y - 0.5 < maxY ? y - 0.5 : maxY) : 0.0;
+    const int x0 = static_cast<int>(fx);
+    const int y0 = static_cast<int>(fy);
+    const float tx = static_cast<float>(fx - x0);
+    const float ty = static_cast<float>(fy - y0);
+    const std::size_t dx = x0 + 1 < width ? 4 : 0;
+    const std::size_t dy = y0 + 1 < height ? static_cast<std::size_t>(width) * 4 : 0;
+    const float* p00 = &rgba[index(x0, y0)];
+    const float* p01 = p00 + dy;
+    const __m128 a = _mm_loadu_ps(p00), b = _mm_loadu_ps(p00 + dx);
+    const __m128 c = _mm_loadu_ps(p01), d = _mm_loadu_ps(p01 + dx);
+    const __m128 vx = _mm_set1_ps(tx);
+    const __m128 top = _mm_add_ps(a, _mm_mul_ps(_mm_sub_ps(b, a), vx));
+    const __m128 bottom = _mm_add_ps(c, _mm_mul_ps(_mm_sub_ps(d, c), vx));
+    return _mm_add_ps(top, _mm_mul_ps(_mm_sub_ps(bottom, top), _mm_set1_ps(ty)));
+}
+#endif
 
 inline void Image::sampleBilinearInto(double x, double y, float* out) const
 {
+#if defined(__SSE2__)
+    _mm_storeu_ps(out, sampleBilinearPs(x, y));
+#else
     // Clamp to edge. A coordinate before the first texel centre or past the last samples that texel alone, which
     // is the sample at the clamped coordinate: so clamp first (NaN goes to 0) and truncate (floor, as it is >= 0).
     const double maxX = width - 1, maxY = height - 1;
@@ -94,15 +133,6 @@ inline void Image::sampleBilinearInto(double x, double y, float* out) const
     const std::size_t dy = y0 + 1 < height ? static_cast<std::size_t>(width) * 4 : 0;
     const float* p00 = &rgba[index(x0, y0)];
     const float* p01 = p00 + dy;
-#if defined(__SSE2__)
-    // The same operations as the loop below, four channels at a time (no FMA: the results are identical).
-    const __m128 a = _mm_loadu_ps(p00), b = _mm_loadu_ps(p00 + dx);
-    const __m128 c = _mm_loadu_ps(p01), d = _mm_loadu_ps(p01 + dx);
-    const __m128 vx = _mm_set1_ps(tx);
-    const __m128 top = _mm_add_ps(a, _mm_mul_ps(_mm_sub_ps(b, a), vx));
-    const __m128 bottom = _mm_add_ps(c, _mm_mul_ps(_mm_sub_ps(d, c), vx));
-    _mm_storeu_ps(out, _mm_add_ps(top, _mm_mul_ps(_mm_sub_ps(bottom, top), _mm_set1_ps(ty))));
-#else
     for (int k = 0; k < 4; ++k) {
         const float top = p00[k] + (p00[k + dx] - p00[k]) * tx;
         const float bottom = p01[k] + (p01[k + dx] - p01[k]) * tx;

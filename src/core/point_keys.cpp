@@ -39,12 +39,6 @@ void PointKeys::clear()
     m_points.clear();
 }
 
-void PointKeys::shrinkToFit()
-{
-    m_times.shrink_to_fit();
-    m_points.shrink_to_fit();
-}
-
 std::size_t PointKeys::after(double t) const
 {
     return static_cast<std::size_t>(std::upper_bound(m_times.begin(), m_times.end(), t) - m_times.begin());

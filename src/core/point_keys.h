@@ -95,8 +95,6 @@ public:
     /// Inserts a key before key `at` (at = size() appends), under the same rules.
     void insert(std::size_t at, double t, std::span<const Vec2> points);
     void clear();
-    /// Gives back the memory of a reserve larger than the keys (after a load or an edit).
-    void shrinkToFit();
 
     /// The index of the first key after t (size() when none is).
     std::size_t after(double t) const;

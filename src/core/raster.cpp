@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstring>
 #include <cmath>
 #include <span>
 
@@ -46,9 +47,10 @@ struct EdgeCrossing {
     double k0 = 0.0, k1 = 0.0; ///< the pixel index where the edge's value crosses 0 on row py: k0 + k1 py
     explicit EdgeCrossing(const Edge& e)
     {
-        if (e.a != 0.0) {
-            k0 = -e.c / e.a - 0.5;
-            k1 = -e.b / e.a;
+        if (e.a != 0.0) { // an estimate (clipSpan finds the exact pixel): one division, not two
+            const double r = 1.0 / e.a;
+            k0 = -e.c * r - 0.5;
+            k1 = -e.b * r;
         }
     }
 };
@@ -93,9 +95,68 @@ inline void clipSpan(const Edge& e, const EdgeCrossing& cross, double py, int x0
     }
 }
 
+// Where rasterizeBand puts a pixel's sample: the float layer as it is, or composited and quantised to 8 bits.
+struct FloatSink {
+    Image& layer;
+    int width() const { return layer.width; }
+    void prepareRows(int, int) const {}
+    void shade(const Image& texture, int x, int y, double u, double v) const
+    {
+        texture.sampleBilinearInto(u, v, &layer.rgba[layer.index(x, y)]);
+    }
+};
+
+struct Rgba8Sink {
+    std::uint8_t* out;
+    int w;
+    glm::vec4 background; ///< premultiplied
+    int width() const { return w; }
+    // The band's rows start as the background alone: what the float path's uncovered (zero) pixels become.
+    void prepareRows(int y0, int y1) const
+    {
+        const std::uint8_t bg[4] = {quantizeUnit8(background.r), quantizeUnit8(background.g),
+                                    quantizeUnit8(background.b), 255};
+        for (int y = y0; y < y1; ++y) {
+            std::uint8_t* row = out + static_cast<std::size_t>(y) * w * 4;
+            for (int x = 0; x < w; ++x) {
+                std::memcpy(row + 4 * x, bg, 4);
+            }
+        }
+    }
+    // The float path's composite, out = layer + (1 - layer.a) * background, then toRgba8's quantisation
+    // (quantizeUnit8) with an opaque alpha: the same operations in the same order, so the same bytes.
+    void shade(const Image& texture, int x, int y, double u, double v) const
+    {
+        std::uint8_t* p = out + (static_cast<std::size_t>(y) * w + x) * 4;
+#if defined(__SSE2__)
+        const __m128 s = texture.sampleBilinearPs(u, v);
+        const __m128 k = _mm_sub_ps(_mm_set1_ps(1.0f), _mm_shuffle_ps(s, s, _MM_SHUFFLE(3, 3, 3, 3)));
+        const __m128 c = _mm_add_ps(s, _mm_mul_ps(k, _mm_loadu_ps(&background.r)));
+        const __m128 q =
+            _mm_min_ps(_mm_max_ps(_mm_add_ps(_mm_mul_ps(c, _mm_set1_ps(255.0f)), _mm_set1_ps(0.5f)), _mm_setzero_ps()),
+                       _mm_set1_ps(255.0f));
+        const __m128i i32 = _mm_cvttps_epi32(q); // truncation, as the cast to an integer
+        const __m128i i16 = _mm_packs_epi32(i32, i32);
+        const std::uint32_t rgba = static_cast<std::uint32_t>(_mm_cvtsi128_si32(_mm_packus_epi16(i16, i16)));
+        const std::uint32_t opaque = rgba | 0xff000000u; // little-endian: byte 3 is alpha
+        std::memcpy(p, &opaque, 4);
+#else
+        float s[4];
+        texture.sampleBilinearInto(u, v, s);
+        const float k = 1.0f - s[3];
+        p[0] = quantizeUnit8(s[0] + k * background.r);
+        p[1] = quantizeUnit8(s[1] + k * background.g);
+        p[2] = quantizeUnit8(s[2] + k * background.b);
+        p[3] = 255;
+#endif
+    }
+};
+
+template <typename Sink>
 void rasterizeBand(const ForwardGrid& grid, std::span<const std::uint32_t> triangles, const Image& texture,
-                   Image& layer, int bandY0, int bandY1)
+                   const Sink& sink, int bandY0, int bandY1)
 {
+    sink.prepareRows(bandY0, bandY1);
     for (const std::uint32_t t : triangles) { // binned: each reaches the band
         const std::uint32_t ia = grid.indices[3 * t], ib = grid.indices[3 * t + 1], ic = grid.indices[3 * t + 2];
         Vec2 a = grid.moved[ia], b = grid.moved[ib], c = grid.moved[ic];
@@ -117,8 +178,8 @@ void rasterizeBand(const ForwardGrid& grid, std::span<const std::uint32_t> trian
         const double minX = std::min({a.x, b.x, c.x});
         const double maxX = std::max({a.x, b.x, c.x});
         const int x0 = std::max(0, static_cast<int>(std::ceil(std::max(minX - 0.5, -1.0))));
-        const int x1 = std::min(layer.width - 1,
-                                static_cast<int>(std::floor(std::min(maxX - 0.5, static_cast<double>(layer.width)))));
+        const int x1 = std::min(sink.width() - 1,
+                                static_cast<int>(std::floor(std::min(maxX - 0.5, static_cast<double>(sink.width())))));
         if (x0 > x1 || y0 > y1) {
             continue;
         }
@@ -139,23 +200,21 @@ void rasterizeBand(const ForwardGrid& grid, std::span<const std::uint32_t> trian
             clipSpan(e1, c1, py, x0, x1, lo, hi);
             clipSpan(e2, c2, py, x0, x1, lo, hi);
             const Vec2 row = g0 + gy * py;
-            float* out = &layer.rgba[layer.index(0, y)];
             for (int x = lo; x <= hi; ++x) {
                 const double px = x + 0.5;
-                texture.sampleBilinearInto(row.x + gx.x * px, row.y + gx.y * px, out + static_cast<std::size_t>(x) * 4);
+                sink.shade(texture, x, y, row.x + gx.x * px, row.y + gx.y * px);
             }
         }
     }
 }
 
-} // namespace
-
-void rasterizeGrid(const ForwardGrid& grid, const Image& texture, Image& layer)
+template <typename Sink>
+void rasterizeBands(const ForwardGrid& grid, const Image& texture, const Sink& sink, int height)
 {
     // Bands of 32 rows, each with the triangles that reach it, in index order (so folds resolve as in one pass);
     // workers take the next band as they finish one, since a warp spreads its triangles unevenly.
     constexpr int kBandHeight = 32;
-    const int bandCount = (layer.height + kBandHeight - 1) / kBandHeight;
+    const int bandCount = (height + kBandHeight - 1) / kBandHeight;
     if (bandCount <= 0) {
         return;
     }
@@ -167,11 +226,11 @@ void rasterizeGrid(const ForwardGrid& grid, const Image& texture, Image& layer)
         // Rows whose centre lies in [minY, maxY], as rasterizeBand counts them; a non-finite triangle is skipped.
         const double lo = std::ceil(std::min({a.y, b.y, c.y}) - 0.5);
         const double hi = std::floor(std::max({a.y, b.y, c.y}) - 0.5);
-        if (!(lo <= hi) || hi < 0.0 || lo > layer.height - 1) {
+        if (!(lo <= hi) || hi < 0.0 || lo > height - 1) {
             continue;
         }
         const int first = static_cast<int>(std::max(lo, 0.0)) / kBandHeight;
-        const int last = static_cast<int>(std::min(hi, layer.height - 1.0)) / kBandHeight;
+        const int last = static_cast<int>(std::min(hi, height - 1.0)) / kBandHeight;
         for (int band = first; band <= last; ++band) {
             bins[static_cast<std::size_t>(band)].push_back(static_cast<std::uint32_t>(t));
         }
@@ -180,10 +239,26 @@ void rasterizeGrid(const ForwardGrid& grid, const Image& texture, Image& layer)
     parallelFor(static_cast<std::size_t>(workerCount()), [&](std::size_t, std::size_t) {
         for (int band = next++; band < bandCount; band = next++) {
             const int y0 = band * kBandHeight;
-            rasterizeBand(grid, bins[static_cast<std::size_t>(band)], texture, layer, y0,
-                          std::min(layer.height, y0 + kBandHeight));
+            rasterizeBand(grid, bins[static_cast<std::size_t>(band)], texture, sink, y0,
+                          std::min(height, y0 + kBandHeight));
         }
     });
+}
+
+} // namespace
+
+void rasterizeGrid(const ForwardGrid& grid, const Image& texture, Image& layer)
+{
+    rasterizeBands(grid, texture, FloatSink{layer}, layer.height);
+}
+
+void rasterizeGridRgba8(const ForwardGrid& grid, const Image& texture, glm::vec4 background, int width, int height,
+                        std::span<std::uint8_t> out)
+{
+    if (width <= 0 || height <= 0 || out.size() < static_cast<std::size_t>(width) * height * 4) {
+        return;
+    }
+    rasterizeBands(grid, texture, Rgba8Sink{out.data(), width, background}, height);
 }
 
 void inverseWarp(const TranslationField& inverseField, const Image& texture, const Placement& placement, Border border,

@@ -5,6 +5,9 @@
 #include "core/project.h"
 #include "core/translation_field.h"
 
+#include <cstdint>
+#include <span>
+
 namespace simplicia {
 
 /// Draws the moved grid textured with `texture` into `layer` (canvas-sized, premultiplied RGBA), overwriting.
@@ -13,6 +16,12 @@ namespace simplicia {
 /// Triangles are drawn in index order, so where the grid folds, the later triangle in rest order wins.
 /// Threaded over horizontal bands of the canvas; the result does not depend on the thread count.
 void rasterizeGrid(const ForwardGrid& grid, const Image& texture, Image& layer);
+
+/// rasterizeGrid's picture composited over `background` (premultiplied) and quantised to opaque 8-bit RGBA, into
+/// `out` (width * height * 4 bytes, rows top-down): byte for byte what rasterizing into a zeroed float layer, the
+/// background composite of renderFrameCpu and video::toRgba8 give, without the float frame.
+void rasterizeGridRgba8(const ForwardGrid& grid, const Image& texture, glm::vec4 background, int width, int height,
+                        std::span<std::uint8_t> out);
 
 /// Inverse mapping: for each canvas pixel centre y, x = inverseField(y) in canvas space, carried into the image by
 /// the inverse placement and sampled bilinearly. With Border::Transparent, points outside the image are

@@ -282,10 +282,6 @@ double relativeAngle(SimplexKind kind, const std::vector<Vec2>& a, const std::ve
     return pp.angle;
 }
 
-} // namespace
-
-namespace {
-
 /// targetTurn of a plain track (compactTargets): the turn to the first key, the segments passed whole (summed once),
 /// and the part of the segment holding t -- the loop below, for keys that are never rigid.
 double plainTurn(const Feature& feature, const std::vector<Vec2>& source, double t)

@@ -14,6 +14,8 @@
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <optional>
+#include <span>
 
 namespace simplicia {
 
@@ -61,6 +63,12 @@ public:
         }
     }
 
+    /// Whether frames can come as 8-bit RGBA (frameRgba8At): the output is the canvas' size.
+    bool canvasSized() const
+    {
+        return m_images.canvas.width == m_plan.width && m_images.canvas.height == m_plan.height;
+    }
+
     /// The frame at t, fitted to the output size; fails only when the footage cannot be decoded there.
     Expected<Image> frameAt(double t)
     {
@@ -70,18 +78,7 @@ public:
         const auto start = std::chrono::steady_clock::now();
         FrameStats stats;
         Image frame = m_backend.render(m_plan.project, m_images, t, &stats);
-        const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-        if (m_plan.options.stats) {
-            std::string mirrored;
-            for (const std::string& id : flowDroppedFeatures(m_plan.project, t)) {
-                mirrored += (mirrored.empty() ? ", mirrored (not in the flow): " : ", ") + id;
-            }
-            char line[160];
-            std::snprintf(line, sizeof line, "frame t=%g: %lld triangles, %lld folded, %.1f ms (%s)", t,
-                          static_cast<long long>(stats.triangles), static_cast<long long>(stats.folded), ms,
-                          m_backend.name());
-            log(line + mirrored);
-        }
+        logStats(t, stats, start);
         if (frame.width != m_plan.width || frame.height != m_plan.height) {
             const glm::dvec4& bg = m_images.canvas.background;
             const glm::vec4 pad(static_cast<float>(bg.r * bg.a), static_cast<float>(bg.g * bg.a),
@@ -89,6 +86,20 @@ public:
             frame = video::fitImage(frame, m_plan.width, m_plan.height, pad);
         }
         return frame;
+    }
+
+    /// The frame at t as opaque 8-bit RGBA into `out` (the canvas' size: only when canvasSized()), the bytes
+    /// toRgba8 makes of frameAt(t); fails only when the footage cannot be decoded there.
+    Expected<void> frameRgba8At(double t, std::span<std::uint8_t> out)
+    {
+        if (auto shown = showFramesAt(m_plan.project, m_images, t, m_footage); !shown) {
+            return std::unexpected(shown.error());
+        }
+        const auto start = std::chrono::steady_clock::now();
+        FrameStats stats;
+        m_backend.renderRgba8(m_plan.project, m_images, t, &stats, out);
+        logStats(t, stats, start);
+        return {};
     }
 
     Expected<void> writeStmap(std::int64_t k, double t)
@@ -101,6 +112,23 @@ public:
     }
 
 private:
+    void logStats(double t, const FrameStats& stats, std::chrono::steady_clock::time_point start) const
+    {
+        if (!m_plan.options.stats) {
+            return;
+        }
+        const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+        std::string mirrored;
+        for (const std::string& id : flowDroppedFeatures(m_plan.project, t)) {
+            mirrored += (mirrored.empty() ? ", mirrored (not in the flow): " : ", ") + id;
+        }
+        char line[160];
+        std::snprintf(line, sizeof line, "frame t=%g: %lld triangles, %lld folded, %.1f ms (%s)", t,
+                      static_cast<long long>(stats.triangles), static_cast<long long>(stats.folded), ms,
+                      m_backend.name());
+        log(line + mirrored);
+    }
+
     const ExportPlan& m_plan;
     ProjectImages& m_images;
     VideoFrameSource& m_footage;
@@ -223,17 +251,37 @@ Result exportVideo(const ExportPlan& plan, FrameSource& frames, bool alpha, cons
         }
         frames.progress(s + 1, total);
     }
+    // Opaque frames of the canvas' size go to the encoder as 8-bit RGBA without a float frame between.
+    const bool eightBit = enc.takesRgba8() && frames.canvasSized();
     for (std::int64_t k = plan.first; k <= plan.last; ++k) {
         if (frames.cancelled()) {
             return stop(ExportOutcome::Cancelled);
         }
         const double t = plan.project.frameTime(k);
-        const Expected<Image> frame = frames.frameAt(t);
-        if (!frame) {
-            return stop(failedMidway(plan.source + ": " + frame.error().message));
-        }
-        if (auto e = enc.addFrame(*frame); !e) {
-            return stop(failedMidway(output + ": " + e.error().message));
+        if (eightBit) {
+            // Rendered straight into the encoder's buffer: the same bytes as the float frame would give.
+            std::optional<Error> failed;
+            auto e = enc.addFrameRgba8([&](std::span<std::uint8_t> out) {
+                auto rendered = frames.frameRgba8At(t, out);
+                if (!rendered) {
+                    failed = rendered.error();
+                }
+                return rendered.has_value();
+            });
+            if (failed) {
+                return stop(failedMidway(plan.source + ": " + failed->message));
+            }
+            if (!e) {
+                return stop(failedMidway(output + ": " + e.error().message));
+            }
+        } else {
+            const Expected<Image> frame = frames.frameAt(t);
+            if (!frame) {
+                return stop(failedMidway(plan.source + ": " + frame.error().message));
+            }
+            if (auto e = enc.addFrame(*frame); !e) {
+                return stop(failedMidway(output + ": " + e.error().message));
+            }
         }
         if (auto s = frames.writeStmap(k, t); !s) {
             return stop(failedMidway(s.error().message));
@@ -271,6 +319,8 @@ Result runExport(const ExportPlan& plan, const ExportCallbacks& callbacks)
     if (!footage) {
         return refused(plan.source + ": " + footage.error().message);
     }
+    // The frames are read in order: each next one decodes while this one renders.
+    (*footage)->setReadAhead(plan.kind != OutputKind::Still);
     auto images = loadProjectImages(plan.project, footage->get());
     if (!images) {
         return refused(plan.source + ": " + images.error().message);

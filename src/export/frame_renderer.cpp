@@ -4,9 +4,18 @@
 #include "render/gl_renderer.h"
 #endif
 
+#include "video/frame_ops.h"
+
 #include <cstdio>
 
 namespace simplicia {
+
+void FrameRenderer::renderRgba8(const Project& project, const ProjectImages& images, double t, FrameStats* stats,
+                                std::span<std::uint8_t> out)
+{
+    const Image frame = render(project, images, t, stats);
+    video::toRgba8(frame, false, frame.width, frame.height, out);
+}
 
 namespace {
 
@@ -18,6 +27,13 @@ public:
     Image render(const Project& project, const ProjectImages& images, double t, FrameStats* stats) override
     {
         return renderFrameCpu(project, images, t, stats, &m_cache);
+    }
+    void renderRgba8(const Project& project, const ProjectImages& images, double t, FrameStats* stats,
+                     std::span<std::uint8_t> out) override
+    {
+        if (!renderFrameCpuRgba8(project, images, t, out, stats, &m_cache)) {
+            FrameRenderer::renderRgba8(project, images, t, stats, out);
+        }
     }
     const char* name() const override { return "cpu"; }
 
@@ -49,6 +65,15 @@ public:
             m_useCpu = true;
         }
         return m_cpu.render(project, images, t, stats);
+    }
+    void renderRgba8(const Project& project, const ProjectImages& images, double t, FrameStats* stats,
+                     std::span<std::uint8_t> out) override
+    {
+        if (m_useCpu) {
+            m_cpu.renderRgba8(project, images, t, stats, out);
+        } else {
+            FrameRenderer::renderRgba8(project, images, t, stats, out);
+        }
     }
     const char* name() const override { return m_useCpu ? "cpu" : "gl"; }
 

@@ -4,7 +4,9 @@
 #include "core/expected.h"
 #include "core/frame.h"
 
+#include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 
 namespace simplicia {
@@ -14,6 +16,10 @@ public:
     virtual ~FrameRenderer() = default;
     /// Premultiplied RGBA, canvas-sized, rows top-down, composited over the project's background.
     virtual Image render(const Project& project, const ProjectImages& images, double t, FrameStats* stats) = 0;
+    /// The same frame as opaque 8-bit RGBA into `out` (canvas width * height * 4 bytes), byte for byte as
+    /// video::toRgba8(render(...), false, ...) gives it; the CPU renderer draws a single image straight into it.
+    virtual void renderRgba8(const Project& project, const ProjectImages& images, double t, FrameStats* stats,
+                             std::span<std::uint8_t> out);
     virtual const char* name() const = 0;
 };
 

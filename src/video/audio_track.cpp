@@ -87,10 +87,22 @@ Expected<std::unique_ptr<AudioMux>> AudioMux::open(const std::filesystem::path& 
     }
     mux->m_enc.reset(avcodec_alloc_context3(codec));
     AVCodecContext* enc = mux->m_enc.get();
+    AVCodecContext* dec = mux->m_dec.get();
+    // The sound's own rate when the encoder takes it (AAC takes 44.1 kHz, Opus does not), else 48 kHz; mono stays
+    // mono and more channels are mixed to stereo: no resampling and no copied channel to encode where none is due.
     enc->sample_rate = 48000;
+    for (const int* rate = codec->supported_samplerates; rate && *rate != 0; ++rate) {
+        if (*rate == dec->sample_rate) {
+            enc->sample_rate = dec->sample_rate;
+        }
+    }
+    if (!codec->supported_samplerates && dec->sample_rate > 0) {
+        enc->sample_rate = dec->sample_rate;
+    }
+    const int channels = dec->ch_layout.nb_channels == 1 ? 1 : 2;
     enc->sample_fmt = codec->sample_fmts ? codec->sample_fmts[0] : AV_SAMPLE_FMT_FLTP;
-    av_channel_layout_default(&enc->ch_layout, 2);
-    enc->bit_rate = 160000;
+    av_channel_layout_default(&enc->ch_layout, channels);
+    enc->bit_rate = 80000 * channels; // 160 kb/s stereo
     enc->time_base = AVRational{1, enc->sample_rate};
     if (out->oformat->flags & AVFMT_GLOBALHEADER) {
         enc->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
@@ -107,7 +119,6 @@ Expected<std::unique_ptr<AudioMux>> AudioMux::open(const std::filesystem::path& 
 
     // abuffer -> atrim (the clip's part) -> asetpts -> aresample/aformat (the encoder's) -> abuffersink
     mux->m_graph.reset(avfilter_graph_alloc());
-    AVCodecContext* dec = mux->m_dec.get();
     AVChannelLayout layout{};
     if (dec->ch_layout.order == AV_CHANNEL_ORDER_UNSPEC || dec->ch_layout.nb_channels <= 0) {
         av_channel_layout_default(&layout, std::max(1, dec->ch_layout.nb_channels));
@@ -130,8 +141,9 @@ Expected<std::unique_ptr<AudioMux>> AudioMux::open(const std::filesystem::path& 
     char desc[512];
     std::snprintf(desc, sizeof desc,
                   "atrim=start=%.6f:duration=%.6f,asetpts=PTS-STARTPTS,aresample=%d,"
-                  "aformat=sample_fmts=%s:channel_layouts=stereo",
-                  start, duration, enc->sample_rate, av_get_sample_fmt_name(enc->sample_fmt));
+                  "aformat=sample_fmts=%s:channel_layouts=%s",
+                  start, duration, enc->sample_rate, av_get_sample_fmt_name(enc->sample_fmt),
+                  channels == 1 ? "mono" : "stereo");
     AVFilterInOut* outputs = avfilter_inout_alloc();
     AVFilterInOut* inputs = avfilter_inout_alloc();
     outputs->name = av_strdup("in");

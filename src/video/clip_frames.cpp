@@ -77,7 +77,12 @@ Expected<void> ClipFrames::readFrame(std::size_t imageIndex, std::int64_t k, Ima
     if (imageIndex >= m_readers.size() || !m_readers[imageIndex]) {
         return fail("image " + std::to_string(imageIndex) + " is not footage");
     }
-    return readUpright(*m_readers[imageIndex], k, into, m_decoded);
+    VideoReader& reader = *m_readers[imageIndex];
+    auto read = readUpright(reader, k, into, m_decoded);
+    if (read && m_readAhead) {
+        reader.readAhead(k + 1); // nothing past the last frame
+    }
+    return read;
 }
 
 Expected<Image> ClipFrames::frame(std::size_t imageIndex, std::int64_t k)

@@ -32,8 +32,12 @@ public:
     /// records (another rate, frame count or size: the file changed since the project was made).
     static Expected<std::unique_ptr<ClipFrames>> open(const Project& project);
 
-    /// Frame k of image `imageIndex`, turned upright as its rotation metadata asks.
+    /// Frame k of image `imageIndex`, turned upright as its rotation metadata asks. With read-ahead on, frame k + 1
+    /// of that image is then decoded on another thread while the caller works (VideoReader::readAhead).
     Expected<void> readFrame(std::size_t imageIndex, std::int64_t k, Image& into) override;
+    /// For frames read in order (an export): off by default (the editor scrubs, where a frame decoded ahead for
+    /// nothing would delay the next).
+    void setReadAhead(bool on) { m_readAhead = on; }
     Expected<Image> frame(std::size_t imageIndex, std::int64_t k);
 
     /// The reader of image `imageIndex` (nullptr for a still).
@@ -42,6 +46,7 @@ public:
 private:
     std::vector<std::optional<VideoReader>> m_readers; // by image index
     Image m_decoded;                                   ///< as stored (a rotated clip's)
+    bool m_readAhead = false;
 };
 
 } // namespace simplicia::video

@@ -103,7 +103,15 @@ Image fitImage(const Image& src, int dstW, int dstH, glm::vec4 pad)
 void toRgba8(const Image& src, bool straight, int outW, int outH, std::vector<std::uint8_t>& out)
 {
     out.resize(static_cast<std::size_t>(outW) * outH * 4);
-    auto quant = [](float v) { return static_cast<std::uint8_t>(std::clamp(v * 255.0f + 0.5f, 0.0f, 255.0f)); };
+    toRgba8(src, straight, outW, outH, std::span<std::uint8_t>(out));
+}
+
+void toRgba8(const Image& src, bool straight, int outW, int outH, std::span<std::uint8_t> out)
+{
+    if (outW <= 0 || outH <= 0 || src.empty() || out.size() < static_cast<std::size_t>(outW) * outH * 4) {
+        return;
+    }
+    const auto quant = quantizeUnit8;
     parallelFor(
         static_cast<std::size_t>(outH),
         [&](std::size_t b, std::size_t e) {

@@ -5,6 +5,7 @@
 #include <glm/vec4.hpp>
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace simplicia::video {
@@ -28,5 +29,7 @@ Image fitImage(const Image& src, int dstW, int dstH, glm::vec4 pad);
 /// columns and rows repeat the last ones). `straight`: un-premultiply (for an alpha channel that is kept);
 /// otherwise the colour is taken as it is (a frame composited over its background, as over black).
 void toRgba8(const Image& src, bool straight, int outW, int outH, std::vector<std::uint8_t>& out);
+/// The same into `out`, which holds outW * outH * 4 bytes.
+void toRgba8(const Image& src, bool straight, int outW, int outH, std::span<std::uint8_t> out);
 
 } // namespace simplicia::video

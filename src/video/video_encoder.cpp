@@ -97,7 +97,15 @@ Expected<void> VideoEncoder::addPaletteSample(const Image&)
     return {};
 }
 
+Expected<void> VideoEncoder::addFrameRgba8(const std::function<bool(std::span<std::uint8_t>)>&)
+{
+    return fail("this encoder takes float frames only");
+}
+
 namespace {
+
+// Frames up to 720p are encoded on a second thread (EncodeThread); larger ones on the caller's (LibavEncoder::addFrame).
+constexpr std::int64_t kThreadedPixels = 1280 * 720;
 
 // A filter graph with named buffer sources and one buffer sink, from a filter description.
 struct Graph {
@@ -159,6 +167,12 @@ public:
     bool wantsPaletteSamples() const override { return m_format == VideoFormat::Gif && !m_paletteUse.graph; }
     Expected<void> addPaletteSample(const Image& frame) override;
     Expected<void> addFrame(const Image& frame) override;
+    bool takesRgba8() const override
+    {
+        return m_format != VideoFormat::Gif && !m_options.alpha && m_width == m_options.width &&
+               m_height == m_options.height;
+    }
+    Expected<void> addFrameRgba8(const std::function<bool(std::span<std::uint8_t>)>& fill) override;
     Expected<void> finish() override;
     int paddedWidth() const override { return m_width; }
     int paddedHeight() const override { return m_height; }
@@ -166,6 +180,7 @@ public:
 private:
     Expected<void> encode(AVFrame* frame);
     Expected<void> encodeRgba8(const std::vector<std::uint8_t>& rgba8);
+    EncodeThread& encodeThread(); ///< started on first use
     Expected<void> drainGraph();
     Expected<void> startPaletteUse();
     Expected<void> rgbaFrame(const Image& image, AVFrame* into);
@@ -481,18 +496,40 @@ Expected<void> LibavEncoder::addFrame(const Image& frame)
     // Above 720p the frames are encoded on the caller's thread: there x264's own frame threads keep both cores
     // busy (a 1080p export gains 6 %), and the hand-off's 8-bit frames (8 MB each) would take a 1080p export past
     // its memory bound.
-    constexpr std::int64_t kThreadedPixels = 1280 * 720;
     if (static_cast<std::int64_t>(m_width) * m_height > kThreadedPixels) {
         toRgba8(frame, m_options.alpha, m_width, m_height, m_rgba8);
         return encodeRgba8(m_rgba8);
     }
+    EncodeThread::Buffer rgba8 = encodeThread().buffer();
+    toRgba8(frame, m_options.alpha, m_width, m_height, rgba8);
+    return m_thread->push(std::move(rgba8));
+}
+
+EncodeThread& LibavEncoder::encodeThread()
+{
     if (!m_thread) {
         // Two frames wait while one is encoded: enough to even out frames that render slower or faster than they
         // encode, in little memory (8-bit frames).
         m_thread = std::make_unique<EncodeThread>([this](const EncodeThread::Buffer& b) { return encodeRgba8(b); }, 2);
     }
-    EncodeThread::Buffer rgba8 = m_thread->buffer();
-    toRgba8(frame, m_options.alpha, m_width, m_height, rgba8);
+    return *m_thread;
+}
+
+Expected<void> LibavEncoder::addFrameRgba8(const std::function<bool(std::span<std::uint8_t>)>& fill)
+{
+    if (!takesRgba8()) {
+        return fail("8-bit frames need an opaque MP4 or WebM of even size");
+    }
+    const std::size_t bytes = static_cast<std::size_t>(m_width) * m_height * 4;
+    if (static_cast<std::int64_t>(m_width) * m_height > kThreadedPixels) { // as addFrame: on the caller's thread
+        m_rgba8.resize(bytes);
+        return fill(m_rgba8) ? encodeRgba8(m_rgba8) : Expected<void>{};
+    }
+    EncodeThread::Buffer rgba8 = encodeThread().buffer();
+    rgba8.resize(bytes);
+    if (!fill(rgba8)) {
+        return {};
+    }
     return m_thread->push(std::move(rgba8));
 }
 

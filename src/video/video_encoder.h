@@ -7,9 +7,12 @@
 #include "core/expected.h"
 #include "core/image.h"
 
+#include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 
 namespace simplicia::video {
@@ -55,6 +58,12 @@ public:
     virtual Expected<void> addPaletteSample(const Image& frame);
     /// A frame of the options' size: premultiplied RGBA floats, rows top-down (as FrameRenderer delivers).
     virtual Expected<void> addFrame(const Image& frame) = 0;
+    /// Whether addFrameRgba8 takes this encoder's frames: opaque frames whose size needs no padding, not a GIF.
+    virtual bool takesRgba8() const { return false; }
+    /// A frame as opaque 8-bit RGBA, rows top-down, which `fill` writes into a buffer of the options' width *
+    /// height * 4 bytes that the encoder owns (recycled from frame to frame): the same frame as addFrame of a float
+    /// frame that toRgba8 turns into those bytes. When `fill` returns false nothing is added. Only when takesRgba8().
+    virtual Expected<void> addFrameRgba8(const std::function<bool(std::span<std::uint8_t>)>& fill);
     /// Flushes the encoders, writes the rest of the audio and the trailer (and, for MP4, moves the index to the front).
     virtual Expected<void> finish() = 0;
     /// The encoded frame size: the options' size, rounded up to even for yuv420p / yuva420p.

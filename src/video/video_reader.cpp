@@ -12,9 +12,12 @@ extern "C" {
 #include <cmath>
 #include <cstdarg>
 #include <cstring>
-#include <mutex>
 #include <limits>
+#include <mutex>
+#include <optional>
+#include <system_error>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace simplicia::video {
@@ -593,6 +596,7 @@ const char* VideoReader::codecName() const
 }
 VideoReader::Stats VideoReader::stats() const
 {
+    m_state->finishReadAhead(); // the job counts what it decodes
     return m_state->stats;
 }
 
@@ -613,21 +617,60 @@ std::int64_t VideoReader::frameAt(double t) const
     return static_cast<std::int64_t>(k);
 }
 
+Expected<void> VideoReader::State::decodeFrame(std::int64_t k)
+{
+    if (k < 0 || k >= frameCount) {
+        return std::unexpected(error("no frame " + std::to_string(k) + " (the video has frames 0 to " +
+                                     std::to_string(frameCount - 1) + ")"));
+    }
+    const std::int64_t picture = std::max<std::int64_t>(0, pictureIndex(startTicks + gridTicks(k) + toleranceTicks));
+    if (auto settled = settleOn(pictures[static_cast<std::size_t>(picture)]); !settled) {
+        // The decoder's state is unknown after an error: the next read seeks.
+        haveCurrent = haveAhead = false;
+        return settled;
+    }
+    return scaleToRgba(current.get());
+}
+
+void VideoReader::State::finishReadAhead()
+{
+    if (readAheadJob.valid()) {
+        readAheadResult = readAheadJob.get();
+    }
+}
+
 Expected<void> VideoReader::read(std::int64_t k, Image& out)
 {
     State& s = *m_state;
+    s.finishReadAhead();
+    const std::int64_t wasAhead = std::exchange(s.readAheadFrame, -1);
+    std::optional<Expected<void>> result = std::exchange(s.readAheadResult, std::nullopt);
+    // The frame read ahead is the one asked for: what decoding it now would give (its picture, or its error).
+    if (wasAhead != k || !result) {
+        result = s.decodeFrame(k);
+    }
+    if (!*result) {
+        return *result;
+    }
+    s.expandRgba(out);
+    return {};
+}
+
+void VideoReader::readAhead(std::int64_t k)
+{
+    State& s = *m_state;
+    s.finishReadAhead();
+    s.readAheadResult.reset();
+    s.readAheadFrame = -1;
     if (k < 0 || k >= s.frameCount) {
-        return std::unexpected(s.error("no frame " + std::to_string(k) + " (the video has frames 0 to " +
-                                       std::to_string(s.frameCount - 1) + ")"));
+        return;
     }
-    const std::int64_t picture =
-        std::max<std::int64_t>(0, s.pictureIndex(s.startTicks + s.gridTicks(k) + s.toleranceTicks));
-    if (auto settled = s.settleOn(s.pictures[static_cast<std::size_t>(picture)]); !settled) {
-        // The decoder's state is unknown after an error: the next read seeks.
-        s.haveCurrent = s.haveAhead = false;
-        return settled;
+    State* state = &s; // the state stays where it is when the reader moves
+    try {
+        s.readAheadJob = std::async(std::launch::async, [state, k] { return state->decodeFrame(k); });
+        s.readAheadFrame = k;
+    } catch (const std::system_error&) { // no thread to be had: read(k) decodes it then
     }
-    return s.convert(s.current.get(), out);
 }
 
 Image turnClockwise(const Image& stored, int rotation)

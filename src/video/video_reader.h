@@ -95,6 +95,10 @@ public:
     /// decodes, is skipped (pictures referring to what precedes the keyframe); any later decode error is an error,
     /// not a partial frame.
     Expected<void> read(std::int64_t k, Image& out);
+    /// Starts decoding frame k on another thread, so that a read(k) next only turns it into floats: for reading
+    /// frames in order (an export) while the caller renders. read() of another frame waits for it and then reads as
+    /// usual; the picture or error read(k) gives is the same either way. Out-of-range k starts nothing.
+    void readAhead(std::int64_t k);
 
     /// What the reader did, for tests and benchmarks.
     struct Stats {

@@ -12,6 +12,15 @@ namespace simplicia::video {
 
 Expected<void> VideoReader::State::convert(const AVFrame* frame, Image& out)
 {
+    if (auto scaled = scaleToRgba(frame); !scaled) {
+        return scaled;
+    }
+    expandRgba(out);
+    return {};
+}
+
+Expected<void> VideoReader::State::scaleToRgba(const AVFrame* frame)
+{
     const auto pixelFormat = static_cast<AVPixelFormat>(frame->format);
     const AVPixFmtDescriptor* desc = av_pix_fmt_desc_get(pixelFormat);
     if (!desc) {
@@ -61,11 +70,18 @@ Expected<void> VideoReader::State::convert(const AVFrame* frame, Image& out)
     if (sws_scale(sws.get(), frame->data, frame->linesize, 0, frame->height, dst, dstStride) != height) {
         return std::unexpected(error("cannot convert a picture to RGB"));
     }
+    rgbaDeep = deep;
+    rgbaAlpha = (desc->flags & AV_PIX_FMT_FLAG_ALPHA) != 0;
+    return {};
+}
+
+void VideoReader::State::expandRgba(Image& out) const
+{
     if (out.width != width || out.height != height || out.rgba.size() != static_cast<std::size_t>(width) * height * 4) {
         out = Image(width, height);
     }
-    const bool alpha = (desc->flags & AV_PIX_FMT_FLAG_ALPHA) != 0;
-    if (deep) {
+    const bool alpha = rgbaAlpha;
+    if (rgbaDeep) {
         // As OpenImageIO turns a 16-bit file into floats.
         constexpr float kScale = 1.0f / 65535.0f;
         for (int y = 0; y < height; ++y) {
@@ -80,7 +96,7 @@ Expected<void> VideoReader::State::convert(const AVFrame* frame, Image& out)
                 q[x + 3] = a;
             }
         }
-        return {};
+        return;
     }
     for (int y = 0; y < height; ++y) {
         const std::uint8_t* p = rgba.get() + static_cast<std::ptrdiff_t>(y) * rgbaStride;
@@ -103,7 +119,6 @@ Expected<void> VideoReader::State::convert(const AVFrame* frame, Image& out)
             }
         }
     }
-    return {};
 }
 
 } // namespace simplicia::video

@@ -8,7 +8,9 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <future>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -60,9 +62,17 @@ struct VideoReader::State {
     int swsWidth = 0, swsHeight = 0, swsFormat = -1, swsSpace = -1, swsRange = -1;
     std::unique_ptr<std::uint8_t, AvFree> rgba;
     int rgbaStride = 0;
+    bool rgbaDeep = false;  // 16 bits a sample
+    bool rgbaAlpha = false; // the codec carries alpha
     std::array<float, 256> toFloat{};
 
     Stats stats;
+
+    // Reading ahead (VideoReader::readAhead): decodeFrame(readAheadFrame) on another thread. Declared last, so that
+    // destroying the state waits for the job before anything it uses goes.
+    std::int64_t readAheadFrame = -1;
+    std::optional<Expected<void>> readAheadResult;
+    std::future<Expected<void>> readAheadJob;
 
     Error error(const std::string& what) const { return Error{path.string() + ": " + what}; }
 
@@ -82,8 +92,17 @@ struct VideoReader::State {
     Expected<void> decodeForward(std::int64_t want);
     Expected<void> seekTo(std::int64_t want);
     Expected<void> settleOn(std::int64_t want);
-    /// `frame` as a width x height premultiplied RGBA Image, reusing out's pixels when the size matches.
+    /// `frame` as a width x height premultiplied RGBA Image, reusing out's pixels when the size matches:
+    /// scaleToRgba, then expandRgba.
     Expected<void> convert(const AVFrame* frame, Image& out);
+    /// `frame` converted to RGBA at 8 or 16 bits a sample into `rgba` (rgbaDeep, rgbaAlpha say which).
+    Expected<void> scaleToRgba(const AVFrame* frame);
+    /// `rgba` as floats into `out`.
+    void expandRgba(Image& out) const;
+    /// Frame k settled on and scaled into `rgba` (read() but the floats).
+    Expected<void> decodeFrame(std::int64_t k);
+    /// Waits for the read-ahead job, if one runs, keeping its result in readAheadResult.
+    void finishReadAhead();
     Expected<void> open();
 
     // The steps of open(), in order; each sets the fields it names and fails with a one-line message.

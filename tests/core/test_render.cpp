@@ -354,3 +354,79 @@ TEST(Render, RasteriserCoversExactlyThePixelCentresInsideTheTriangles)
     EXPECT_EQ(mismatches, 0);
     EXPECT_LT(worst, 1e-5);
 }
+
+namespace {
+
+// renderFrameCpu's frame quantised as the video encoder's toRgba8 does it for an opaque output.
+std::vector<std::uint8_t> quantizedFrame(const Image& frame)
+{
+    std::vector<std::uint8_t> out(frame.rgba.size());
+    for (std::size_t i = 0; i < out.size(); i += 4) {
+        for (int c = 0; c < 3; ++c) {
+            out[i + c] = quantizeUnit8(frame.rgba[i + c]);
+        }
+        out[i + 3] = 255;
+    }
+    return out;
+}
+
+} // namespace
+
+TEST(Render, EightBitFrameIsTheFloatFrameQuantised)
+{
+    // The 8-bit path must give exactly the bytes of the float frame after quantisation (tolerance 0): a shear, a
+    // rotated line and a point on a random 8-bit image, with the clamp margin over an opaque background, then with
+    // a transparent border over a half-transparent one (uncovered and partly covered pixels), then folded, then
+    // through the flow mapping.
+    const Image tex = test::random8BitImage(96, 80, 11);
+    Project p = oneImageProject(90, 84);
+    p.canvas->background = {0.2, 0.4, 0.9, 1.0};
+    p.features = {feature("t", SimplexKind::Triangle, {{10, 10}, {60, 12}, {20, 70}}, {{20, 14}, {80, 30}, {6, 60}}),
+                  feature("l", SimplexKind::Line, {{40, 40}, {70, 50}}, {{42, 30}, {60, 66}}),
+                  feature("p", SimplexKind::Point, {{80, 70}}, {{70, 76}})};
+    ProjectImages images{{tex}, *p.canvas, {}};
+    std::vector<std::uint8_t> out(static_cast<std::size_t>(90) * 84 * 4);
+    for (int scene = 0; scene < 4; ++scene) {
+        if (scene == 1) {
+            p.defaults.border = Border::Transparent;
+            p.canvas->background = {0.8, 0.1, 0.3, 0.5};
+            images.canvas.background = p.canvas->background;
+        }
+        if (scene == 2) { // the point pulled far across: the grid folds
+            p.features[2].target[0].points = {{5, 5}};
+        }
+        if (scene == 3) {
+            p.defaults.mapping = Mapping::Flow;
+        }
+        FrameStats floatStats, byteStats;
+        const Image frame = renderFrameCpu(p, images, 0.0, &floatStats);
+        std::fill(out.begin(), out.end(), std::uint8_t{7});
+        ASSERT_TRUE(renderFrameCpuRgba8(p, images, 0.0, out, &byteStats)) << "scene " << scene;
+        const std::vector<std::uint8_t> want = quantizedFrame(frame);
+        std::size_t differ = 0;
+        for (std::size_t i = 0; i < out.size(); ++i) {
+            differ += out[i] != want[i] ? 1 : 0;
+        }
+        EXPECT_EQ(differ, 0u) << "scene " << scene;
+        EXPECT_EQ(byteStats.triangles, floatStats.triangles);
+        EXPECT_EQ(byteStats.folded, floatStats.folded);
+        if (scene == 2) {
+            EXPECT_GT(byteStats.folded, 0) << "the scene was meant to fold";
+        }
+    }
+    // A blend of two images and the inverse mapping are not drawn in 8 bits: false, and the buffer is left alone.
+    std::fill(out.begin(), out.end(), std::uint8_t{7});
+    Project inverse = p;
+    inverse.defaults.mapping = Mapping::Inverse;
+    EXPECT_FALSE(renderFrameCpuRgba8(inverse, images, 0.0, out));
+    Project blend = p;
+    ProjectImage second = blend.images[0];
+    second.id = "b";
+    blend.images.push_back(second);
+    blend.blend = {BlendKey{0.0, {{"a", 0.5}, {"b", 0.5}}, Interp::Linear}};
+    ProjectImages two{{tex, tex}, *p.canvas, {}};
+    EXPECT_FALSE(renderFrameCpuRgba8(blend, two, 0.0, out));
+    std::vector<std::uint8_t> wrongSize(16);
+    EXPECT_FALSE(renderFrameCpuRgba8(p, images, 0.0, wrongSize));
+    EXPECT_TRUE(std::all_of(out.begin(), out.end(), [](std::uint8_t v) { return v == 7; }));
+}

@@ -155,6 +155,35 @@ TEST(VideoReader, Vp9FramesAreExactInAnyOrder)
 {
     checkExactFrames(vp9Clip());
 }
+// Reading ahead gives the pixels of plain reads (max abs difference 0): in order with each next frame read ahead,
+// and when the frame read ahead is not the one read next (a jump back, forward, the same frame again); reading ahead
+// past the last frame starts nothing; a bad frame number read ahead does not spoil the next read.
+TEST(VideoReader, ReadAheadGivesThePlainReadsPixels)
+{
+    VideoReader plain = openOrDie(h264Clip());
+    const std::vector<Image> frames = readAllSequentially(plain);
+    VideoReader reader = openOrDie(h264Clip());
+    Image img;
+    for (std::int64_t k = 0; k < reader.frameCount(); ++k) {
+        ASSERT_TRUE(reader.read(k, img));
+        EXPECT_EQ(maxAbsDifference(img, frames[static_cast<std::size_t>(k)]), 0.0f) << "frame " << k;
+        reader.readAhead(k + 1);
+    }
+    EXPECT_EQ(reader.stats().seeks, 0) << "reading in order with read-ahead must not seek";
+    const std::pair<std::int64_t, std::int64_t> misses[] = {{10, 3}, {4, 40}, {41, 41}, {-5, 7}, {60, 59}, {30, 30}};
+    for (const auto& [ahead, k] : misses) {
+        reader.readAhead(ahead);
+        ASSERT_TRUE(reader.read(k, img)) << "ahead " << ahead << ", read " << k;
+        EXPECT_EQ(maxAbsDifference(img, frames[static_cast<std::size_t>(k)]), 0.0f)
+            << "ahead " << ahead << ", read " << k;
+    }
+    reader.readAhead(5);
+    VideoReader moved = std::move(reader); // the job keeps working for the reader it moved to
+    ASSERT_TRUE(moved.read(5, img));
+    EXPECT_EQ(maxAbsDifference(img, frames[5]), 0.0f);
+    EXPECT_FALSE(moved.read(60, img)) << "frame 60 is past the end";
+}
+
 // Written to a pipe, a WebM has no cues (no keyframe index), as a browser's recording: seeking still lands right.
 TEST(VideoReader, Vp9WithoutCuesFramesAreExactInAnyOrder)
 {
