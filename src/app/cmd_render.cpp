@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <cstdio>
 #include <memory>
+#include <string>
 #include <optional>
 
 namespace simplicia::app {
@@ -88,11 +89,14 @@ int runRender(const RenderArgs& args)
     releaseFreeHeap();
     // The bar starts when the export's first frame does (a still has none).
     std::unique_ptr<Progress> progress;
+    std::string renderer; // named on the progress line
     ExportCallbacks callbacks;
+    callbacks.renderer = [&](const std::string& name) { renderer = name; };
     callbacks.cancel = &g_cancelled;
     callbacks.progress = [&](std::int64_t done, std::int64_t total) {
         if (!progress) {
-            progress = std::make_unique<Progress>(args.output, total, args.quiet);
+            progress = std::make_unique<Progress>(renderer.empty() ? args.output : args.output + " (" + renderer + ")",
+                                                  total, args.quiet);
         }
         progress->update(done);
     };

@@ -92,19 +92,29 @@ struct Image {
 };
 
 #if defined(__SSE2__)
-inline __m128 Image::sampleBilinearPs(double x, double y) const
+/// A texture's pixels as the rasteriser's inner loop holds them: plain values it can keep in registers (an 8-bit
+/// store may alias anything reached through a reference, which would make the loop reload them every pixel).
+struct TexelView {
+    const float* rgba;
+    int width;
+    int height;
+};
+
+/// Image::sampleBilinearPs on a view.
+inline __m128 sampleBilinearPs(TexelView t, double x, double y)
 {
-    // As sampleBilinearInto below (the same operations, no FMA: the same results).
-    const double maxX = width - 1, maxY = height - 1;
+    // As Image::sampleBilinearInto's loop (the same operations, no FMA: the same results). Clamp to edge: a
+    // coordinate before the first texel centre or past the last samples that texel alone.
+    const double maxX = t.width - 1, maxY = t.height - 1;
     const double fx = x - 0.5 > 0.0 ? (x - 0.5 < maxX ? x - 0.5 : maxX) : 0.0;
     const double fy = y - 0.5 > 0.0 ? (y - 0.5 < maxY ? y - 0.5 : maxY) : 0.0;
     const int x0 = static_cast<int>(fx);
     const int y0 = static_cast<int>(fy);
     const float tx = static_cast<float>(fx - x0);
     const float ty = static_cast<float>(fy - y0);
-    const std::size_t dx = x0 + 1 < width ? 4 : 0;
-    const std::size_t dy = y0 + 1 < height ? static_cast<std::size_t>(width) * 4 : 0;
-    const float* p00 = &rgba[index(x0, y0)];
+    const std::size_t dx = x0 + 1 < t.width ? 4 : 0;
+    const std::size_t dy = y0 + 1 < t.height ? static_cast<std::size_t>(t.width) * 4 : 0;
+    const float* p00 = t.rgba + (static_cast<std::size_t>(y0) * t.width + x0) * 4;
     const float* p01 = p00 + dy;
     const __m128 a = _mm_loadu_ps(p00), b = _mm_loadu_ps(p00 + dx);
     const __m128 c = _mm_loadu_ps(p01), d = _mm_loadu_ps(p01 + dx);
@@ -112,6 +122,31 @@ inline __m128 Image::sampleBilinearPs(double x, double y) const
     const __m128 top = _mm_add_ps(a, _mm_mul_ps(_mm_sub_ps(b, a), vx));
     const __m128 bottom = _mm_add_ps(c, _mm_mul_ps(_mm_sub_ps(d, c), vx));
     return _mm_add_ps(top, _mm_mul_ps(_mm_sub_ps(bottom, top), _mm_set1_ps(ty)));
+}
+
+/// The same for a point strictly inside the texel centres' box (0.5 < x < width - 0.5, and so for y), where
+/// clamping changes nothing: the same operations without the clamps.
+inline __m128 sampleBilinearInteriorPs(TexelView t, double x, double y)
+{
+    const double fx = x - 0.5;
+    const double fy = y - 0.5;
+    const int x0 = static_cast<int>(fx);
+    const int y0 = static_cast<int>(fy);
+    const float tx = static_cast<float>(fx - x0);
+    const float ty = static_cast<float>(fy - y0);
+    const float* p00 = t.rgba + (static_cast<std::size_t>(y0) * t.width + x0) * 4;
+    const float* p01 = p00 + static_cast<std::size_t>(t.width) * 4;
+    const __m128 a = _mm_loadu_ps(p00), b = _mm_loadu_ps(p00 + 4);
+    const __m128 c = _mm_loadu_ps(p01), d = _mm_loadu_ps(p01 + 4);
+    const __m128 vx = _mm_set1_ps(tx);
+    const __m128 top = _mm_add_ps(a, _mm_mul_ps(_mm_sub_ps(b, a), vx));
+    const __m128 bottom = _mm_add_ps(c, _mm_mul_ps(_mm_sub_ps(d, c), vx));
+    return _mm_add_ps(top, _mm_mul_ps(_mm_sub_ps(bottom, top), _mm_set1_ps(ty)));
+}
+
+inline __m128 Image::sampleBilinearPs(double x, double y) const
+{
+    return simplicia::sampleBilinearPs(TexelView{rgba.data(), width, height}, x, y);
 }
 #endif
 

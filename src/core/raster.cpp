@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cstring>
 #include <cmath>
 #include <span>
@@ -41,6 +42,22 @@ inline Edge makeEdge(Vec2 u, Vec2 v)
         e = {-e.a, -e.b, -e.c};
     }
     return e;
+}
+
+// ceil and floor of a finite value clamped into [lo, hi] (small integers), without libm: the baseline x86-64 has
+// no rounding instruction, and these run several times a triangle.
+inline int ceilWithin(double v, int lo, int hi)
+{
+    const double c = v > lo ? (v < hi ? v : hi) : lo;
+    const int t = static_cast<int>(c); // truncation: equal to floor for c >= 0, to ceil for c <= 0
+    return t + (static_cast<double>(t) < c ? 1 : 0);
+}
+
+inline int floorWithin(double v, int lo, int hi)
+{
+    const double c = v > lo ? (v < hi ? v : hi) : lo;
+    const int t = static_cast<int>(c);
+    return t - (static_cast<double>(t) > c ? 1 : 0);
 }
 
 struct EdgeCrossing {
@@ -100,9 +117,24 @@ struct FloatSink {
     Image& layer;
     int width() const { return layer.width; }
     void prepareRows(int, int) const {}
-    void shade(const Image& texture, int x, int y, double u, double v) const
+    template <bool kInterior>
+    void shadeRow(const Image& texture, int y, int lo, int hi, Vec2 row, Vec2 gx) const
     {
-        texture.sampleBilinearInto(u, v, &layer.rgba[layer.index(x, y)]);
+        float* out = &layer.rgba[layer.index(0, y)];
+#if defined(__SSE2__)
+        const TexelView t{texture.rgba.data(), texture.width, texture.height};
+        for (int x = lo; x <= hi; ++x) {
+            const double px = x + 0.5;
+            const double u = row.x + gx.x * px, v = row.y + gx.y * px;
+            _mm_storeu_ps(out + static_cast<std::size_t>(x) * 4,
+                          kInterior ? sampleBilinearInteriorPs(t, u, v) : sampleBilinearPs(t, u, v));
+        }
+#else
+        for (int x = lo; x <= hi; ++x) {
+            const double px = x + 0.5;
+            texture.sampleBilinearInto(row.x + gx.x * px, row.y + gx.y * px, out + static_cast<std::size_t>(x) * 4);
+        }
+#endif
     }
 };
 
@@ -125,32 +157,48 @@ struct Rgba8Sink {
     }
     // The float path's composite, out = layer + (1 - layer.a) * background, then toRgba8's quantisation
     // (quantizeUnit8) with an opaque alpha: the same operations in the same order, so the same bytes.
-    void shade(const Image& texture, int x, int y, double u, double v) const
+    template <bool kInterior>
+    void shadeRow(const Image& texture, int y, int lo, int hi, Vec2 row, Vec2 gx) const
     {
-        std::uint8_t* p = out + (static_cast<std::size_t>(y) * w + x) * 4;
+        // Locals only in the loop: a store of bytes may alias anything reached through a reference.
+        std::uint8_t* const rowOut = out + static_cast<std::size_t>(y) * w * 4;
 #if defined(__SSE2__)
-        const __m128 s = texture.sampleBilinearPs(u, v);
-        const __m128 k = _mm_sub_ps(_mm_set1_ps(1.0f), _mm_shuffle_ps(s, s, _MM_SHUFFLE(3, 3, 3, 3)));
-        const __m128 c = _mm_add_ps(s, _mm_mul_ps(k, _mm_loadu_ps(&background.r)));
-        const __m128 q =
-            _mm_min_ps(_mm_max_ps(_mm_add_ps(_mm_mul_ps(c, _mm_set1_ps(255.0f)), _mm_set1_ps(0.5f)), _mm_setzero_ps()),
-                       _mm_set1_ps(255.0f));
-        const __m128i i32 = _mm_cvttps_epi32(q); // truncation, as the cast to an integer
-        const __m128i i16 = _mm_packs_epi32(i32, i32);
-        const std::uint32_t rgba = static_cast<std::uint32_t>(_mm_cvtsi128_si32(_mm_packus_epi16(i16, i16)));
-        const std::uint32_t opaque = rgba | 0xff000000u; // little-endian: byte 3 is alpha
-        std::memcpy(p, &opaque, 4);
+        const TexelView t{texture.rgba.data(), texture.width, texture.height};
+        const __m128 bg = _mm_loadu_ps(&background.r);
+        for (int x = lo; x <= hi; ++x) {
+            const double px = x + 0.5;
+            const double u = row.x + gx.x * px, v = row.y + gx.y * px;
+            const __m128 s = kInterior ? sampleBilinearInteriorPs(t, u, v) : sampleBilinearPs(t, u, v);
+            const __m128 k = _mm_sub_ps(_mm_set1_ps(1.0f), _mm_shuffle_ps(s, s, _MM_SHUFFLE(3, 3, 3, 3)));
+            const __m128 c = _mm_add_ps(s, _mm_mul_ps(k, bg));
+            const __m128 q = _mm_min_ps(_mm_max_ps(_mm_add_ps(_mm_mul_ps(c, _mm_set1_ps(255.0f)), _mm_set1_ps(0.5f)),
+                                                   _mm_setzero_ps()),
+                                        _mm_set1_ps(255.0f));
+            const __m128i i32 = _mm_cvttps_epi32(q); // truncation, as the cast to an integer
+            const __m128i i16 = _mm_packs_epi32(i32, i32);
+            const std::uint32_t rgba = static_cast<std::uint32_t>(_mm_cvtsi128_si32(_mm_packus_epi16(i16, i16)));
+            const std::uint32_t opaque = rgba | 0xff000000u; // little-endian: byte 3 is alpha
+            std::memcpy(rowOut + static_cast<std::size_t>(x) * 4, &opaque, 4);
+        }
 #else
-        float s[4];
-        texture.sampleBilinearInto(u, v, s);
-        const float k = 1.0f - s[3];
-        p[0] = quantizeUnit8(s[0] + k * background.r);
-        p[1] = quantizeUnit8(s[1] + k * background.g);
-        p[2] = quantizeUnit8(s[2] + k * background.b);
-        p[3] = 255;
+        const glm::vec4 bg = background;
+        for (int x = lo; x <= hi; ++x) {
+            const double px = x + 0.5;
+            float s[4];
+            texture.sampleBilinearInto(row.x + gx.x * px, row.y + gx.y * px, s);
+            const float k = 1.0f - s[3];
+            std::uint8_t* p = rowOut + static_cast<std::size_t>(x) * 4;
+            p[0] = quantizeUnit8(s[0] + k * bg.r);
+            p[1] = quantizeUnit8(s[1] + k * bg.g);
+            p[2] = quantizeUnit8(s[2] + k * bg.b);
+            p[3] = 255;
+        }
 #endif
     }
 };
+
+// Triangles whose bounding box is at most this many pixels wide find each row's run from a bit mask.
+constexpr int kMaskWidth = 32;
 
 template <typename Sink>
 void rasterizeBand(const ForwardGrid& grid, std::span<const std::uint32_t> triangles, const Image& texture,
@@ -172,14 +220,12 @@ void rasterizeBand(const ForwardGrid& grid, std::span<const std::uint32_t> trian
             std::swap(ub, uc);
         }
         // Pixel rows whose centre y + 0.5 lies in [minY, maxY].
-        const int y0 = std::max(bandY0, static_cast<int>(std::ceil(std::max(minY - 0.5, -1.0))));
-        const int y1 =
-            std::min(bandY1 - 1, static_cast<int>(std::floor(std::min(maxY - 0.5, static_cast<double>(bandY1)))));
+        const int y0 = ceilWithin(minY - 0.5, bandY0, bandY1);
+        const int y1 = floorWithin(maxY - 0.5, bandY0 - 1, bandY1 - 1);
         const double minX = std::min({a.x, b.x, c.x});
         const double maxX = std::max({a.x, b.x, c.x});
-        const int x0 = std::max(0, static_cast<int>(std::ceil(std::max(minX - 0.5, -1.0))));
-        const int x1 = std::min(sink.width() - 1,
-                                static_cast<int>(std::floor(std::min(maxX - 0.5, static_cast<double>(sink.width())))));
+        const int x0 = ceilWithin(minX - 0.5, 0, sink.width());
+        const int x1 = floorWithin(maxX - 0.5, -1, sink.width() - 1);
         if (x0 > x1 || y0 > y1) {
             continue;
         }
@@ -193,16 +239,47 @@ void rasterizeBand(const ForwardGrid& grid, std::span<const std::uint32_t> trian
         const Vec2 gx = (e0.a * ua + e1.a * ub + e2.a * uc) * inv;
         const Vec2 gy = (e0.b * ua + e1.b * ub + e2.b * uc) * inv;
         const Vec2 g0 = (e0.c * ua + e1.c * ub + e2.c * uc) * inv;
+        // Texture coordinates that stay strictly inside the texel centres' box (with an inset far above the
+        // rounding of a covered pixel's coordinate, which the gradient bound keeps small: slivers go the general
+        // way) are sampled without the clamps, which change nothing there.
+        constexpr double kInset = 1e-3;
+        const double uMin = std::min({ua.x, ub.x, uc.x}), uMax = std::max({ua.x, ub.x, uc.x});
+        const double vMin = std::min({ua.y, ub.y, uc.y}), vMax = std::max({ua.y, ub.y, uc.y});
+        const bool interior = uMin > 0.5 + kInset && uMax < texture.width - 0.5 - kInset && vMin > 0.5 + kInset &&
+                              vMax < texture.height - 0.5 - kInset &&
+                              std::abs(gx.x) + std::abs(gx.y) + std::abs(gy.x) + std::abs(gy.y) < 1e3;
+        const int boxWidth = x1 - x0 + 1;
         for (int y = y0; y <= y1; ++y) {
             const double py = y + 0.5;
             int lo = x0, hi = x1;
-            clipSpan(e0, c0, py, x0, x1, lo, hi);
-            clipSpan(e1, c1, py, x0, x1, lo, hi);
-            clipSpan(e2, c2, py, x0, x1, lo, hi);
+            if (boxWidth <= kMaskWidth) {
+                // A small triangle (the usual, a lattice cell's half): every pixel of the box's row tested against
+                // the three edges, exactly the values clipSpan tests ((a px + b py) + c, b py made once), into a
+                // mask. The covered pixels are one run (each edge holds on an interval), so the mask's lowest and
+                // highest bits bound it: no data-dependent loop to mispredict.
+                const double b0 = e0.b * py, b1 = e1.b * py, b2 = e2.b * py;
+                std::uint32_t mask = 0;
+                for (int i = 0; i < boxWidth; ++i) {
+                    const double px = (x0 + i) + 0.5;
+                    const bool in = (e0.a * px + b0 + e0.c >= 0.0) & (e1.a * px + b1 + e1.c >= 0.0) &
+                                    (e2.a * px + b2 + e2.c >= 0.0);
+                    mask |= static_cast<std::uint32_t>(in) << i;
+                }
+                if (mask == 0) {
+                    continue;
+                }
+                lo = x0 + std::countr_zero(mask);
+                hi = x0 + 31 - std::countl_zero(mask);
+            } else {
+                clipSpan(e0, c0, py, x0, x1, lo, hi);
+                clipSpan(e1, c1, py, x0, x1, lo, hi);
+                clipSpan(e2, c2, py, x0, x1, lo, hi);
+            }
             const Vec2 row = g0 + gy * py;
-            for (int x = lo; x <= hi; ++x) {
-                const double px = x + 0.5;
-                sink.shade(texture, x, y, row.x + gx.x * px, row.y + gx.y * px);
+            if (interior) {
+                sink.template shadeRow<true>(texture, y, lo, hi, row, gx);
+            } else {
+                sink.template shadeRow<false>(texture, y, lo, hi, row, gx);
             }
         }
     }

@@ -76,6 +76,9 @@ struct ExportCallbacks {
     const std::atomic<bool>* cancel = nullptr;
     /// Lines for stderr: the padding note, --stats lines (already formatted; none when quiet).
     std::function<void(const std::string& line)> log;
+    /// Once, before the first frame: the renderer that draws ("gl" or "cpu", FrameRenderer::name), for the progress
+    /// line. --stats also logs it with the reason `auto` chose it.
+    std::function<void(const std::string& name)> renderer;
 };
 
 enum class ExportOutcome { Done, Cancelled };

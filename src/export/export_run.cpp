@@ -315,6 +315,12 @@ Result runExport(const ExportPlan& plan, const ExportCallbacks& callbacks)
     if (!renderer) {
         return refused(renderer.error().message);
     }
+    if (plan.options.stats && callbacks.log) {
+        callbacks.log("backend: " + (*renderer)->describe());
+    }
+    if (callbacks.renderer) {
+        callbacks.renderer((*renderer)->name());
+    }
     auto footage = video::ClipFrames::open(plan.project);
     if (!footage) {
         return refused(plan.source + ": " + footage.error().message);

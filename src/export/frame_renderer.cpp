@@ -2,11 +2,16 @@
 
 #ifdef SIMPLICIA_HAVE_GL
 #include "render/gl_renderer.h"
+#include "render/headless_context.h"
 #endif
 
 #include "video/frame_ops.h"
 
 #include <cstdio>
+#include <filesystem>
+#include <string>
+#include <system_error>
+#include <utility>
 
 namespace simplicia {
 
@@ -21,8 +26,9 @@ namespace {
 
 class CpuFrameRenderer final : public FrameRenderer {
 public:
-    explicit CpuFrameRenderer(bool clip)
+    explicit CpuFrameRenderer(bool clip, std::string why = {})
         : m_cache(GridKind::Adaptive, 0.25, clip)
+        , m_why(std::move(why))
     {}
     Image render(const Project& project, const ProjectImages& images, double t, FrameStats* stats) override
     {
@@ -36,9 +42,11 @@ public:
         }
     }
     const char* name() const override { return "cpu"; }
+    std::string describe() const override { return m_why.empty() ? "cpu" : "cpu (" + m_why + ")"; }
 
 private:
     WarpCache m_cache; // grids and field caches reused from frame to frame
+    std::string m_why;
 };
 
 #ifdef SIMPLICIA_HAVE_GL
@@ -76,6 +84,10 @@ public:
         }
     }
     const char* name() const override { return m_useCpu ? "cpu" : "gl"; }
+    std::string describe() const override
+    {
+        return m_useCpu ? "cpu (GL cannot render this project)" : "gl (" + m_gl->description() + ")";
+    }
 
 private:
     std::unique_ptr<GlRenderer> m_gl;
@@ -83,6 +95,19 @@ private:
     bool m_quiet = false;
     bool m_useCpu = false;
 };
+
+// Whether the machine shows a GPU to render with: a DRM render node (Mesa's hardware drivers, the surfaceless platform's
+// devices) or NVIDIA's device. Without one, starting Mesa only to learn that it is llvmpipe costs 0.2-0.4 s here.
+bool hasGpuDevice()
+{
+    std::error_code ec;
+    for (const auto& entry : std::filesystem::directory_iterator("/dev/dri", ec)) {
+        if (entry.path().filename().string().starts_with("renderD")) {
+            return true;
+        }
+    }
+    return std::filesystem::exists("/dev/nvidia0", ec) || std::filesystem::exists("/dev/nvidiactl", ec);
+}
 #endif
 
 } // namespace
@@ -99,6 +124,19 @@ Expected<std::unique_ptr<FrameRenderer>> makeFrameRenderer(const std::string& ba
         options.format = FramebufferFormat::Rgba32F;
     }
     options.clipGrid = clip;
+    if (backend == "auto") {
+        // The CPU twin draws on the same cores as a software OpenGL, and faster (bench/README.md).
+        if (!hasGpuDevice()) {
+            return std::unique_ptr<FrameRenderer>(std::make_unique<CpuFrameRenderer>(
+                clip, "auto: no GPU device (/dev/dri/renderD*, /dev/nvidia*), so any OpenGL here is a software one"));
+        }
+        // A bare context says what GL_RENDERER is, before the renderer's shaders are compiled.
+        Expected<HeadlessContext> probe = HeadlessContext::create();
+        if (probe && isSoftwareOpenGl(probe->description())) {
+            return std::unique_ptr<FrameRenderer>(
+                std::make_unique<CpuFrameRenderer>(clip, "auto: " + probe->description() + " is a software OpenGL"));
+        }
+    }
     auto gl = GlRenderer::createHeadless(options);
     if (gl) {
         return std::unique_ptr<FrameRenderer>(std::make_unique<GlFrameRenderer>(std::move(*gl), quiet, clip));

@@ -12,6 +12,7 @@
 #include "render/shader_library.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <chrono>
 #include <cstdint>
@@ -451,6 +452,19 @@ Image GlRenderer::Impl::readCanvas()
     }
     timings.readback = msSince(start);
     return out;
+}
+
+bool isSoftwareOpenGl(std::string_view renderer)
+{
+    std::string lower(renderer);
+    std::transform(lower.begin(), lower.end(), lower.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    for (const char* name : {"llvmpipe", "softpipe", "swrast"}) {
+        if (lower.find(name) != std::string::npos) {
+            return true;
+        }
+    }
+    return false;
 }
 
 GlRenderer::GlRenderer(std::unique_ptr<Impl> impl)

@@ -25,6 +25,7 @@
 #include <cstddef>
 #include <memory>
 #include <string>
+#include <string_view>
 
 namespace simplicia {
 
@@ -72,6 +73,10 @@ struct GlTimings {
     double draw = 0.0;     ///< warp (and Shader's field pass), accumulate, background, waited for (glFinish)
     double readback = 0.0; ///< glReadPixels and the row flip (render() only)
 };
+
+/// True when a GL_RENDERER (or a description() that contains it) names one of Mesa's software rasterisers:
+/// llvmpipe, softpipe or swrast. They run on the CPU's own cores, where the CPU twin draws faster.
+bool isSoftwareOpenGl(std::string_view renderer);
 
 class GlRenderer {
 public:

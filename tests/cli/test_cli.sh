@@ -62,6 +62,25 @@ fi
 "$bin" render "$example" -o "$work/still.exr" --time 0 --quiet --backend cpu && [ -s "$work/still.exr" ] && pass || fail "render exr --time 0"
 "$bin" render "$example" -o "$work/still.tif" --quiet --backend cpu --stats 2>"$work/stats.err" && grep -q "folded" "$work/stats.err" && pass || fail "render --stats"
 
+# --backend auto takes the CPU twin on a software OpenGL (GL_RENDERER llvmpipe, softpipe or swrast) and GL on a
+# hardware GPU; --stats names the choice (and why) first, and each frame line names the renderer that drew it.
+if "$bin" render "$example" -o "$work/gl.png" --quiet --backend gl --stats 2>"$work/gl.err"; then
+    if grep -qiE "^backend: gl .*(llvmpipe|softpipe|swrast)" "$work/gl.err"; then want=cpu; else want=gl; fi
+else
+    want=cpu # no OpenGL context at all: auto falls back to the CPU twin
+fi
+if "$bin" render "$example" -o "$work/auto.png" --quiet --backend auto --stats 2>"$work/auto.err" &&
+    grep -q "^backend: $want" "$work/auto.err" && grep -q "ms ($want)\$" "$work/auto.err"; then
+    if [ "$want" = cpu ] && grep -qiE "llvmpipe|softpipe|swrast" "$work/gl.err" &&
+        ! grep -qE "^backend: cpu \(auto: .*(is a software OpenGL|is a software one)\)" "$work/auto.err"; then
+        fail "render --backend auto: the reason is not given: $(head -1 "$work/auto.err")"
+    else
+        pass
+    fi
+else
+    fail "render --backend auto: expected $want, got: $(cat "$work/auto.err")"
+fi
+
 # Flow mapping: a triangle whose target mirrors drops out of the flow and is named by info and by render --stats.
 mkdir -p "$work/flow"
 cp "$src/examples/faces/grace_hopper.jpg" "$work/flow/face.jpg"
