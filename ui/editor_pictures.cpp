@@ -2,6 +2,7 @@
 // and fold overlays, the --capture-result picture and the frame copied to the clipboard.
 #include "core/flow.h"
 #include "core/forward_grid.h"
+#include "core/frame.h"
 #include "core/image_io.h"
 #include "ui/clipboard_x11.h"
 #include "ui/editor_internal.h"
@@ -304,12 +305,18 @@ void copyFrameToClipboard(Editor& e)
         showError(e, "Copy frame: no picture yet (open a project or an image)");
         return;
     }
-    // The frame as `simplicia render` draws a still (the renderer's defaults: mipmaps, 4x MSAA), at the canvas size.
-    const GlOptions shown = e.pictures.resultRenderer->options();
-    e.pictures.resultRenderer->setOptions(GlOptions{});
-    auto picture = e.pictures.resultRenderer->render(e.doc.project(), *e.pictures.images, e.time, nullptr);
-    e.pictures.resultRenderer->setOptions(shown);
-    e.pictures.renderedProject.reset();
+    // The frame as `simplicia render` draws a still, at the canvas size: with the renderer its `--backend auto` takes,
+    // the CPU twin where the editor's GL is a software one, else GL with the renderer's defaults (mipmaps, 4x MSAA).
+    Expected<Image> picture = Image();
+    if (isSoftwareOpenGl(e.pictures.resultRenderer->description())) {
+        picture = renderFrameCpu(e.doc.project(), *e.pictures.images, e.time);
+    } else {
+        const GlOptions shown = e.pictures.resultRenderer->options();
+        e.pictures.resultRenderer->setOptions(GlOptions{});
+        picture = e.pictures.resultRenderer->render(e.doc.project(), *e.pictures.images, e.time, nullptr);
+        e.pictures.resultRenderer->setOptions(shown);
+        e.pictures.renderedProject.reset();
+    }
     if (!picture) {
         showError(e, "Copy frame: " + picture.error().message);
         return;

@@ -3,8 +3,9 @@
 # quality 75), Enter (export); the editor runs the export library call (src/export/export.h) on a worker thread,
 # the same call as `simplicia render`. Checks the MP4 with ffprobe (91 frames, 30 fps), that the dialog showed
 # progress, and that the file is byte for byte (cmp) the one `simplicia render` writes for the same project, its
-# decoded frames too (framemd5). Then Ctrl+Shift+C (copy the frame): the X clipboard offers image/png
-# (xclip reads it while the editor runs), and that PNG equals `simplicia render --time 0` of the project.
+# decoded frames too (framemd5). Then End (the last frame, 3 s, where the warp is at its strongest) and
+# Ctrl+Shift+C (copy the frame): the X clipboard offers image/png (xclip reads it while the editor runs), and that
+# PNG equals `simplicia render --time 3` of the project: the renderer `render` takes, with its defaults.
 # Usage: bash test_editor_export.sh SIMPLICIA_BIN SOURCE_DIR WORK_DIR
 set -euo pipefail
 
@@ -25,13 +26,16 @@ if [ "${1:-}" = "--inner" ]; then
     grep -q "^export done ok" "$LOG" || { echo "FAIL: the export failed" >&2; exit 1; }
     # The dialog showed the export's progress while it ran.
     grep -Eq "^export progress [1-9][0-9]*/91$" "$LOG" || { echo "FAIL: no progress was shown" >&2; grep "^export" "$LOG" >&2; exit 1; }
-    # Copy the frame at the playhead (0 s) to the clipboard; read it back with xclip.
+    # Copy the last frame (End moves the playhead there) to the clipboard; read it back with xclip.
+    xdotool key --clearmodifiers End
+    sleep 0.5
     xdotool key --clearmodifiers ctrl+shift+c
     for _ in $(seq 100); do
         grep -q "^clipboard frame" "$LOG" && break
         sleep 0.1
     done
-    grep -q "^clipboard frame 0.000000 " "$LOG" || { echo "FAIL: Ctrl+Shift+C copied no frame" >&2; cat "$WORK/editor.err" >&2; exit 1; }
+    grep -q "^clipboard frame 3.000000 " "$LOG" ||
+        { echo "FAIL: Ctrl+Shift+C copied no frame at 3 s: $(grep "^clipboard" "$LOG")" >&2; cat "$WORK/editor.err" >&2; exit 1; }
     timeout 10 xclip -selection clipboard -t TARGETS -o >"$WORK/targets.txt"
     grep -qx "image/png" "$WORK/targets.txt" || { echo "FAIL: the clipboard offers $(cat "$WORK/targets.txt")" >&2; exit 1; }
     timeout 10 xclip -selection clipboard -t image/png -o >"$WORK/clipboard.png"
@@ -66,10 +70,10 @@ if ! diff <(grep -v '^#' "$WORK/export.md5") <(grep -v '^#' "$WORK/reference.md5
 fi
 echo "PASS: the editor's export equals simplicia render frame for frame"
 
-# The clipboard's PNG is the still `simplicia render` draws at 0 s: the same renderer with the same defaults.
-"$BIN" render "$WORK/hopper.simplicia.json" -o "$WORK/still0.png" --time 0 --quiet
+# The clipboard's PNG is the still `simplicia render` draws at 3 s: the same renderer with the same defaults.
+"$BIN" render "$WORK/hopper.simplicia.json" -o "$WORK/still0.png" --time 3 --quiet
 identify "$WORK/clipboard.png" >/dev/null || { echo "FAIL: the clipboard did not hold a PNG" >&2; exit 1; }
 diff_pixels=$(compare -metric AE "$WORK/clipboard.png" "$WORK/still0.png" null: 2>&1 || true)
-echo "clipboard vs render --time 0: $diff_pixels differing pixels"
+echo "clipboard vs render --time 3: $diff_pixels differing pixels"
 [ "$diff_pixels" = 0 ] || { echo "FAIL: the clipboard's frame differs from simplicia render's still" >&2; exit 1; }
 echo "PASS: the clipboard holds the frame simplicia render draws"
