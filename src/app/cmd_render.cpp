@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <cstdio>
 #include <memory>
+#include <string>
 #include <optional>
 
 namespace simplicia::app {
@@ -90,6 +91,7 @@ int runRender(const RenderArgs& args)
     std::unique_ptr<Progress> progress;
     std::string renderer; // named on the progress line
     ExportCallbacks callbacks;
+    callbacks.renderer = [&](const std::string& name) { renderer = name; };
     callbacks.cancel = &g_cancelled;
     callbacks.renderer = [&](const std::string& name) { renderer = name; };
     callbacks.progress = [&](std::int64_t done, std::int64_t total) {

@@ -247,6 +247,64 @@ std::vector<ImageLayer> frameLayers(const Project& project, double t)
     return layers;
 }
 
+namespace {
+
+// Premultiplied: the composite is out = layer + (1 - layer.a) * background.
+glm::vec4 premultipliedBackground(const Canvas& canvas)
+{
+    return glm::vec4(static_cast<float>(canvas.background.r * canvas.background.a),
+                     static_cast<float>(canvas.background.g * canvas.background.a),
+                     static_cast<float>(canvas.background.b * canvas.background.a),
+                     static_cast<float>(canvas.background.a));
+}
+
+// The forward grid a layer draws on: a one-off still's own cheaper grid (core/still.h) when there is no cache to
+// keep, else the cache's (or a local one's). `still` and `local` hold what the grid refers to.
+const ForwardGrid& layerGrid(const Project& project, const ProjectImages& images, const ImageLayer& layer,
+                             WarpCache* cache, StillGrid& still, WarpCache& local)
+{
+    if (cache == nullptr && project.defaults.mapping == Mapping::Forward) {
+        still = buildStillGrid(project, images, layer);
+        return still.grid;
+    }
+    return (cache ? *cache : local).grid(project, images, layer);
+}
+
+const MipTexture& layerTexture(const ProjectImages& images, std::size_t index, TextureCache* textures,
+                               TextureCache& local)
+{
+    return (textures ? *textures : local)
+        .get(index, images.images[index], index < images.frames.size() ? images.frames[index] : -1);
+}
+
+} // namespace
+
+bool renderFrameCpuRgba8(const Project& project, const ProjectImages& images, double t, std::span<std::uint8_t> out,
+                         FrameStats* stats, WarpCache* cache, TextureCache* textures, const RasterOptions& options)
+{
+    const Canvas& canvas = images.canvas;
+    if (project.defaults.mapping == Mapping::Inverse ||
+        out.size() != static_cast<std::size_t>(canvas.width) * canvas.height * 4) {
+        return false;
+    }
+    const std::vector<ImageLayer> layers = frameLayers(project, t);
+    if (layers.size() != 1 || layers[0].weight != 1.0) {
+        return false;
+    }
+    const ImageLayer& layer = layers[0];
+    StillGrid still;
+    WarpCache local;
+    const ForwardGrid& grid = layerGrid(project, images, layer, cache, still, local);
+    TextureCache localTextures;
+    const MipTexture& mips = layerTexture(images, static_cast<std::size_t>(layer.imageIndex), textures, localTextures);
+    rasterizeGridFilteredRgba8(grid, mips, options, premultipliedBackground(canvas), canvas.width, canvas.height, out);
+    if (stats) {
+        stats->triangles = static_cast<std::int64_t>(grid.triangleCount());
+        stats->folded = countFoldedTriangles(grid);
+    }
+    return true;
+}
+
 Image renderFrameCpu(const Project& project, const ProjectImages& images, double t, FrameStats* stats, WarpCache* cache)
 {
     return renderFrameCpu(project, images, t, RasterOptions{}, stats, cache);
@@ -262,10 +320,7 @@ Image renderFrameCpu(const Project& project, const ProjectImages& images, double
     const bool direct = layers.size() == 1 && layers[0].weight == 1.0;
     Image accum = direct ? Image::uninitialized(canvas.width, canvas.height) : Image(canvas.width, canvas.height);
     // Over the background (premultiplied): out = layer + (1 - layer.a) * background.
-    const glm::vec4 bg(static_cast<float>(canvas.background.r * canvas.background.a),
-                       static_cast<float>(canvas.background.g * canvas.background.a),
-                       static_cast<float>(canvas.background.b * canvas.background.a),
-                       static_cast<float>(canvas.background.a));
+    const glm::vec4 bg = premultipliedBackground(canvas);
     bool composited = false; // by the rasteriser, as it resolved the pixels
     Image layerImage = direct ? Image() : Image::uninitialized(canvas.width, canvas.height);
     FrameStats total;
@@ -278,19 +333,13 @@ Image renderFrameCpu(const Project& project, const ProjectImages& images, double
         if (project.defaults.mapping == Mapping::Inverse) {
             inverseWarp(TranslationField::inverseOf(layer.pairs), texture, placement, project.defaults.border, target);
         } else {
-            // A one-off still (no cache to keep) of the forward mapping takes its own cheaper grid (core/still.h).
             StillGrid still;
             WarpCache local;
-            const bool oneOff = cache == nullptr && project.defaults.mapping == Mapping::Forward;
-            if (oneOff) {
-                still = buildStillGrid(project, images, layer);
-            }
-            const ForwardGrid& grid = oneOff ? still.grid : (cache ? *cache : local).grid(project, images, layer);
+            const ForwardGrid& grid = layerGrid(project, images, layer, cache, still, local);
             total.triangles += static_cast<std::int64_t>(grid.triangleCount());
             total.folded += countFoldedTriangles(grid);
             TextureCache localTextures;
-            const MipTexture& mips = (textures ? *textures : localTextures)
-                                         .get(index, texture, index < images.frames.size() ? images.frames[index] : -1);
+            const MipTexture& mips = layerTexture(images, index, textures, localTextures);
             rasterizeGridFiltered(grid, mips, options, target, direct ? &bg : nullptr);
             composited = direct;
         }

@@ -6,6 +6,7 @@
 #include "core/warp_cache.h"
 
 #include <cstdint>
+#include <span>
 
 namespace simplicia {
 
@@ -26,5 +27,12 @@ Image renderFrameCpu(const Project& project, const ProjectImages& images, double
 /// The same with the default RasterOptions.
 Image renderFrameCpu(const Project& project, const ProjectImages& images, double t, FrameStats* stats = nullptr,
                      WarpCache* cache = nullptr);
+
+/// renderFrameCpu's frame quantised to opaque 8-bit RGBA (as video::toRgba8 turns it, byte for byte), drawn straight
+/// into `out` (canvas width * height * 4 bytes) without the float frame: for a frame of one image at full weight
+/// through the forward grid. Any other frame (a blend, the inverse mapping) returns false and leaves `out` alone.
+bool renderFrameCpuRgba8(const Project& project, const ProjectImages& images, double t, std::span<std::uint8_t> out,
+                         FrameStats* stats = nullptr, WarpCache* cache = nullptr, TextureCache* textures = nullptr,
+                         const RasterOptions& options = RasterOptions{});
 
 } // namespace simplicia

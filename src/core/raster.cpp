@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <emmintrin.h>
 #include <atomic>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -47,13 +48,30 @@ inline Edge makeEdge(Vec2 u, Vec2 v)
     return e;
 }
 
+// ceil and floor of a finite value clamped into [lo, hi] (small integers), without libm: the baseline x86-64 has
+// no rounding instruction, and these run several times a triangle.
+inline int ceilWithin(double v, int lo, int hi)
+{
+    const double c = v > lo ? (v < hi ? v : hi) : lo;
+    const int t = static_cast<int>(c); // truncation: equal to floor for c >= 0, to ceil for c <= 0
+    return t + (static_cast<double>(t) < c ? 1 : 0);
+}
+
+inline int floorWithin(double v, int lo, int hi)
+{
+    const double c = v > lo ? (v < hi ? v : hi) : lo;
+    const int t = static_cast<int>(c);
+    return t - (static_cast<double>(t) > c ? 1 : 0);
+}
+
 struct EdgeCrossing {
     double k0 = 0.0, k1 = 0.0; ///< where the edge's value crosses 0 on the line at height py: x = k0 + k1 py
     explicit EdgeCrossing(const Edge& e)
     {
-        if (e.a != 0.0) {
-            k0 = -e.c / e.a;
-            k1 = -e.b / e.a;
+        if (e.a != 0.0) { // an estimate (clipSpan finds the exact pixel): one division, not two
+            const double r = 1.0 / e.a;
+            k0 = -e.c * r;
+            k1 = -e.b * r;
         }
     }
 };
@@ -124,9 +142,99 @@ inline void clipSpanFast(const Edge& e, const EdgeCrossing& cross, double ox, do
     clipSpan(e, cross, ox, py, x0, x1, lo, hi);
 }
 
+// Where rasterizeBand puts a pixel's sample: the float layer as it is, or composited and quantised to 8 bits.
+struct FloatSink {
+    Image& layer;
+    int width() const { return layer.width; }
+    void prepareRows(int, int) const {}
+    template <bool kInterior>
+    void shadeRow(const Image& texture, int y, int lo, int hi, Vec2 row, Vec2 gx) const
+    {
+        float* out = &layer.rgba[layer.index(0, y)];
+#if defined(__SSE2__)
+        const TexelView t{texture.rgba.data(), texture.width, texture.height};
+        for (int x = lo; x <= hi; ++x) {
+            const double px = x + 0.5;
+            const double u = row.x + gx.x * px, v = row.y + gx.y * px;
+            _mm_storeu_ps(out + static_cast<std::size_t>(x) * 4,
+                          kInterior ? sampleBilinearInteriorPs(t, u, v) : sampleBilinearPs(t, u, v));
+        }
+#else
+        for (int x = lo; x <= hi; ++x) {
+            const double px = x + 0.5;
+            texture.sampleBilinearInto(row.x + gx.x * px, row.y + gx.y * px, out + static_cast<std::size_t>(x) * 4);
+        }
+#endif
+    }
+};
+
+struct Rgba8Sink {
+    std::uint8_t* out;
+    int w;
+    glm::vec4 background; ///< premultiplied
+    int width() const { return w; }
+    // The band's rows start as the background alone: what the float path's uncovered (zero) pixels become.
+    void prepareRows(int y0, int y1) const
+    {
+        const std::uint8_t bg[4] = {quantizeUnit8(background.r), quantizeUnit8(background.g),
+                                    quantizeUnit8(background.b), 255};
+        for (int y = y0; y < y1; ++y) {
+            std::uint8_t* row = out + static_cast<std::size_t>(y) * w * 4;
+            for (int x = 0; x < w; ++x) {
+                std::memcpy(row + 4 * x, bg, 4);
+            }
+        }
+    }
+    // The float path's composite, out = layer + (1 - layer.a) * background, then toRgba8's quantisation
+    // (quantizeUnit8) with an opaque alpha: the same operations in the same order, so the same bytes.
+    template <bool kInterior>
+    void shadeRow(const Image& texture, int y, int lo, int hi, Vec2 row, Vec2 gx) const
+    {
+        // Locals only in the loop: a store of bytes may alias anything reached through a reference.
+        std::uint8_t* const rowOut = out + static_cast<std::size_t>(y) * w * 4;
+#if defined(__SSE2__)
+        const TexelView t{texture.rgba.data(), texture.width, texture.height};
+        const __m128 bg = _mm_loadu_ps(&background.r);
+        for (int x = lo; x <= hi; ++x) {
+            const double px = x + 0.5;
+            const double u = row.x + gx.x * px, v = row.y + gx.y * px;
+            const __m128 s = kInterior ? sampleBilinearInteriorPs(t, u, v) : sampleBilinearPs(t, u, v);
+            const __m128 k = _mm_sub_ps(_mm_set1_ps(1.0f), _mm_shuffle_ps(s, s, _MM_SHUFFLE(3, 3, 3, 3)));
+            const __m128 c = _mm_add_ps(s, _mm_mul_ps(k, bg));
+            const __m128 q = _mm_min_ps(_mm_max_ps(_mm_add_ps(_mm_mul_ps(c, _mm_set1_ps(255.0f)), _mm_set1_ps(0.5f)),
+                                                   _mm_setzero_ps()),
+                                        _mm_set1_ps(255.0f));
+            const __m128i i32 = _mm_cvttps_epi32(q); // truncation, as the cast to an integer
+            const __m128i i16 = _mm_packs_epi32(i32, i32);
+            const std::uint32_t rgba = static_cast<std::uint32_t>(_mm_cvtsi128_si32(_mm_packus_epi16(i16, i16)));
+            const std::uint32_t opaque = rgba | 0xff000000u; // little-endian: byte 3 is alpha
+            std::memcpy(rowOut + static_cast<std::size_t>(x) * 4, &opaque, 4);
+        }
+#else
+        const glm::vec4 bg = background;
+        for (int x = lo; x <= hi; ++x) {
+            const double px = x + 0.5;
+            float s[4];
+            texture.sampleBilinearInto(row.x + gx.x * px, row.y + gx.y * px, s);
+            const float k = 1.0f - s[3];
+            std::uint8_t* p = rowOut + static_cast<std::size_t>(x) * 4;
+            p[0] = quantizeUnit8(s[0] + k * bg.r);
+            p[1] = quantizeUnit8(s[1] + k * bg.g);
+            p[2] = quantizeUnit8(s[2] + k * bg.b);
+            p[3] = 255;
+        }
+#endif
+    }
+};
+
+// Triangles whose bounding box is at most this many pixels wide find each row's run from a bit mask.
+constexpr int kMaskWidth = 32;
+
+template <typename Sink>
 void rasterizeBand(const ForwardGrid& grid, std::span<const std::uint32_t> triangles, const Image& texture,
-                   Image& layer, int bandY0, int bandY1)
+                   const Sink& sink, int bandY0, int bandY1)
 {
+    sink.prepareRows(bandY0, bandY1);
     for (const std::uint32_t t : triangles) { // binned: each reaches the band
         const std::uint32_t ia = grid.indices[3 * t], ib = grid.indices[3 * t + 1], ic = grid.indices[3 * t + 2];
         Vec2 a = grid.moved[ia], b = grid.moved[ib], c = grid.moved[ic];
@@ -142,14 +250,12 @@ void rasterizeBand(const ForwardGrid& grid, std::span<const std::uint32_t> trian
             std::swap(ub, uc);
         }
         // Pixel rows whose centre y + 0.5 lies in [minY, maxY].
-        const int y0 = std::max(bandY0, static_cast<int>(std::ceil(std::max(minY - 0.5, -1.0))));
-        const int y1 =
-            std::min(bandY1 - 1, static_cast<int>(std::floor(std::min(maxY - 0.5, static_cast<double>(bandY1)))));
+        const int y0 = ceilWithin(minY - 0.5, bandY0, bandY1);
+        const int y1 = floorWithin(maxY - 0.5, bandY0 - 1, bandY1 - 1);
         const double minX = std::min({a.x, b.x, c.x});
         const double maxX = std::max({a.x, b.x, c.x});
-        const int x0 = std::max(0, static_cast<int>(std::ceil(std::max(minX - 0.5, -1.0))));
-        const int x1 = std::min(layer.width - 1,
-                                static_cast<int>(std::floor(std::min(maxX - 0.5, static_cast<double>(layer.width)))));
+        const int x0 = ceilWithin(minX - 0.5, 0, sink.width());
+        const int x1 = floorWithin(maxX - 0.5, -1, sink.width() - 1);
         if (x0 > x1 || y0 > y1) {
             continue;
         }
@@ -163,17 +269,47 @@ void rasterizeBand(const ForwardGrid& grid, std::span<const std::uint32_t> trian
         const Vec2 gx = (e0.a * ua + e1.a * ub + e2.a * uc) * inv;
         const Vec2 gy = (e0.b * ua + e1.b * ub + e2.b * uc) * inv;
         const Vec2 g0 = (e0.c * ua + e1.c * ub + e2.c * uc) * inv;
+        // Texture coordinates that stay strictly inside the texel centres' box (with an inset far above the
+        // rounding of a covered pixel's coordinate, which the gradient bound keeps small: slivers go the general
+        // way) are sampled without the clamps, which change nothing there.
+        constexpr double kInset = 1e-3;
+        const double uMin = std::min({ua.x, ub.x, uc.x}), uMax = std::max({ua.x, ub.x, uc.x});
+        const double vMin = std::min({ua.y, ub.y, uc.y}), vMax = std::max({ua.y, ub.y, uc.y});
+        const bool interior = uMin > 0.5 + kInset && uMax < texture.width - 0.5 - kInset && vMin > 0.5 + kInset &&
+                              vMax < texture.height - 0.5 - kInset &&
+                              std::abs(gx.x) + std::abs(gx.y) + std::abs(gy.x) + std::abs(gy.y) < 1e3;
+        const int boxWidth = x1 - x0 + 1;
         for (int y = y0; y <= y1; ++y) {
             const double py = y + 0.5;
             int lo = x0, hi = x1;
-            clipSpan(e0, c0, 0.5, py, x0, x1, lo, hi);
-            clipSpan(e1, c1, 0.5, py, x0, x1, lo, hi);
-            clipSpan(e2, c2, 0.5, py, x0, x1, lo, hi);
+            if (boxWidth <= kMaskWidth) {
+                // A small triangle (the usual, a lattice cell's half): every pixel of the box's row tested against
+                // the three edges, exactly the values clipSpan tests ((a px + b py) + c, b py made once), into a
+                // mask. The covered pixels are one run (each edge holds on an interval), so the mask's lowest and
+                // highest bits bound it: no data-dependent loop to mispredict.
+                const double b0 = e0.b * py, b1 = e1.b * py, b2 = e2.b * py;
+                std::uint32_t mask = 0;
+                for (int i = 0; i < boxWidth; ++i) {
+                    const double px = (x0 + i) + 0.5;
+                    const bool in = (e0.a * px + b0 + e0.c >= 0.0) & (e1.a * px + b1 + e1.c >= 0.0) &
+                                    (e2.a * px + b2 + e2.c >= 0.0);
+                    mask |= static_cast<std::uint32_t>(in) << i;
+                }
+                if (mask == 0) {
+                    continue;
+                }
+                lo = x0 + std::countr_zero(mask);
+                hi = x0 + 31 - std::countl_zero(mask);
+            } else {
+                clipSpan(e0, c0, 0.5, py, x0, x1, lo, hi);
+                clipSpan(e1, c1, 0.5, py, x0, x1, lo, hi);
+                clipSpan(e2, c2, 0.5, py, x0, x1, lo, hi);
+            }
             const Vec2 row = g0 + gy * py;
-            float* out = &layer.rgba[layer.index(0, y)];
-            for (int x = lo; x <= hi; ++x) {
-                const double px = x + 0.5;
-                texture.sampleBilinearInto(row.x + gx.x * px, row.y + gx.y * px, out + static_cast<std::size_t>(x) * 4);
+            if (interior) {
+                sink.template shadeRow<true>(texture, y, lo, hi, row, gx);
+            } else {
+                sink.template shadeRow<false>(texture, y, lo, hi, row, gx);
             }
         }
     }
@@ -207,6 +343,7 @@ struct BandScratch {
     std::unique_ptr<std::uint32_t[]> pixel;
     std::unique_ptr<std::uint8_t[]> pixelMask;
     std::unique_ptr<float[]> u, v;
+    std::unique_ptr<float[]> output; // kBandHeight x width x RGBA: the band's rows when the output is not a float layer
     explicit BandScratch(int w, int rows)
         : width(w)
         , mask(new std::uint8_t[area(w, rows)])
@@ -217,6 +354,7 @@ struct BandScratch {
         , pixelMask(new std::uint8_t[area(w, rows)])
         , u(new float[area(w, rows)])
         , v(new float[area(w, rows)])
+        , output(new float[area(w, rows) * 4])
     {}
 };
 
@@ -284,30 +422,6 @@ inline bool bandExtent(const Vec2 v[3], double ylo, double yhi, double& xmin, do
     return xmin <= xmax;
 }
 
-// ceil(v) and floor(v) clamped to [lo, hi] (NaN to lo), without libm.
-inline int ceilWithin(double v, int lo, int hi)
-{
-    if (!(v > lo)) {
-        return lo;
-    }
-    if (v >= hi) {
-        return hi;
-    }
-    const int t = static_cast<int>(v); // v > lo >= -1: truncation is floor, or ceil for v in (-1, 0)
-    return static_cast<double>(t) < v ? t + 1 : t;
-}
-inline int floorWithin(double v, int lo, int hi)
-{
-    if (!(v > lo)) {
-        return lo;
-    }
-    if (v >= hi) {
-        return hi;
-    }
-    const int t = static_cast<int>(v);
-    return static_cast<double>(t) > v ? t - 1 : t;
-}
-
 // Writes colour c (RGBA) into the samples `bits` of a pixel (mask m, its layer colour p, its four samples q), without
 // a branch per sample: each sample becomes c or stays, by a mask.
 inline void storeSamples(std::uint8_t& m, const float* p, float* q, const float* c, unsigned bits)
@@ -330,10 +444,10 @@ inline void storeSamples(std::uint8_t& m, const float* p, float* q, const float*
 
 void rasterizeBandFiltered(const ForwardGrid& grid, const std::uint8_t* sharp, std::span<const std::uint32_t> triangles,
                            const MipTexture& texture, const RasterOptions& options, detail::ShadeFn shade,
-                           detail::ShadeSpanFn shadeSpan, detail::CoverRowFn coverRow, BandScratch& scratch,
-                           Image& layer, const glm::vec4* over, int bandY0, int bandY1)
+                           detail::ShadeSpanFn shadeSpan, detail::CoverRowFn coverRow, BandScratch& scratch, int width,
+                           float* band, const glm::vec4* over, int bandY0, int bandY1)
 {
-    const int width = layer.width;
+    // band: the band's rows of the output (row bandY0 first), width x 4 floats each.
     const int samples = options.samples == 4 ? 4 : 1;
     std::memset(scratch.mask.get(), 0, static_cast<std::size_t>(width) * static_cast<std::size_t>(bandY1 - bandY0));
     detail::SpanSampler sampler;
@@ -404,7 +518,10 @@ void rasterizeBandFiltered(const ForwardGrid& grid, const std::uint8_t* sharp, s
                     continue;
                 }
                 const Vec2 start = g0 + gy * py + gx * (lo + 0.5);
-                shadeSpan(sampler, start.x, start.y, gx.x, gx.y, hi - lo + 1, &layer.rgba[layer.index(lo, y)]);
+                shadeSpan(sampler, start.x, start.y, gx.x, gx.y, hi - lo + 1,
+                          band + (static_cast<std::size_t>(y - bandY0) * static_cast<std::size_t>(width) +
+                                  static_cast<std::size_t>(lo)) *
+                                     4);
                 std::memset(maskBand + static_cast<std::size_t>(y - bandY0) * static_cast<std::size_t>(width) +
                                 static_cast<std::size_t>(lo),
                             kFull, static_cast<std::size_t>(hi - lo + 1));
@@ -454,7 +571,6 @@ void rasterizeBandFiltered(const ForwardGrid& grid, const std::uint8_t* sharp, s
         }
         float* colours = scratch.colours.get();
         shade(sampler, scratch.u.get(), scratch.v.get(), n, colours);
-        float* band = &layer.rgba[layer.index(0, bandY0)];
         for (int i = 0; i < n; ++i) {
             const std::size_t p = scratch.pixel[i];
             const unsigned m = scratch.pixelMask[i];
@@ -478,7 +594,7 @@ void rasterizeBandFiltered(const ForwardGrid& grid, const std::uint8_t* sharp, s
     const __m128 bg = over ? _mm_loadu_ps(&(*over)[0]) : _mm_setzero_ps();
     const __m128 one = _mm_set1_ps(1.0f), quarter = _mm_set1_ps(0.25f);
     for (int y = bandY0; y < bandY1; ++y) {
-        float* row = &layer.rgba[layer.index(0, y)];
+        float* row = band + static_cast<std::size_t>(y - bandY0) * static_cast<std::size_t>(width) * 4;
         const std::uint8_t* mask =
             scratch.mask.get() + static_cast<std::size_t>(y - bandY0) * static_cast<std::size_t>(width);
         const float* extra =
@@ -506,14 +622,13 @@ void rasterizeBandFiltered(const ForwardGrid& grid, const std::uint8_t* sharp, s
     }
 }
 
-} // namespace
-
-void rasterizeGrid(const ForwardGrid& grid, const Image& texture, Image& layer)
+template <typename Sink>
+void rasterizeBands(const ForwardGrid& grid, const Image& texture, const Sink& sink, int height)
 {
     // Bands of 32 rows, each with the triangles that reach it, in index order (so folds resolve as in one pass);
     // workers take the next band as they finish one, since a warp spreads its triangles unevenly.
     constexpr int kBandHeight = 32;
-    const int bandCount = (layer.height + kBandHeight - 1) / kBandHeight;
+    const int bandCount = (height + kBandHeight - 1) / kBandHeight;
     if (bandCount <= 0) {
         return;
     }
@@ -525,11 +640,11 @@ void rasterizeGrid(const ForwardGrid& grid, const Image& texture, Image& layer)
         // Rows whose centre lies in [minY, maxY], as rasterizeBand counts them; a non-finite triangle is skipped.
         const double lo = std::ceil(std::min({a.y, b.y, c.y}) - 0.5);
         const double hi = std::floor(std::max({a.y, b.y, c.y}) - 0.5);
-        if (!(lo <= hi) || hi < 0.0 || lo > layer.height - 1) {
+        if (!(lo <= hi) || hi < 0.0 || lo > height - 1) {
             continue;
         }
         const int first = static_cast<int>(std::max(lo, 0.0)) / kBandHeight;
-        const int last = static_cast<int>(std::min(hi, layer.height - 1.0)) / kBandHeight;
+        const int last = static_cast<int>(std::min(hi, height - 1.0)) / kBandHeight;
         for (int band = first; band <= last; ++band) {
             bins[static_cast<std::size_t>(band)].push_back(static_cast<std::uint32_t>(t));
         }
@@ -538,24 +653,38 @@ void rasterizeGrid(const ForwardGrid& grid, const Image& texture, Image& layer)
     parallelFor(static_cast<std::size_t>(workerCount()), [&](std::size_t, std::size_t) {
         for (int band = next++; band < bandCount; band = next++) {
             const int y0 = band * kBandHeight;
-            rasterizeBand(grid, bins[static_cast<std::size_t>(band)], texture, layer, y0,
-                          std::min(layer.height, y0 + kBandHeight));
+            rasterizeBand(grid, bins[static_cast<std::size_t>(band)], texture, sink, y0,
+                          std::min(height, y0 + kBandHeight));
         }
     });
 }
 
-void rasterizeGridFiltered(const ForwardGrid& grid, const MipTexture& texture, const RasterOptions& options,
-                           Image& layer, const glm::vec4* over)
+} // namespace
+
+void rasterizeGrid(const ForwardGrid& grid, const Image& texture, Image& layer)
 {
-    constexpr int kBandHeight = 32;
-    const int bandCount = (layer.height + kBandHeight - 1) / kBandHeight;
-    if (bandCount <= 0 || layer.width <= 0 || texture.empty()) {
-        const glm::vec4 c = over ? *over : glm::vec4(0.0f);
-        for (std::size_t i = 0; i < layer.rgba.size(); i += 4) {
-            std::memcpy(&layer.rgba[i], &c[0], 4 * sizeof(float));
-        }
+    rasterizeBands(grid, texture, FloatSink{layer}, layer.height);
+}
+
+void rasterizeGridRgba8(const ForwardGrid& grid, const Image& texture, glm::vec4 background, int width, int height,
+                        std::span<std::uint8_t> out)
+{
+    if (width <= 0 || height <= 0 || out.size() < static_cast<std::size_t>(width) * height * 4) {
         return;
     }
+    rasterizeBands(grid, texture, Rgba8Sink{out.data(), width, background}, height);
+}
+
+namespace {
+
+// rasterizeGridFiltered's bands, drawn by the workers; each band's rows go to out.rows(y0, scratch) and are handed
+// to out.finish(y0, y1, rows) once resolved.
+template <typename Out>
+void rasterizeFilteredBands(const ForwardGrid& grid, const MipTexture& texture, const RasterOptions& options, int width,
+                            int height, const glm::vec4* over, const Out& out)
+{
+    constexpr int kBandHeight = 32;
+    const int bandCount = (height + kBandHeight - 1) / kBandHeight;
     const double lowest = options.samples == 4 ? 0.125 - 1.0 : 0.5; // as rasterizeBandFiltered's widest
     const double highest = options.samples == 4 ? 0.875 + 1.0 : 0.5;
     std::vector<std::vector<std::uint32_t>> bins(static_cast<std::size_t>(bandCount));
@@ -566,11 +695,11 @@ void rasterizeGridFiltered(const ForwardGrid& grid, const MipTexture& texture, c
         // Rows with a sample in [minY, maxY], as rasterizeBandFiltered counts them; a non-finite triangle is skipped.
         const double lo = std::ceil(std::min({a.y, b.y, c.y}) - highest);
         const double hi = std::floor(std::max({a.y, b.y, c.y}) - lowest);
-        if (!(lo <= hi) || hi < 0.0 || lo > layer.height - 1) {
+        if (!(lo <= hi) || hi < 0.0 || lo > height - 1) {
             continue;
         }
         const int first = static_cast<int>(std::max(lo, 0.0)) / kBandHeight;
-        const int last = static_cast<int>(std::min(hi, layer.height - 1.0)) / kBandHeight;
+        const int last = static_cast<int>(std::min(hi, height - 1.0)) / kBandHeight;
         for (int band = first; band <= last; ++band) {
             bins[static_cast<std::size_t>(band)].push_back(static_cast<std::uint32_t>(t));
         }
@@ -596,14 +725,89 @@ void rasterizeGridFiltered(const ForwardGrid& grid, const MipTexture& texture, c
     const detail::CoverRowFn coverRow = detail::coverRowFunction();
     std::atomic<int> next{0};
     parallelFor(static_cast<std::size_t>(workerCount()), [&](std::size_t, std::size_t) {
-        BandScratch scratch(layer.width, kBandHeight);
+        BandScratch scratch(width, kBandHeight);
         for (int band = next++; band < bandCount; band = next++) {
             const int y0 = band * kBandHeight;
+            const int y1 = std::min(height, y0 + kBandHeight);
+            float* rows = out.rows(y0, scratch);
             rasterizeBandFiltered(grid, sharp.data(), bins[static_cast<std::size_t>(band)], texture, options, shade,
-                                  shadeSpan, coverRow, scratch, layer, over, y0,
-                                  std::min(layer.height, y0 + kBandHeight));
+                                  shadeSpan, coverRow, scratch, width, rows, over, y0, y1);
+            out.finish(y0, y1, rows);
         }
     });
+}
+
+// The float layer itself holds each band's rows.
+struct LayerRows {
+    Image& layer;
+    float* rows(int y0, BandScratch&) const { return &layer.rgba[layer.index(0, y0)]; }
+    void finish(int, int, const float*) const {}
+};
+
+// A band's rows in the worker's scratch, then composited (they are, by the rasteriser) and quantised to opaque 8-bit
+// RGBA as video::toRgba8 does (quantizeUnit8).
+struct Rgba8Rows {
+    std::uint8_t* out;
+    int width;
+    float* rows(int, BandScratch& scratch) const { return scratch.output.get(); }
+    void finish(int y0, int y1, const float* rows) const
+    {
+        const std::size_t n = static_cast<std::size_t>(y1 - y0) * static_cast<std::size_t>(width);
+        std::uint8_t* o = out + static_cast<std::size_t>(y0) * static_cast<std::size_t>(width) * 4;
+        std::size_t i = 0;
+        // Four pixels at a time, with quantizeUnit8's arithmetic (clamped with max first, so NaN goes to 0).
+        const __m128 k255 = _mm_set1_ps(255.0f), half = _mm_set1_ps(0.5f), zero = _mm_setzero_ps();
+        const __m128i opaque = _mm_set1_epi32(static_cast<int>(0xff000000u)); // little-endian: byte 3 is alpha
+        for (; i + 4 <= n; i += 4) {
+            __m128i q[4];
+            for (int j = 0; j < 4; ++j) {
+                const __m128 v =
+                    _mm_add_ps(_mm_mul_ps(_mm_loadu_ps(rows + 4 * (i + static_cast<std::size_t>(j))), k255), half);
+                q[j] = _mm_cvttps_epi32(_mm_min_ps(_mm_max_ps(v, zero), k255));
+            }
+            const __m128i bytes = _mm_packus_epi16(_mm_packs_epi32(q[0], q[1]), _mm_packs_epi32(q[2], q[3]));
+            _mm_storeu_si128(reinterpret_cast<__m128i*>(o + 4 * i), _mm_or_si128(bytes, opaque));
+        }
+        for (; i < n; ++i) {
+            const float* p = rows + 4 * i;
+            o[4 * i] = quantizeUnit8(p[0]);
+            o[4 * i + 1] = quantizeUnit8(p[1]);
+            o[4 * i + 2] = quantizeUnit8(p[2]);
+            o[4 * i + 3] = 255;
+        }
+    }
+};
+
+} // namespace
+
+void rasterizeGridFiltered(const ForwardGrid& grid, const MipTexture& texture, const RasterOptions& options,
+                           Image& layer, const glm::vec4* over)
+{
+    if (layer.height <= 0 || layer.width <= 0 || texture.empty()) {
+        const glm::vec4 c = over ? *over : glm::vec4(0.0f);
+        for (std::size_t i = 0; i < layer.rgba.size(); i += 4) {
+            std::memcpy(&layer.rgba[i], &c[0], 4 * sizeof(float));
+        }
+        return;
+    }
+    rasterizeFilteredBands(grid, texture, options, layer.width, layer.height, over, LayerRows{layer});
+}
+
+void rasterizeGridFilteredRgba8(const ForwardGrid& grid, const MipTexture& texture, const RasterOptions& options,
+                                glm::vec4 background, int width, int height, std::span<std::uint8_t> out)
+{
+    if (width <= 0 || height <= 0 || out.size() < static_cast<std::size_t>(width) * height * 4) {
+        return;
+    }
+    if (texture.empty()) {
+        const std::uint8_t bg[4] = {quantizeUnit8(background.r), quantizeUnit8(background.g),
+                                    quantizeUnit8(background.b), 255};
+        for (std::size_t i = 0; i + 4 <= out.size(); i += 4) {
+            std::memcpy(&out[i], bg, 4);
+        }
+        return;
+    }
+    rasterizeFilteredBands(grid, texture, options, width, height, &background, Rgba8Rows{out.data(), width});
 }
 
 void inverseWarp(const TranslationField& inverseField, const Image& texture, const Placement& placement, Border border,

@@ -6,6 +6,9 @@
 #include "core/texture.h"
 #include "core/translation_field.h"
 
+#include <cstdint>
+#include <span>
+
 namespace simplicia {
 
 /// Draws the moved grid textured with `texture` into `layer` (canvas-sized, premultiplied RGBA), overwriting.
@@ -36,6 +39,16 @@ struct RasterOptions {
 /// which saves renderFrameCpu a pass over the frame.
 void rasterizeGridFiltered(const ForwardGrid& grid, const MipTexture& texture, const RasterOptions& options,
                            Image& layer, const glm::vec4* over = nullptr);
+/// rasterizeGridFiltered's picture composited over `background` (premultiplied) and quantised to opaque 8-bit RGBA
+/// into `out` (width * height * 4 bytes, rows top-down): byte for byte what video::toRgba8 makes of the float layer
+/// drawn with `over` = &background, without the float frame (each worker resolves a band of rows at a time).
+void rasterizeGridFilteredRgba8(const ForwardGrid& grid, const MipTexture& texture, const RasterOptions& options,
+                                glm::vec4 background, int width, int height, std::span<std::uint8_t> out);
+/// rasterizeGrid's picture composited over `background` (premultiplied) and quantised to opaque 8-bit RGBA, into
+/// `out` (width * height * 4 bytes, rows top-down): byte for byte what rasterizing into a zeroed float layer, the
+/// background composite of renderFrameCpu and video::toRgba8 give, without the float frame.
+void rasterizeGridRgba8(const ForwardGrid& grid, const Image& texture, glm::vec4 background, int width, int height,
+                        std::span<std::uint8_t> out);
 
 /// Inverse mapping: for each canvas pixel centre y, x = inverseField(y) in canvas space, carried into the image by
 /// the inverse placement and sampled bilinearly. With Border::Transparent, points outside the image are

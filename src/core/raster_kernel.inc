@@ -109,16 +109,38 @@ inline __m128i tap8(const std::uint8_t* p, std::size_t rowStep, __m128i wx, __m1
     return _mm_madd_epi16(pairs, wy);
 }
 
+// Two taps at once, one in each 128-bit lane, with tap8's arithmetic lane for lane (integer sums: the same result in
+// any order). wx and wy hold each lane's tap's weights as tap8 takes them.
+inline __m256i tap8Pair(const std::uint8_t* p, const std::uint8_t* q, std::size_t rowStep, __m256i wx, __m256i wy)
+{
+    const __m128i a = _mm_unpacklo_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)),
+                                         _mm_loadl_epi64(reinterpret_cast<const __m128i*>(p + rowStep)));
+    const __m128i b = _mm_unpacklo_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(q)),
+                                         _mm_loadl_epi64(reinterpret_cast<const __m128i*>(q + rowStep)));
+    const __m256i r = _mm256_inserti128_si256(_mm256_castsi128_si256(a), b, 1);
+    const __m256i across =
+        _mm256_maddubs_epi16(_mm256_shuffle_epi8(r, _mm256_setr_epi8(0, 4, 1, 5, 2, 6, 3, 7, 8, 12, 9, 13, 10, 14, 11,
+                                                                     15, 0, 4, 1, 5, 2, 6, 3, 7, 8, 12, 9, 13, 10, 14,
+                                                                     11, 15)),
+                             wx);
+    const __m256i pairs =
+        _mm256_shuffle_epi8(across, _mm256_setr_epi8(0, 1, 8, 9, 2, 3, 10, 11, 4, 5, 12, 13, 6, 7, 14, 15, 0, 1, 8, 9,
+                                                     2, 3, 10, 11, 4, 5, 12, 13, 6, 7, 14, 15));
+    return _mm256_madd_epi16(pairs, wy);
+}
+
 inline __m128 level8(const SpanSampler& s, const SpanLevel& L, float u, float v)
 {
     __m128i sum = _mm_setzero_si128();
+    __m256i sum2 = _mm256_setzero_si256();
     const __m128 vu = _mm_set1_ps(u), vv = _mm_set1_ps(v);
     const __m128 sx = _mm_set1_ps(L.scaleX), sy = _mm_set1_ps(L.scaleY), half = _mm_set1_ps(0.5f);
     const __m128 maxX = _mm_set1_ps(L.maxX), maxY = _mm_set1_ps(L.maxY), zero = _mm_setzero_ps();
     const __m128 k127 = _mm_set1_ps(127.0f), k2048 = _mm_set1_ps(2048.0f);
     const __m128i row = _mm_set1_epi32(static_cast<int>(L.rowStep));
     const __m128i w127 = _mm_set1_epi32(127), w2048 = _mm_set1_epi32(2048);
-    alignas(16) std::uint32_t index[4], wx[4], wy[4];
+    const __m256i first = _mm256_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1), second = _mm256_setr_epi32(2, 2, 2, 2, 3, 3, 3, 3);
+    alignas(16) std::uint32_t index[4];
     for (int k = 0; k < s.taps; k += 4) {
         __m128 fx = _mm_sub_ps(_mm_mul_ps(_mm_add_ps(vu, _mm_load_ps(s.ox + k)), sx), half);
         __m128 fy = _mm_sub_ps(_mm_mul_ps(_mm_add_ps(vv, _mm_load_ps(s.oy + k)), sy), half);
@@ -129,15 +151,30 @@ inline __m128 level8(const SpanSampler& s, const SpanLevel& L, float u, float v)
         const __m128i ty = _mm_cvtps_epi32(_mm_mul_ps(_mm_sub_ps(fy, _mm_cvtepi32_ps(iy)), k2048));
         _mm_store_si128(reinterpret_cast<__m128i*>(index),
                         _mm_add_epi32(_mm_mullo_epi32(iy, row), _mm_slli_epi32(ix, 2)));
-        // (127 - t, t) as two bytes across, (2048 - t, t) as two 16-bit words down.
-        _mm_store_si128(reinterpret_cast<__m128i*>(wx), _mm_or_si128(_mm_slli_epi32(tx, 8), _mm_sub_epi32(w127, tx)));
-        _mm_store_si128(reinterpret_cast<__m128i*>(wy), _mm_or_si128(_mm_slli_epi32(ty, 16), _mm_sub_epi32(w2048, ty)));
+        // (127 - t, t) as two bytes across, twice in each 32-bit lane; (2048 - t, t) as two 16-bit words down.
+        const __m128i across = _mm_or_si128(_mm_slli_epi32(tx, 8), _mm_sub_epi32(w127, tx));
+        const __m128i wx = _mm_or_si128(across, _mm_slli_epi32(across, 16));
+        const __m128i wy = _mm_or_si128(_mm_slli_epi32(ty, 16), _mm_sub_epi32(w2048, ty));
+        const __m256i wx256 = _mm256_castsi128_si256(wx), wy256 = _mm256_castsi128_si256(wy);
         const int count = s.taps - k < 4 ? s.taps - k : 4;
-        for (int j = 0; j < count; ++j) {
-            sum = _mm_add_epi32(sum, tap8(L.texels8 + index[j], L.rowStep, _mm_set1_epi16(static_cast<short>(wx[j])),
-                                          _mm_set1_epi32(static_cast<int>(wy[j]))));
+        if (count >= 2) {
+            sum2 = _mm256_add_epi32(sum2, tap8Pair(L.texels8 + index[0], L.texels8 + index[1], L.rowStep,
+                                                   _mm256_permutevar8x32_epi32(wx256, first),
+                                                   _mm256_permutevar8x32_epi32(wy256, first)));
+        }
+        if (count == 4) {
+            sum2 = _mm256_add_epi32(sum2, tap8Pair(L.texels8 + index[2], L.texels8 + index[3], L.rowStep,
+                                                   _mm256_permutevar8x32_epi32(wx256, second),
+                                                   _mm256_permutevar8x32_epi32(wy256, second)));
+        } else if (count == 3) {
+            sum = _mm_add_epi32(sum, tap8(L.texels8 + index[2], L.rowStep, _mm_shuffle_epi32(wx, 0xAA),
+                                          _mm_shuffle_epi32(wy, 0xAA)));
+        } else if (count == 1) {
+            sum = _mm_add_epi32(sum, tap8(L.texels8 + index[0], L.rowStep, _mm_shuffle_epi32(wx, 0x00),
+                                          _mm_shuffle_epi32(wy, 0x00)));
         }
     }
+    sum = _mm_add_epi32(sum, _mm_add_epi32(_mm256_castsi256_si128(sum2), _mm256_extracti128_si256(sum2, 1)));
     return _mm_mul_ps(_mm_cvtepi32_ps(sum), _mm_set1_ps(1.0f / (127.0f * 2048.0f)));
 }
 #endif

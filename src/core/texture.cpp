@@ -8,6 +8,10 @@
 #include <cstring>
 #include <mutex>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace simplicia {
 
 namespace {
@@ -179,7 +183,26 @@ MipTexture::MipTexture(const Image& image)
                 const float* in = image.rgba.data() + y * w * 4;
                 std::uint8_t* out = top.texels8.data() + y * stride * 4;
                 bool off = false;
-                for (std::size_t k = 0; k < w * 4; ++k) {
+                std::size_t k = 0;
+#if defined(__SSE2__)
+                // 16 values at a time, with toByte's arithmetic (clamped with max first, so NaN goes to 0).
+                const __m128 k255 = _mm_set1_ps(255.0f), half = _mm_set1_ps(0.5f), zero = _mm_setzero_ps();
+                const __m128 tol = _mm_set1_ps(1e-3f), negTol = _mm_set1_ps(-1e-3f);
+                __m128 fine = _mm_castsi128_ps(_mm_set1_epi32(-1));
+                for (; k + 16 <= w * 4; k += 16) {
+                    __m128i q[4];
+                    for (int j = 0; j < 4; ++j) {
+                        const __m128 v = _mm_mul_ps(_mm_loadu_ps(in + k + 4 * j), k255);
+                        q[j] = _mm_cvttps_epi32(_mm_min_ps(_mm_max_ps(_mm_add_ps(v, half), zero), k255));
+                        const __m128 d = _mm_sub_ps(v, _mm_cvtepi32_ps(q[j]));
+                        fine = _mm_and_ps(fine, _mm_and_ps(_mm_cmplt_ps(d, tol), _mm_cmpgt_ps(d, negTol)));
+                    }
+                    const __m128i bytes = _mm_packus_epi16(_mm_packs_epi32(q[0], q[1]), _mm_packs_epi32(q[2], q[3]));
+                    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + k), bytes);
+                }
+                off = _mm_movemask_ps(fine) != 0xF;
+#endif
+                for (; k < w * 4; ++k) {
                     const float v = in[k] * 255.0f;
                     const std::uint8_t q = toByte(in[k]);
                     const float d = v - static_cast<float>(q);
@@ -388,7 +411,8 @@ const MipTexture& TextureCache::get(std::size_t index, const Image& image, std::
         m_slots.resize(index + 1);
     }
     Slot& s = m_slots[index];
-    const std::uint64_t fingerprint = imageFingerprint(image);
+    // A footage frame is known by its number (its pixels change in place); a still by a fingerprint of its pixels.
+    const std::uint64_t fingerprint = frame >= 0 ? 0 : imageFingerprint(image);
     if (!s.texture || s.data != image.rgba.data() || s.width != image.width || s.height != image.height ||
         s.fingerprint != fingerprint || s.frame != frame) {
         s.texture = std::make_unique<MipTexture>(image);

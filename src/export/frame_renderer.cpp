@@ -5,11 +5,22 @@
 #include "render/headless_context.h"
 #endif
 
+#include "video/frame_ops.h"
+
 #include <cstdio>
+#include <filesystem>
 #include <string>
+#include <system_error>
 #include <utility>
 
 namespace simplicia {
+
+void FrameRenderer::renderRgba8(const Project& project, const ProjectImages& images, double t, FrameStats* stats,
+                                std::span<std::uint8_t> out)
+{
+    const Image frame = render(project, images, t, stats);
+    video::toRgba8(frame, false, frame.width, frame.height, out);
+}
 
 namespace {
 
@@ -24,6 +35,13 @@ public:
     {
         // A still takes the one-off path (no cache to keep); a clip keeps its grids and field caches.
         return renderFrameCpu(project, images, t, RasterOptions{}, stats, m_clip ? &m_cache : nullptr, &m_textures);
+    }
+    void renderRgba8(const Project& project, const ProjectImages& images, double t, FrameStats* stats,
+                     std::span<std::uint8_t> out) override
+    {
+        if (!renderFrameCpuRgba8(project, images, t, out, stats, m_clip ? &m_cache : nullptr, &m_textures)) {
+            FrameRenderer::renderRgba8(project, images, t, stats, out);
+        }
     }
     const char* name() const override { return "cpu"; }
     std::string describe() const override { return m_why.empty() ? "cpu" : "cpu (" + m_why + ")"; }
@@ -60,10 +78,19 @@ public:
         }
         return m_cpu.render(project, images, t, stats);
     }
+    void renderRgba8(const Project& project, const ProjectImages& images, double t, FrameStats* stats,
+                     std::span<std::uint8_t> out) override
+    {
+        if (m_useCpu) {
+            m_cpu.renderRgba8(project, images, t, stats, out);
+        } else {
+            FrameRenderer::renderRgba8(project, images, t, stats, out);
+        }
+    }
     const char* name() const override { return m_useCpu ? "cpu" : "gl"; }
     std::string describe() const override
     {
-        return m_useCpu ? "cpu (GL could not render this project)" : "gl (" + m_gl->description() + ")";
+        return m_useCpu ? "cpu (GL cannot render this project)" : "gl (" + m_gl->description() + ")";
     }
 
 private:
@@ -72,6 +99,19 @@ private:
     bool m_quiet = false;
     bool m_useCpu = false;
 };
+
+// Whether the machine shows a GPU to render with: a DRM render node (Mesa's hardware drivers, the surfaceless platform's
+// devices) or NVIDIA's device. Without one, starting Mesa only to learn that it is llvmpipe costs 0.2-0.4 s here.
+bool hasGpuDevice()
+{
+    std::error_code ec;
+    for (const auto& entry : std::filesystem::directory_iterator("/dev/dri", ec)) {
+        if (entry.path().filename().string().starts_with("renderD")) {
+            return true;
+        }
+    }
+    return std::filesystem::exists("/dev/nvidia0", ec) || std::filesystem::exists("/dev/nvidiactl", ec);
+}
 #endif
 
 } // namespace
@@ -89,10 +129,14 @@ Expected<std::unique_ptr<FrameRenderer>> makeFrameRenderer(const std::string& ba
     }
     options.clipGrid = clip;
     if (backend == "auto") {
-        // A bare context says what GL_RENDERER is, without the renderer's shaders (which llvmpipe compiles with LLVM).
+        // The CPU twin draws on the same cores as a software OpenGL, and faster (bench/README.md).
+        if (!hasGpuDevice()) {
+            return std::unique_ptr<FrameRenderer>(std::make_unique<CpuFrameRenderer>(
+                clip, "auto: no GPU device (/dev/dri/renderD*, /dev/nvidia*), so any OpenGL here is a software one"));
+        }
+        // A bare context says what GL_RENDERER is, before the renderer's shaders are compiled.
         Expected<HeadlessContext> probe = HeadlessContext::create();
         if (probe && isSoftwareOpenGl(probe->description())) {
-            // The same picture from the CPU twin, which is the faster on these cores (bench/README.md).
             return std::unique_ptr<FrameRenderer>(
                 std::make_unique<CpuFrameRenderer>(clip, "auto: " + probe->description() + " is a software OpenGL"));
         }

@@ -14,6 +14,7 @@
 #include "render/shader_library.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cctype>
 #include <chrono>

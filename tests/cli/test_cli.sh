@@ -71,7 +71,8 @@ else
 fi
 if "$bin" render "$example" -o "$work/auto.png" --quiet --backend auto --stats 2>"$work/auto.err" &&
     grep -q "^backend: $want" "$work/auto.err" && grep -q "ms ($want)\$" "$work/auto.err"; then
-    if [ "$want" = cpu ] && grep -qiE "llvmpipe|softpipe|swrast" "$work/gl.err" && ! grep -q "^backend: cpu (auto: .* is a software OpenGL)" "$work/auto.err"; then
+    if [ "$want" = cpu ] && grep -qiE "llvmpipe|softpipe|swrast" "$work/gl.err" &&
+        ! grep -qE "^backend: cpu \(auto: .*(is a software OpenGL|is a software one)\)" "$work/auto.err"; then
         fail "render --backend auto: the reason is not given: $(head -1 "$work/auto.err")"
     else
         pass
