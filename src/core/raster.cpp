@@ -508,14 +508,33 @@ void rasterizeBandFiltered(const ForwardGrid& grid, const std::uint8_t* sharp, s
             // shaded straight into the layer and composited there.
             const EdgeCrossing c0(e0), c1(e1), c2(e2);
             std::uint8_t* maskBand = scratch.mask.get();
+            const int boxWidth = x1 - x0 + 1;
             for (int y = y0; y <= y1; ++y) {
                 const double py = y + 0.5;
                 int lo = x0, hi = x1;
-                clipSpanFast(e0, c0, 0.5, py, x0, x1, lo, hi);
-                clipSpanFast(e1, c1, 0.5, py, x0, x1, lo, hi);
-                clipSpanFast(e2, c2, 0.5, py, x0, x1, lo, hi);
-                if (lo > hi) {
-                    continue;
+                if (boxWidth <= kMaskWidth) {
+                    // A small triangle (the usual): its row's run from a bit mask of the edge tests, as rasterizeBand
+                    // finds it (the same values, so the same pixels), with no data-dependent loop.
+                    const double b0 = e0.b * py, b1 = e1.b * py, b2 = e2.b * py;
+                    std::uint32_t bits = 0;
+                    for (int i = 0; i < boxWidth; ++i) {
+                        const double px = (x0 + i) + 0.5;
+                        const bool in = (e0.a * px + b0 + e0.c >= 0.0) & (e1.a * px + b1 + e1.c >= 0.0) &
+                                        (e2.a * px + b2 + e2.c >= 0.0);
+                        bits |= static_cast<std::uint32_t>(in) << i;
+                    }
+                    if (bits == 0) {
+                        continue;
+                    }
+                    lo = x0 + std::countr_zero(bits);
+                    hi = x0 + 31 - std::countl_zero(bits);
+                } else {
+                    clipSpanFast(e0, c0, 0.5, py, x0, x1, lo, hi);
+                    clipSpanFast(e1, c1, 0.5, py, x0, x1, lo, hi);
+                    clipSpanFast(e2, c2, 0.5, py, x0, x1, lo, hi);
+                    if (lo > hi) {
+                        continue;
+                    }
                 }
                 const Vec2 start = g0 + gy * py + gx * (lo + 0.5);
                 shadeSpan(sampler, start.x, start.y, gx.x, gx.y, hi - lo + 1,

@@ -211,8 +211,8 @@ void shade(const SpanSampler& s, const float* u, const float* v, int n, float* o
 #if defined(__AVX2__)
 // The one-tap plan (a region the warp does not minify) on 8-bit texels, four pixels at a time: the lanes that
 // level8 gives to a pixel's taps hold four pixels' single taps instead, with level8's arithmetic lane for lane, so
-// each pixel comes out exactly as the general loop makes it. Returns the pixels done (a multiple of 4).
-int runOneTap8(const SpanSampler& s, double u0, double v0, double du, double dv, int n, float* out)
+// each pixel comes out exactly as the general loop makes it.
+void runOneTap8(const SpanSampler& s, double u0, double v0, double du, double dv, int n, float* out)
 {
     const SpanLevel& L = s.level[0];
     const __m128 sx = _mm_set1_ps(L.scaleX), sy = _mm_set1_ps(L.scaleY), half = _mm_set1_ps(0.5f);
@@ -224,8 +224,12 @@ int runOneTap8(const SpanSampler& s, double u0, double v0, double du, double dv,
     const __m128 unit = _mm_set1_ps(1.0f / (127.0f * 2048.0f)), w0 = _mm_set1_ps(s.weight[0]);
     const __m128 bg = _mm_load_ps(s.background), one = _mm_set1_ps(1.0f);
     alignas(16) std::uint32_t index[4], wx[4], wy[4];
+    alignas(16) float last[16]; // the last group's pixels, when fewer than 4 remain
     int i = 0;
-    for (; i + 4 <= n; i += 4) {
+    for (; i < n; i += 4) {
+        // A last group of fewer than 4 pixels is computed whole (the lanes beyond the run are clamped into the
+        // texture like any tap) and only its first pixels are kept.
+        float* dst = i + 4 <= n ? out + 4 * i : last;
         const __m128 vu = _mm_setr_ps(static_cast<float>(u0 + i * du), static_cast<float>(u0 + (i + 1) * du),
                                       static_cast<float>(u0 + (i + 2) * du), static_cast<float>(u0 + (i + 3) * du));
         const __m128 vv = _mm_setr_ps(static_cast<float>(v0 + i * dv), static_cast<float>(v0 + (i + 1) * dv),
@@ -248,10 +252,82 @@ int runOneTap8(const SpanSampler& s, double u0, double v0, double du, double dv,
             if (s.over) {
                 c = _mm_add_ps(c, _mm_mul_ps(_mm_sub_ps(one, _mm_shuffle_ps(c, c, _MM_SHUFFLE(3, 3, 3, 3))), bg));
             }
-            _mm_storeu_ps(out + 4 * (i + j), c);
+            _mm_storeu_ps(dst + 4 * j, c);
+        }
+        if (dst == last) {
+            std::memcpy(out + 4 * i, last, static_cast<std::size_t>(n - i) * 4 * sizeof(float));
         }
     }
-    return i;
+}
+
+// A level's constants for the four-tap loop.
+struct FourTapLevel {
+    __m128 sx, sy, maxX, maxY;
+    __m128i row;
+    const std::uint8_t* texels;
+    std::size_t rowStep;
+    explicit FourTapLevel(const SpanLevel& L)
+        : sx(_mm_set1_ps(L.scaleX))
+        , sy(_mm_set1_ps(L.scaleY))
+        , maxX(_mm_set1_ps(L.maxX))
+        , maxY(_mm_set1_ps(L.maxY))
+        , row(_mm_set1_epi32(static_cast<int>(L.rowStep)))
+        , texels(L.texels8)
+        , rowStep(L.rowStep)
+    {}
+};
+
+// level8 of a plan of exactly four taps (2 x 2, the usual where the warp turns or shrinks the image), unrolled with
+// its constants hoisted: the same operations on the same values, so the same sum.
+inline __m128 fourTaps8(const FourTapLevel& L, __m128 ox, __m128 oy, float u, float v)
+{
+    const __m128 half = _mm_set1_ps(0.5f), zero = _mm_setzero_ps();
+    const __m128 k127 = _mm_set1_ps(127.0f), k2048 = _mm_set1_ps(2048.0f);
+    const __m128i w127 = _mm_set1_epi32(127), w2048 = _mm_set1_epi32(2048);
+    __m128 fx = _mm_sub_ps(_mm_mul_ps(_mm_add_ps(_mm_set1_ps(u), ox), L.sx), half);
+    __m128 fy = _mm_sub_ps(_mm_mul_ps(_mm_add_ps(_mm_set1_ps(v), oy), L.sy), half);
+    fx = _mm_min_ps(_mm_max_ps(fx, zero), L.maxX);
+    fy = _mm_min_ps(_mm_max_ps(fy, zero), L.maxY);
+    const __m128i ix = _mm_cvttps_epi32(fx), iy = _mm_cvttps_epi32(fy);
+    const __m128i tx = _mm_cvtps_epi32(_mm_mul_ps(_mm_sub_ps(fx, _mm_cvtepi32_ps(ix)), k127));
+    const __m128i ty = _mm_cvtps_epi32(_mm_mul_ps(_mm_sub_ps(fy, _mm_cvtepi32_ps(iy)), k2048));
+    const __m128i index = _mm_add_epi32(_mm_mullo_epi32(iy, L.row), _mm_slli_epi32(ix, 2));
+    const __m128i across = _mm_or_si128(_mm_slli_epi32(tx, 8), _mm_sub_epi32(w127, tx));
+    const __m256i wx = _mm256_castsi128_si256(_mm_or_si128(across, _mm_slli_epi32(across, 16)));
+    const __m256i wy = _mm256_castsi128_si256(_mm_or_si128(_mm_slli_epi32(ty, 16), _mm_sub_epi32(w2048, ty)));
+    const __m256i first = _mm256_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1), second = _mm256_setr_epi32(2, 2, 2, 2, 3, 3, 3, 3);
+    const std::uint8_t* t = L.texels;
+    const __m256i a = tap8Pair(t + static_cast<std::uint32_t>(_mm_cvtsi128_si32(index)),
+                               t + static_cast<std::uint32_t>(_mm_extract_epi32(index, 1)), L.rowStep,
+                               _mm256_permutevar8x32_epi32(wx, first), _mm256_permutevar8x32_epi32(wy, first));
+    const __m256i b = tap8Pair(t + static_cast<std::uint32_t>(_mm_extract_epi32(index, 2)),
+                               t + static_cast<std::uint32_t>(_mm_extract_epi32(index, 3)), L.rowStep,
+                               _mm256_permutevar8x32_epi32(wx, second), _mm256_permutevar8x32_epi32(wy, second));
+    const __m256i sum2 = _mm256_add_epi32(a, b);
+    const __m128i sum = _mm_add_epi32(_mm256_castsi256_si128(sum2), _mm256_extracti128_si256(sum2, 1));
+    return _mm_mul_ps(_mm_cvtepi32_ps(sum), _mm_set1_ps(1.0f / (127.0f * 2048.0f)));
+}
+
+// shadeRun's loop for a four-tap plan on 8-bit texels (one level or two).
+void runFourTaps8(const SpanSampler& s, double u0, double v0, double du, double dv, int n, float* out)
+{
+    const FourTapLevel l0(s.level[0]);
+    const FourTapLevel l1(s.level[s.levels == 2 ? 1 : 0]);
+    const __m128 ox = _mm_load_ps(s.ox), oy = _mm_load_ps(s.oy);
+    const __m128 w0 = _mm_set1_ps(s.weight[0]), w1 = _mm_set1_ps(s.weight[1]);
+    const __m128 bg = _mm_load_ps(s.background), one = _mm_set1_ps(1.0f);
+    const bool two = s.levels == 2, over = s.over;
+    for (int i = 0; i < n; ++i) {
+        const float u = static_cast<float>(u0 + i * du), v = static_cast<float>(v0 + i * dv);
+        __m128 c = _mm_mul_ps(fourTaps8(l0, ox, oy, u, v), w0);
+        if (two) {
+            c = _mm_add_ps(c, _mm_mul_ps(fourTaps8(l1, ox, oy, u, v), w1));
+        }
+        if (over) {
+            c = _mm_add_ps(c, _mm_mul_ps(_mm_sub_ps(one, _mm_shuffle_ps(c, c, _MM_SHUFFLE(3, 3, 3, 3))), bg));
+        }
+        _mm_storeu_ps(out + 4 * i, c);
+    }
 }
 #endif
 
@@ -264,7 +340,12 @@ void shadeRun(const SpanSampler& s, double u0, double v0, double du, double dv, 
 #if defined(__AVX2__)
     if constexpr (kEight) {
         if (s.taps == 1 && s.levels == 1) {
-            i = runOneTap8(s, u0, v0, du, dv, n, out);
+            runOneTap8(s, u0, v0, du, dv, n, out);
+            return;
+        }
+        if (s.taps == 4) {
+            runFourTaps8(s, u0, v0, du, dv, n, out);
+            return;
         }
     }
 #endif
