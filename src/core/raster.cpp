@@ -324,8 +324,10 @@ constexpr double kSampleX1[1] = {0.5};
 constexpr double kSampleY1[1] = {0.5};
 
 // Per pixel of a band: which samples hold a colour (bits 0-3), or kFull when all four hold the same one, which then
-// lives in the layer itself; the four samples of a pixel that is not kFull live in the band's `extra` storage, which a pixel uses only once a triangle
-// covers part of it; a fully covered pixel costs one colour store, as without multisampling.
+// lives in the layer itself. The four samples of a pixel that is neither kFull nor empty live in a block of the band's
+// sample pool (`slot` says which), taken when a triangle first covers part of the pixel: only the outline's and the
+// folds' pixels take one, so a band holds a few of them, not four colours for every pixel. A fully covered pixel costs
+// one colour store, as without multisampling.
 constexpr std::uint8_t kFull = 0x1F;
 
 inline std::size_t area(int w, int rows)
@@ -335,10 +337,11 @@ inline std::size_t area(int w, int rows)
 
 struct BandScratch {
     int width = 0;
-    std::unique_ptr<std::uint8_t[]> mask; // kBandHeight x width
-    std::unique_ptr<float[]> extra;       // kBandHeight x width x 4 samples x RGBA
-    std::unique_ptr<float[]> colours;     // kBandHeight x width x RGBA: one triangle's fragment colours
-    std::unique_ptr<std::uint8_t[]> bits; // width: one row's coverage of one triangle
+    std::unique_ptr<std::uint8_t[]> mask;  // kBandHeight x width
+    std::unique_ptr<std::uint32_t[]> slot; // kBandHeight x width: the pool block of a partly covered pixel
+    std::vector<float> pool;               // blocks of 4 samples x RGBA
+    std::unique_ptr<float[]> colours;      // kBandHeight x width x RGBA: one triangle's fragment colours
+    std::unique_ptr<std::uint8_t[]> bits;  // width: one row's coverage of one triangle
     // One triangle's covered pixels in the band (at most the band's): index, samples mask, texture coordinate.
     std::unique_ptr<std::uint32_t[]> pixel;
     std::unique_ptr<std::uint8_t[]> pixelMask;
@@ -347,7 +350,7 @@ struct BandScratch {
     explicit BandScratch(int w, int rows)
         : width(w)
         , mask(new std::uint8_t[area(w, rows)])
-        , extra(new float[area(w, rows) * 16])
+        , slot(new std::uint32_t[area(w, rows)])
         , colours(new float[area(w, rows) * 4])
         , bits(new std::uint8_t[static_cast<std::size_t>(w)])
         , pixel(new std::uint32_t[area(w, rows)])
@@ -450,6 +453,7 @@ void rasterizeBandFiltered(const ForwardGrid& grid, const std::uint8_t* sharp, s
     // band: the band's rows of the output (row bandY0 first), width x 4 floats each.
     const int samples = options.samples == 4 ? 4 : 1;
     std::memset(scratch.mask.get(), 0, static_cast<std::size_t>(width) * static_cast<std::size_t>(bandY1 - bandY0));
+    scratch.pool.clear();
     detail::SpanSampler sampler;
     if (over) {
         sampler.over = true;
@@ -514,15 +518,23 @@ void rasterizeBandFiltered(const ForwardGrid& grid, const std::uint8_t* sharp, s
                 int lo = x0, hi = x1;
                 if (boxWidth <= kMaskWidth) {
                     // A small triangle (the usual): its row's run from a bit mask of the edge tests, as rasterizeBand
-                    // finds it (the same values, so the same pixels), with no data-dependent loop.
-                    const double b0 = e0.b * py, b1 = e1.b * py, b2 = e2.b * py;
-                    std::uint32_t bits = 0;
-                    for (int i = 0; i < boxWidth; ++i) {
-                        const double px = (x0 + i) + 0.5;
-                        const bool in = (e0.a * px + b0 + e0.c >= 0.0) & (e1.a * px + b1 + e1.c >= 0.0) &
-                                        (e2.a * px + b2 + e2.c >= 0.0);
-                        bits |= static_cast<std::uint32_t>(in) << i;
+                    // finds it (the same values in the same order, (a px + b py) + c, two pixels at a time: so the
+                    // same pixels), with no data-dependent loop.
+                    const __m128d b0 = _mm_set1_pd(e0.b * py), b1 = _mm_set1_pd(e1.b * py), b2 = _mm_set1_pd(e2.b * py);
+                    const __m128d a0 = _mm_set1_pd(e0.a), a1 = _mm_set1_pd(e1.a), a2 = _mm_set1_pd(e2.a);
+                    const __m128d k0 = _mm_set1_pd(e0.c), k1 = _mm_set1_pd(e1.c), k2 = _mm_set1_pd(e2.c);
+                    const __m128d zero = _mm_setzero_pd(), two = _mm_set1_pd(2.0);
+                    __m128d px = _mm_setr_pd(x0 + 0.5, x0 + 1.5); // exact: small integers and halves
+                    std::uint64_t wide = 0;
+                    for (int i = 0; i < boxWidth; i += 2) {
+                        __m128d in = _mm_cmpge_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(a0, px), b0), k0), zero);
+                        in = _mm_and_pd(in, _mm_cmpge_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(a1, px), b1), k1), zero));
+                        in = _mm_and_pd(in, _mm_cmpge_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(a2, px), b2), k2), zero));
+                        wide |= static_cast<std::uint64_t>(_mm_movemask_pd(in)) << i;
+                        px = _mm_add_pd(px, two);
                     }
+                    // A pixel past the box (an odd width's last lane) does not count.
+                    const std::uint32_t bits = static_cast<std::uint32_t>(wide & ((std::uint64_t{1} << boxWidth) - 1));
                     if (bits == 0) {
                         continue;
                     }
@@ -604,7 +616,13 @@ void rasterizeBandFiltered(const ForwardGrid& grid, const std::uint8_t* sharp, s
                 _mm_storeu_ps(band + p * 4, colour);
                 scratch.mask[p] = kFull;
             } else {
-                storeSamples(scratch.mask[p], band + p * 4, scratch.extra.get() + p * 16, cx, m);
+                std::uint8_t& pm = scratch.mask[p];
+                if (pm == 0 || pm == kFull) { // the pixel's first partial cover: a block of its own
+                    scratch.slot[p] = static_cast<std::uint32_t>(scratch.pool.size() / 16);
+                    scratch.pool.resize(scratch.pool.size() + 16);
+                }
+                storeSamples(pm, band + p * 4, scratch.pool.data() + static_cast<std::size_t>(scratch.slot[p]) * 16, cx,
+                             m);
             }
         }
     }
@@ -616,8 +634,8 @@ void rasterizeBandFiltered(const ForwardGrid& grid, const std::uint8_t* sharp, s
         float* row = band + static_cast<std::size_t>(y - bandY0) * static_cast<std::size_t>(width) * 4;
         const std::uint8_t* mask =
             scratch.mask.get() + static_cast<std::size_t>(y - bandY0) * static_cast<std::size_t>(width);
-        const float* extra =
-            scratch.extra.get() + static_cast<std::size_t>(y - bandY0) * static_cast<std::size_t>(width) * 16;
+        const std::uint32_t* slot =
+            scratch.slot.get() + static_cast<std::size_t>(y - bandY0) * static_cast<std::size_t>(width);
         for (int x = 0; x < width; ++x) {
             const unsigned m = mask[x];
             if (m == kFull) {
@@ -628,7 +646,7 @@ void rasterizeBandFiltered(const ForwardGrid& grid, const std::uint8_t* sharp, s
                 _mm_storeu_ps(p, bg);
                 continue;
             }
-            const float* q = extra + static_cast<std::size_t>(x) * 16;
+            const float* q = scratch.pool.data() + static_cast<std::size_t>(slot[x]) * 16;
             __m128 sum = _mm_setzero_ps();
             for (int k = 0; k < 4; ++k) {
                 const __m128 valid = _mm_castsi128_ps(_mm_set1_epi32((m >> k) & 1u ? -1 : 0));

@@ -415,6 +415,7 @@ const MipTexture& TextureCache::get(std::size_t index, const Image& image, std::
     const std::uint64_t fingerprint = frame >= 0 ? 0 : imageFingerprint(image);
     if (!s.texture || s.data != image.rgba.data() || s.width != image.width || s.height != image.height ||
         s.fingerprint != fingerprint || s.frame != frame) {
+        s.texture.reset(); // before the new one is made: the two are never held at once
         s.texture = std::make_unique<MipTexture>(image);
         s.data = image.rgba.data();
         s.width = image.width;
