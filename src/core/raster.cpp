@@ -12,6 +12,7 @@
 #include <cstring>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <span>
 
 namespace simplicia {
@@ -760,9 +761,28 @@ void rasterizeFilteredBands(const ForwardGrid& grid, const MipTexture& texture, 
     const detail::ShadeFn shade = detail::shadeFunction();
     const detail::ShadeSpanFn shadeSpan = detail::shadeSpanFunction();
     const detail::CoverRowFn coverRow = detail::coverRowFunction();
+    // Each worker's scratch, made here on the calling thread and kept for the next frame of the same width: made
+    // afresh in every worker, every frame's megabytes went to a short-lived thread's malloc arena, which keeps them.
+    static std::mutex keptLock;
+    static std::vector<std::unique_ptr<BandScratch>> kept;
+    std::vector<std::unique_ptr<BandScratch>> scratches;
+    {
+        const std::lock_guard guard(keptLock);
+        for (int w = 0; w < workerCount(); ++w) {
+            auto it = std::find_if(kept.begin(), kept.end(), [&](const auto& k) { return k->width == width; });
+            if (it != kept.end()) {
+                scratches.push_back(std::move(*it));
+                kept.erase(it);
+            }
+        }
+    }
+    while (scratches.size() < static_cast<std::size_t>(workerCount())) {
+        scratches.push_back(std::make_unique<BandScratch>(width, kBandHeight));
+    }
     std::atomic<int> next{0};
+    std::atomic<std::size_t> nextScratch{0};
     parallelFor(static_cast<std::size_t>(workerCount()), [&](std::size_t, std::size_t) {
-        BandScratch scratch(width, kBandHeight);
+        BandScratch& scratch = *scratches[nextScratch++];
         for (int band = next++; band < bandCount; band = next++) {
             const int y0 = band * kBandHeight;
             const int y1 = std::min(height, y0 + kBandHeight);
@@ -772,6 +792,11 @@ void rasterizeFilteredBands(const ForwardGrid& grid, const MipTexture& texture, 
             out.finish(y0, y1, rows);
         }
     });
+    const std::lock_guard guard(keptLock);
+    kept.clear(); // one width at a time: a new size replaces the old scratch
+    for (auto& k : scratches) {
+        kept.push_back(std::move(k));
+    }
 }
 
 // The float layer itself holds each band's rows.
