@@ -143,6 +143,50 @@ inline void clipSpanFast(const Edge& e, const EdgeCrossing& cross, double ox, do
     clipSpan(e, cross, ox, py, x0, x1, lo, hi);
 }
 
+// Triangles whose bounding box is at most this many pixels wide find each row's run from a bit mask.
+constexpr int kMaskWidth = 32;
+
+// The covered pixels [lo, hi] of the row at height py (pixel centres) of the triangle with edges e0, e1, e2 (and
+// their crossings), within its box [x0, x1]; false when there are none. A box at most kMaskWidth wide (the usual: a
+// lattice cell's half) tests every pixel of the row against the three edges, two at a time, with exactly the values
+// the span search confirms with ((a px + b py) + c in that order), into a mask: the covered pixels are one run (each
+// edge holds on an interval), so the mask's lowest and highest bits bound it, with no data-dependent loop. A wider
+// box solves the edge lines (clipSpanFast). Both give exactly the pixels whose three edge values are >= 0.
+inline bool rowRun(const Edge& e0, const Edge& e1, const Edge& e2, const EdgeCrossing& c0, const EdgeCrossing& c1,
+                   const EdgeCrossing& c2, double py, int x0, int x1, int& lo, int& hi)
+{
+    lo = x0;
+    hi = x1;
+    const int boxWidth = x1 - x0 + 1;
+    if (boxWidth > kMaskWidth) {
+        clipSpanFast(e0, c0, 0.5, py, x0, x1, lo, hi);
+        clipSpanFast(e1, c1, 0.5, py, x0, x1, lo, hi);
+        clipSpanFast(e2, c2, 0.5, py, x0, x1, lo, hi);
+        return lo <= hi;
+    }
+    const __m128d b0 = _mm_set1_pd(e0.b * py), b1 = _mm_set1_pd(e1.b * py), b2 = _mm_set1_pd(e2.b * py);
+    const __m128d a0 = _mm_set1_pd(e0.a), a1 = _mm_set1_pd(e1.a), a2 = _mm_set1_pd(e2.a);
+    const __m128d k0 = _mm_set1_pd(e0.c), k1 = _mm_set1_pd(e1.c), k2 = _mm_set1_pd(e2.c);
+    const __m128d zero = _mm_setzero_pd(), two = _mm_set1_pd(2.0);
+    __m128d px = _mm_setr_pd(x0 + 0.5, x0 + 1.5); // exact: small integers and halves
+    std::uint64_t wide = 0;
+    for (int i = 0; i < boxWidth; i += 2) {
+        __m128d in = _mm_cmpge_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(a0, px), b0), k0), zero);
+        in = _mm_and_pd(in, _mm_cmpge_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(a1, px), b1), k1), zero));
+        in = _mm_and_pd(in, _mm_cmpge_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(a2, px), b2), k2), zero));
+        wide |= static_cast<std::uint64_t>(_mm_movemask_pd(in)) << i;
+        px = _mm_add_pd(px, two);
+    }
+    // A pixel past the box (an odd width's last lane) does not count.
+    const std::uint32_t bits = static_cast<std::uint32_t>(wide & ((std::uint64_t{1} << boxWidth) - 1));
+    if (bits == 0) {
+        return false;
+    }
+    lo = x0 + std::countr_zero(bits);
+    hi = x0 + 31 - std::countl_zero(bits);
+    return true;
+}
+
 // Where rasterizeBand puts a pixel's sample: the float layer as it is, or composited and quantised to 8 bits.
 struct FloatSink {
     Image& layer;
@@ -228,9 +272,6 @@ struct Rgba8Sink {
     }
 };
 
-// Triangles whose bounding box is at most this many pixels wide find each row's run from a bit mask.
-constexpr int kMaskWidth = 32;
-
 template <typename Sink>
 void rasterizeBand(const ForwardGrid& grid, std::span<const std::uint32_t> triangles, const Image& texture,
                    const Sink& sink, int bandY0, int bandY1)
@@ -279,32 +320,11 @@ void rasterizeBand(const ForwardGrid& grid, std::span<const std::uint32_t> trian
         const bool interior = uMin > 0.5 + kInset && uMax < texture.width - 0.5 - kInset && vMin > 0.5 + kInset &&
                               vMax < texture.height - 0.5 - kInset &&
                               std::abs(gx.x) + std::abs(gx.y) + std::abs(gy.x) + std::abs(gy.y) < 1e3;
-        const int boxWidth = x1 - x0 + 1;
         for (int y = y0; y <= y1; ++y) {
             const double py = y + 0.5;
-            int lo = x0, hi = x1;
-            if (boxWidth <= kMaskWidth) {
-                // A small triangle (the usual, a lattice cell's half): every pixel of the box's row tested against
-                // the three edges, exactly the values clipSpan tests ((a px + b py) + c, b py made once), into a
-                // mask. The covered pixels are one run (each edge holds on an interval), so the mask's lowest and
-                // highest bits bound it: no data-dependent loop to mispredict.
-                const double b0 = e0.b * py, b1 = e1.b * py, b2 = e2.b * py;
-                std::uint32_t mask = 0;
-                for (int i = 0; i < boxWidth; ++i) {
-                    const double px = (x0 + i) + 0.5;
-                    const bool in = (e0.a * px + b0 + e0.c >= 0.0) & (e1.a * px + b1 + e1.c >= 0.0) &
-                                    (e2.a * px + b2 + e2.c >= 0.0);
-                    mask |= static_cast<std::uint32_t>(in) << i;
-                }
-                if (mask == 0) {
-                    continue;
-                }
-                lo = x0 + std::countr_zero(mask);
-                hi = x0 + 31 - std::countl_zero(mask);
-            } else {
-                clipSpan(e0, c0, 0.5, py, x0, x1, lo, hi);
-                clipSpan(e1, c1, 0.5, py, x0, x1, lo, hi);
-                clipSpan(e2, c2, 0.5, py, x0, x1, lo, hi);
+            int lo = 0, hi = -1;
+            if (!rowRun(e0, e1, e2, c0, c1, c2, py, x0, x1, lo, hi)) {
+                continue;
             }
             const Vec2 row = g0 + gy * py;
             if (interior) {
@@ -513,41 +533,11 @@ void rasterizeBandFiltered(const ForwardGrid& grid, const std::uint8_t* sharp, s
             // shaded straight into the layer and composited there.
             const EdgeCrossing c0(e0), c1(e1), c2(e2);
             std::uint8_t* maskBand = scratch.mask.get();
-            const int boxWidth = x1 - x0 + 1;
             for (int y = y0; y <= y1; ++y) {
                 const double py = y + 0.5;
-                int lo = x0, hi = x1;
-                if (boxWidth <= kMaskWidth) {
-                    // A small triangle (the usual): its row's run from a bit mask of the edge tests, as rasterizeBand
-                    // finds it (the same values in the same order, (a px + b py) + c, two pixels at a time: so the
-                    // same pixels), with no data-dependent loop.
-                    const __m128d b0 = _mm_set1_pd(e0.b * py), b1 = _mm_set1_pd(e1.b * py), b2 = _mm_set1_pd(e2.b * py);
-                    const __m128d a0 = _mm_set1_pd(e0.a), a1 = _mm_set1_pd(e1.a), a2 = _mm_set1_pd(e2.a);
-                    const __m128d k0 = _mm_set1_pd(e0.c), k1 = _mm_set1_pd(e1.c), k2 = _mm_set1_pd(e2.c);
-                    const __m128d zero = _mm_setzero_pd(), two = _mm_set1_pd(2.0);
-                    __m128d px = _mm_setr_pd(x0 + 0.5, x0 + 1.5); // exact: small integers and halves
-                    std::uint64_t wide = 0;
-                    for (int i = 0; i < boxWidth; i += 2) {
-                        __m128d in = _mm_cmpge_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(a0, px), b0), k0), zero);
-                        in = _mm_and_pd(in, _mm_cmpge_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(a1, px), b1), k1), zero));
-                        in = _mm_and_pd(in, _mm_cmpge_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(a2, px), b2), k2), zero));
-                        wide |= static_cast<std::uint64_t>(_mm_movemask_pd(in)) << i;
-                        px = _mm_add_pd(px, two);
-                    }
-                    // A pixel past the box (an odd width's last lane) does not count.
-                    const std::uint32_t bits = static_cast<std::uint32_t>(wide & ((std::uint64_t{1} << boxWidth) - 1));
-                    if (bits == 0) {
-                        continue;
-                    }
-                    lo = x0 + std::countr_zero(bits);
-                    hi = x0 + 31 - std::countl_zero(bits);
-                } else {
-                    clipSpanFast(e0, c0, 0.5, py, x0, x1, lo, hi);
-                    clipSpanFast(e1, c1, 0.5, py, x0, x1, lo, hi);
-                    clipSpanFast(e2, c2, 0.5, py, x0, x1, lo, hi);
-                    if (lo > hi) {
-                        continue;
-                    }
+                int lo = 0, hi = -1;
+                if (!rowRun(e0, e1, e2, c0, c1, c2, py, x0, x1, lo, hi)) {
+                    continue;
                 }
                 const Vec2 start = g0 + gy * py + gx * (lo + 0.5);
                 shadeSpan(sampler, start.x, start.y, gx.x, gx.y, hi - lo + 1,
