@@ -56,7 +56,8 @@ std::vector<double> latticeLines(int size, double spacing, double marginBefore, 
 
 } // namespace
 
-ForwardGrid makeRectilinearLattice(const std::vector<double>& xs, const std::vector<double>& ys, int imageW, int imageH)
+ForwardGrid makeRectilinearLattice(const std::vector<double>& xs, const std::vector<double>& ys, int imageW, int imageH,
+                                   LatticeCells cells)
 {
     ForwardGrid g;
     g.generation = nextGeneration();
@@ -73,8 +74,9 @@ ForwardGrid makeRectilinearLattice(const std::vector<double>& xs, const std::vec
         }
     }
     const std::uint32_t stride = static_cast<std::uint32_t>(g.cols + 1);
-    g.indices.reserve(static_cast<std::size_t>(g.cols) * g.rows * 6);
-    for (std::uint32_t j = 0; j < static_cast<std::uint32_t>(g.rows); ++j) {
+    const std::uint32_t cellRows = cells == LatticeCells::Triangles ? static_cast<std::uint32_t>(g.rows) : 0;
+    g.indices.reserve(static_cast<std::size_t>(g.cols) * cellRows * 6);
+    for (std::uint32_t j = 0; j < cellRows; ++j) {
         for (std::uint32_t i = 0; i < static_cast<std::uint32_t>(g.cols); ++i) {
             const std::uint32_t a = j * stride + i;
             const std::uint32_t b = a + 1;
@@ -111,15 +113,6 @@ ImageBox canvasPreimage(int canvasW, int canvasH, const Placement& placement)
     return box;
 }
 
-namespace {
-
-ForwardGrid makeLattice(const std::vector<double>& xs, const std::vector<double>& ys, int imageW, int imageH)
-{
-    return makeRectilinearLattice(xs, ys, imageW, imageH);
-}
-
-} // namespace
-
 LatticeReach clampedReach(int imageW, int imageH, int canvasW, int canvasH, const Placement& placement, double spacing,
                           int marginLevel)
 {
@@ -152,15 +145,16 @@ bool gridCoversCanvas(const ForwardGrid& g, int canvasW, int canvasH)
 }
 
 ForwardGrid makeGridLattice(int imageW, int imageH, int canvasW, int canvasH, const Placement& placement,
-                            const GridOptions& options, int marginLevel)
+                            const GridOptions& options, int marginLevel, LatticeCells cells)
 {
     const double s = std::max(options.spacing, 0.25);
     if (options.border == Border::Transparent) {
-        return makeLattice(latticeLines(imageW, s, 0, 0), latticeLines(imageH, s, 0, 0), imageW, imageH);
+        return makeRectilinearLattice(latticeLines(imageW, s, 0, 0), latticeLines(imageH, s, 0, 0), imageW, imageH,
+                                      cells);
     }
     const LatticeReach r = clampedReach(imageW, imageH, canvasW, canvasH, placement, s, marginLevel);
-    return makeLattice(latticeLines(imageW, s, r.left, r.right), latticeLines(imageH, s, r.top, r.bottom), imageW,
-                       imageH);
+    return makeRectilinearLattice(latticeLines(imageW, s, r.left, r.right), latticeLines(imageH, s, r.top, r.bottom),
+                                  imageW, imageH, cells);
 }
 
 ForwardGrid buildForwardGrid(int imageW, int imageH, int canvasW, int canvasH, const Placement& placement,

@@ -53,9 +53,13 @@ ForwardGrid makeAdaptiveLattice(int imageW, int imageH, int canvasW, int canvasH
 ForwardGrid buildForwardGrid(int imageW, int imageH, int canvasW, int canvasH, const Placement& placement,
                              const TranslationField& field, const GridOptions& options);
 
+/// Whether a lattice lists its cells' triangles: the one-off still's grid (still.h) makes its own and skips them.
+enum class LatticeCells { Triangles, None };
+
 /// The rest lattice alone (rest, uv, indices; `moved` empty). marginLevel k multiplies the clamp margin by 2^k.
+/// With LatticeCells::None `indices` stays empty (the boundary is listed).
 ForwardGrid makeGridLattice(int imageW, int imageH, int canvasW, int canvasH, const Placement& placement,
-                            const GridOptions& options, int marginLevel);
+                            const GridOptions& options, int marginLevel, LatticeCells cells = LatticeCells::Triangles);
 inline constexpr int kMaxMarginLevel = 4;
 
 /// The box of image points the canvas shows under `placement` (the preimages of its four corners), image pixels.
@@ -66,8 +70,8 @@ ImageBox canvasPreimage(int canvasW, int canvasH, const Placement& placement);
 
 /// The tensor product of the lines xs and ys (strictly increasing, image pixels): vertex (i, j) at j * xs.size() + i,
 /// uv clamped to the image, cells split along their (i,j)-(i+1,j+1) diagonal, listed row by row (`moved` empty).
-ForwardGrid makeRectilinearLattice(const std::vector<double>& xs, const std::vector<double>& ys, int imageW,
-                                   int imageH);
+ForwardGrid makeRectilinearLattice(const std::vector<double>& xs, const std::vector<double>& ys, int imageW, int imageH,
+                                   LatticeCells cells = LatticeCells::Triangles);
 
 /// True when every boundary vertex of the moved grid lies outside the open canvas rectangle, so the moved
 /// margin covers the canvas (used with Border::Clamp).

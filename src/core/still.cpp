@@ -13,15 +13,30 @@ namespace {
 // How far (canvas px) a merged block's triangles may carry a lattice vertex from where the field moved it.
 constexpr double kStillTolerance = 0.1;
 
-// evaluateFieldFast over both cores, in chunks a worker evaluates on its own.
-void evaluateParallel(std::span<const Vec2> in, const std::vector<SimplexPair>& pairs, std::span<Vec2> out)
+// The field at the listed vertices, written into `moved`: evaluateFieldFast over both cores, each worker gathering
+// and scattering its own chunks (no copy of the whole list's positions is made).
+void evaluateAt(std::span<const std::uint32_t> vertices, std::span<const Vec2> placed,
+                const std::vector<SimplexPair>& pairs, std::span<Vec2> moved)
 {
+    constexpr std::size_t kChunk = 4096;
     parallelFor(
-        in.size(),
+        vertices.size(),
         [&](std::size_t begin, std::size_t end) {
-            evaluateFieldFast(in.subspan(begin, end - begin), pairs, out.subspan(begin, end - begin));
+            std::vector<Vec2> in, out;
+            for (std::size_t b = begin; b < end; b += kChunk) {
+                const std::size_t n = std::min(kChunk, end - b);
+                in.resize(n);
+                out.resize(n);
+                for (std::size_t k = 0; k < n; ++k) {
+                    in[k] = placed[vertices[b + k]];
+                }
+                evaluateFieldFast(in, pairs, out);
+                for (std::size_t k = 0; k < n; ++k) {
+                    moved[vertices[b + k]] = out[k];
+                }
+            }
         },
-        4096);
+        kChunk);
 }
 
 // The affine map of the rest triangle (p0, p1, p2) onto (q0, q1, q2), applied to rest points.
@@ -61,23 +76,16 @@ void mergeLattice(ForwardGrid& g, std::span<const Vec2> placed, std::vector<std:
         return static_cast<std::uint32_t>(static_cast<std::size_t>(j) * stride + static_cast<std::size_t>(i));
     };
     // Evaluates the field at the listed vertices not known yet.
-    std::vector<std::uint32_t> want;
-    std::vector<Vec2> in, out;
+    std::vector<std::uint32_t> want, todo;
     const auto evaluate = [&] {
-        in.clear();
-        std::vector<std::uint32_t> todo;
+        todo.clear();
         for (const std::uint32_t v : want) {
             if (!known[v]) {
                 known[v] = 1;
                 todo.push_back(v);
-                in.push_back(placed[v]);
             }
         }
-        out.resize(in.size());
-        evaluateParallel(in, pairs, out);
-        for (std::size_t k = 0; k < todo.size(); ++k) {
-            g.moved[todo[k]] = out[k];
-        }
+        evaluateAt(todo, placed, pairs, g.moved);
         want.clear();
     };
     // Source vertices and edge midpoints on the canvas, with the distance over which their kernel's weight changes
@@ -219,7 +227,7 @@ void mergeLattice(ForwardGrid& g, std::span<const Vec2> placed, std::vector<std:
         }
     }
     std::vector<std::uint32_t> indices;
-    indices.reserve(g.indices.size() / 3);
+    indices.reserve(static_cast<std::size_t>(cols) * static_cast<std::size_t>(rows) * 2); // a third of uniform's
     std::vector<std::uint32_t> ring;
     for (int j = 0; j < rows; ++j) {
         for (int i = 0; i < cols; ++i) {
@@ -281,11 +289,10 @@ StillGrid buildStillGrid(const Project& project, const ProjectImages& images, co
     const GridOptions options{project.defaults.gridSpacing, project.defaults.border, GridKind::Uniform, 0.25};
     const Similarity toCanvas = placement.forward();
     StillGrid s;
-    std::vector<Vec2> boundaryIn, boundaryOut;
     std::vector<std::uint8_t> known;
     for (int level = 0;; ++level) {
         s.grid = makeGridLattice(image.width, image.height, images.canvas.width, images.canvas.height, placement,
-                                 options, level);
+                                 options, level, LatticeCells::None); // mergeLattice lists the triangles
         s.placed.resize(s.grid.rest.size());
         for (std::size_t i = 0; i < s.placed.size(); ++i) {
             s.placed[i] = toCanvas.apply(s.grid.rest[i]);
@@ -296,15 +303,9 @@ StillGrid buildStillGrid(const Project& project, const ProjectImages& images, co
             break;
         }
         // The boundary alone decides whether the margin covers the canvas.
-        boundaryIn.resize(s.grid.boundary.size());
-        boundaryOut.resize(s.grid.boundary.size());
-        for (std::size_t i = 0; i < s.grid.boundary.size(); ++i) {
-            boundaryIn[i] = s.placed[s.grid.boundary[i]];
-        }
-        evaluateParallel(boundaryIn, layer.pairs, boundaryOut);
-        for (std::size_t i = 0; i < s.grid.boundary.size(); ++i) {
-            s.grid.moved[s.grid.boundary[i]] = boundaryOut[i];
-            known[s.grid.boundary[i]] = 1;
+        evaluateAt(s.grid.boundary, s.placed, layer.pairs, s.grid.moved);
+        for (const std::uint32_t v : s.grid.boundary) {
+            known[v] = 1;
         }
         if (gridCoversCanvas(s.grid, images.canvas.width, images.canvas.height)) {
             break;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <mutex>
+#include <type_traits>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -75,6 +76,36 @@ void pad(T* texels, std::size_t stride, int w, int h)
 
 // One level down, src (w x h, padded rows of `srcStride` texels) -> dst (dw x dh, padded): each texel the area
 // average of the texels its square covers, computed in float from the stored values (8-bit steps or floats).
+// The 2 x 2 average of 8-bit texels for the output texels [0, n) of a row from the source rows a and b: the float
+// path's (sum * 0.25 + 0.5) truncated is (sum + 2) >> 2 for these integer sums, so this is that path's result. SSE2
+// takes two output texels (16 source bytes of each row) at a time. Returns how many texels it did.
+std::size_t halveRow8(const std::uint8_t* a, const std::uint8_t* b, std::uint8_t* out, std::size_t n)
+{
+    std::size_t x = 0;
+#if defined(__SSE2__)
+    const __m128i zero = _mm_setzero_si128();
+    const __m128i two = _mm_set1_epi16(2);
+    for (; x + 2 <= n; x += 2) {
+        const __m128i ra = _mm_loadu_si128(reinterpret_cast<const __m128i*>(a + 8 * x));
+        const __m128i rb = _mm_loadu_si128(reinterpret_cast<const __m128i*>(b + 8 * x));
+        // Texels 0 and 1 of the four in 16 bits, then 2 and 3; each row's pair summed with the other row's.
+        const __m128i lo = _mm_add_epi16(_mm_unpacklo_epi8(ra, zero), _mm_unpacklo_epi8(rb, zero));
+        const __m128i hi = _mm_add_epi16(_mm_unpackhi_epi8(ra, zero), _mm_unpackhi_epi8(rb, zero));
+        const __m128i s01 = _mm_add_epi16(lo, _mm_srli_si128(lo, 8)); // lanes 0-3: texel 0 + texel 1
+        const __m128i s23 = _mm_add_epi16(hi, _mm_srli_si128(hi, 8));
+        const __m128i sum = _mm_unpacklo_epi64(s01, s23);
+        const __m128i avg = _mm_srli_epi16(_mm_add_epi16(sum, two), 2);
+        _mm_storel_epi64(reinterpret_cast<__m128i*>(out + 4 * x), _mm_packus_epi16(avg, zero));
+    }
+#else
+    (void)a;
+    (void)b;
+    (void)out;
+    (void)n;
+#endif
+    return x;
+}
+
 template <class T>
 void halve(const T* src, std::size_t srcStride, int w, int h, T* dst, std::size_t dstStride, int dw, int dh)
 {
@@ -86,7 +117,11 @@ void halve(const T* src, std::size_t srcStride, int w, int h, T* dst, std::size_
                     const T* a = src + 2 * y * srcStride * 4;
                     const T* b = a + srcStride * 4;
                     T* out = dst + y * dstStride * 4;
-                    for (std::size_t x = 0; x < static_cast<std::size_t>(dw); ++x) {
+                    std::size_t first = 0;
+                    if constexpr (std::is_same_v<T, std::uint8_t>) {
+                        first = halveRow8(a, b, out, static_cast<std::size_t>(dw));
+                    }
+                    for (std::size_t x = first; x < static_cast<std::size_t>(dw); ++x) {
                         for (std::size_t k = 0; k < 4; ++k) {
                             const float sum =
                                 (static_cast<float>(a[8 * x + k]) + static_cast<float>(a[8 * x + 4 + k])) +

@@ -44,6 +44,39 @@ Rendered renderScene(const test::FilterScene& s, const RasterOptions& options)
 
 } // namespace
 
+// An 8-bit level halving exactly is each texel's 2 x 2 mean rounded half up, (a + b + c + d + 2) >> 2, the float
+// path's result (the vector rows take two texels at a time: 19 texels a row leaves one for the scalar tail).
+TEST(Filter, EightBitHalvingIsTheRoundedMeanOfFourTexels)
+{
+    Image img(38, 6);
+    std::mt19937 rng(7);
+    std::uniform_int_distribution<int> byte(0, 255);
+    for (float& v : img.rgba) {
+        v = static_cast<float>(byte(rng)) / 255.0f;
+    }
+    const MipTexture mips(img);
+    ASSERT_TRUE(mips.eightBit());
+    const MipLevel& top = mips.level(0);
+    const MipLevel& half = mips.level(1);
+    ASSERT_EQ(half.width, 19);
+    ASSERT_EQ(half.height, 3);
+    int wrong = 0;
+    for (int y = 0; y < half.height; ++y) {
+        for (int x = 0; x < half.width; ++x) {
+            for (int c = 0; c < 4; ++c) {
+                const auto at = [&](int tx, int ty) {
+                    return static_cast<int>(top.texels8[(static_cast<std::size_t>(ty) * top.stride + tx) * 4 + c]);
+                };
+                const int mean =
+                    (at(2 * x, 2 * y) + at(2 * x + 1, 2 * y) + at(2 * x, 2 * y + 1) + at(2 * x + 1, 2 * y + 1) + 2) >>
+                    2;
+                wrong += half.texels8[(static_cast<std::size_t>(y) * half.stride + x) * 4 + c] != mean ? 1 : 0;
+            }
+        }
+    }
+    EXPECT_EQ(wrong, 0) << "of " << half.width * half.height * 4 << " values";
+}
+
 // Where the warp minifies (or turns) the footprint filter is measured against the supersampled truth; where the
 // pixel's square fits within a texel it is one exact tap, so it is measured against one bilinear tap a pixel (the
 // picture before any filtering). Over the whole canvas the box-filtered truth also blurs the unwarped squares (an
