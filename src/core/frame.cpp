@@ -8,6 +8,7 @@
 #include "core/track.h"
 
 #include <algorithm>
+#include <optional>
 
 namespace simplicia {
 
@@ -270,11 +271,15 @@ const ForwardGrid& layerGrid(const Project& project, const ProjectImages& images
     return (cache ? *cache : local).grid(project, images, layer);
 }
 
+// The layer's mip chain: the clip's cached one, or one made for this frame alone into `local` (no cache: nothing
+// to compare it with later, so no fingerprint of its pixels).
 const MipTexture& layerTexture(const ProjectImages& images, std::size_t index, TextureCache* textures,
-                               TextureCache& local)
+                               std::optional<MipTexture>& local)
 {
-    return (textures ? *textures : local)
-        .get(index, images.images[index], index < images.frames.size() ? images.frames[index] : -1);
+    if (!textures) {
+        return local.emplace(images.images[index]);
+    }
+    return textures->get(index, images.images[index], index < images.frames.size() ? images.frames[index] : -1);
 }
 
 } // namespace
@@ -295,7 +300,7 @@ bool renderFrameCpuRgba8(const Project& project, const ProjectImages& images, do
     StillGrid still;
     WarpCache local;
     const ForwardGrid& grid = layerGrid(project, images, layer, cache, still, local);
-    TextureCache localTextures;
+    std::optional<MipTexture> localTextures;
     const MipTexture& mips = layerTexture(images, static_cast<std::size_t>(layer.imageIndex), textures, localTextures);
     rasterizeGridFilteredRgba8(grid, mips, options, premultipliedBackground(canvas), canvas.width, canvas.height, out);
     if (stats) {
@@ -338,7 +343,7 @@ Image renderFrameCpu(const Project& project, const ProjectImages& images, double
             const ForwardGrid& grid = layerGrid(project, images, layer, cache, still, local);
             total.triangles += static_cast<std::int64_t>(grid.triangleCount());
             total.folded += countFoldedTriangles(grid);
-            TextureCache localTextures;
+            std::optional<MipTexture> localTextures;
             const MipTexture& mips = layerTexture(images, index, textures, localTextures);
             rasterizeGridFiltered(grid, mips, options, target, direct ? &bg : nullptr);
             composited = direct;
