@@ -55,12 +55,18 @@ inline float fastLog(float x)
     return static_cast<float>(e) * 0.693147180559945f + 2.0f * s * q;
 }
 
-inline float segmentDistance(float rx, float ry, float dx, float dy, float invLen2)
+// The squared distance from r to the segment from 0 to d (invLen2 = 1 / |d|^2).
+inline float segmentDistance2(float rx, float ry, float dx, float dy, float invLen2)
 {
     const float u = std::min(std::max((rx * dx + ry * dy) * invLen2, 0.0f), 1.0f);
     const float ex = rx - u * dx;
     const float ey = ry - u * dy;
-    return std::sqrt(ex * ex + ey * ey);
+    return ex * ex + ey * ey;
+}
+
+inline float segmentDistance(float rx, float ry, float dx, float dy, float invLen2)
+{
+    return std::sqrt(segmentDistance2(rx, ry, dx, dy, invLen2));
 }
 
 } // namespace
@@ -152,11 +158,13 @@ pairBlock(const SourceFrame& f, const double* px, const double* py, std::size_t 
             const float v = rx * f.dvx + ry * f.dvy;
             uo[i] = u;
             vo[i] = v;
-            const float d1 = segmentDistance(rx, ry, f.e1x, f.e1y, f.invE1);
-            const float d2 = segmentDistance(rx, ry, f.e2x, f.e2y, f.invE2);
-            const float d3 = segmentDistance(rx - f.e1x, ry - f.e1y, f.e2x - f.e1x, f.e2y - f.e1y, f.invE3);
+            // The nearest edge's squared distance, then one square root: sqrt is correctly rounded and monotonic,
+            // so this is the least of the three edges' distances exactly.
+            const float d1 = segmentDistance2(rx, ry, f.e1x, f.e1y, f.invE1);
+            const float d2 = segmentDistance2(rx, ry, f.e2x, f.e2y, f.invE2);
+            const float d3 = segmentDistance2(rx - f.e1x, ry - f.e1y, f.e2x - f.e1x, f.e2y - f.e1y, f.invE3);
             const bool inside = u >= 0.0f && v >= 0.0f && u + v <= 1.0f;
-            d[i] = inside ? 0.0f : std::min(std::min(d1, d2), d3);
+            d[i] = inside ? 0.0f : std::sqrt(std::min(std::min(d1, d2), d3));
         }
     }
     switch (f.kernel) {

@@ -19,15 +19,17 @@ constexpr std::size_t kHuge = 2u << 20;
 constexpr std::size_t kLarge = 4u << 20;
 
 // Freed large blocks kept for the next allocation of the same rounded size: a clip renders a canvas a frame, and
-// a fresh block costs page faults and the kernel's zeroing every time. At most two blocks of up to 64 MiB (a
-// 2048^2 float canvas) are kept, so the cache never holds more than 128 MiB.
+// a fresh block costs page faults and the kernel's zeroing every time. Up to four blocks of up to 64 MiB (a 2048^2
+// float canvas) are kept, together never more than 128 MiB: a frame that frees its mip levels before its canvas
+// (a one-off still: level 0, level 1, then the canvas) finds all three again the next time.
 constexpr std::size_t kMaxCachedBlock = 64u << 20;
+constexpr std::size_t kMaxCachedBytes = 128u << 20;
 struct FreeBlock {
     void* p = nullptr;
     std::size_t bytes = 0;
 };
 std::mutex g_freeMutex;
-FreeBlock g_freeBlocks[2];
+FreeBlock g_freeBlocks[4];
 
 std::size_t roundedSize(std::size_t bytes)
 {
@@ -72,10 +74,16 @@ void freeBuffer(void* p, std::size_t bytes) noexcept
 {
     if (p != nullptr && bytes >= kLarge && roundedSize(bytes) <= kMaxCachedBlock) {
         const std::lock_guard lock(g_freeMutex);
-        for (FreeBlock& b : g_freeBlocks) {
-            if (b.p == nullptr) {
-                b = {p, roundedSize(bytes)};
-                return;
+        std::size_t held = 0;
+        for (const FreeBlock& b : g_freeBlocks) {
+            held += b.bytes;
+        }
+        if (held + roundedSize(bytes) <= kMaxCachedBytes) {
+            for (FreeBlock& b : g_freeBlocks) {
+                if (b.p == nullptr) {
+                    b = {p, roundedSize(bytes)};
+                    return;
+                }
             }
         }
     }

@@ -125,70 +125,92 @@ void mergeLattice(ForwardGrid& g, std::span<const Vec2> placed, std::vector<std:
         const int n = 1 << k;
         const int step = std::max(1, n / 4);
         // Which blocks are tested, and the pattern vertices they need.
+        // Which blocks are tested (in parallel: the marks are tested against every block), then their patterns.
         testable.assign(candidates.size(), 0);
+        parallelFor(
+            candidates.size(),
+            [&](std::size_t begin, std::size_t end) {
+                for (std::size_t b = begin; b < end; ++b) {
+                    const Block& blk = candidates[b];
+                    if (blk.i + n > cols || blk.j + n > rows) {
+                        continue; // past the lattice's last line: only smaller blocks fit
+                    }
+                    const Vec2 r0 = g.rest[vertex(blk.i, blk.j)], r1 = g.rest[vertex(blk.i + n, blk.j + n)];
+                    const auto straddles = [](double lo, double hi, double edge) { return lo < edge && edge < hi; };
+                    if (straddles(r0.x, r1.x, 0.0) || straddles(r0.x, r1.x, imageW) || straddles(r0.y, r1.y, 0.0) ||
+                        straddles(r0.y, r1.y, imageH)) {
+                        continue;
+                    }
+                    if (k > 2) {
+                        Vec2 lo = placed[vertex(blk.i, blk.j)], hi = lo;
+                        for (const Vec2 c : {placed[vertex(blk.i + n, blk.j)], placed[vertex(blk.i + n, blk.j + n)],
+                                             placed[vertex(blk.i, blk.j + n)]}) {
+                            lo = glm::min(lo, c);
+                            hi = glm::max(hi, c);
+                        }
+                        const Vec2 size = hi - lo;
+                        const double sampleGap = std::max(size.x, size.y) * step / n; // canvas px between samples
+                        lo -= size;
+                        hi += size;
+                        const bool near = std::any_of(marks.begin(), marks.end(), [&](const Mark& m) {
+                            return sampleGap > 0.5 * m.scale && m.at.x >= lo.x && m.at.x <= hi.x && m.at.y >= lo.y &&
+                                   m.at.y <= hi.y;
+                        });
+                        if (near) {
+                            continue;
+                        }
+                    }
+                    testable[b] = 1;
+                }
+            },
+            64);
         for (std::size_t b = 0; b < candidates.size(); ++b) {
-            const Block& blk = candidates[b];
-            if (blk.i + n > cols || blk.j + n > rows) {
-                continue; // past the lattice's last line: only smaller blocks fit
-            }
-            const Vec2 r0 = g.rest[vertex(blk.i, blk.j)], r1 = g.rest[vertex(blk.i + n, blk.j + n)];
-            const auto straddles = [](double lo, double hi, double edge) { return lo < edge && edge < hi; };
-            if (straddles(r0.x, r1.x, 0.0) || straddles(r0.x, r1.x, imageW) || straddles(r0.y, r1.y, 0.0) ||
-                straddles(r0.y, r1.y, imageH)) {
-                continue;
-            }
-            if (k > 2) {
-                Vec2 lo = placed[vertex(blk.i, blk.j)], hi = lo;
-                for (const Vec2 c : {placed[vertex(blk.i + n, blk.j)], placed[vertex(blk.i + n, blk.j + n)],
-                                     placed[vertex(blk.i, blk.j + n)]}) {
-                    lo = glm::min(lo, c);
-                    hi = glm::max(hi, c);
-                }
-                const Vec2 size = hi - lo;
-                const double sampleGap = std::max(size.x, size.y) * step / n; // canvas px between pattern samples
-                lo -= size;
-                hi += size;
-                bool near = false;
-                for (const Mark& m : marks) {
-                    near = near || (sampleGap > 0.5 * m.scale && m.at.x >= lo.x && m.at.x <= hi.x && m.at.y >= lo.y &&
-                                    m.at.y <= hi.y);
-                }
-                if (near) {
-                    continue;
-                }
-            }
-            testable[b] = 1;
-            for (int y = blk.j; y <= blk.j + n; y += step) {
-                for (int x = blk.i; x <= blk.i + n; x += step) {
-                    want.push_back(vertex(x, y));
+            if (testable[b] != 0) {
+                const Block& blk = candidates[b];
+                for (int y = blk.j; y <= blk.j + n; y += step) {
+                    for (int x = blk.i; x <= blk.i + n; x += step) {
+                        want.push_back(vertex(x, y));
+                    }
                 }
             }
         }
         evaluate();
         next.clear();
+        // Which tested blocks the field keeps whole (in parallel), then the leaves and the next level's candidates.
         const double tol2 = tol * tol;
-        for (std::size_t b = 0; b < candidates.size(); ++b) {
-            const Block& blk = candidates[b];
-            bool whole = testable[b] != 0;
-            if (whole) {
-                const std::uint32_t tl = vertex(blk.i, blk.j), tr = vertex(blk.i + n, blk.j),
-                                    br = vertex(blk.i + n, blk.j + n), bl = vertex(blk.i, blk.j + n);
-                const Vec2 r0 = g.rest[tl], r1 = g.rest[br];
-                const Affine upper(g.rest[tl], g.rest[tr], g.rest[br], g.moved[tl], g.moved[tr], g.moved[br]);
-                const Affine lower(g.rest[tl], g.rest[br], g.rest[bl], g.moved[tl], g.moved[br], g.moved[bl]);
-                for (int y = blk.j; y <= blk.j + n && whole; y += step) {
-                    for (int x = blk.i; x <= blk.i + n; x += step) {
-                        const std::uint32_t v = vertex(x, y);
-                        const Vec2 p = g.rest[v];
-                        const bool up = (p.x - r0.x) * (r1.y - r0.y) - (p.y - r0.y) * (r1.x - r0.x) >= 0.0;
-                        const Vec2 d = (up ? upper : lower)(p)-g.moved[v];
-                        if (!(d.x * d.x + d.y * d.y <= tol2)) {
-                            whole = false;
-                            break;
+        parallelFor(
+            candidates.size(),
+            [&](std::size_t begin, std::size_t end) {
+                for (std::size_t b = begin; b < end; ++b) {
+                    if (testable[b] == 0) {
+                        continue;
+                    }
+                    const Block& blk = candidates[b];
+                    const std::uint32_t tl = vertex(blk.i, blk.j), tr = vertex(blk.i + n, blk.j),
+                                        br = vertex(blk.i + n, blk.j + n), bl = vertex(blk.i, blk.j + n);
+                    const Vec2 r0 = g.rest[tl], r1 = g.rest[br];
+                    const Affine upper(g.rest[tl], g.rest[tr], g.rest[br], g.moved[tl], g.moved[tr], g.moved[br]);
+                    const Affine lower(g.rest[tl], g.rest[br], g.rest[bl], g.moved[tl], g.moved[br], g.moved[bl]);
+                    bool whole = true;
+                    for (int y = blk.j; y <= blk.j + n && whole; y += step) {
+                        for (int x = blk.i; x <= blk.i + n; x += step) {
+                            const std::uint32_t v = vertex(x, y);
+                            const Vec2 p = g.rest[v];
+                            const bool up = (p.x - r0.x) * (r1.y - r0.y) - (p.y - r0.y) * (r1.x - r0.x) >= 0.0;
+                            const Vec2 d = (up ? upper : lower)(p)-g.moved[v];
+                            if (!(d.x * d.x + d.y * d.y <= tol2)) {
+                                whole = false;
+                                break;
+                            }
                         }
                     }
+                    testable[b] = whole ? 1 : 0;
                 }
-            }
+            },
+            64);
+        for (std::size_t b = 0; b < candidates.size(); ++b) {
+            const Block& blk = candidates[b];
+            const bool whole = testable[b] != 0;
             if (whole) {
                 leaf[static_cast<std::size_t>(blk.j) * static_cast<std::size_t>(cols) +
                      static_cast<std::size_t>(blk.i)] = static_cast<std::int8_t>(k);
