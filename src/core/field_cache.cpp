@@ -6,6 +6,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 
 #include <glm/geometric.hpp>
 
@@ -320,7 +321,10 @@ void evaluateFieldFast(std::span<const Vec2> points, const std::vector<SimplexPa
         return;
     }
     const std::vector<SourceFrame> frames = sourceFrames(pairs);
-    std::vector<float> logw(k * kBlock), u(k * kBlock), v(k * kBlock);
+    // Every value a block reads is written first (pairBlock, for its m vertices): no need to zero them.
+    const auto logw = std::make_unique_for_overwrite<float[]>(k * kBlock);
+    const auto u = std::make_unique_for_overwrite<float[]>(k * kBlock);
+    const auto v = std::make_unique_for_overwrite<float[]>(k * kBlock);
     double px[kBlock], py[kBlock];
     float maxLog[kBlock], sum[kBlock], ax[kBlock], ay[kBlock], sw[kBlock];
     for (std::size_t b = 0; b < n; b += kBlock) {

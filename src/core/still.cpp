@@ -18,7 +18,7 @@ constexpr double kStillTolerance = 0.1;
 void evaluateAt(std::span<const std::uint32_t> vertices, std::span<const Vec2> placed,
                 const std::vector<SimplexPair>& pairs, std::span<Vec2> moved)
 {
-    constexpr std::size_t kChunk = 4096;
+    constexpr std::size_t kChunk = 16384; // gathered at a time (256 KiB of positions)
     parallelFor(
         vertices.size(),
         [&](std::size_t begin, std::size_t end) {
@@ -36,7 +36,7 @@ void evaluateAt(std::span<const std::uint32_t> vertices, std::span<const Vec2> p
                 }
             }
         },
-        kChunk);
+        4096);
 }
 
 // The affine map of the rest triangle (p0, p1, p2) onto (q0, q1, q2), applied to rest points.
