@@ -6,6 +6,9 @@ extern "C" {
 }
 
 #include <cstddef>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <string>
 
 namespace simplicia::video {
@@ -102,7 +105,25 @@ void VideoReader::State::expandRgba(Image& out) const
         const std::uint8_t* p = rgba.get() + static_cast<std::ptrdiff_t>(y) * rgbaStride;
         float* q = out.rgba.data() + static_cast<std::size_t>(y) * width * 4;
         if (!alpha) {
-            for (int x = 0; x < width * 4; x += 4) {
+            int x = 0;
+#if defined(__SSE2__)
+            // Four pixels at a time: float(v) * (1 / 255), toFloat's value, with alpha set to 1.
+            const __m128i zero = _mm_setzero_si128();
+            const __m128 scale = _mm_set1_ps(1.0f / 255.0f);
+            const __m128 colour = _mm_castsi128_ps(_mm_setr_epi32(-1, -1, -1, 0));
+            const __m128 opaque = _mm_setr_ps(0.0f, 0.0f, 0.0f, 1.0f);
+            for (; x + 16 <= width * 4; x += 16) {
+                const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + x));
+                const __m128i lo = _mm_unpacklo_epi8(b, zero), hi = _mm_unpackhi_epi8(b, zero);
+                const __m128i words[4] = {_mm_unpacklo_epi16(lo, zero), _mm_unpackhi_epi16(lo, zero),
+                                          _mm_unpacklo_epi16(hi, zero), _mm_unpackhi_epi16(hi, zero)};
+                for (int k = 0; k < 4; ++k) {
+                    const __m128 v = _mm_mul_ps(_mm_cvtepi32_ps(words[k]), scale);
+                    _mm_storeu_ps(q + x + 4 * k, _mm_or_ps(_mm_and_ps(v, colour), opaque));
+                }
+            }
+#endif
+            for (; x < width * 4; x += 4) {
                 q[x] = toFloat[p[x]];
                 q[x + 1] = toFloat[p[x + 1]];
                 q[x + 2] = toFloat[p[x + 2]];
