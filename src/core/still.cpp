@@ -124,8 +124,8 @@ void mergeLattice(ForwardGrid& g, std::span<const Vec2> placed, std::vector<std:
     for (int k = kTop; k >= 1; --k) {
         const int n = 1 << k;
         const int step = std::max(1, n / 4);
-        // Which blocks are tested, and the pattern vertices they need.
-        // Which blocks are tested (in parallel: the marks are tested against every block), then their patterns.
+        // Which blocks are tested (in parallel: the marks are tested against every block), then the pattern vertices
+        // they need.
         testable.assign(candidates.size(), 0);
         parallelFor(
             candidates.size(),
@@ -176,7 +176,8 @@ void mergeLattice(ForwardGrid& g, std::span<const Vec2> placed, std::vector<std:
         }
         evaluate();
         next.clear();
-        // Which tested blocks the field keeps whole (in parallel), then the leaves and the next level's candidates.
+        // Which tested blocks the field keeps whole (in parallel; `testable` then says whether each block is whole),
+        // then the leaves and the next level's candidates.
         const double tol2 = tol * tol;
         parallelFor(
             candidates.size(),

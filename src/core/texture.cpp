@@ -74,8 +74,6 @@ void pad(T* texels, std::size_t stride, int w, int h)
               texels + static_cast<std::size_t>(h) * stride * 4);
 }
 
-// One level down, src (w x h, padded rows of `srcStride` texels) -> dst (dw x dh, padded): each texel the area
-// average of the texels its square covers, computed in float from the stored values (8-bit steps or floats).
 // The 2 x 2 average of 8-bit texels for the output texels [0, n) of a row from the source rows a and b: the float
 // path's (sum * 0.25 + 0.5) truncated is (sum + 2) >> 2 for these integer sums, so this is that path's result. SSE2
 // takes two output texels (16 source bytes of each row) at a time. Returns how many texels it did.
@@ -106,6 +104,8 @@ std::size_t halveRow8(const std::uint8_t* a, const std::uint8_t* b, std::uint8_t
     return x;
 }
 
+// One level down, src (w x h, padded rows of `srcStride` texels) -> dst (dw x dh, padded): each texel the area
+// average of the texels its square covers, computed in float from the stored values (8-bit steps or floats).
 template <class T>
 void halve(const T* src, std::size_t srcStride, int w, int h, T* dst, std::size_t dstStride, int dw, int dh)
 {
