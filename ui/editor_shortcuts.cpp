@@ -143,8 +143,12 @@ void handleShortcut(Editor& e, const KeyPress& press)
 void handleShortcuts(Editor& e)
 {
     const std::vector<KeyPress> presses = e.input.takeKeyPresses();
-    const ImGuiIO& io = ImGui::GetIO();
-    if (io.WantTextInput || ImGui::GetTopMostPopupModal() != nullptr) {
+    // Whether a text field has the keyboard now, as this frame's keys arrive (the panels have not yet run).
+    // ImGui's io.WantTextInput is a frame late: a field that let the keyboard go on Enter still asks for it in the
+    // next frame, which would drop a Ctrl+S typed right after the Enter.
+    const ImGuiContext& g = *GImGui;
+    const bool typing = g.ActiveId != 0 && g.InputTextState.ID == g.ActiveId;
+    if (typing || ImGui::GetTopMostPopupModal() != nullptr) {
         return; // a text field or a modal dialog has the keyboard
     }
     for (const KeyPress& press : presses) {

@@ -216,7 +216,7 @@ void InputQueue::deliver(GLFWwindow* window, bool textInput)
                 break; // ImGui would see it with the modifier still held
             }
             if (isCommandPress(ev.key, ev.action, ev.mods)) {
-                if (typed) {
+                if (typed || (command && textInput)) {
                     break;
                 }
                 command = true;

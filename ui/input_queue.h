@@ -46,6 +46,8 @@ public:
     ///  - at a character after a command key (not a printable key, or one with Ctrl, Alt or Super) was pressed, and
     ///    at a command key after a character: a shortcut that opens a text field, and Backspace or Enter after
     ///    typed text, act in the order they were typed;
+    ///  - at a second command key while a text field has the keyboard (`textInput`): Enter or Esc lets the field
+    ///    go, and a shortcut typed right after it (Ctrl+S) must find the field gone, not be taken for the field's;
     ///  - at a character while no text field has the keyboard (`textInput`, ImGui's WantTextInput of the frame
     ///    before), for up to kCharacterWaitFrames frames: a dialog's field takes the keyboard a frame or two after
     ///    the dialog opens. After that the character goes to ImGui, which ignores it, and the characters after it

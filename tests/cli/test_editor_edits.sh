@@ -29,9 +29,9 @@ if [ "${1:-}" = "--inner" ]; then
     click_canvas() { editor_click_canvas "$@"; }
     at_widget() { editor_at_widget "$1"; } # NAME
     saves=0
-    save_copy() { # NAME: Ctrl+S, then a copy of the project as saved
+    save_copy() { # NAME [KEYS]: KEYS (xdotool key arguments; default Ctrl+S), then a copy of the project as saved
         saves=$((saves + 1))
-        xdotool key --clearmodifiers ctrl+s
+        xdotool key --clearmodifiers ${2:-ctrl+s}
         wait_count "^saved " "$saves" "save $saves"
         sleep 0.3 # the capture is written after the log line
         cp "$PROJECT" "$WORK/$1"
@@ -92,9 +92,9 @@ if [ "${1:-}" = "--inner" ]; then
     sleep 0.4
     xdotool key --clearmodifiers ctrl+a
     xdotool type --delay 30 cheek
-    xdotool key --clearmodifiers Return
+    # Enter and Ctrl+S at once: the shortcut typed right after the field lets the keyboard go still saves.
+    save_copy renamed.json "--delay 0 Return ctrl+s"
     wait_log "^selection cheek$" "the renamed feature is not selected"
-    save_copy renamed.json
     # 5. H hides the handles; Tab Tab: result only, fitted again; a menu takes Esc and Ctrl+E.
     key h
     wait_log "^handles off" "H did not hide the handles"
