@@ -103,6 +103,7 @@ Project stillProject(Mapping mapping)
 
 void BM_Still1024Lines10(benchmark::State& state)
 {
+    reserveHugePageHeap(); // as `simplicia render` does before a still (first call only)
     const Mapping mapping = state.range(0) == 0 ? Mapping::Forward : Mapping::Inverse;
     const Project p = stillProject(mapping);
     const ProjectImages images{{gradientImage(1024, 1024)}, *p.canvas, {}};

@@ -1,6 +1,8 @@
 // Performance cases of the field cache against their baselines, measured in one run.
 // Run: ./build/bench/simplicia_bench_perf   (figures in bench/README.md)
 #include "core/field_cache.h"
+#include "core/image_io.h"
+#include "core/project_io.h"
 #include "core/forward_grid.h"
 #include "core/frame.h"
 #include "core/raster.h"
@@ -11,7 +13,10 @@
 
 #include <benchmark/benchmark.h>
 
+#include <cstdio>
+#include <filesystem>
 #include <random>
+#include <string_view>
 
 using namespace simplicia;
 
@@ -259,6 +264,7 @@ Mapping benchMapping(std::int64_t arg)
 
 void BM_Still2048(benchmark::State& state)
 {
+    reserveHugePageHeap(); // as `simplicia render` does before a still (first call only)
     const Project p = bigProject(benchMapping(state.range(0)));
     const ProjectImages images{{noiseImage(2048)}, *p.canvas, {}};
     FrameStats stats;
@@ -333,6 +339,36 @@ BENCHMARK(BM_Sequence60)
     ->UseRealTime()
     ->Iterations(1);
 
+// bench/still_bench.sh: BM_Still2048's still as files for `simplicia render` (the noise opaque, as a photo is):
+// DIR/noise.png, DIR/forward.simplicia.json and DIR/inverse.simplicia.json. Returns the exit status.
+int writeStill2048(const std::filesystem::path& dir)
+{
+    Image image = noiseImage(2048);
+    for (std::size_t i = 3; i < image.rgba.size(); i += 4) {
+        image.rgba[i] = 1.0f;
+    }
+    if (auto written = writeImage(dir / "noise.png", image); !written) {
+        std::fprintf(stderr, "%s\n", written.error().message.c_str());
+        return 2;
+    }
+    for (const Mapping m : {Mapping::Forward, Mapping::Inverse}) {
+        Project p = bigProject(m);
+        p.images[0].path = "noise.png";
+        const std::string name = std::string(mappingName(m)) + ".simplicia.json";
+        if (auto saved = saveProject(p, dir / name); !saved) {
+            std::fprintf(stderr, "%s\n", saved.error().message.c_str());
+            return 2;
+        }
+    }
+    return 0;
+}
+
 } // namespace
 
-SIMPLICIA_BENCHMARK_MAIN()
+int main(int argc, char** argv)
+{
+    if (argc == 3 && std::string_view(argv[1]) == "--write-still2048") {
+        return writeStill2048(argv[2]);
+    }
+    return simplicia::bench::runBenchmarks(argc, argv);
+}

@@ -87,6 +87,9 @@ int runRender(const RenderArgs& args)
         return badInput(plan.error().message);
     }
     releaseFreeHeap();
+    if (plan->kind == OutputKind::Still) {
+        reserveHugePageHeap(); // a one-off still's memory is all new: it faults in 2 MiB at a time
+    }
     // The bar starts when the export's first frame does (a still has none).
     std::unique_ptr<Progress> progress;
     std::string renderer; // named on the progress line

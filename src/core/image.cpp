@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <mutex>
 #include <utility>
 
 #include <sys/mman.h>
+#include <unistd.h>
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
@@ -95,6 +97,35 @@ void configureHeapForRendering()
 #if defined(__GLIBC__)
     ::mallopt(M_MMAP_THRESHOLD, 64 << 20);
     ::mallopt(M_TRIM_THRESHOLD, 64 << 20);
+#endif
+}
+
+void reserveHugePageHeap()
+{
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
+    static std::once_flag once;
+    std::call_once(once, [] {
+        // Blocks below M_MMAP_THRESHOLD come from the heap's top: allocated, they move the break by their size; the
+        // range between the two breaks is advised, then they are freed into the top, which keeps the range (the
+        // trim threshold is above it) for the allocations that follow.
+        constexpr std::size_t kBlock = 32u << 20;
+        constexpr int kBlocks = 8;
+        ::mallopt(M_TRIM_THRESHOLD, 512 << 20); // above the range, which the frees below must not give back
+        char* const before = static_cast<char*>(::sbrk(0));
+        void* blocks[kBlocks] = {};
+        for (void*& b : blocks) {
+            b = std::malloc(kBlock);
+        }
+        char* const after = static_cast<char*>(::sbrk(0));
+        const auto from = (reinterpret_cast<std::uintptr_t>(before) + kHuge - 1) / kHuge * kHuge;
+        const auto to = reinterpret_cast<std::uintptr_t>(after);
+        if (before != reinterpret_cast<char*>(-1) && to > from) {
+            ::madvise(reinterpret_cast<void*>(from), to - from, MADV_HUGEPAGE); // a hint, as in allocateBuffer
+        }
+        for (int i = kBlocks - 1; i >= 0; --i) {
+            std::free(blocks[i]);
+        }
+    });
 #endif
 }
 

@@ -20,7 +20,8 @@ namespace simplicia {
 /// project's virtual machine cost more than rendering the frame (bench/README.md); with huge pages it takes 32.
 void* allocateBuffer(std::size_t bytes);
 void freeBuffer(void* p) noexcept;
-/// The same for a block of `bytes` from allocateBuffer; up to two large blocks (of at most 64 MiB) are kept and
+/// The same for a block of `bytes` from allocateBuffer; up to four large blocks (of at most 64 MiB, together at most
+/// 128 MiB) are kept and
 /// handed to the next allocateBuffer of the same size instead of going back to the system, because a clip
 /// allocates a canvas of the same size every frame.
 void freeBuffer(void* p, std::size_t bytes) noexcept;
@@ -36,6 +37,16 @@ void configureHeapForRendering();
 /// once a long clip's project is loaded: its parse tree is freed by then, in blocks between the model's, where the
 /// heap keeps them resident otherwise (docs/performance.md, "Long clips").
 void releaseFreeHeap();
+/// Grows the heap by 256 MiB of address space (no memory until it is touched) and asks the kernel for transparent
+/// huge pages over it (madvise), once per process, and from then on keeps up to 512 MiB of freed memory at the
+/// heap's top (so that the range stays the heap's). Called by `simplicia render` before a still (after
+/// releaseFreeHeap; a clip reuses its memory from frame to frame and is left as it was) and by the still
+/// benchmarks. A one-off still's memory is all new (the decoded image, the lattice, its triangles, the field's
+/// scratch), and on this project's virtual machine a fresh 4 KiB page costs about 10 us to fault in (a 16 MB
+/// buffer 40 ms from malloc, 1.5-3 ms in huge pages): with the range advised, a 2048^2 / 100-feature still's own
+/// 4 KiB faults fall from about 7,000 to 1,000 and `simplicia render` of it takes 141-159 ms instead of 191-292
+/// (docs/performance.md, "Memory"). Nothing under the sanitizers, whose allocator is not the heap.
+void reserveHugePageHeap();
 
 template <class T>
 struct PixelAllocator {
