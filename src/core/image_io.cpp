@@ -214,14 +214,22 @@ bool canWriteImageFormat(const std::filesystem::path& path)
     return out != nullptr;
 }
 
-Expected<void> writeImage(const std::filesystem::path& path, const Image& image)
+namespace {
+
+std::string lowerExtension(const std::filesystem::path& path)
 {
-    if (image.empty()) {
-        return fail(quoted(path) + ": nothing to write (empty image)");
-    }
     std::string ext = path.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(),
                    [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return ext;
+}
+
+// writeImage's file: `data` holds width x height pixels of `pixelType` (FLOAT or UINT8), `xstride` bytes apart,
+// rows packed; the file's channels (3 for JPEG, else 4) are the first of each pixel.
+Expected<void> writePixels(const std::filesystem::path& path, int width, int height, OIIO::TypeDesc pixelType,
+                           const void* data, OIIO::stride_t xstride)
+{
+    const std::string ext = lowerExtension(path);
     // The writer is chosen by the temporary's name, which keeps the extension.
     auto out = OIIO::ImageOutput::create(tempPathFor(path).string());
     if (!out) {
@@ -235,25 +243,12 @@ Expected<void> writeImage(const std::filesystem::path& path, const Image& image)
     } else if (ext == ".tif" || ext == ".tiff") {
         type = OIIO::TypeDesc::UINT16;
     }
-    OIIO::ImageSpec spec(image.width, image.height, channels, type);
+    OIIO::ImageSpec spec(width, height, channels, type);
     if (channels == 4) {
         spec.alpha_channel = 3;
     }
     if (jpeg) {
         spec.attribute("Compression", "jpeg:95");
-    }
-    std::vector<float> pixels;
-    const float* data = image.rgba.data();
-    if (channels == 3) {
-        // Premultiplied colour over black is the colour itself: drop alpha.
-        const std::size_t n = static_cast<std::size_t>(image.width) * image.height;
-        pixels.resize(n * 3);
-        for (std::size_t i = 0; i < n; ++i) {
-            pixels[i * 3 + 0] = image.rgba[i * 4 + 0];
-            pixels[i * 3 + 1] = image.rgba[i * 4 + 1];
-            pixels[i * 3 + 2] = image.rgba[i * 4 + 2];
-        }
-        data = pixels.data();
     }
     // Encode into memory where the format's writer takes an I/O proxy (PNG, JPEG, TIFF, EXR do), then write the
     // bytes ourselves: some writers do not report a failed write (libpng's on a full disk left a truncated PNG and
@@ -268,7 +263,7 @@ Expected<void> writeImage(const std::filesystem::path& path, const Image& image)
     if (!out->open(file->temporary().string(), spec)) {
         return fail(quoted(path) + ": cannot create file" + inParentheses(firstLine(out->geterror())));
     }
-    if (!out->write_image(OIIO::TypeDesc::FLOAT, data) || !out->close()) {
+    if (!out->write_image(pixelType, data, xstride) || !out->close()) {
         std::string why = firstLine(out->geterror());
         out.reset();
         return fail(quoted(path) + ": writing failed" + inParentheses(why));
@@ -283,6 +278,48 @@ Expected<void> writeImage(const std::filesystem::path& path, const Image& image)
         return fail(quoted(path) + ": writing failed (" + committed.error().message + ")");
     }
     return {};
+}
+
+} // namespace
+
+Expected<void> writeImage(const std::filesystem::path& path, const Image& image)
+{
+    if (image.empty()) {
+        return fail(quoted(path) + ": nothing to write (empty image)");
+    }
+    const std::string ext = lowerExtension(path);
+    const float* data = image.rgba.data();
+    std::vector<float> pixels;
+    if (ext == ".jpg" || ext == ".jpeg") {
+        // Premultiplied colour over black is the colour itself: drop alpha.
+        const std::size_t n = static_cast<std::size_t>(image.width) * image.height;
+        pixels.resize(n * 3);
+        for (std::size_t i = 0; i < n; ++i) {
+            pixels[i * 3 + 0] = image.rgba[i * 4 + 0];
+            pixels[i * 3 + 1] = image.rgba[i * 4 + 1];
+            pixels[i * 3 + 2] = image.rgba[i * 4 + 2];
+        }
+        data = pixels.data();
+    }
+    return writePixels(path, image.width, image.height, OIIO::TypeDesc::FLOAT, data, OIIO::AutoStride);
+}
+
+bool writesEightBit(const std::filesystem::path& path)
+{
+    const std::string ext = lowerExtension(path);
+    return ext != ".exr" && ext != ".tif" && ext != ".tiff";
+}
+
+Expected<void> writeImageRgba8(const std::filesystem::path& path, int width, int height,
+                               std::span<const std::uint8_t> rgba)
+{
+    if (width <= 0 || height <= 0 || rgba.size() != static_cast<std::size_t>(width) * height * 4) {
+        return fail(quoted(path) + ": nothing to write (empty image)");
+    }
+    if (!writesEightBit(path)) {
+        return fail(quoted(path) + ": not an 8-bit format (write it from floats: writeImage)");
+    }
+    return writePixels(path, width, height, OIIO::TypeDesc::UINT8, rgba.data(), 4);
 }
 
 } // namespace simplicia

@@ -4,7 +4,9 @@
 #include "core/expected.h"
 #include "core/image.h"
 
+#include <cstdint>
 #include <filesystem>
+#include <span>
 
 namespace simplicia {
 
@@ -32,5 +34,16 @@ bool canWriteImageFormat(const std::filesystem::path& path);
 /// compositing over black). The file appears atomically (an AtomicFile, core/file_io.h); on failure nothing is
 /// left behind.
 Expected<void> writeImage(const std::filesystem::path& path, const Image& image);
+
+/// True when writeImage stores this path's format in 8 bits a channel (all but TIFF and EXR).
+bool writesEightBit(const std::filesystem::path& path);
+
+/// The same as writeImage for 8-bit RGBA (`rgba`: width * height * 4 bytes, rows from the top; JPEG drops the
+/// alpha byte), stored as they are, for the formats writesEightBit names (others fail). writeImage stores the
+/// float image these bytes quantise (quantizeUnit8) as the same bytes, but for a value of exactly the float below
+/// 0.5 / 255 (quantizeUnit8 gives 1, OpenImageIO 0): a renderer's 8-bit frame gives the file its float frame would
+/// (test ImageIo.EightBitFrameWritesThePixelsItsFloatFrameWrites).
+Expected<void> writeImageRgba8(const std::filesystem::path& path, int width, int height,
+                               std::span<const std::uint8_t> rgba);
 
 } // namespace simplicia

@@ -16,6 +16,7 @@
 #include <memory>
 #include <optional>
 #include <span>
+#include <vector>
 
 namespace simplicia {
 
@@ -68,6 +69,9 @@ public:
     {
         return m_images.canvas.width == m_plan.width && m_images.canvas.height == m_plan.height;
     }
+
+    /// Whether the canvas' background is opaque, so that every frame is (frameRgba8At's bytes are opaque).
+    bool opaqueBackground() const { return m_images.canvas.background.a >= 1.0; }
 
     /// The frame at t, fitted to the output size; fails only when the footage cannot be decoded there.
     Expected<Image> frameAt(double t)
@@ -138,15 +142,31 @@ private:
 
 Result exportStill(const ExportPlan& plan, FrameSource& frames)
 {
-    const Expected<Image> frame = frames.frameAt(plan.stillTime);
-    if (!frame) {
-        return refused(plan.source + ": " + frame.error().message);
-    }
-    if (frames.cancelled()) {
-        return ExportOutcome::Cancelled;
-    }
-    if (auto written = writeImage(plan.options.output, *frame); !written) {
-        return refused(written.error().message);
+    if (writesEightBit(plan.options.output) && frames.canvasSized() && frames.opaqueBackground()) {
+        // An 8-bit file of an opaque canvas: the renderer's 8-bit frame, the bytes the float frame would give the
+        // file, without the float frame (64 MB at 2048^2, all of it new memory in a one-off still).
+        std::vector<std::uint8_t> rgba(static_cast<std::size_t>(plan.width) * static_cast<std::size_t>(plan.height) *
+                                       4);
+        if (auto rendered = frames.frameRgba8At(plan.stillTime, rgba); !rendered) {
+            return refused(plan.source + ": " + rendered.error().message);
+        }
+        if (frames.cancelled()) {
+            return ExportOutcome::Cancelled;
+        }
+        if (auto written = writeImageRgba8(plan.options.output, plan.width, plan.height, rgba); !written) {
+            return refused(written.error().message);
+        }
+    } else {
+        const Expected<Image> frame = frames.frameAt(plan.stillTime);
+        if (!frame) {
+            return refused(plan.source + ": " + frame.error().message);
+        }
+        if (frames.cancelled()) {
+            return ExportOutcome::Cancelled;
+        }
+        if (auto written = writeImage(plan.options.output, *frame); !written) {
+            return refused(written.error().message);
+        }
     }
     if (auto s = frames.writeStmap(0, plan.stillTime); !s) {
         return refused(s.error().message);

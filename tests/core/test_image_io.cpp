@@ -5,7 +5,11 @@
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdint>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 using namespace simplicia;
 namespace fs = std::filesystem;
@@ -101,6 +105,60 @@ TEST(ImageIo, WriteIsAtomicAndKeepsAlpha)
     const auto bad = writeImage(outDir() / "x.notaformat", img);
     ASSERT_FALSE(bad);
     EXPECT_FALSE(fs::exists(outDir() / "x.notaformat"));
+}
+
+// The export writes an opaque still's 8-bit frame (renderFrameCpuRgba8, quantizeUnit8's bytes) instead of its float
+// frame: the file must hold the same pixels. Values at, just below and just above every rounding boundary
+// (k + 0.5) / 255, and outside [0, 1]; alpha 1. Tolerance: none, but for one value: the float just below 0.5 / 255,
+// whose v * 255 + 0.5 quantizeUnit8 rounds up to 1.0f (0.49999997 + 0.5) where OpenImageIO rounds v * 255 to 0.
+// Every other value just below a boundary is exact in that sum. The video path and the SIMD quantisers share
+// quantizeUnit8's arithmetic, so it stays as it is.
+TEST(ImageIo, EightBitFrameWritesThePixelsItsFloatFrameWrites)
+{
+    const int w = 255, h = 3;
+    Image img(w, h, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+            const float boundary = (static_cast<float>(x) + 0.5f) / 255.0f;
+            const float v = y == 0   ? boundary
+                            : y == 1 ? std::nextafter(boundary, 0.0f)
+                                     : std::nextafter(boundary, 2.0f);
+            float* p = img.rgba.data() + img.index(x, y);
+            p[0] = v;
+            p[1] = x % 2 == 0 ? -0.25f : 1.5f;
+            p[2] = static_cast<float>(x) / 255.0f;
+        }
+    }
+    std::vector<std::uint8_t> bytes(static_cast<std::size_t>(w) * h * 4);
+    for (std::size_t i = 0; i < bytes.size(); ++i) {
+        bytes[i] = quantizeUnit8(img.rgba[i]);
+    }
+    const std::size_t odd = img.index(0, 1); // red of (0, 1): just below 0.5 / 255
+    for (const char* ext : {".png", ".jpg"}) {
+        const fs::path fromFloat = outDir() / (std::string("from_float") + ext);
+        const fs::path fromBytes = outDir() / (std::string("from_bytes") + ext);
+        ASSERT_TRUE(writeImage(fromFloat, img));
+        const auto written = writeImageRgba8(fromBytes, w, h, bytes);
+        ASSERT_TRUE(written) << written.error().message;
+        auto a = readImage(fromFloat);
+        auto b = readImage(fromBytes);
+        ASSERT_TRUE(a && b);
+        ASSERT_EQ(a->rgba.size(), b->rgba.size());
+        int differing = 0;
+        for (std::size_t i = 0; i < a->rgba.size(); ++i) {
+            if (a->rgba[i] != b->rgba[i]) {
+                ++differing;
+                EXPECT_EQ(i, odd) << ext << ": sample " << i << " differs";
+                EXPECT_NEAR(a->rgba[i], b->rgba[i], 1.0f / 255.0f + 1e-6f) << ext;
+            }
+        }
+        EXPECT_LE(differing, 1) << ext;
+    }
+    EXPECT_EQ(bytes[odd], 1); // the one value, as quantizeUnit8 rounds it
+    EXPECT_TRUE(writesEightBit("a.png"));
+    EXPECT_FALSE(writesEightBit("a.EXR"));
+    EXPECT_FALSE(writeImageRgba8(outDir() / "a.tif", w, h, bytes)); // 16-bit TIFF: from floats only
+    EXPECT_FALSE(fs::exists(outDir() / "a.tif"));
 }
 
 TEST(ImageIo, RefusesDeclaredSizeAboveTheLimitBeforeDecoding)
