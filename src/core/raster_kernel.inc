@@ -224,12 +224,10 @@ void runOneTap8(const SpanSampler& s, double u0, double v0, double du, double dv
     const __m128 unit = _mm_set1_ps(1.0f / (127.0f * 2048.0f)), w0 = _mm_set1_ps(s.weight[0]);
     const __m128 bg = _mm_load_ps(s.background), one = _mm_set1_ps(1.0f);
     alignas(16) std::uint32_t index[4], wx[4], wy[4];
-    alignas(16) float last[16]; // the last group's pixels, when fewer than 4 remain
-    int i = 0;
-    for (; i < n; i += 4) {
-        // A last group of fewer than 4 pixels is computed whole (the lanes beyond the run are clamped into the
-        // texture like any tap) and only its first pixels are kept.
-        float* dst = i + 4 <= n ? out + 4 * i : last;
+    for (int i = 0; i < n; i += 4) {
+        // A last group of fewer than 4 pixels computes its coordinates in all four lanes (those beyond the run are
+        // clamped into the texture like any tap) and takes and stores the taps of its own pixels only.
+        const int count = n - i < 4 ? n - i : 4;
         const __m128 vu = _mm_setr_ps(static_cast<float>(u0 + i * du), static_cast<float>(u0 + (i + 1) * du),
                                       static_cast<float>(u0 + (i + 2) * du), static_cast<float>(u0 + (i + 3) * du));
         const __m128 vv = _mm_setr_ps(static_cast<float>(v0 + i * dv), static_cast<float>(v0 + (i + 1) * dv),
@@ -245,17 +243,14 @@ void runOneTap8(const SpanSampler& s, double u0, double v0, double du, double dv
                         _mm_add_epi32(_mm_mullo_epi32(iy, row), _mm_slli_epi32(ix, 2)));
         _mm_store_si128(reinterpret_cast<__m128i*>(wx), _mm_or_si128(_mm_slli_epi32(tx, 8), _mm_sub_epi32(w127, tx)));
         _mm_store_si128(reinterpret_cast<__m128i*>(wy), _mm_or_si128(_mm_slli_epi32(ty, 16), _mm_sub_epi32(w2048, ty)));
-        for (int j = 0; j < 4; ++j) {
+        for (int j = 0; j < count; ++j) {
             const __m128i sum = tap8(L.texels8 + index[j], L.rowStep, _mm_set1_epi16(static_cast<short>(wx[j])),
                                      _mm_set1_epi32(static_cast<int>(wy[j])));
             __m128 c = _mm_mul_ps(_mm_mul_ps(_mm_cvtepi32_ps(sum), unit), w0);
             if (s.over) {
                 c = _mm_add_ps(c, _mm_mul_ps(_mm_sub_ps(one, _mm_shuffle_ps(c, c, _MM_SHUFFLE(3, 3, 3, 3))), bg));
             }
-            _mm_storeu_ps(dst + 4 * j, c);
-        }
-        if (dst == last) {
-            std::memcpy(out + 4 * i, last, static_cast<std::size_t>(n - i) * 4 * sizeof(float));
+            _mm_storeu_ps(out + 4 * (i + j), c);
         }
     }
 }
