@@ -306,8 +306,10 @@ Expected<void> writeImage(const std::filesystem::path& path, const Image& image)
 
 bool writesEightBit(const std::filesystem::path& path)
 {
+    // Named formats only: a writer may store more than the UINT8 asked of it (Radiance HDR and PFM keep floats),
+    // and then the float image is what it must get.
     const std::string ext = lowerExtension(path);
-    return ext != ".exr" && ext != ".tif" && ext != ".tiff";
+    return ext == ".png" || ext == ".jpg" || ext == ".jpeg";
 }
 
 Expected<void> writeImageRgba8(const std::filesystem::path& path, int width, int height,

@@ -35,7 +35,7 @@ bool canWriteImageFormat(const std::filesystem::path& path);
 /// left behind.
 Expected<void> writeImage(const std::filesystem::path& path, const Image& image);
 
-/// True when writeImage stores this path's format in 8 bits a channel (all but TIFF and EXR).
+/// True for the formats writeImage stores in 8 bits a channel whatever the writer (PNG, JPEG): writeImageRgba8's.
 bool writesEightBit(const std::filesystem::path& path);
 
 /// The same as writeImage for 8-bit RGBA (`rgba`: width * height * 4 bytes, rows from the top; JPEG drops the

@@ -143,7 +143,7 @@ private:
 Result exportStill(const ExportPlan& plan, FrameSource& frames)
 {
     if (writesEightBit(plan.options.output) && frames.canvasSized() && frames.opaqueBackground()) {
-        // An 8-bit file of an opaque canvas: the renderer's 8-bit frame, the bytes the float frame would give the
+        // A PNG or JPEG of an opaque canvas: the renderer's 8-bit frame, the bytes the float frame would give the
         // file, without the float frame (64 MB at 2048^2, all of it new memory in a one-off still).
         std::vector<std::uint8_t> rgba(static_cast<std::size_t>(plan.width) * static_cast<std::size_t>(plan.height) *
                                        4);

@@ -156,7 +156,9 @@ TEST(ImageIo, EightBitFrameWritesThePixelsItsFloatFrameWrites)
     }
     EXPECT_EQ(bytes[odd], 1); // the one value, as quantizeUnit8 rounds it
     EXPECT_TRUE(writesEightBit("a.png"));
+    EXPECT_TRUE(writesEightBit("a.JPEG"));
     EXPECT_FALSE(writesEightBit("a.EXR"));
+    EXPECT_FALSE(writesEightBit("a.hdr"));                          // Radiance keeps floats
     EXPECT_FALSE(writeImageRgba8(outDir() / "a.tif", w, h, bytes)); // 16-bit TIFF: from floats only
     EXPECT_FALSE(fs::exists(outDir() / "a.tif"));
 }
