@@ -28,12 +28,12 @@ if(TARGET simplicia_gl)
         gtest_discover_tests(simplicia_gl_tests TEST_FILTER "-GlWindow.*" DISCOVERY_TIMEOUT 60
             PROPERTIES TIMEOUT 600)
         if(SIMPLICIA_XVFB_RUN)
+            # -noreset: the server resets when a test's window closes, and the next test's window, made during the
+            # reset, failed once to open the display ("X11: Failed to open display :99").
             add_test(NAME gl.window_under_xvfb
-                COMMAND ${SIMPLICIA_XVFB_RUN} -a -s "-screen 0 1600x1000x24"
+                COMMAND ${SIMPLICIA_XVFB_RUN} -a -s "-screen 0 1600x1000x24 -noreset"
                         $<TARGET_FILE:simplicia_gl_tests> --gtest_filter=GlWindow.*)
-            # RESOURCE_LOCK xvfb: see the cli tests below.
-            set_tests_properties(gl.window_under_xvfb PROPERTIES TIMEOUT 300 ENVIRONMENT "SIMPLICIA_REQUIRE_WINDOW=1"
-                RESOURCE_LOCK xvfb)
+            set_tests_properties(gl.window_under_xvfb PROPERTIES TIMEOUT 300 ENVIRONMENT "SIMPLICIA_REQUIRE_WINDOW=1")
         endif()
     endif()
 endif()
@@ -52,12 +52,6 @@ foreach(script ${SIMPLICIA_CLI_TESTS})
     get_filename_component(name ${script} NAME_WE)
     add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:simplicia> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli-work/${name})
     set_tests_properties(cli.${name} PROPERTIES TIMEOUT 600)
-    # The tests under Xvfb run one at a time: two `xvfb-run -a` started together can pick the same free display
-    # number, and the one whose server lost the race then fails to open it ("X11: Failed to open display :99").
-    file(READ ${script} body)
-    if(body MATCHES "editor_lib[.]sh|editor_session[.]sh|xvfb-run")
-        set_tests_properties(cli.${name} PROPERTIES RESOURCE_LOCK xvfb)
-    endif()
 endforeach()
 
 # Release quality: the save-kill subject for tests/cli/test_kill.sh, and the fuzz targets' corpus
