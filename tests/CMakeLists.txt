@@ -28,10 +28,8 @@ if(TARGET simplicia_gl)
         gtest_discover_tests(simplicia_gl_tests TEST_FILTER "-GlWindow.*" DISCOVERY_TIMEOUT 60
             PROPERTIES TIMEOUT 600)
         if(SIMPLICIA_XVFB_RUN)
-            # -noreset: the server resets when a test's window closes, and the next test's window, made during the
-            # reset, failed once to open the display ("X11: Failed to open display :99").
             add_test(NAME gl.window_under_xvfb
-                COMMAND ${SIMPLICIA_XVFB_RUN} -a -s "-screen 0 1600x1000x24 -noreset"
+                COMMAND ${SIMPLICIA_XVFB_RUN} -a -s "-screen 0 1600x1000x24"
                         $<TARGET_FILE:simplicia_gl_tests> --gtest_filter=GlWindow.*)
             set_tests_properties(gl.window_under_xvfb PROPERTIES TIMEOUT 300 ENVIRONMENT "SIMPLICIA_REQUIRE_WINDOW=1")
         endif()

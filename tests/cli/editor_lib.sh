@@ -27,11 +27,9 @@ editor_prepare() {
     export SIMPLICIA_BIN="$BIN" SIMPLICIA_WORK="$WORK" SIMPLICIA_SOURCE="$SRC"
 }
 
-# editor_run_inner SCRIPT: runs SCRIPT --inner under a 1600x1000 Xvfb. -noreset: an X server resets when its last
-# client leaves, and a client connecting during the reset fails to open the display (the tests start the editor
-# again and again in one server).
+# editor_run_inner SCRIPT: runs SCRIPT --inner under a 1600x1000 Xvfb.
 editor_run_inner() {
-    xvfb-run -a -s "-screen 0 1600x1000x24 -noreset" bash "$(realpath "$1")" --inner
+    xvfb-run -a -s "-screen 0 1600x1000x24" bash "$(realpath "$1")" --inner
 }
 
 # editor_start LOG ARG...: starts `simplicia edit ARG... --width 1600 --height 1000 --test-log` with its stdout in
