@@ -287,21 +287,8 @@ Expected<void> writeImage(const std::filesystem::path& path, const Image& image)
     if (image.empty()) {
         return fail(quoted(path) + ": nothing to write (empty image)");
     }
-    const std::string ext = lowerExtension(path);
-    const float* data = image.rgba.data();
-    std::vector<float> pixels;
-    if (ext == ".jpg" || ext == ".jpeg") {
-        // Premultiplied colour over black is the colour itself: drop alpha.
-        const std::size_t n = static_cast<std::size_t>(image.width) * image.height;
-        pixels.resize(n * 3);
-        for (std::size_t i = 0; i < n; ++i) {
-            pixels[i * 3 + 0] = image.rgba[i * 4 + 0];
-            pixels[i * 3 + 1] = image.rgba[i * 4 + 1];
-            pixels[i * 3 + 2] = image.rgba[i * 4 + 2];
-        }
-        data = pixels.data();
-    }
-    return writePixels(path, image.width, image.height, OIIO::TypeDesc::FLOAT, data, OIIO::AutoStride);
+    // JPEG takes the first three channels of each pixel: premultiplied colour over black is the colour itself.
+    return writePixels(path, image.width, image.height, OIIO::TypeDesc::FLOAT, image.rgba.data(), 4 * sizeof(float));
 }
 
 bool writesEightBit(const std::filesystem::path& path)
