@@ -17,6 +17,48 @@
 
 namespace simplicia {
 
+namespace detail {
+
+void planSampler(const MipTexture& texture, TextureFilter filter, Vec2 a, Vec2 b, detail::SpanSampler& s)
+{
+    FootprintPlan plan;
+    if (filter == TextureFilter::Footprint) {
+        plan = planFootprint(a, b, texture.levelCount());
+    }
+    // (i + 0.5) / n - 0.5 for n = 1..4 taps.
+    static constexpr double kOffset[5][4] = {{0, 0, 0, 0},
+                                             {0, 0, 0, 0},
+                                             {-0.25, 0.25, 0, 0},
+                                             {-1.0 / 3.0, 0, 1.0 / 3.0, 0},
+                                             {-0.375, -0.125, 0.125, 0.375}};
+    s.taps = plan.nx * plan.ny;
+    for (int j = 0, k = 0; j < plan.ny; ++j) {
+        const double oy = kOffset[plan.ny][j];
+        for (int i = 0; i < plan.nx; ++i, ++k) {
+            const double ox = kOffset[plan.nx][i];
+            s.ox[k] = plan.spread * static_cast<float>(ox * a.x + oy * b.x);
+            s.oy[k] = plan.spread * static_cast<float>(ox * a.y + oy * b.y);
+        }
+    }
+    s.levels = plan.blend > 0.0f ? 2 : 1;
+    const float norm = (texture.eightBit() ? 1.0f / 255.0f : 1.0f) / static_cast<float>(s.taps);
+    s.weight[0] = (1.0f - plan.blend) * norm;
+    s.weight[1] = plan.blend * norm;
+    for (int l = 0; l < s.levels; ++l) {
+        const MipLevel& m = texture.level(plan.level + l);
+        detail::SpanLevel& d = s.level[l];
+        d.texels8 = m.texels8;
+        d.texelsF = m.texelsF;
+        d.rowStep = m.stride * 4;
+        d.scaleX = m.scaleX;
+        d.scaleY = m.scaleY;
+        d.maxX = static_cast<float>(m.width - 1);
+        d.maxY = static_cast<float>(m.height - 1);
+    }
+}
+
+} // namespace detail
+
 namespace {
 
 void storePixel(Image& layer, int x, int y, glm::vec4 c)
@@ -382,45 +424,6 @@ struct BandScratch {
     {}
 };
 
-// The taps of one triangle: its Jacobian (uv per canvas pixel along x and y) planned into offsets and levels.
-void planSampler(const MipTexture& texture, TextureFilter filter, Vec2 a, Vec2 b, detail::SpanSampler& s)
-{
-    FootprintPlan plan;
-    if (filter == TextureFilter::Footprint) {
-        plan = planFootprint(a, b, texture.levelCount());
-    }
-    // (i + 0.5) / n - 0.5 for n = 1..4 taps.
-    static constexpr double kOffset[5][4] = {{0, 0, 0, 0},
-                                             {0, 0, 0, 0},
-                                             {-0.25, 0.25, 0, 0},
-                                             {-1.0 / 3.0, 0, 1.0 / 3.0, 0},
-                                             {-0.375, -0.125, 0.125, 0.375}};
-    s.taps = plan.nx * plan.ny;
-    for (int j = 0, k = 0; j < plan.ny; ++j) {
-        const double oy = kOffset[plan.ny][j];
-        for (int i = 0; i < plan.nx; ++i, ++k) {
-            const double ox = kOffset[plan.nx][i];
-            s.ox[k] = plan.spread * static_cast<float>(ox * a.x + oy * b.x);
-            s.oy[k] = plan.spread * static_cast<float>(ox * a.y + oy * b.y);
-        }
-    }
-    s.levels = plan.blend > 0.0f ? 2 : 1;
-    const float norm = (texture.eightBit() ? 1.0f / 255.0f : 1.0f) / static_cast<float>(s.taps);
-    s.weight[0] = (1.0f - plan.blend) * norm;
-    s.weight[1] = plan.blend * norm;
-    for (int l = 0; l < s.levels; ++l) {
-        const MipLevel& m = texture.level(plan.level + l);
-        detail::SpanLevel& d = s.level[l];
-        d.texels8 = m.texels8;
-        d.texelsF = m.texelsF;
-        d.rowStep = m.stride * 4;
-        d.scaleX = m.scaleX;
-        d.scaleY = m.scaleY;
-        d.maxX = static_cast<float>(m.width - 1);
-        d.maxY = static_cast<float>(m.height - 1);
-    }
-}
-
 // The x extent of triangle v within the rows [ylo, yhi]: the extent of its edges clipped to them. False when the
 // triangle does not reach those rows.
 inline bool bandExtent(const Vec2 v[3], double ylo, double yhi, double& xmin, double& xmax)
@@ -468,8 +471,9 @@ inline void storeSamples(std::uint8_t& m, const float* p, float* q, const float*
 
 void rasterizeBandFiltered(const ForwardGrid& grid, const std::uint8_t* sharp, std::span<const std::uint32_t> triangles,
                            const MipTexture& texture, const RasterOptions& options, detail::ShadeFn shade,
-                           detail::ShadeSpanFn shadeSpan, detail::CoverRowFn coverRow, BandScratch& scratch, int width,
-                           float* band, const glm::vec4* over, int bandY0, int bandY1)
+                           detail::ShadeSpanFn shadeSpan, detail::ShadeTriangleFn shadeTriangle,
+                           detail::CoverRowFn coverRow, BandScratch& scratch, int width, float* band,
+                           const glm::vec4* over, int bandY0, int bandY1)
 {
     // band: the band's rows of the output (row bandY0 first), width x 4 floats each.
     const int samples = options.samples == 4 ? 4 : 1;
@@ -527,7 +531,26 @@ void rasterizeBandFiltered(const ForwardGrid& grid, const std::uint8_t* sharp, s
         const Vec2 gx = (e0.a * ua + e1.a * ub + e2.a * uc) * inv;
         const Vec2 gy = (e0.b * ua + e1.b * ub + e2.b * uc) * inv;
         const Vec2 g0 = (e0.c * ua + e1.c * ub + e2.c * uc) * inv;
-        planSampler(texture, options.filter, gx, gy, sampler);
+        detail::planSampler(texture, options.filter, gx, gy, sampler);
+        if (triangleSamples == 1 && x1 - x0 < detail::TriangleRows::kMaxBox) {
+            // Whole pixels of a narrow triangle (the usual: a lattice cell's half): its rows in the kernel, with the
+            // plan's constants made once.
+            const detail::TriangleRows rows{{e0.a, e1.a, e2.a},
+                                            {e0.b, e1.b, e2.b},
+                                            {e0.c, e1.c, e2.c},
+                                            g0.x,
+                                            g0.y,
+                                            gx.x,
+                                            gx.y,
+                                            gy.x,
+                                            gy.y,
+                                            x0,
+                                            x1,
+                                            y0,
+                                            y1};
+            shadeTriangle(sampler, rows, bandY0, width, band, scratch.mask.get(), kFull);
+            continue;
+        }
         if (triangleSamples == 1) {
             // Whole pixels only: each row's covered run from the three edge lines (exact, as rasterizeBand finds it),
             // shaded straight into the layer and composited there.
@@ -751,6 +774,7 @@ void rasterizeFilteredBands(const ForwardGrid& grid, const MipTexture& texture, 
     const detail::ShadeFn shade = detail::shadeFunction();
     const detail::ShadeSpanFn shadeSpan = detail::shadeSpanFunction();
     const detail::CoverRowFn coverRow = detail::coverRowFunction();
+    const detail::ShadeTriangleFn shadeTriangle = detail::shadeTriangleFunction();
     // Each worker's scratch, made here on the calling thread and kept for the next frame of the same width: made
     // afresh in every worker, every frame's megabytes went to a short-lived thread's malloc arena, which keeps them.
     static std::mutex keptLock;
@@ -778,7 +802,7 @@ void rasterizeFilteredBands(const ForwardGrid& grid, const MipTexture& texture, 
             const int y1 = std::min(height, y0 + kBandHeight);
             float* rows = out.rows(y0, scratch);
             rasterizeBandFiltered(grid, sharp.data(), bins[static_cast<std::size_t>(band)], texture, options, shade,
-                                  shadeSpan, coverRow, scratch, width, rows, over, y0, y1);
+                                  shadeSpan, shadeTriangle, coverRow, scratch, width, rows, over, y0, y1);
             out.finish(y0, y1, rows);
         }
     });

@@ -31,6 +31,10 @@ struct SpanSampler {
     alignas(16) float background[4] = {0, 0, 0, 0};
 };
 
+/// The sampler of a triangle whose texture coordinate moves by a per canvas pixel along x and b along y (its
+/// Jacobian): planFootprint's taps (one, without the footprint filter) as offsets, levels and weights.
+void planSampler(const MipTexture& texture, TextureFilter filter, Vec2 a, Vec2 b, SpanSampler& s);
+
 /// out[4 i .. 4 i + 3] = the filtered colour at texture coordinate (u[i], v[i]) (level-0 texels), i < n.
 using ShadeFn = void (*)(const SpanSampler& s, const float* u, const float* v, int n, float* out);
 
@@ -63,8 +67,27 @@ using ShadeSpanFn = void (*)(const SpanSampler& s, double u0, double v0, double 
 void shadeSpanBaseline(const SpanSampler& s, double u0, double v0, double du, double dv, int n, float* out);
 void shadeSpanAvx2(const SpanSampler& s, double u0, double v0, double du, double dv, int n, float* out);
 
+/// One triangle on the pixel-centre path (no coverage samples), its box at most kMaxTriangleBox pixels wide: for
+/// each row y in [y0, y1], the pixels x in [x0, x1] whose centre (x + 0.5, y + 0.5) has all three edge values
+/// (a x + b y) + c >= 0 (raster.cpp's rowRun, exactly) are shaded as shadeSpan shades them, from the texture
+/// coordinate (g0 + gy py) + gx px, into `band` (row y - bandY0, `width` pixels of RGBA floats) and marked `full`
+/// in `mask` (one byte a pixel, the same rows). The sampler's plan is chosen once for all the rows.
+struct TriangleRows {
+    static constexpr int kMaxBox = 32;
+    double a[3], b[3], c[3];
+    double g0x, g0y, gxx, gxy, gyx, gyy;
+    int x0, x1, y0, y1;
+};
+using ShadeTriangleFn = void (*)(const SpanSampler& s, const TriangleRows& t, int bandY0, int width, float* band,
+                                 std::uint8_t* mask, std::uint8_t full);
+void shadeTriangleBaseline(const SpanSampler& s, const TriangleRows& t, int bandY0, int width, float* band,
+                           std::uint8_t* mask, std::uint8_t full);
+void shadeTriangleAvx2(const SpanSampler& s, const TriangleRows& t, int bandY0, int width, float* band,
+                       std::uint8_t* mask, std::uint8_t full);
+
 /// The best of the two for this CPU.
 ShadeFn shadeFunction();
 ShadeSpanFn shadeSpanFunction();
+ShadeTriangleFn shadeTriangleFunction();
 
 } // namespace simplicia::detail

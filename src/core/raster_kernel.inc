@@ -211,49 +211,104 @@ void shade(const SpanSampler& s, const float* u, const float* v, int n, float* o
 #if defined(__AVX2__)
 // The one-tap plan (a region the warp does not minify) on 8-bit texels, four pixels at a time: the lanes that
 // level8 gives to a pixel's taps hold four pixels' single taps instead, with level8's arithmetic lane for lane, so
-// each pixel comes out exactly as the general loop makes it.
-void runOneTap8(const SpanSampler& s, double u0, double v0, double du, double dv, int n, float* out)
-{
-    const SpanLevel& L = s.level[0];
-    const __m128 sx = _mm_set1_ps(L.scaleX), sy = _mm_set1_ps(L.scaleY), half = _mm_set1_ps(0.5f);
-    const __m128 maxX = _mm_set1_ps(L.maxX), maxY = _mm_set1_ps(L.maxY), zero = _mm_setzero_ps();
-    const __m128 k127 = _mm_set1_ps(127.0f), k2048 = _mm_set1_ps(2048.0f);
-    const __m128 ox = _mm_set1_ps(s.ox[0]), oy = _mm_set1_ps(s.oy[0]);
-    const __m128i row = _mm_set1_epi32(static_cast<int>(L.rowStep));
-    const __m128i w127 = _mm_set1_epi32(127), w2048 = _mm_set1_epi32(2048);
-    const __m128 unit = _mm_set1_ps(1.0f / (127.0f * 2048.0f)), w0 = _mm_set1_ps(s.weight[0]);
-    const __m128 bg = _mm_load_ps(s.background), one = _mm_set1_ps(1.0f);
-    alignas(16) std::uint32_t index[4], wx[4], wy[4];
-    for (int i = 0; i < n; i += 4) {
-        // A last group of fewer than 4 pixels computes its coordinates in all four lanes (those beyond the run are
-        // clamped into the texture like any tap) and takes and stores the taps of its own pixels only.
-        const int count = n - i < 4 ? n - i : 4;
-        const __m128 vu = _mm_setr_ps(static_cast<float>(u0 + i * du), static_cast<float>(u0 + (i + 1) * du),
-                                      static_cast<float>(u0 + (i + 2) * du), static_cast<float>(u0 + (i + 3) * du));
-        const __m128 vv = _mm_setr_ps(static_cast<float>(v0 + i * dv), static_cast<float>(v0 + (i + 1) * dv),
-                                      static_cast<float>(v0 + (i + 2) * dv), static_cast<float>(v0 + (i + 3) * dv));
-        __m128 fx = _mm_sub_ps(_mm_mul_ps(_mm_add_ps(vu, ox), sx), half);
-        __m128 fy = _mm_sub_ps(_mm_mul_ps(_mm_add_ps(vv, oy), sy), half);
-        fx = _mm_min_ps(_mm_max_ps(fx, zero), maxX);
-        fy = _mm_min_ps(_mm_max_ps(fy, zero), maxY);
-        const __m128i ix = _mm_cvttps_epi32(fx), iy = _mm_cvttps_epi32(fy);
-        const __m128i tx = _mm_cvtps_epi32(_mm_mul_ps(_mm_sub_ps(fx, _mm_cvtepi32_ps(ix)), k127));
-        const __m128i ty = _mm_cvtps_epi32(_mm_mul_ps(_mm_sub_ps(fy, _mm_cvtepi32_ps(iy)), k2048));
-        _mm_store_si128(reinterpret_cast<__m128i*>(index),
-                        _mm_add_epi32(_mm_mullo_epi32(iy, row), _mm_slli_epi32(ix, 2)));
-        _mm_store_si128(reinterpret_cast<__m128i*>(wx), _mm_or_si128(_mm_slli_epi32(tx, 8), _mm_sub_epi32(w127, tx)));
-        _mm_store_si128(reinterpret_cast<__m128i*>(wy), _mm_or_si128(_mm_slli_epi32(ty, 16), _mm_sub_epi32(w2048, ty)));
-        for (int j = 0; j < count; ++j) {
-            const __m128i sum = tap8(L.texels8 + index[j], L.rowStep, _mm_set1_epi16(static_cast<short>(wx[j])),
-                                     _mm_set1_epi32(static_cast<int>(wy[j])));
-            __m128 c = _mm_mul_ps(_mm_mul_ps(_mm_cvtepi32_ps(sum), unit), w0);
-            if (s.over) {
-                c = _mm_add_ps(c, _mm_mul_ps(_mm_sub_ps(one, _mm_shuffle_ps(c, c, _MM_SHUFFLE(3, 3, 3, 3))), bg));
+// each pixel comes out exactly as the general loop makes it. Its constants are made once (a triangle's rows share
+// them).
+struct OneTap8 {
+    const SpanLevel& L;
+    __m128 sx, sy, maxX, maxY, ox, oy, w0, bg;
+    __m128i row;
+    bool over;
+    explicit OneTap8(const SpanSampler& s)
+        : L(s.level[0])
+        , sx(_mm_set1_ps(L.scaleX))
+        , sy(_mm_set1_ps(L.scaleY))
+        , maxX(_mm_set1_ps(L.maxX))
+        , maxY(_mm_set1_ps(L.maxY))
+        , ox(_mm_set1_ps(s.ox[0]))
+        , oy(_mm_set1_ps(s.oy[0]))
+        , w0(_mm_set1_ps(s.weight[0]))
+        , bg(_mm_load_ps(s.background))
+        , row(_mm_set1_epi32(static_cast<int>(L.rowStep)))
+        , over(s.over)
+    {}
+
+    // Two pixels' colours (one in each 128-bit lane) from their summed taps: level8's scaling, then the weight and
+    // the composite, lane for lane.
+    __m256 colours(__m256i sum) const
+    {
+        const __m256 unit = _mm256_set1_ps(1.0f / (127.0f * 2048.0f));
+        __m256 c = _mm256_mul_ps(_mm256_mul_ps(_mm256_cvtepi32_ps(sum), unit), _mm256_set_m128(w0, w0));
+        if (over) {
+            const __m256 b = _mm256_set_m128(bg, bg);
+            c = _mm256_add_ps(c, _mm256_mul_ps(_mm256_sub_ps(_mm256_set1_ps(1.0f),
+                                                             _mm256_shuffle_ps(c, c, _MM_SHUFFLE(3, 3, 3, 3))),
+                                               b));
+        }
+        return c;
+    }
+
+    void operator()(double u0, double v0, double du, double dv, int n, float* out) const
+    {
+        const __m128 half = _mm_set1_ps(0.5f), zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
+        const __m128 k127 = _mm_set1_ps(127.0f), k2048 = _mm_set1_ps(2048.0f);
+        const __m128i w127 = _mm_set1_epi32(127), w2048 = _mm_set1_epi32(2048);
+        const __m128 unit = _mm_set1_ps(1.0f / (127.0f * 2048.0f));
+        const __m256i first = _mm256_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1);
+        const __m256i second = _mm256_setr_epi32(2, 2, 2, 2, 3, 3, 3, 3);
+        // u0 + i du in double, then rounded to float, four pixels at once: the scalar expression's operations.
+        const __m256d lanes = _mm256_setr_pd(0.0, 1.0, 2.0, 3.0);
+        const __m256d vu0 = _mm256_set1_pd(u0), vv0 = _mm256_set1_pd(v0);
+        const __m256d vdu = _mm256_set1_pd(du), vdv = _mm256_set1_pd(dv);
+        const std::uint8_t* t = L.texels8;
+        for (int i = 0; i < n; i += 4) {
+            // A last group of fewer than 4 pixels computes its coordinates in all four lanes (those beyond the run
+            // are clamped into the texture like any tap) and takes and stores the taps of its own pixels only.
+            const int count = n - i < 4 ? n - i : 4;
+            const __m256d k = _mm256_add_pd(_mm256_set1_pd(static_cast<double>(i)), lanes); // exact
+            const __m128 vu = _mm256_cvtpd_ps(_mm256_add_pd(vu0, _mm256_mul_pd(k, vdu)));
+            const __m128 vv = _mm256_cvtpd_ps(_mm256_add_pd(vv0, _mm256_mul_pd(k, vdv)));
+            __m128 fx = _mm_sub_ps(_mm_mul_ps(_mm_add_ps(vu, ox), sx), half);
+            __m128 fy = _mm_sub_ps(_mm_mul_ps(_mm_add_ps(vv, oy), sy), half);
+            fx = _mm_min_ps(_mm_max_ps(fx, zero), maxX);
+            fy = _mm_min_ps(_mm_max_ps(fy, zero), maxY);
+            const __m128i ix = _mm_cvttps_epi32(fx), iy = _mm_cvttps_epi32(fy);
+            const __m128i tx = _mm_cvtps_epi32(_mm_mul_ps(_mm_sub_ps(fx, _mm_cvtepi32_ps(ix)), k127));
+            const __m128i ty = _mm_cvtps_epi32(_mm_mul_ps(_mm_sub_ps(fy, _mm_cvtepi32_ps(iy)), k2048));
+            const __m128i index = _mm_add_epi32(_mm_mullo_epi32(iy, row), _mm_slli_epi32(ix, 2));
+            // (127 - t, t) as two bytes across, twice in each 32-bit lane; (2048 - t, t) as two 16-bit words down.
+            const __m128i across = _mm_or_si128(_mm_slli_epi32(tx, 8), _mm_sub_epi32(w127, tx));
+            const __m128i wx128 = _mm_or_si128(across, _mm_slli_epi32(across, 16));
+            const __m128i wy128 = _mm_or_si128(_mm_slli_epi32(ty, 16), _mm_sub_epi32(w2048, ty));
+            const __m256i wx = _mm256_castsi128_si256(wx128), wy = _mm256_castsi128_si256(wy128);
+            if (count >= 2) { // pixels i and i + 1, one in each lane
+                const __m256i sum =
+                    tap8Pair(t + static_cast<std::uint32_t>(_mm_cvtsi128_si32(index)),
+                             t + static_cast<std::uint32_t>(_mm_extract_epi32(index, 1)), L.rowStep,
+                             _mm256_permutevar8x32_epi32(wx, first), _mm256_permutevar8x32_epi32(wy, first));
+                _mm256_storeu_ps(out + 4 * i, colours(sum));
             }
-            _mm_storeu_ps(out + 4 * (i + j), c);
+            if (count == 4) {
+                const __m256i sum =
+                    tap8Pair(t + static_cast<std::uint32_t>(_mm_extract_epi32(index, 2)),
+                             t + static_cast<std::uint32_t>(_mm_extract_epi32(index, 3)), L.rowStep,
+                             _mm256_permutevar8x32_epi32(wx, second), _mm256_permutevar8x32_epi32(wy, second));
+                _mm256_storeu_ps(out + 4 * (i + 2), colours(sum));
+            } else if (count == 3 || count == 1) { // the odd last pixel alone
+                const int j = count - 1;
+                const std::uint32_t at =
+                    static_cast<std::uint32_t>(j == 0 ? _mm_cvtsi128_si32(index) : _mm_extract_epi32(index, 2));
+                const __m128i sum =
+                    tap8(t + at, L.rowStep, j == 0 ? _mm_shuffle_epi32(wx128, 0x00) : _mm_shuffle_epi32(wx128, 0xAA),
+                         j == 0 ? _mm_shuffle_epi32(wy128, 0x00) : _mm_shuffle_epi32(wy128, 0xAA));
+                __m128 c = _mm_mul_ps(_mm_mul_ps(_mm_cvtepi32_ps(sum), unit), w0);
+                if (over) {
+                    c = _mm_add_ps(c, _mm_mul_ps(_mm_sub_ps(one, _mm_shuffle_ps(c, c, _MM_SHUFFLE(3, 3, 3, 3))), bg));
+                }
+                _mm_storeu_ps(out + 4 * (i + j), c);
+            }
         }
     }
-}
+};
 
 // A level's constants for the four-tap loop.
 struct FourTapLevel {
@@ -272,56 +327,239 @@ struct FourTapLevel {
     {}
 };
 
-// level8 of a plan of exactly four taps (2 x 2, the usual where the warp turns or shrinks the image), unrolled with
-// its constants hoisted: the same operations on the same values, so the same sum.
-inline __m128 fourTaps8(const FourTapLevel& L, __m128 ox, __m128 oy, float u, float v)
+// level8 of a plan of kTaps taps (2 x 2 is the usual where the warp turns or shrinks the image, 2 x 1 and 3 x 2
+// where it turns and stretches), unrolled with its constants hoisted: the same taps with the same weights, summed in
+// integers, so the same sum in any order. Each group of four taps' coordinates is split in one go, as level8 does.
+template <int kTaps>
+inline __m128 taps8(const FourTapLevel& L, const __m128* ox, const __m128* oy, float u, float v)
 {
     const __m128 half = _mm_set1_ps(0.5f), zero = _mm_setzero_ps();
     const __m128 k127 = _mm_set1_ps(127.0f), k2048 = _mm_set1_ps(2048.0f);
     const __m128i w127 = _mm_set1_epi32(127), w2048 = _mm_set1_epi32(2048);
-    __m128 fx = _mm_sub_ps(_mm_mul_ps(_mm_add_ps(_mm_set1_ps(u), ox), L.sx), half);
-    __m128 fy = _mm_sub_ps(_mm_mul_ps(_mm_add_ps(_mm_set1_ps(v), oy), L.sy), half);
-    fx = _mm_min_ps(_mm_max_ps(fx, zero), L.maxX);
-    fy = _mm_min_ps(_mm_max_ps(fy, zero), L.maxY);
-    const __m128i ix = _mm_cvttps_epi32(fx), iy = _mm_cvttps_epi32(fy);
-    const __m128i tx = _mm_cvtps_epi32(_mm_mul_ps(_mm_sub_ps(fx, _mm_cvtepi32_ps(ix)), k127));
-    const __m128i ty = _mm_cvtps_epi32(_mm_mul_ps(_mm_sub_ps(fy, _mm_cvtepi32_ps(iy)), k2048));
-    const __m128i index = _mm_add_epi32(_mm_mullo_epi32(iy, L.row), _mm_slli_epi32(ix, 2));
-    const __m128i across = _mm_or_si128(_mm_slli_epi32(tx, 8), _mm_sub_epi32(w127, tx));
-    const __m256i wx = _mm256_castsi128_si256(_mm_or_si128(across, _mm_slli_epi32(across, 16)));
-    const __m256i wy = _mm256_castsi128_si256(_mm_or_si128(_mm_slli_epi32(ty, 16), _mm_sub_epi32(w2048, ty)));
     const __m256i first = _mm256_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1), second = _mm256_setr_epi32(2, 2, 2, 2, 3, 3, 3, 3);
+    const __m128 vu = _mm_set1_ps(u), vv = _mm_set1_ps(v);
     const std::uint8_t* t = L.texels;
-    const __m256i a = tap8Pair(t + static_cast<std::uint32_t>(_mm_cvtsi128_si32(index)),
-                               t + static_cast<std::uint32_t>(_mm_extract_epi32(index, 1)), L.rowStep,
-                               _mm256_permutevar8x32_epi32(wx, first), _mm256_permutevar8x32_epi32(wy, first));
-    const __m256i b = tap8Pair(t + static_cast<std::uint32_t>(_mm_extract_epi32(index, 2)),
-                               t + static_cast<std::uint32_t>(_mm_extract_epi32(index, 3)), L.rowStep,
-                               _mm256_permutevar8x32_epi32(wx, second), _mm256_permutevar8x32_epi32(wy, second));
-    const __m256i sum2 = _mm256_add_epi32(a, b);
-    const __m128i sum = _mm_add_epi32(_mm256_castsi256_si128(sum2), _mm256_extracti128_si256(sum2, 1));
+    __m256i sum2 = _mm256_setzero_si256();
+    __m128i sum = _mm_setzero_si128();
+    for (int g = 0; g < (kTaps + 3) / 4; ++g) {
+        const int count = kTaps - 4 * g < 4 ? kTaps - 4 * g : 4;
+        __m128 fx = _mm_sub_ps(_mm_mul_ps(_mm_add_ps(vu, ox[g]), L.sx), half);
+        __m128 fy = _mm_sub_ps(_mm_mul_ps(_mm_add_ps(vv, oy[g]), L.sy), half);
+        fx = _mm_min_ps(_mm_max_ps(fx, zero), L.maxX);
+        fy = _mm_min_ps(_mm_max_ps(fy, zero), L.maxY);
+        const __m128i ix = _mm_cvttps_epi32(fx), iy = _mm_cvttps_epi32(fy);
+        const __m128i tx = _mm_cvtps_epi32(_mm_mul_ps(_mm_sub_ps(fx, _mm_cvtepi32_ps(ix)), k127));
+        const __m128i ty = _mm_cvtps_epi32(_mm_mul_ps(_mm_sub_ps(fy, _mm_cvtepi32_ps(iy)), k2048));
+        const __m128i index = _mm_add_epi32(_mm_mullo_epi32(iy, L.row), _mm_slli_epi32(ix, 2));
+        const __m128i across = _mm_or_si128(_mm_slli_epi32(tx, 8), _mm_sub_epi32(w127, tx));
+        const __m128i wx128 = _mm_or_si128(across, _mm_slli_epi32(across, 16));
+        const __m128i wy128 = _mm_or_si128(_mm_slli_epi32(ty, 16), _mm_sub_epi32(w2048, ty));
+        const __m256i wx = _mm256_castsi128_si256(wx128), wy = _mm256_castsi128_si256(wy128);
+        if (count >= 2) {
+            sum2 = _mm256_add_epi32(sum2, tap8Pair(t + static_cast<std::uint32_t>(_mm_cvtsi128_si32(index)),
+                                                   t + static_cast<std::uint32_t>(_mm_extract_epi32(index, 1)),
+                                                   L.rowStep, _mm256_permutevar8x32_epi32(wx, first),
+                                                   _mm256_permutevar8x32_epi32(wy, first)));
+        }
+        if (count == 4) {
+            sum2 = _mm256_add_epi32(sum2, tap8Pair(t + static_cast<std::uint32_t>(_mm_extract_epi32(index, 2)),
+                                                   t + static_cast<std::uint32_t>(_mm_extract_epi32(index, 3)),
+                                                   L.rowStep, _mm256_permutevar8x32_epi32(wx, second),
+                                                   _mm256_permutevar8x32_epi32(wy, second)));
+        } else if (count == 3) {
+            sum = _mm_add_epi32(sum, tap8(t + static_cast<std::uint32_t>(_mm_extract_epi32(index, 2)), L.rowStep,
+                                          _mm_shuffle_epi32(wx128, 0xAA), _mm_shuffle_epi32(wy128, 0xAA)));
+        } else if (count == 1) {
+            sum = _mm_add_epi32(sum, tap8(t + static_cast<std::uint32_t>(_mm_cvtsi128_si32(index)), L.rowStep,
+                                          _mm_shuffle_epi32(wx128, 0x00), _mm_shuffle_epi32(wy128, 0x00)));
+        }
+    }
+    sum = _mm_add_epi32(sum, _mm_add_epi32(_mm256_castsi256_si128(sum2), _mm256_extracti128_si256(sum2, 1)));
     return _mm_mul_ps(_mm_cvtepi32_ps(sum), _mm_set1_ps(1.0f / (127.0f * 2048.0f)));
 }
 
-// shadeRun's loop for a four-tap plan on 8-bit texels (one level or two).
-void runFourTaps8(const SpanSampler& s, double u0, double v0, double du, double dv, int n, float* out)
+// shadeRun's loop for a plan of kTaps taps on 8-bit texels (one level or two), its constants made once.
+template <int kTaps>
+struct Taps8 {
+    static constexpr int kGroups = (kTaps + 3) / 4;
+    FourTapLevel l0, l1;
+    __m128 ox[kGroups], oy[kGroups];
+    __m128 w0, w1, bg;
+    bool two, over;
+    explicit Taps8(const SpanSampler& s)
+        : l0(s.level[0])
+        , l1(s.level[s.levels == 2 ? 1 : 0])
+        , w0(_mm_set1_ps(s.weight[0]))
+        , w1(_mm_set1_ps(s.weight[1]))
+        , bg(_mm_load_ps(s.background))
+        , two(s.levels == 2)
+        , over(s.over)
+    {
+        for (int g = 0; g < kGroups; ++g) {
+            ox[g] = _mm_load_ps(s.ox + 4 * g);
+            oy[g] = _mm_load_ps(s.oy + 4 * g);
+        }
+    }
+
+    // Pixels first .. first + n - 1 of the run that starts at (u0, v0); out is pixel `first`'s.
+    void operator()(double u0, double v0, double du, double dv, int n, float* out, int first = 0) const
+    {
+        const __m128 one = _mm_set1_ps(1.0f);
+        for (int j = 0; j < n; ++j) {
+            const int i = first + j;
+            const float u = static_cast<float>(u0 + i * du), v = static_cast<float>(v0 + i * dv);
+            __m128 c = _mm_mul_ps(taps8<kTaps>(l0, ox, oy, u, v), w0);
+            if (two) {
+                c = _mm_add_ps(c, _mm_mul_ps(taps8<kTaps>(l1, ox, oy, u, v), w1));
+            }
+            if (over) {
+                c = _mm_add_ps(c, _mm_mul_ps(_mm_sub_ps(one, _mm_shuffle_ps(c, c, _MM_SHUFFLE(3, 3, 3, 3))), bg));
+            }
+            _mm_storeu_ps(out + 4 * j, c);
+        }
+    }
+};
+
+// Taps8 for a plan of 2 or 4 taps, 8 / kTaps pixels at a time: their taps fill the eight lanes of one AVX register
+// (pixel j's taps in lanes kTaps j ..), so a group's coordinates are split in one go for all of them; each pixel's
+// taps are still taken in pairs (tap8Pair) and summed in integers, and its colour made with Taps8's float operations,
+// lane for lane, so each pixel comes out exactly as Taps8 makes it (which shades the run's last few pixels).
+template <int kTaps>
+struct PackedTaps8 {
+    static_assert(kTaps == 2 || kTaps == 4);
+    static constexpr int kPixels = 8 / kTaps;
+    Taps8<kTaps> single;
+    __m256 sx[2], sy[2], maxX[2], maxY[2], ox, oy;
+    __m256i row[2];
+    explicit PackedTaps8(const SpanSampler& s)
+        : single(s)
+        , ox(_mm256_set_m128(single.ox[0], single.ox[0]))
+        , oy(_mm256_set_m128(single.oy[0], single.oy[0]))
+    {
+        const FourTapLevel* levels[2] = {&single.l0, &single.l1};
+        for (int l = 0; l < 2; ++l) {
+            sx[l] = _mm256_set_m128(levels[l]->sx, levels[l]->sx);
+            sy[l] = _mm256_set_m128(levels[l]->sy, levels[l]->sy);
+            maxX[l] = _mm256_set_m128(levels[l]->maxX, levels[l]->maxX);
+            maxY[l] = _mm256_set_m128(levels[l]->maxY, levels[l]->maxY);
+            row[l] = _mm256_set_m128i(levels[l]->row, levels[l]->row);
+        }
+        if constexpr (kTaps == 2) { // lanes (ox0, ox1) for each of the four pixels
+            ox = _mm256_permutevar8x32_ps(ox, _mm256_setr_epi32(0, 1, 0, 1, 0, 1, 0, 1));
+            oy = _mm256_permutevar8x32_ps(oy, _mm256_setr_epi32(0, 1, 0, 1, 0, 1, 0, 1));
+        }
+    }
+
+    // The integer sums of the group's pixels on level l, two pixels a register: [pixel 0 | pixel 1], [2 | 3].
+    void sums(int l, __m256 vu, __m256 vv, __m256i* out) const
+    {
+        const FourTapLevel& L = l == 0 ? single.l0 : single.l1;
+        const __m256 half = _mm256_set1_ps(0.5f), zero = _mm256_setzero_ps();
+        const __m256 k127 = _mm256_set1_ps(127.0f), k2048 = _mm256_set1_ps(2048.0f);
+        const __m256i w127 = _mm256_set1_epi32(127), w2048 = _mm256_set1_epi32(2048);
+        __m256 fx = _mm256_sub_ps(_mm256_mul_ps(_mm256_add_ps(vu, ox), sx[l]), half);
+        __m256 fy = _mm256_sub_ps(_mm256_mul_ps(_mm256_add_ps(vv, oy), sy[l]), half);
+        fx = _mm256_min_ps(_mm256_max_ps(fx, zero), maxX[l]);
+        fy = _mm256_min_ps(_mm256_max_ps(fy, zero), maxY[l]);
+        const __m256i ix = _mm256_cvttps_epi32(fx), iy = _mm256_cvttps_epi32(fy);
+        const __m256i tx = _mm256_cvtps_epi32(_mm256_mul_ps(_mm256_sub_ps(fx, _mm256_cvtepi32_ps(ix)), k127));
+        const __m256i ty = _mm256_cvtps_epi32(_mm256_mul_ps(_mm256_sub_ps(fy, _mm256_cvtepi32_ps(iy)), k2048));
+        alignas(32) std::uint32_t index[8];
+        _mm256_store_si256(reinterpret_cast<__m256i*>(index),
+                           _mm256_add_epi32(_mm256_mullo_epi32(iy, row[l]), _mm256_slli_epi32(ix, 2)));
+        const __m256i across = _mm256_or_si256(_mm256_slli_epi32(tx, 8), _mm256_sub_epi32(w127, tx));
+        const __m256i wx = _mm256_or_si256(across, _mm256_slli_epi32(across, 16));
+        const __m256i wy = _mm256_or_si256(_mm256_slli_epi32(ty, 16), _mm256_sub_epi32(w2048, ty));
+        // Lanes k and k + 1 of the group as one tap8Pair.
+        __m256i pair[4];
+        for (int k = 0; k < 8; k += 2) {
+            const __m256i pick = _mm256_setr_epi32(k, k, k, k, k + 1, k + 1, k + 1, k + 1);
+            pair[k / 2] = tap8Pair(L.texels + index[k], L.texels + index[k + 1], L.rowStep,
+                                   _mm256_permutevar8x32_epi32(wx, pick), _mm256_permutevar8x32_epi32(wy, pick));
+        }
+        // Each pixel's pairs, then its two halves: [a | b] from pixel a's and b's sums.
+        const auto halves = [](__m256i a, __m256i b) {
+            return _mm256_add_epi32(_mm256_permute2x128_si256(a, b, 0x20), _mm256_permute2x128_si256(a, b, 0x31));
+        };
+        if constexpr (kTaps == 4) {
+            out[0] = halves(_mm256_add_epi32(pair[0], pair[1]), _mm256_add_epi32(pair[2], pair[3]));
+        } else {
+            out[0] = halves(pair[0], pair[1]);
+            out[1] = halves(pair[2], pair[3]);
+        }
+    }
+
+    void operator()(double u0, double v0, double du, double dv, int n, float* out) const
+    {
+        const __m256 unit = _mm256_set1_ps(1.0f / (127.0f * 2048.0f)), one = _mm256_set1_ps(1.0f);
+        const __m256 w0 = _mm256_set_m128(single.w0, single.w0), w1 = _mm256_set_m128(single.w1, single.w1);
+        const __m256 bg = _mm256_set_m128(single.bg, single.bg);
+        // Each pixel's coordinate (u0 + i du in double, rounded to float) in its kTaps lanes.
+        const __m256i spread =
+            kTaps == 4 ? _mm256_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1) : _mm256_setr_epi32(0, 0, 1, 1, 2, 2, 3, 3);
+        const __m256d lanes = _mm256_setr_pd(0.0, 1.0, 2.0, 3.0);
+        const __m256d vu0 = _mm256_set1_pd(u0), vv0 = _mm256_set1_pd(v0);
+        const __m256d vdu = _mm256_set1_pd(du), vdv = _mm256_set1_pd(dv);
+        int i = 0;
+        for (; i + kPixels <= n; i += kPixels) {
+            const __m256d k = _mm256_add_pd(_mm256_set1_pd(static_cast<double>(i)), lanes); // exact
+            const __m256 u4 = _mm256_castps128_ps256(_mm256_cvtpd_ps(_mm256_add_pd(vu0, _mm256_mul_pd(k, vdu))));
+            const __m256 v4 = _mm256_castps128_ps256(_mm256_cvtpd_ps(_mm256_add_pd(vv0, _mm256_mul_pd(k, vdv))));
+            const __m256 vu = _mm256_permutevar8x32_ps(u4, spread), vv = _mm256_permutevar8x32_ps(v4, spread);
+            __m256i s0[2] = {}, s1[2] = {};
+            sums(0, vu, vv, s0);
+            if (single.two) {
+                sums(1, vu, vv, s1);
+            }
+            for (int h = 0; h < kPixels / 2; ++h) {
+                __m256 c = _mm256_mul_ps(_mm256_mul_ps(_mm256_cvtepi32_ps(s0[h]), unit), w0);
+                if (single.two) {
+                    c = _mm256_add_ps(c, _mm256_mul_ps(_mm256_mul_ps(_mm256_cvtepi32_ps(s1[h]), unit), w1));
+                }
+                if (single.over) {
+                    c = _mm256_add_ps(
+                        c, _mm256_mul_ps(_mm256_sub_ps(one, _mm256_shuffle_ps(c, c, _MM_SHUFFLE(3, 3, 3, 3))), bg));
+                }
+                _mm256_storeu_ps(out + 4 * (i + 2 * h), c);
+            }
+        }
+        if (i < n) { // the last few pixels, from their own coordinates
+            single(u0, v0, du, dv, n - i, out + 4 * i, i);
+        }
+    }
+};
+
+// Calls f with the runner for the sampler's plan on 8-bit texels and returns true: OneTap8 for one tap of one level,
+// PackedTaps8 or Taps8 for the others planFootprint makes (nx x ny taps, up to 4 along the longer axis and 2 along
+// the shorter, whose cell is at least half its length). False for any other count: the general loop takes it.
+template <typename F>
+inline bool withPlan8(const SpanSampler& s, const F& f)
 {
-    const FourTapLevel l0(s.level[0]);
-    const FourTapLevel l1(s.level[s.levels == 2 ? 1 : 0]);
-    const __m128 ox = _mm_load_ps(s.ox), oy = _mm_load_ps(s.oy);
-    const __m128 w0 = _mm_set1_ps(s.weight[0]), w1 = _mm_set1_ps(s.weight[1]);
-    const __m128 bg = _mm_load_ps(s.background), one = _mm_set1_ps(1.0f);
-    const bool two = s.levels == 2, over = s.over;
-    for (int i = 0; i < n; ++i) {
-        const float u = static_cast<float>(u0 + i * du), v = static_cast<float>(v0 + i * dv);
-        __m128 c = _mm_mul_ps(fourTaps8(l0, ox, oy, u, v), w0);
-        if (two) {
-            c = _mm_add_ps(c, _mm_mul_ps(fourTaps8(l1, ox, oy, u, v), w1));
+    switch (s.taps) {
+    case 1:
+        if (s.levels == 1) {
+            f(OneTap8{s});
+        } else {
+            f(Taps8<1>{s});
         }
-        if (over) {
-            c = _mm_add_ps(c, _mm_mul_ps(_mm_sub_ps(one, _mm_shuffle_ps(c, c, _MM_SHUFFLE(3, 3, 3, 3))), bg));
-        }
-        _mm_storeu_ps(out + 4 * i, c);
+        return true;
+    case 2:
+        f(PackedTaps8<2>{s});
+        return true;
+    case 3:
+        f(Taps8<3>{s});
+        return true;
+    case 4:
+        f(PackedTaps8<4>{s});
+        return true;
+    case 6:
+        f(Taps8<6>{s});
+        return true;
+    case 8:
+        f(Taps8<8>{s});
+        return true;
+    default:
+        return false;
     }
 }
 #endif
@@ -334,12 +572,7 @@ void shadeRun(const SpanSampler& s, double u0, double v0, double du, double dv, 
     int i = 0;
 #if defined(__AVX2__)
     if constexpr (kEight) {
-        if (s.taps == 1 && s.levels == 1) {
-            runOneTap8(s, u0, v0, du, dv, n, out);
-            return;
-        }
-        if (s.taps == 4) {
-            runFourTaps8(s, u0, v0, du, dv, n, out);
+        if (withPlan8(s, [&](const auto& run) { run(u0, v0, du, dv, n, out); })) {
             return;
         }
     }
@@ -357,6 +590,79 @@ void shadeRun(const SpanSampler& s, double u0, double v0, double du, double dv, 
     }
 }
 
+// shadeRun for any other plan, a row at a time.
+template <bool kEight>
+struct AnyPlan {
+    const SpanSampler& s;
+    void operator()(double u0, double v0, double du, double dv, int n, float* out) const
+    {
+        shadeRun<kEight>(s, u0, v0, du, dv, n, out);
+    }
+};
+
+// The rows of a narrow triangle (TriangleRows), each row's run of pixels shaded by `run`. A row's pixel centres are
+// tested against the three edges with rowRun's arithmetic, four (two without AVX2) at a time, into a mask whose
+// lowest and highest bits bound the run.
+template <typename Run>
+void triangleRows(const Run& run, const TriangleRows& t, int bandY0, int width, float* band, std::uint8_t* mask,
+                  std::uint8_t full)
+{
+    const int boxWidth = t.x1 - t.x0 + 1;
+    const std::uint32_t keep =
+        static_cast<std::uint32_t>((std::uint64_t{1} << boxWidth) - 1); // a lane past the box does not count
+#if defined(__AVX2__)
+    const __m256d a0 = _mm256_set1_pd(t.a[0]), a1 = _mm256_set1_pd(t.a[1]), a2 = _mm256_set1_pd(t.a[2]);
+    const __m256d k0 = _mm256_set1_pd(t.c[0]), k1 = _mm256_set1_pd(t.c[1]), k2 = _mm256_set1_pd(t.c[2]);
+    const __m256d zero = _mm256_setzero_pd(), step = _mm256_set1_pd(4.0);
+    const __m256d first = _mm256_setr_pd(t.x0 + 0.5, t.x0 + 1.5, t.x0 + 2.5, t.x0 + 3.5); // exact: small halves
+#else
+    const __m128d a0 = _mm_set1_pd(t.a[0]), a1 = _mm_set1_pd(t.a[1]), a2 = _mm_set1_pd(t.a[2]);
+    const __m128d k0 = _mm_set1_pd(t.c[0]), k1 = _mm_set1_pd(t.c[1]), k2 = _mm_set1_pd(t.c[2]);
+    const __m128d zero = _mm_setzero_pd(), step = _mm_set1_pd(2.0);
+    const __m128d first = _mm_setr_pd(t.x0 + 0.5, t.x0 + 1.5);
+#endif
+    for (int y = t.y0; y <= t.y1; ++y) {
+        const double py = y + 0.5;
+        std::uint64_t wide = 0;
+#if defined(__AVX2__)
+        const __m256d b0 = _mm256_set1_pd(t.b[0] * py), b1 = _mm256_set1_pd(t.b[1] * py),
+                      b2 = _mm256_set1_pd(t.b[2] * py);
+        __m256d px = first;
+        for (int i = 0; i < boxWidth; i += 4) {
+            __m256d in = _mm256_cmp_pd(_mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(a0, px), b0), k0), zero, _CMP_GE_OQ);
+            in = _mm256_and_pd(in, _mm256_cmp_pd(_mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(a1, px), b1), k1), zero,
+                                                 _CMP_GE_OQ));
+            in = _mm256_and_pd(in, _mm256_cmp_pd(_mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(a2, px), b2), k2), zero,
+                                                 _CMP_GE_OQ));
+            wide |= static_cast<std::uint64_t>(_mm256_movemask_pd(in)) << i;
+            px = _mm256_add_pd(px, step);
+        }
+#else
+        const __m128d b0 = _mm_set1_pd(t.b[0] * py), b1 = _mm_set1_pd(t.b[1] * py), b2 = _mm_set1_pd(t.b[2] * py);
+        __m128d px = first;
+        for (int i = 0; i < boxWidth; i += 2) {
+            __m128d in = _mm_cmpge_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(a0, px), b0), k0), zero);
+            in = _mm_and_pd(in, _mm_cmpge_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(a1, px), b1), k1), zero));
+            in = _mm_and_pd(in, _mm_cmpge_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(a2, px), b2), k2), zero));
+            wide |= static_cast<std::uint64_t>(_mm_movemask_pd(in)) << i;
+            px = _mm_add_pd(px, step);
+        }
+#endif
+        const std::uint32_t bits = static_cast<std::uint32_t>(wide) & keep;
+        if (bits == 0) {
+            continue;
+        }
+        const int lo = t.x0 + __builtin_ctz(bits), hi = t.x0 + 31 - __builtin_clz(bits);
+        // (g0 + gy py) + gx px, as raster.cpp's start of a run.
+        const double px0 = lo + 0.5;
+        const double u0 = (t.g0x + t.gyx * py) + t.gxx * px0, v0 = (t.g0y + t.gyy * py) + t.gxy * px0;
+        const std::size_t at =
+            static_cast<std::size_t>(y - bandY0) * static_cast<std::size_t>(width) + static_cast<std::size_t>(lo);
+        run(u0, v0, t.gxx, t.gxy, hi - lo + 1, band + at * 4);
+        std::memset(mask + at, full, static_cast<std::size_t>(hi - lo + 1));
+    }
+}
+
 } // namespace
 
 void SIMPLICIA_SHADE_SPAN(const SpanSampler& s, double u0, double v0, double du, double dv, int n, float* out)
@@ -365,6 +671,21 @@ void SIMPLICIA_SHADE_SPAN(const SpanSampler& s, double u0, double v0, double du,
         shadeRun<true>(s, u0, v0, du, dv, n, out);
     } else {
         shadeRun<false>(s, u0, v0, du, dv, n, out);
+    }
+}
+
+void SIMPLICIA_SHADE_TRIANGLE(const SpanSampler& s, const TriangleRows& t, int bandY0, int width, float* band,
+                              std::uint8_t* mask, std::uint8_t full)
+{
+    if (s.level[0].texels8 != nullptr) {
+#if defined(__AVX2__)
+        if (withPlan8(s, [&](const auto& run) { triangleRows(run, t, bandY0, width, band, mask, full); })) {
+            return;
+        }
+#endif
+        triangleRows(AnyPlan<true>{s}, t, bandY0, width, band, mask, full);
+    } else {
+        triangleRows(AnyPlan<false>{s}, t, bandY0, width, band, mask, full);
     }
 }
 

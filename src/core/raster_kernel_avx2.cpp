@@ -2,4 +2,5 @@
 #define SIMPLICIA_SHADE shadeAvx2
 #define SIMPLICIA_SHADE_SPAN shadeSpanAvx2
 #define SIMPLICIA_COVER_ROW coverRowAvx2
+#define SIMPLICIA_SHADE_TRIANGLE shadeTriangleAvx2
 #include "core/raster_kernel.inc"

@@ -2,6 +2,7 @@
 #define SIMPLICIA_SHADE shadeBaseline
 #define SIMPLICIA_SHADE_SPAN shadeSpanBaseline
 #define SIMPLICIA_COVER_ROW coverRowBaseline
+#define SIMPLICIA_SHADE_TRIANGLE shadeTriangleBaseline
 #include "core/raster_kernel.inc"
 
 namespace simplicia::detail {
@@ -15,6 +16,12 @@ ShadeFn shadeFunction()
 ShadeSpanFn shadeSpanFunction()
 {
     static const ShadeSpanFn fn = __builtin_cpu_supports("avx2") ? shadeSpanAvx2 : shadeSpanBaseline;
+    return fn;
+}
+
+ShadeTriangleFn shadeTriangleFunction()
+{
+    static const ShadeTriangleFn fn = __builtin_cpu_supports("avx2") ? shadeTriangleAvx2 : shadeTriangleBaseline;
     return fn;
 }
 

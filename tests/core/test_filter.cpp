@@ -5,6 +5,7 @@
 #include "core/frame.h"
 #include "core/image_io.h"
 #include "core/raster.h"
+#include "core/raster_kernel.h"
 #include "core/texture.h"
 #include "filter_scenes.h"
 #include "test_util.h"
@@ -14,6 +15,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <set>
+#include <vector>
+#include <algorithm>
 #include <string>
 #include <random>
 #include <optional>
@@ -273,4 +278,135 @@ TEST(Filter, FootprintIsOneTapWithinATexelAndOpensOutContinuously)
                 worst, jump);
     EXPECT_GT(jump, 0.05); // the two filters differ here, so a switch between them would show
     EXPECT_LT(worst, jump / 10.0);
+}
+
+// The kernel that shades a narrow triangle's rows in one call (detail::TriangleRows) against the row kernel it stands
+// in for, on both instruction sets, for the plans the footprint filter makes (1 to 8 taps, one level or two), with
+// and without the composite, on 8-bit and float texels: the covered pixels are exactly those whose three edge values
+// (a x + b y) + c are >= 0 at the pixel centre, each is shaded bit for bit as shadeSpan shades its row's run (the same
+// arithmetic, so no tolerance), and no other pixel or mask byte is touched. The two instruction sets agree within the
+// 8-bit path's fixed-point weights (1/254 texel across, 1/4096 down: below 1/127 of a full-range texel step) and
+// within float rounding on float texels (1e-5).
+TEST(Filter, TriangleKernelShadesExactlyTheRowKernelsRuns)
+{
+    std::mt19937 rng(23);
+    std::uniform_int_distribution<int> byte(0, 255);
+    Image eight(96, 80), floats(96, 80);
+    std::uniform_real_distribution<float> value(0.0f, 1.0f);
+    for (std::size_t i = 0; i < eight.rgba.size(); ++i) {
+        eight.rgba[i] = static_cast<float>(byte(rng)) / 255.0f; // alpha too: the composite counts
+        floats.rgba[i] = value(rng);
+    }
+    struct Isa {
+        const char* name;
+        detail::ShadeTriangleFn triangle;
+        detail::ShadeSpanFn span;
+    };
+    std::vector<Isa> isas{{"baseline", detail::shadeTriangleBaseline, detail::shadeSpanBaseline}};
+    if (__builtin_cpu_supports("avx2")) {
+        isas.push_back({"avx2", detail::shadeTriangleAvx2, detail::shadeSpanAvx2});
+    } else {
+        std::printf("[ kernels  ] this CPU has no AVX2: the baseline kernels alone are checked\n");
+    }
+    constexpr int kWidth = 40, kRows = 32, kBandY0 = 64; // a band of rows 64-95, 40 pixels wide
+    constexpr float kUntouched = -7.0f;
+    std::uniform_real_distribution<double> px(-2.0, 32.0), py(kBandY0 - 3.0, kBandY0 + kRows + 3.0);
+    std::uniform_real_distribution<double> scale(0.3, 7.0), turn(0.0, 6.2831853), shift(0.0, 90.0);
+    std::set<std::pair<int, int>> plans; // (taps, levels)
+    int shaded = 0;
+    for (const Image* texture : {&eight, &floats}) {
+        const MipTexture mips(*texture);
+        ASSERT_EQ(mips.eightBit(), texture == &eight);
+        for (int trial = 0; trial < 300; ++trial) {
+            Vec2 v[3] = {{px(rng), py(rng)}, {px(rng), py(rng)}, {px(rng), py(rng)}};
+            if ((v[1].x - v[0].x) * (v[2].y - v[0].y) - (v[1].y - v[0].y) * (v[2].x - v[0].x) < 0.0) {
+                std::swap(v[1], v[2]); // clockwise on screen (y down): inside has all three edge values >= 0
+            }
+            detail::TriangleRows t{};
+            for (int j = 0; j < 3; ++j) {
+                const Vec2 p = v[(j + 1) % 3], q = v[(j + 2) % 3];
+                t.a[j] = -(q.y - p.y);
+                t.b[j] = q.x - p.x;
+                t.c[j] = -(t.a[j] * p.x + t.b[j] * p.y);
+            }
+            const double minX = std::min({v[0].x, v[1].x, v[2].x}), maxX = std::max({v[0].x, v[1].x, v[2].x});
+            const double minY = std::min({v[0].y, v[1].y, v[2].y}), maxY = std::max({v[0].y, v[1].y, v[2].y});
+            t.x0 = std::max(0, static_cast<int>(std::ceil(minX - 0.5)));
+            t.x1 = std::min(kWidth - 1, static_cast<int>(std::floor(maxX - 0.5)));
+            t.y0 = std::max(kBandY0, static_cast<int>(std::ceil(minY - 0.5)));
+            t.y1 = std::min(kBandY0 + kRows - 1, static_cast<int>(std::floor(maxY - 0.5)));
+            if (t.x0 > t.x1 || t.y0 > t.y1) {
+                continue;
+            }
+            ASSERT_LT(t.x1 - t.x0, detail::TriangleRows::kMaxBox);
+            // A Jacobian that turns and scales each axis on its own: magnified to strongly minified (two levels).
+            const double th = turn(rng), sa = scale(rng), sb = scale(rng);
+            const Vec2 ja(sa * std::cos(th), sa * std::sin(th)), jb(-sb * std::sin(th), sb * std::cos(th));
+            t.gxx = ja.x;
+            t.gxy = ja.y;
+            t.gyx = jb.x;
+            t.gyy = jb.y;
+            t.g0x = shift(rng) - ja.x * 20.0 - jb.x * (kBandY0 + 16.0);
+            t.g0y = shift(rng) - ja.y * 20.0 - jb.y * (kBandY0 + 16.0);
+            detail::SpanSampler sampler;
+            detail::planSampler(mips, TextureFilter::Footprint, ja, jb, sampler);
+            sampler.over = trial % 2 == 1;
+            for (float& b : sampler.background) {
+                b = value(rng);
+            }
+            plans.insert({sampler.taps, sampler.levels});
+            std::vector<std::vector<float>> results;
+            for (const Isa& isa : isas) {
+                std::vector<float> band(kWidth * kRows * 4, kUntouched), want = band;
+                std::vector<std::uint8_t> mask(kWidth * kRows, 0), wantMask = mask;
+                isa.triangle(sampler, t, kBandY0, kWidth, band.data(), mask.data(), 0x1F);
+                for (int y = t.y0; y <= t.y1; ++y) {
+                    const double cy = y + 0.5;
+                    int lo = t.x1 + 1, hi = t.x0 - 1;
+                    for (int x = t.x0; x <= t.x1; ++x) {
+                        const double cx = x + 0.5;
+                        bool inside = true;
+                        for (int j = 0; j < 3; ++j) {
+                            inside = inside && t.a[j] * cx + t.b[j] * cy + t.c[j] >= 0.0;
+                        }
+                        if (inside) {
+                            ASSERT_TRUE(hi < t.x0 || hi == x - 1) << "a row's covered pixels are one run";
+                            lo = std::min(lo, x);
+                            hi = x;
+                        }
+                    }
+                    if (lo > hi) {
+                        continue;
+                    }
+                    const std::size_t at =
+                        static_cast<std::size_t>(y - kBandY0) * kWidth + static_cast<std::size_t>(lo);
+                    const double c0 = lo + 0.5;
+                    isa.span(sampler, (t.g0x + t.gyx * cy) + t.gxx * c0, (t.g0y + t.gyy * cy) + t.gxy * c0, t.gxx,
+                             t.gxy, hi - lo + 1, want.data() + at * 4);
+                    std::fill_n(wantMask.begin() + static_cast<std::ptrdiff_t>(at), hi - lo + 1, std::uint8_t{0x1F});
+                    shaded += hi - lo + 1;
+                }
+                ASSERT_EQ(mask, wantMask) << isa.name << ", trial " << trial;
+                ASSERT_EQ(0, std::memcmp(band.data(), want.data(), band.size() * sizeof(float)))
+                    << isa.name << ", trial " << trial << ": " << sampler.taps << " taps, " << sampler.levels
+                    << " levels";
+                results.push_back(std::move(band));
+            }
+            for (std::size_t k = 1; k < results.size(); ++k) {
+                double worst = 0.0;
+                for (std::size_t i = 0; i < results[0].size(); ++i) {
+                    worst = std::max(worst, static_cast<double>(std::abs(results[0][i] - results[k][i])));
+                }
+                EXPECT_LT(worst, mips.eightBit() ? 1.0 / 127.0 : 1e-5) << "trial " << trial;
+            }
+        }
+    }
+    // Every tap count the plan makes (up to 4 along the longer axis, 2 along the shorter) and both level counts came up.
+    for (const int taps : {1, 2, 3, 4, 6, 8}) {
+        EXPECT_TRUE(plans.count({taps, 1}) + plans.count({taps, 2}) > 0) << taps << " taps";
+    }
+    EXPECT_TRUE(plans.count({1, 1}) && plans.count({4, 2}) > 0);
+    EXPECT_GT(shaded, 20000);
+    std::printf("[ kernels  ] %zu plans, %d pixels shaded per instruction set\n", plans.size(),
+                shaded / static_cast<int>(isas.size()));
 }
