@@ -9,6 +9,7 @@
 #include "render/window_context.h"
 
 #include <cstdlib>
+#include <memory>
 
 using namespace simplicia;
 
@@ -38,7 +39,27 @@ Expected<WindowContext> hiddenWindow(int width, int height)
 
 } // namespace
 
-TEST(GlWindow, HiddenWindowRendersLikeTheCpuTwin)
+// A hidden window held from the suite's start to its end, so that the X server keeps a client between the tests:
+// Xvfb resets when its last client leaves, and a window opened while it resets finds no display ("X11: Failed to
+// open display"), which made the second test fail now and then.
+class GlWindow : public ::testing::Test {
+protected:
+    static void SetUpTestSuite()
+    {
+        const char* display = std::getenv("DISPLAY");
+        if (display != nullptr && display[0] != '\0') {
+            if (auto window = hiddenWindow(1, 1)) {
+                s_keeper = std::make_unique<WindowContext>(std::move(*window));
+            }
+        }
+    }
+    static void TearDownTestSuite() { s_keeper.reset(); }
+
+private:
+    static inline std::unique_ptr<WindowContext> s_keeper;
+};
+
+TEST_F(GlWindow, HiddenWindowRendersLikeTheCpuTwin)
 {
     SIMPLICIA_NEED_DISPLAY();
     test::enableGlChecks();
@@ -82,7 +103,7 @@ TEST(GlWindow, HiddenWindowRendersLikeTheCpuTwin)
 
 // The editor's display calls (render/display.h): with another framebuffer bound, the default one is bound again,
 // with the viewport, and cleared to the colour asked for; an opaque image is drawn with blending off.
-TEST(GlWindow, DisplayBindsAndClearsTheDefaultFramebuffer)
+TEST_F(GlWindow, DisplayBindsAndClearsTheDefaultFramebuffer)
 {
     SIMPLICIA_NEED_DISPLAY();
     test::enableGlChecks();
