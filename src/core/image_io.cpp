@@ -225,7 +225,8 @@ std::string lowerExtension(const std::filesystem::path& path)
 }
 
 // writeImage's file: `data` holds width x height pixels of `pixelType` (FLOAT or UINT8), `xstride` bytes apart,
-// rows packed; the file's channels (3 for JPEG, else 4) are the first of each pixel.
+// rows packed; the file's channels are the first of each pixel: RGBA, or RGB for a format without alpha (JPEG,
+// Radiance HDR, PNM, PFM: premultiplied colour, which is the colour over black).
 Expected<void> writePixels(const std::filesystem::path& path, int width, int height, OIIO::TypeDesc pixelType,
                            const void* data, OIIO::stride_t xstride)
 {
@@ -236,12 +237,14 @@ Expected<void> writePixels(const std::filesystem::path& path, int width, int hei
         return fail(quoted(path) + ": cannot write images with extension '" + ext + "' (use .png, .jpg, .tif or .exr)");
     }
     const bool jpeg = ext == ".jpg" || ext == ".jpeg";
-    const int channels = jpeg ? 3 : 4;
+    const int channels = out->supports("alpha") ? 4 : 3;
     OIIO::TypeDesc type = OIIO::TypeDesc::UINT8;
     if (ext == ".exr") {
         type = OIIO::TypeDesc::HALF;
     } else if (ext == ".tif" || ext == ".tiff") {
         type = OIIO::TypeDesc::UINT16;
+    } else if (ext == ".hdr" || ext == ".pfm") {
+        type = OIIO::TypeDesc::FLOAT; // float formats: what they keep of the frame
     }
     OIIO::ImageSpec spec(width, height, channels, type);
     if (channels == 4) {
@@ -287,7 +290,8 @@ Expected<void> writeImage(const std::filesystem::path& path, const Image& image)
     if (image.empty()) {
         return fail(quoted(path) + ": nothing to write (empty image)");
     }
-    // JPEG takes the first three channels of each pixel: premultiplied colour over black is the colour itself.
+    // A format without alpha takes the first three channels of each pixel: premultiplied colour over black is the
+    // colour itself.
     return writePixels(path, image.width, image.height, OIIO::TypeDesc::FLOAT, image.rgba.data(), 4 * sizeof(float));
 }
 

@@ -5,6 +5,7 @@
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -105,6 +106,39 @@ TEST(ImageIo, WriteIsAtomicAndKeepsAlpha)
     const auto bad = writeImage(outDir() / "x.notaformat", img);
     ASSERT_FALSE(bad);
     EXPECT_FALSE(fs::exists(outDir() / "x.notaformat"));
+}
+
+// A format without an alpha channel (Radiance HDR, PNM) gets the frame's colour (premultiplied: the colour over
+// black) in three channels, and HDR keeps floats above 1; an opaque pixel reads back as it was written. Tolerance:
+// HDR's shared-exponent RGB keeps 8 bits of mantissa (1/128 of the pixel's brightest channel, relative); PPM 8 bits
+// (half a step, 0.5/255, plus float rounding).
+TEST(ImageIo, FormatsWithoutAlphaGetTheColour)
+{
+    Image img(4, 3, glm::vec4(0.25f, 0.5f, 0.75f, 1.0f));
+    img.set(1, 1, glm::vec4(2.5f, 1.25f, 0.5f, 1.0f)); // brighter than white: HDR keeps it
+    img.set(2, 1, glm::vec4(0.2f, 0.1f, 0.0f, 0.5f));  // half covered: its colour over black
+    for (const char* name : {"colour.hdr", "colour.ppm"}) {
+        const fs::path out = outDir() / name;
+        ASSERT_TRUE(writeImage(out, img)) << name;
+        auto spec = OIIO::ImageInput::open(out.string());
+        ASSERT_TRUE(spec) << name;
+        EXPECT_EQ(spec->spec().nchannels, 3) << name;
+        spec.reset();
+        auto back = readImage(out);
+        ASSERT_TRUE(back) << back.error().message;
+        const bool hdr = out.extension() == ".hdr";
+        const auto near = [&](glm::vec4 got, glm::vec4 want) {
+            const float brightest = std::max({want.r, want.g, want.b});
+            const float tol = hdr ? brightest / 128.0f : 0.5f / 255.0f + 1e-6f;
+            for (int c = 0; c < 3; ++c) {
+                EXPECT_NEAR(got[c], hdr ? want[c] : std::min(want[c], 1.0f), tol) << name << " channel " << c;
+            }
+            EXPECT_EQ(got.a, 1.0f) << name;
+        };
+        near(back->at(0, 0), img.at(0, 0));
+        near(back->at(1, 1), img.at(1, 1));
+        near(back->at(2, 1), img.at(2, 1));
+    }
 }
 
 // The export writes an opaque still's 8-bit frame (renderFrameCpuRgba8, quantizeUnit8's bytes) instead of its float
