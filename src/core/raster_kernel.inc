@@ -401,12 +401,10 @@ struct Taps8 {
         }
     }
 
-    // Pixels first .. first + n - 1 of the run that starts at (u0, v0); out is pixel `first`'s.
-    void operator()(double u0, double v0, double du, double dv, int n, float* out, int first = 0) const
+    void operator()(double u0, double v0, double du, double dv, int n, float* out) const
     {
         const __m128 one = _mm_set1_ps(1.0f);
-        for (int j = 0; j < n; ++j) {
-            const int i = first + j;
+        for (int i = 0; i < n; ++i) {
             const float u = static_cast<float>(u0 + i * du), v = static_cast<float>(v0 + i * dv);
             __m128 c = _mm_mul_ps(taps8<kTaps>(l0, ox, oy, u, v), w0);
             if (two) {
@@ -415,122 +413,13 @@ struct Taps8 {
             if (over) {
                 c = _mm_add_ps(c, _mm_mul_ps(_mm_sub_ps(one, _mm_shuffle_ps(c, c, _MM_SHUFFLE(3, 3, 3, 3))), bg));
             }
-            _mm_storeu_ps(out + 4 * j, c);
-        }
-    }
-};
-
-// Taps8 for a plan of 2 or 4 taps, 8 / kTaps pixels at a time: their taps fill the eight lanes of one AVX register
-// (pixel j's taps in lanes kTaps j ..), so a group's coordinates are split in one go for all of them; each pixel's
-// taps are still taken in pairs (tap8Pair) and summed in integers, and its colour made with Taps8's float operations,
-// lane for lane, so each pixel comes out exactly as Taps8 makes it (which shades the run's last few pixels).
-template <int kTaps>
-struct PackedTaps8 {
-    static_assert(kTaps == 2 || kTaps == 4);
-    static constexpr int kPixels = 8 / kTaps;
-    Taps8<kTaps> single;
-    __m256 sx[2], sy[2], maxX[2], maxY[2], ox, oy;
-    __m256i row[2];
-    explicit PackedTaps8(const SpanSampler& s)
-        : single(s)
-        , ox(_mm256_set_m128(single.ox[0], single.ox[0]))
-        , oy(_mm256_set_m128(single.oy[0], single.oy[0]))
-    {
-        const FourTapLevel* levels[2] = {&single.l0, &single.l1};
-        for (int l = 0; l < 2; ++l) {
-            sx[l] = _mm256_set_m128(levels[l]->sx, levels[l]->sx);
-            sy[l] = _mm256_set_m128(levels[l]->sy, levels[l]->sy);
-            maxX[l] = _mm256_set_m128(levels[l]->maxX, levels[l]->maxX);
-            maxY[l] = _mm256_set_m128(levels[l]->maxY, levels[l]->maxY);
-            row[l] = _mm256_set_m128i(levels[l]->row, levels[l]->row);
-        }
-        if constexpr (kTaps == 2) { // lanes (ox0, ox1) for each of the four pixels
-            ox = _mm256_permutevar8x32_ps(ox, _mm256_setr_epi32(0, 1, 0, 1, 0, 1, 0, 1));
-            oy = _mm256_permutevar8x32_ps(oy, _mm256_setr_epi32(0, 1, 0, 1, 0, 1, 0, 1));
-        }
-    }
-
-    // The integer sums of the group's pixels on level l, two pixels a register: [pixel 0 | pixel 1], [2 | 3].
-    void sums(int l, __m256 vu, __m256 vv, __m256i* out) const
-    {
-        const FourTapLevel& L = l == 0 ? single.l0 : single.l1;
-        const __m256 half = _mm256_set1_ps(0.5f), zero = _mm256_setzero_ps();
-        const __m256 k127 = _mm256_set1_ps(127.0f), k2048 = _mm256_set1_ps(2048.0f);
-        const __m256i w127 = _mm256_set1_epi32(127), w2048 = _mm256_set1_epi32(2048);
-        __m256 fx = _mm256_sub_ps(_mm256_mul_ps(_mm256_add_ps(vu, ox), sx[l]), half);
-        __m256 fy = _mm256_sub_ps(_mm256_mul_ps(_mm256_add_ps(vv, oy), sy[l]), half);
-        fx = _mm256_min_ps(_mm256_max_ps(fx, zero), maxX[l]);
-        fy = _mm256_min_ps(_mm256_max_ps(fy, zero), maxY[l]);
-        const __m256i ix = _mm256_cvttps_epi32(fx), iy = _mm256_cvttps_epi32(fy);
-        const __m256i tx = _mm256_cvtps_epi32(_mm256_mul_ps(_mm256_sub_ps(fx, _mm256_cvtepi32_ps(ix)), k127));
-        const __m256i ty = _mm256_cvtps_epi32(_mm256_mul_ps(_mm256_sub_ps(fy, _mm256_cvtepi32_ps(iy)), k2048));
-        alignas(32) std::uint32_t index[8];
-        _mm256_store_si256(reinterpret_cast<__m256i*>(index),
-                           _mm256_add_epi32(_mm256_mullo_epi32(iy, row[l]), _mm256_slli_epi32(ix, 2)));
-        const __m256i across = _mm256_or_si256(_mm256_slli_epi32(tx, 8), _mm256_sub_epi32(w127, tx));
-        const __m256i wx = _mm256_or_si256(across, _mm256_slli_epi32(across, 16));
-        const __m256i wy = _mm256_or_si256(_mm256_slli_epi32(ty, 16), _mm256_sub_epi32(w2048, ty));
-        // Lanes k and k + 1 of the group as one tap8Pair.
-        __m256i pair[4];
-        for (int k = 0; k < 8; k += 2) {
-            const __m256i pick = _mm256_setr_epi32(k, k, k, k, k + 1, k + 1, k + 1, k + 1);
-            pair[k / 2] = tap8Pair(L.texels + index[k], L.texels + index[k + 1], L.rowStep,
-                                   _mm256_permutevar8x32_epi32(wx, pick), _mm256_permutevar8x32_epi32(wy, pick));
-        }
-        // Each pixel's pairs, then its two halves: [a | b] from pixel a's and b's sums.
-        const auto halves = [](__m256i a, __m256i b) {
-            return _mm256_add_epi32(_mm256_permute2x128_si256(a, b, 0x20), _mm256_permute2x128_si256(a, b, 0x31));
-        };
-        if constexpr (kTaps == 4) {
-            out[0] = halves(_mm256_add_epi32(pair[0], pair[1]), _mm256_add_epi32(pair[2], pair[3]));
-        } else {
-            out[0] = halves(pair[0], pair[1]);
-            out[1] = halves(pair[2], pair[3]);
-        }
-    }
-
-    void operator()(double u0, double v0, double du, double dv, int n, float* out) const
-    {
-        const __m256 unit = _mm256_set1_ps(1.0f / (127.0f * 2048.0f)), one = _mm256_set1_ps(1.0f);
-        const __m256 w0 = _mm256_set_m128(single.w0, single.w0), w1 = _mm256_set_m128(single.w1, single.w1);
-        const __m256 bg = _mm256_set_m128(single.bg, single.bg);
-        // Each pixel's coordinate (u0 + i du in double, rounded to float) in its kTaps lanes.
-        const __m256i spread =
-            kTaps == 4 ? _mm256_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1) : _mm256_setr_epi32(0, 0, 1, 1, 2, 2, 3, 3);
-        const __m256d lanes = _mm256_setr_pd(0.0, 1.0, 2.0, 3.0);
-        const __m256d vu0 = _mm256_set1_pd(u0), vv0 = _mm256_set1_pd(v0);
-        const __m256d vdu = _mm256_set1_pd(du), vdv = _mm256_set1_pd(dv);
-        int i = 0;
-        for (; i + kPixels <= n; i += kPixels) {
-            const __m256d k = _mm256_add_pd(_mm256_set1_pd(static_cast<double>(i)), lanes); // exact
-            const __m256 u4 = _mm256_castps128_ps256(_mm256_cvtpd_ps(_mm256_add_pd(vu0, _mm256_mul_pd(k, vdu))));
-            const __m256 v4 = _mm256_castps128_ps256(_mm256_cvtpd_ps(_mm256_add_pd(vv0, _mm256_mul_pd(k, vdv))));
-            const __m256 vu = _mm256_permutevar8x32_ps(u4, spread), vv = _mm256_permutevar8x32_ps(v4, spread);
-            __m256i s0[2] = {}, s1[2] = {};
-            sums(0, vu, vv, s0);
-            if (single.two) {
-                sums(1, vu, vv, s1);
-            }
-            for (int h = 0; h < kPixels / 2; ++h) {
-                __m256 c = _mm256_mul_ps(_mm256_mul_ps(_mm256_cvtepi32_ps(s0[h]), unit), w0);
-                if (single.two) {
-                    c = _mm256_add_ps(c, _mm256_mul_ps(_mm256_mul_ps(_mm256_cvtepi32_ps(s1[h]), unit), w1));
-                }
-                if (single.over) {
-                    c = _mm256_add_ps(
-                        c, _mm256_mul_ps(_mm256_sub_ps(one, _mm256_shuffle_ps(c, c, _MM_SHUFFLE(3, 3, 3, 3))), bg));
-                }
-                _mm256_storeu_ps(out + 4 * (i + 2 * h), c);
-            }
-        }
-        if (i < n) { // the last few pixels, from their own coordinates
-            single(u0, v0, du, dv, n - i, out + 4 * i, i);
+            _mm_storeu_ps(out + 4 * i, c);
         }
     }
 };
 
 // Calls f with the runner for the sampler's plan on 8-bit texels and returns true: OneTap8 for one tap of one level,
-// PackedTaps8 or Taps8 for the others planFootprint makes (nx x ny taps, up to 4 along the longer axis and 2 along
+// Taps8 for the others planFootprint makes (nx x ny taps, up to 4 along the longer axis and 2 along
 // the shorter, whose cell is at least half its length). False for any other count: the general loop takes it.
 template <typename F>
 inline bool withPlan8(const SpanSampler& s, const F& f)
@@ -544,13 +433,13 @@ inline bool withPlan8(const SpanSampler& s, const F& f)
         }
         return true;
     case 2:
-        f(PackedTaps8<2>{s});
+        f(Taps8<2>{s});
         return true;
     case 3:
         f(Taps8<3>{s});
         return true;
     case 4:
-        f(PackedTaps8<4>{s});
+        f(Taps8<4>{s});
         return true;
     case 6:
         f(Taps8<6>{s});
