@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <mutex>
+#include <pthread.h>
 #include <string>
 #include <thread>
 #include <vector>
@@ -48,7 +49,7 @@ public:
              const std::function<void(std::size_t, std::size_t)>& fn)
     {
         bool idle = false;
-        if (workers > m_threads + 1 || !m_busy.compare_exchange_strong(idle, true)) {
+        if (workers > m_threads + 1 || s_forked.load() || !m_busy.compare_exchange_strong(idle, true)) {
             return false;
         }
         {
@@ -74,6 +75,8 @@ public:
 private:
     WorkerPool()
     {
+        // A child of fork() has none of the pool's threads: it makes its own (an exec'd child never gets here).
+        pthread_atfork(nullptr, nullptr, [] { s_forked.store(true); });
         const int threads = workerCount() - 1;
         for (int w = 1; w <= threads; ++w) {
             std::thread([this, w] { loop(static_cast<std::size_t>(w)); }).detach();
@@ -104,6 +107,7 @@ private:
         }
     }
 
+    static inline std::atomic<bool> s_forked{false};
     std::atomic<bool> m_busy{false};
     std::mutex m_mutex;
     std::condition_variable m_start, m_done;
