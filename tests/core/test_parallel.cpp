@@ -60,7 +60,8 @@ TEST(Parallel, EveryIndexOnceInThePromisedChunks)
         const std::size_t n = 1 + static_cast<std::size_t>(round) * 37;
         const std::size_t minChunk = round % 3 == 0 ? 1 : 64;
         Visits v(n);
-        parallelFor(n, [&](std::size_t b, std::size_t e) { v(b, e); }, minChunk);
+        parallelFor(
+            n, [&](std::size_t b, std::size_t e) { v(b, e); }, minChunk);
         ASSERT_TRUE(v.eachOnce()) << "n " << n;
         const std::size_t workers =
             std::min<std::size_t>(static_cast<std::size_t>(workerCount()), std::max<std::size_t>(1, n / minChunk));
