@@ -5,6 +5,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <cstdlib>
+#include <exception>
 #include <mutex>
 #include <pthread.h>
 #include <string>
@@ -62,13 +63,23 @@ public:
             ++m_generation;
         }
         m_start.notify_all();
-        fn(0, std::min(n, chunk));
+        // The workers hold `fn` until they are done: an exception from the caller's chunk waits for them, frees the
+        // pool and then goes on to the caller.
+        std::exception_ptr error;
+        try {
+            fn(0, std::min(n, chunk));
+        } catch (...) {
+            error = std::current_exception();
+        }
         {
             std::unique_lock lock(m_mutex);
             m_done.wait(lock, [&] { return m_remaining == 0; });
             m_fn = nullptr;
         }
         m_busy.store(false);
+        if (error) {
+            std::rethrow_exception(error);
+        }
         return true;
     }
 

@@ -15,6 +15,7 @@
 #include <memory>
 #include <mutex>
 #include <set>
+#include <stdexcept>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -121,6 +122,42 @@ TEST(Parallel, NestedAndConcurrentCallsEachVisitTheirIndicesOnce)
     for (const auto& v : results) {
         EXPECT_TRUE(v->eachOnce());
     }
+}
+
+// An exception from the caller's own chunk reaches the caller only once the other chunks are done (they use the
+// job's function, which the caller's unwinding destroys), and the pool is free again afterwards: the next call's
+// second chunk runs on the same kept thread as before the exception.
+TEST(Parallel, AnExceptionInTheCallersChunkWaitsForTheOthersAndFreesThePool)
+{
+    if (workerCount() < 2) { // one worker: parallelFor runs on the calling thread alone, and the exception is its
+        EXPECT_THROW(parallelFor(2, [](std::size_t, std::size_t) { throw std::runtime_error("chunk"); }),
+                     std::runtime_error);
+        return;
+    }
+    const auto secondChunksThread = [] {
+        std::thread::id id;
+        std::mutex lock;
+        parallelFor(2, [&](std::size_t b, std::size_t) {
+            if (b == 1) {
+                const std::lock_guard guard(lock);
+                id = std::this_thread::get_id();
+            }
+        });
+        return id;
+    };
+    const std::thread::id kept = secondChunksThread();
+    std::atomic<bool> otherDone{false};
+    EXPECT_THROW(parallelFor(2,
+                             [&](std::size_t b, std::size_t) {
+                                 if (b == 0) {
+                                     throw std::runtime_error("chunk 0");
+                                 }
+                                 std::this_thread::sleep_for(std::chrono::milliseconds(50));
+                                 otherDone = true;
+                             }),
+                 std::runtime_error);
+    EXPECT_TRUE(otherDone.load()) << "the exception reached the caller before the other chunk was done";
+    EXPECT_EQ(secondChunksThread(), kept) << "the pool was not freed";
 }
 
 // A child of fork() has none of the parent's pool threads: its parallelFor must still finish (not wait for a thread
