@@ -186,7 +186,7 @@ inline void clipSpanFast(const Edge& e, const EdgeCrossing& cross, double ox, do
 }
 
 // Triangles whose bounding box is at most this many pixels wide find each row's run from a bit mask.
-constexpr int kMaskWidth = 32;
+constexpr int kMaskWidth = detail::TriangleRows::kMaxBox; // the kernel finds a narrow triangle's rows alike
 
 // The covered pixels [lo, hi] of the row at height py (pixel centres) of the triangle with edges e0, e1, e2 (and
 // their crossings), within its box [x0, x1]; false when there are none. A box at most kMaskWidth wide (the usual: a

@@ -67,7 +67,7 @@ using ShadeSpanFn = void (*)(const SpanSampler& s, double u0, double v0, double 
 void shadeSpanBaseline(const SpanSampler& s, double u0, double v0, double du, double dv, int n, float* out);
 void shadeSpanAvx2(const SpanSampler& s, double u0, double v0, double du, double dv, int n, float* out);
 
-/// One triangle on the pixel-centre path (no coverage samples), its box at most kMaxTriangleBox pixels wide: for
+/// One triangle on the pixel-centre path (no coverage samples), its box at most kMaxBox pixels wide: for
 /// each row y in [y0, y1], the pixels x in [x0, x1] whose centre (x + 0.5, y + 0.5) has all three edge values
 /// (a x + b y) + c >= 0 (raster.cpp's rowRun, exactly) are shaded as shadeSpan shades them, from the texture
 /// coordinate (g0 + gy py) + gx px, into `band` (row y - bandY0, `width` pixels of RGBA floats) and marked `full`
